@@ -1,0 +1,1 @@
+"""The rule engine: from identified modes and car-body signals to a maintenance verdict."""

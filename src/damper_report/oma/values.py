@@ -1,0 +1,145 @@
+"""Immutable values of the operational modal analysis.
+
+Frequencies are in Hz, damping ratios are fractions of critical (0.029 = 2.9 %), shapes are
+complex vectors with one entry per channel of the analysed data. Nothing here knows of
+railways: a mode is named only because the caller asked for a band with that name.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+StabilityCode = Literal["s", "v", "d", "f", "o"]
+"""Stability of a pole against the previous model order, as in the seed paper:
+``s`` frequency, damping and shape stable; ``v`` frequency and shape (MAC); ``d`` frequency and
+damping; ``f`` frequency only; ``o`` not stable (or the first order)."""
+
+ShapeRule = Literal["in_phase", "out_of_phase"]
+
+
+@dataclass(frozen=True)
+class ModeTarget:
+    """A named mode to look for: the best stable cluster in ``[low_hz, high_hz]``.
+
+    ``shape`` optionally confirms the label from two channels (``OmaSettings.shape_channels``):
+    ``in_phase`` (bounce: both ends move together) or ``out_of_phase`` (pitch).
+    """
+
+    name: str
+    low_hz: float
+    high_hz: float
+    shape: ShapeRule | None = None
+
+
+@dataclass(frozen=True)
+class OmaSettings:
+    """Every setting of one identification. Defaults suit car-body modes in 0.5-3 Hz."""
+
+    band_hz: tuple[float, float] = (0.5, 3.0)
+    decimate: bool = True
+    """Low-pass and decimate to about ``oversampling`` times the band's upper edge."""
+    oversampling: float = 4.0
+    irf_method: Literal["next", "rd"] = "next"
+    """``next``: correlation functions (natural excitation technique); ``rd``: random decrement."""
+    irf_length_s: float = 12.0
+    """Length of the positive-lag impulse-response estimate used by LSCE (s)."""
+    references: tuple[int, ...] | None = None
+    """Reference channel indices for the correlation functions; ``None`` = every channel."""
+    rd_trigger_std: float = 1.0
+    """Random decrement: level-crossing trigger at this many standard deviations."""
+    order_min: int = 4
+    order_max: int = 40
+    order_step: int = 2
+    """Model orders (number of poles of the AR model) from ``order_min`` to ``order_max``."""
+    max_damping_ratio: float = 0.20
+    """Poles with damping above this (fraction) are not physical for this purpose."""
+    freq_tol: float = 0.01
+    """Relative frequency change allowed against the previous order (1 %)."""
+    damping_tol: float = 0.05
+    """Relative damping change allowed against the previous order (5 %)."""
+    mac_min: float = 0.98
+    """Least modal assurance criterion for a shape-stable pole."""
+    min_stable_poles: int = 4
+    """Least number of stable poles a cluster needs to count as a physical mode."""
+    targets: tuple[ModeTarget, ...] = ()
+    shape_channels: tuple[int, int] | None = None
+    """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)
+    whose relative phase confirms ``ModeTarget.shape``; ``None`` = no shape check."""
+
+
+@dataclass(frozen=True, eq=False)
+class Pole:
+    """One physical pole of one model order."""
+
+    order: int
+    frequency_hz: float
+    damping_ratio: float
+    shape: np.ndarray
+    code: StabilityCode = "o"
+
+
+@dataclass(frozen=True, eq=False)
+class Diagram:
+    """The stabilisation diagram: every physical pole of every order, and its background
+    spectrum (first singular value of the cross-spectral matrix, in (unit)²/Hz)."""
+
+    poles: tuple[Pole, ...]
+    orders: tuple[int, ...]
+    spectrum_hz: np.ndarray
+    spectrum: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Mode:
+    """A mode picked from a cluster of stable poles; spreads are the cluster's standard
+    deviations and serve as the uncertainty of the estimate."""
+
+    name: str | None
+    frequency_hz: float
+    damping_ratio: float
+    frequency_spread_hz: float
+    damping_spread: float
+    shape: np.ndarray
+    poles: tuple[Pole, ...] = field(repr=False)
+
+    @property
+    def n_poles(self) -> int:
+        return len(self.poles)
+
+    @property
+    def orders(self) -> tuple[int, ...]:
+        return tuple(sorted({p.order for p in self.poles}))
+
+
+@dataclass(frozen=True)
+class Missing:
+    """A named mode that could not be identified, and why (for the engineer)."""
+
+    name: str
+    low_hz: float
+    high_hz: float
+    reason: str
+
+
+@dataclass(frozen=True, eq=False)
+class Identification:
+    """Result of ``oma.identify``: every physical mode found in the band (stable clusters,
+    named or not), the named modes that could not be found, the diagram and the settings."""
+
+    modes: tuple[Mode, ...]
+    missing: tuple[Missing, ...]
+    diagram: Diagram
+    settings: OmaSettings
+    fs_hz: float
+    """Sample rate the identification ran at (after decimation), Hz."""
+
+    def mode(self, name: str) -> Mode | None:
+        """The mode named ``name``, or ``None`` when it was not identified."""
+        return next((m for m in self.modes if m.name == name), None)
+
+    @property
+    def named(self) -> dict[str, Mode]:
+        return {m.name: m for m in self.modes if m.name is not None}

@@ -1,0 +1,1 @@
+"""Report output (PDF, Excel, plots). Shows results; never computes a verdict."""

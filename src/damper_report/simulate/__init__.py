@@ -1,0 +1,1 @@
+"""Linear time-invariant simulation and the vertical vehicle model of the virtual test."""
