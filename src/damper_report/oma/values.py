@@ -44,8 +44,10 @@ class OmaSettings:
     oversampling: float = 4.0
     irf_method: Literal["next", "rd"] = "next"
     """``next``: correlation functions (natural excitation technique); ``rd``: random decrement."""
-    irf_length_s: float = 12.0
-    """Length of the positive-lag impulse-response estimate used by LSCE (s)."""
+    irf_length_s: float = 4.0
+    """Length of the positive-lag impulse-response estimate used by LSCE (s). Short on purpose:
+    the estimation noise of a correlation function does not decay with lag while the modes do,
+    so a long tail adds noise and biases damping low (see benchmarks/README.md, identify)."""
     references: tuple[int, ...] | None = None
     """Reference channel indices for the correlation functions; ``None`` = every channel."""
     rd_trigger_std: float = 1.0

@@ -1,0 +1,1 @@
+../src/damper_report/simulate/vehicles/paper_man.yaml

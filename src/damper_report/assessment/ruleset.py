@@ -1,0 +1,384 @@
+"""The rule file: schema, loading and validation.
+
+A rule file is YAML in the seed paper's units (frequency Hz, damping %, tolerances %); the
+settings handed to the rest of the tool are in the code's units (damping ratio as a fraction).
+Every error names ``file:line key.path`` and what was expected. ``extends: parent.yaml`` merges a
+parent file (next to the child, then the packaged rules folder) under the child.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.resources
+import json
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    PlainSerializer,
+    PrivateAttr,
+    WithJsonSchema,
+    model_validator,
+)
+
+from ..errors import InputError, RuleError
+from ..oma.values import ModeTarget, OmaSettings, ShapeRule
+from ..recording import ROLES, ChannelSpec, LoadSettings
+from ..yamlfile import LineMap, format_path, load_yaml_extending, problems
+from .actions import ActionRule, Condition, check_message, compile_condition
+from .comfort import ComfortRules, Severity
+from .regression import FORMS, Curve, Polynomial
+
+SCHEMA_VERSION = 1
+PARAMETER_UNITS = {"frequency": "Hz", "damping": "%", "ratio": ""}
+
+
+def packaged_rules_dir() -> Path:
+    """The folder of the rule files shipped with the package."""
+    return Path(str(importlib.resources.files("damper_report") / "rules"))
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+Band = tuple[float, float]
+
+
+def _rising(band: Band) -> Band:
+    if not 0 <= band[0] < band[1]:
+        raise ValueError(f"expected [low, high] with 0 ≤ low < high, got {list(band)}")
+    return band
+
+
+RisingBand = Annotated[Band, AfterValidator(_rising)]
+
+
+class ChannelRule(_Frozen):
+    """A recording column under its canonical name (the key under ``channels``)."""
+
+    column: str
+    role: Literal["carbody", "bogie", "axlebox"]
+    required: bool = True
+
+
+class RecordingRules(_Frozen):
+    """How recordings are read and checked (see ``recording.LoadSettings``)."""
+
+    time_column: str = "time"
+    units: Literal["m/s2", "g"] = "m/s2"
+    all_channels: bool = False
+    max_gap_s: float = Field(0.0, ge=0)
+    min_duration_s: float = Field(120.0, gt=0)
+    min_fs_factor: float = Field(4.0, ge=2)
+    flat_std: float = Field(1e-6, ge=0)
+    clip_fraction: float = Field(0.01, gt=0, lt=1)
+
+
+class IrfRules(_Frozen):
+    method: Literal["next", "rd"] = "next"
+    length_s: float = Field(12.0, gt=0)
+    references: tuple[str, ...] | None = None
+    rd_trigger_std: float = Field(1.0, gt=0)
+
+
+class OrderRules(_Frozen):
+    min: int = Field(4, ge=2)
+    max: int = Field(40, ge=2)
+    step: int = Field(2, ge=1)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> OrderRules:
+        if self.max < self.min:
+            raise ValueError(f"max ({self.max}) must be at least min ({self.min})")
+        return self
+
+
+class StabilityRules(_Frozen):
+    frequency_pct: float = Field(1.0, gt=0)
+    damping_pct: float = Field(5.0, gt=0)
+    mac_min: float = Field(0.98, gt=0, le=1)
+
+
+class ModeRule(_Frozen):
+    band_hz: RisingBand
+    shape: ShapeRule | None = None
+
+
+class IdentificationRules(_Frozen):
+    """OMA settings in the file's units (Hz, %, s)."""
+
+    band_hz: RisingBand = (0.5, 3.0)
+    decimate: bool = True
+    oversampling: float = Field(4.0, ge=2)
+    irf: IrfRules = IrfRules()
+    orders: OrderRules = OrderRules()
+    stability: StabilityRules = StabilityRules()
+    max_damping_pct: float = Field(20.0, gt=0, le=100)
+    min_stable_poles: int = Field(4, ge=1)
+    modes: dict[str, ModeRule]
+    shape_channels: tuple[str, str] | None = None
+
+
+class ModelRule(_Frozen):
+    """One regression model ε(x) of a hypothesis; x in the file's units (Hz, %, ratio)."""
+
+    mode: str
+    parameter: Literal["frequency", "damping", "ratio"]
+    form: Literal["linear", "exponential", "power", "polynomial"]
+    a: float | None = None
+    b: float | None = None
+    coefficients: tuple[float, ...] | None = None
+    r: float | None = Field(None, ge=-1, le=1)
+    """Fit quality (correlation coefficient √R²), informative."""
+
+    @model_validator(mode="after")
+    def _coefficients(self) -> ModelRule:
+        if self.form == "polynomial":
+            if self.coefficients is None or len(self.coefficients) < 2:
+                raise ValueError("a polynomial model needs 'coefficients' (at least two, rising powers)")
+            if self.a is not None or self.b is not None:
+                raise ValueError("a polynomial model takes 'coefficients', not 'a'/'b'")
+        else:
+            if self.a is None or self.b is None:
+                raise ValueError(f"a {self.form} model needs both 'a' and 'b'")
+            if self.coefficients is not None:
+                raise ValueError(f"a {self.form} model takes 'a' and 'b', not 'coefficients'")
+            if self.form in ("exponential", "power") and self.a <= 0:
+                raise ValueError(f"a {self.form} model needs a > 0, got {self.a}")
+            if self.a == 0 or (self.b == 0 and self.form != "linear"):
+                raise ValueError(f"a {self.form} model with a zero coefficient cannot be inverted")
+        return self
+
+    @property
+    def curve(self) -> Curve:
+        if self.form == "polynomial":
+            return Polynomial(self.coefficients)
+        return FORMS[self.form](self.a, self.b)
+
+    @property
+    def unit(self) -> str:
+        return PARAMETER_UNITS[self.parameter]
+
+
+class HypothesisRule(_Frozen):
+    description: str
+    dampers: tuple[Annotated[int, Field(ge=1, le=4)], ...] = Field(min_length=1)
+    models: tuple[ModelRule, ...] = Field(min_length=1)
+
+
+class DecisionRules(_Frozen):
+    k: float = Field(2.0, gt=0)
+    """Coverage factor: ε = X̄ ± k·σ; the confidence follows from k (normal distribution)."""
+    min_estimates: int = Field(2, ge=2)
+    tie: Literal["first", "inconclusive"] = "first"
+    tie_tolerance: float = Field(0.001, ge=0)
+
+    @property
+    def confidence(self) -> float:
+        """Two-sided normal coverage of ±k·σ, fraction (k = 2 → 0.9545)."""
+        return math.erf(self.k / math.sqrt(2.0))
+
+
+def _condition(value: Any) -> Condition:
+    return value if isinstance(value, Condition) else compile_condition(value)
+
+
+ConditionField = Annotated[
+    Condition,
+    BeforeValidator(_condition),
+    PlainSerializer(str, return_type=str),
+    WithJsonSchema({"type": "string"}),
+]
+
+
+class ActionRuleModel(_Frozen):
+    model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
+
+    when: ConditionField
+    action: str
+    severity: Severity
+    message: Annotated[str, AfterValidator(check_message)]
+
+    @property
+    def rule(self) -> ActionRule:
+        return ActionRule(self.when, self.action, self.severity, self.message)
+
+
+class ExcitationRules(_Frozen):
+    """Vehicle geometry of the geometric-filter check (m) and its limits (factor 0–1)."""
+
+    bogie_half_distance_m: float = Field(8.25, gt=0)
+    half_wheelbase_m: float = Field(1.25, gt=0)
+    warn_below: float = Field(0.5, ge=0, le=1)
+    refuse_below: float = Field(0.3, ge=0, le=1)
+
+
+class RuleSet(_Frozen):
+    """A validated rule file. ``source`` is where it came from; ``sha256`` identifies its
+    effective content (after ``extends``)."""
+
+    schema_: Literal[1] = Field(alias="schema")
+    name: str
+    description: str = ""
+    vehicle: str = ""
+    channels: dict[str, ChannelRule]
+    recording: RecordingRules = RecordingRules()
+    identification: IdentificationRules
+    hypotheses: dict[str, HypothesisRule] = Field(min_length=1)
+    decision: DecisionRules = DecisionRules()
+    actions: tuple[ActionRuleModel, ...] = ()
+    comfort: ComfortRules = ComfortRules()
+    excitation: ExcitationRules = ExcitationRules()
+
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    _source: str = PrivateAttr("")
+
+    @property
+    def source(self) -> str:
+        return self._source
+
+    @property
+    def sha256(self) -> str:
+        """SHA-256 of the canonical JSON of the effective rules."""
+        text = json.dumps(self.model_dump(mode="json", by_alias=True), sort_keys=True,
+                          separators=(",", ":"), ensure_ascii=False)
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+    @property
+    def action_rules(self) -> tuple[ActionRule, ...]:
+        return tuple(a.rule for a in self.actions)
+
+    def load_settings(self) -> LoadSettings:
+        """The ``channels`` and ``recording`` sections as ``recording.LoadSettings``."""
+        r = self.recording
+        return LoadSettings(
+            channels=tuple(ChannelSpec(c.column, c.role, c.required, name=n)
+                           for n, c in self.channels.items()),
+            time_column=r.time_column,
+            all_channels=r.all_channels,
+            units=r.units,
+            max_gap_s=r.max_gap_s,
+            band_hz=self.identification.band_hz,
+            min_fs_factor=r.min_fs_factor,
+            min_duration_s=r.min_duration_s,
+            flat_std=r.flat_std,
+            clip_fraction=r.clip_fraction,
+        )
+
+    def oma_settings(self, channel_names: Sequence[str]) -> OmaSettings:
+        """The ``identification`` section for a recording with ``channel_names`` (canonical
+        names, in column order): % → fractions, names → indices. ``shape_channels`` is None when
+        one of them is not recorded; a missing reference channel is an InputError."""
+        ident = self.identification
+        index = {n: i for i, n in enumerate(channel_names)}
+        refs = ident.irf.references
+        if refs is not None and not set(refs) <= index.keys():
+            missing = next(r for r in refs if r not in index)
+            raise InputError(
+                f"{self.source}: identification.irf.references: channel {missing!r} is not in "
+                f"the recording (has {', '.join(channel_names)})"
+            )
+        shape = ident.shape_channels
+        return OmaSettings(
+            band_hz=ident.band_hz,
+            decimate=ident.decimate,
+            oversampling=ident.oversampling,
+            irf_method=ident.irf.method,
+            irf_length_s=ident.irf.length_s,
+            references=None if refs is None else tuple(index[r] for r in refs),
+            rd_trigger_std=ident.irf.rd_trigger_std,
+            order_min=ident.orders.min,
+            order_max=ident.orders.max,
+            order_step=ident.orders.step,
+            max_damping_ratio=ident.max_damping_pct / 100.0,
+            freq_tol=ident.stability.frequency_pct / 100.0,
+            damping_tol=ident.stability.damping_pct / 100.0,
+            mac_min=ident.stability.mac_min,
+            min_stable_poles=ident.min_stable_poles,
+            targets=tuple(ModeTarget(n, m.band_hz[0], m.band_hz[1], m.shape)
+                          for n, m in ident.modes.items()),
+            shape_channels=(index[shape[0]], index[shape[1]])
+            if shape is not None and set(shape) <= index.keys() else None,
+        )
+
+
+def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
+    """Checks between sections: (key path, problem)."""
+    modes = rules.identification.modes
+    channels = rules.channels
+    found: list[tuple[tuple, str]] = []
+    for name, hyp in rules.hypotheses.items():
+        for i, model in enumerate(hyp.models):
+            if model.mode not in modes:
+                found.append((("hypotheses", name, "models", i, "mode"),
+                              f"unknown mode {model.mode!r}; expected one of {', '.join(modes)}"))
+    names = [("shape_channels",), ("irf", "references")]
+    for key in names:
+        value = rules.identification
+        for part in key:
+            value = getattr(value, part)
+        for i, ch in enumerate(value or ()):
+            if ch not in channels:
+                found.append((("identification", *key, i),
+                              f"unknown channel {ch!r}; expected one of {', '.join(channels)}"))
+    for i, action in enumerate(rules.actions):
+        for n in sorted(action.when.names):
+            head, _, param = n.partition(".")
+            if param in PARAMETER_UNITS and head not in modes and head not in ("comfort", "excitation"):
+                found.append((("actions", i, "when"), f"unknown mode {head!r} in {action.when.text!r}; "
+                              f"expected one of {', '.join(modes)}"))
+    return found
+
+
+def _problems(path: str | Path | None) -> tuple[RuleSet | None, list[str]]:
+    name = str(packaged_rules_dir() / "default.yaml") if path is None else str(path)
+    data, lines = load_yaml_extending(name, (packaged_rules_dir(),), RuleError)
+    rules, found = problems(RuleSet, data, name, lines)
+    if rules is None:
+        return None, found
+    cross = [_at(lines, key, text) for key, text in _cross_problems(rules)]
+    if cross:
+        return None, cross
+    rules._source = name
+    return rules, []
+
+
+def _at(lines: LineMap, key: tuple, text: str) -> str:
+    file, line = lines.where(key)
+    return f"{file}:{line} {format_path(key)}: {text}"
+
+
+def load_rules(path: str | Path | None = None) -> RuleSet:
+    """Load and validate a rule file (None = the packaged ``default.yaml``). RuleError listing
+    every problem as ``file:line key.path: what was expected``."""
+    rules, found = _problems(path)
+    if rules is None:
+        raise RuleError("\n".join(found))
+    return rules
+
+
+def check_rules(path: str | Path) -> list[str]:
+    """Every problem of a rule file (empty when it is valid), for ``rules check``."""
+    try:
+        return _problems(path)[1]
+    except RuleError as exc:
+        return str(exc).splitlines()
+
+
+def effective_yaml(rules: RuleSet) -> str:
+    """The effective rules (after ``extends``) as YAML, for ``rules show``; loads back to the
+    same rules."""
+    header = (f"# effective rules {rules.name!r} from {rules.source}\n"
+              f"# sha256 {rules.sha256}\n# units: frequency Hz, damping %, ε fraction of ε10\n")
+    body = yaml.safe_dump(rules.model_dump(mode="json", by_alias=True), sort_keys=False,
+                          allow_unicode=True, width=100)
+    return header + body

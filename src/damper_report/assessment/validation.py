@@ -1,0 +1,54 @@
+"""Validation of the regression rules against experimental modal analysis (seed paper §7,
+Table 3): the frequency models of the all-dampers hypothesis, extrapolated to ε = 0 (dampers
+removed), should give the EMA frequencies of the car with its dampers removed.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from .ruleset import RuleSet
+
+
+@dataclass(frozen=True)
+class EmaRow:
+    """One mode: EMA frequency, the rules' frequency at ε = 0 (Hz) and their relative error (%)."""
+
+    mode: str
+    ema_hz: float
+    oma_hz: float
+    error_pct: float
+
+
+def validate_against_ema(
+    rules: RuleSet, ema: Mapping[str, float], hypothesis: str | None = None
+) -> tuple[EmaRow, ...]:
+    """Table 3 of the paper for ``ema`` (mode → EMA frequency, Hz). ``hypothesis`` defaults to
+    the one with all four dampers (ζ1). InputError for a mode without a frequency model."""
+    name = hypothesis or next(
+        (n for n, h in rules.hypotheses.items() if set(h.dampers) == {1, 2, 3, 4}), None)
+    if name not in rules.hypotheses:
+        raise InputError(f"{rules.source}: no hypothesis {name!r} with all four dampers to "
+                         f"validate (have {', '.join(rules.hypotheses)})")
+    models = {m.mode: m for m in rules.hypotheses[name].models if m.parameter == "frequency"}
+    rows = []
+    for mode, ema_hz in ema.items():
+        if mode not in models:
+            raise InputError(f"--ema {mode}: hypothesis {name} of {rules.source} has no frequency "
+                             f"model for mode {mode!r} (has {', '.join(models) or 'none'})")
+        curve = models[mode].curve
+        with np.errstate(divide="ignore"):
+            try:
+                oma_hz = float(curve.invert(0.0))
+            except ValueError:
+                oma_hz = math.nan
+        if not math.isfinite(oma_hz):
+            raise InputError(f"{rules.source}: hypotheses.{name} {mode} frequency model "
+                             f"{curve.formula('Ω')} has no single frequency at ε = 0")
+        rows.append(EmaRow(mode, float(ema_hz), oma_hz, 100.0 * abs(oma_hz - ema_hz) / ema_hz))
+    return tuple(rows)

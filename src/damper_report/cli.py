@@ -1,0 +1,243 @@
+"""The ``damper-report`` command line: commands only.
+
+Each command parses its arguments, calls the library and chooses the output. Errors of the
+project's family become one line on stderr and the exit code they carry (2 bad input,
+1 inconclusive); anything else is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from .errors import DamperReportError, InputError
+
+app = typer.Typer(
+    help="Technical state of railway secondary vertical dampers from in-service "
+    "accelerations (OMA-LSCE).",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    add_completion=False,
+)
+rules_app = typer.Typer(help="Check, show and validate rule files.", no_args_is_help=True)
+app.add_typer(rules_app, name="rules")
+
+RulesOpt = Annotated[
+    Optional[Path],
+    typer.Option("--rules", help="Rule file (YAML). Default: the packaged paper rule set."),
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable JSON on stdout.")]
+ChannelOpt = Annotated[
+    Optional[list[str]],
+    typer.Option("--channel", help="Map a column: ROLE=COLUMN or NAME=COLUMN, e.g. "
+                 "carbody_lead=AccFront. Repeatable."),
+]
+SheetOpt = Annotated[Optional[str], typer.Option("--sheet", help="Workbook sheet to read.")]
+
+
+def main() -> None:
+    """Console entry point: runs the app and turns the project's errors into one line."""
+    try:
+        app()
+    except DamperReportError as exc:
+        typer.echo(f"damper-report: {exc}", err=True)
+        sys.exit(exc.exit_code)
+
+
+def _emit_json(payload: dict) -> None:
+    typer.echo(json.dumps(payload, indent=2, ensure_ascii=False, allow_nan=False))
+
+
+def _rules(path: Path | None):
+    from .assessment.ruleset import load_rules
+
+    return load_rules(path)
+
+
+def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[str, list[float]]:
+    """``NAME=v1,v2`` items → {NAME: [v1, v2]}; a malformed item is an InputError."""
+    parsed: dict[str, list[float]] = {}
+    for item in items or []:
+        name, sep, values = item.partition("=")
+        try:
+            numbers = [float(v) for v in values.split(",")] if sep else []
+        except ValueError:
+            numbers = []
+        if not name or len(numbers) != n_values:
+            shape = ",".join(["VALUE"] * n_values)
+            raise InputError(f"{option} {item!r}: expected NAME={shape}")
+        parsed[name.strip()] = numbers
+    return parsed
+
+
+@app.command()
+def identify(
+    trip: Annotated[Path, typer.Argument(help="Recording (.csv or .xlsx).")],
+    rules: RulesOpt = None,
+    json_out: JsonOpt = False,
+    band: Annotated[
+        Optional[tuple[float, float]],
+        typer.Option("--band", help="Band of interest LOW HIGH (Hz); overrides the rule file."),
+    ] = None,
+    channels: Annotated[
+        Optional[str],
+        typer.Option("--channels", help="'all': every numeric column (general OMA use)."),
+    ] = None,
+    channel: ChannelOpt = None,
+    sheet: SheetOpt = None,
+) -> None:
+    """Identify the modes of a recording (OMA-LSCE) and print them; writes no file."""
+    from .analysis import identify_recording, load_trip
+    from .oma.serialize import identification_to_dict
+    from .report.text import identification_text
+
+    if channels not in (None, "all"):
+        raise InputError(f"--channels {channels!r}: the only value is 'all'")
+    ruleset = _rules(rules)
+    recording = load_trip(trip, ruleset, sheet=sheet, channel_overrides=channel,
+                          all_channels=channels == "all", band_hz=band)
+    ident = identify_recording(recording, ruleset, band_hz=band)
+    if json_out:
+        _emit_json(identification_to_dict(ident, recording.channels))
+    else:
+        typer.echo(identification_text(ident, recording))
+
+
+@app.command()
+def assess(
+    mode: Annotated[
+        list[str],
+        typer.Option("--mode", help="Identified mode NAME=FREQUENCY_HZ,DAMPING_PCT, e.g. "
+                     "bounce=1.53,2.90. Repeatable."),
+    ],
+    rules: RulesOpt = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Evaluate the rules on given modal parameters (Hz, %)."""
+    from .assessment.hypotheses import ModalValues, assess as run_assess, assessment_to_dict
+    from .report.text import assessment_text
+
+    ruleset = _rules(rules)
+    observed = {name: ModalValues(frequency_hz=f, damping_ratio=d / 100.0)
+                for name, (f, d) in _parse_pairs(mode, "--mode", 2).items()}
+    result = run_assess(observed, ruleset)
+    if json_out:
+        _emit_json(assessment_to_dict(result))
+    else:
+        typer.echo(assessment_text(result))
+    if result.inconclusive_reason is not None:
+        raise typer.Exit(1)
+
+
+@rules_app.command("check")
+def rules_check(file: Annotated[Path, typer.Argument(help="Rule file to check.")]) -> None:
+    """Validate a rule file: 'valid', or every error (exit code 2)."""
+    from .assessment.ruleset import check_rules
+
+    problems = check_rules(file)
+    if problems:
+        for line in problems:
+            typer.echo(line, err=True)
+        raise typer.Exit(2)
+    typer.echo(f"{file}: valid")
+
+
+@rules_app.command("show")
+def rules_show(
+    file: Annotated[Optional[Path], typer.Argument(help="Rule file (default: packaged).")] = None,
+) -> None:
+    """Print the effective rules: defaults and parent files merged."""
+    from .assessment.ruleset import effective_yaml
+
+    typer.echo(effective_yaml(_rules(file)), nl=False)
+
+
+@rules_app.command("validate")
+def rules_validate(
+    ema: Annotated[
+        list[str],
+        typer.Option("--ema", help="EMA frequency with dampers removed, NAME=HZ, e.g. "
+                     "bounce=1.47. Repeatable."),
+    ],
+    rules: RulesOpt = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Extrapolate the all-four (zeta1) frequency models to ε = 0 and compare with EMA
+    frequencies (the paper's Table 3)."""
+    from .assessment.validation import validate_against_ema
+    from .jsonable import plain
+    from .report.text import validation_text
+
+    frequencies = {name: values[0] for name, values in _parse_pairs(ema, "--ema", 1).items()}
+    rows = validate_against_ema(_rules(rules), frequencies)
+    if json_out:
+        _emit_json({"table3": plain(rows)})
+    else:
+        typer.echo(validation_text(rows))
+
+
+def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool,
+                template: str | None) -> list[Path]:
+    """``<stem>.json`` and the reports, each written atomically."""
+    from .analysis import trip_to_dict
+    from .atomic import write_text
+    from .report import write_trip_reports
+
+    json_path = out / f"{stem}.json"
+    write_text(json_path, json.dumps(trip_to_dict(result), indent=2, ensure_ascii=False) + "\n")
+    return [json_path, *write_trip_reports(result, out, stem, pdf=pdf, excel=excel,
+                                           template=template)]
+
+
+@app.command()
+def analyse(
+    trips: Annotated[list[Path], typer.Argument(help="Recordings (.csv or .xlsx).")],
+    rules: RulesOpt = None,
+    json_out: JsonOpt = False,
+    out: Annotated[
+        Optional[Path],
+        typer.Option("--out", help="Write <trip>.pdf, <trip>.xlsx and <trip>.json here."),
+    ] = None,
+    pdf: Annotated[bool, typer.Option("--pdf/--no-pdf", help="Write the PDF report.")] = True,
+    excel: Annotated[bool, typer.Option("--excel/--no-excel", help="Write the workbook.")] = True,
+    template: Annotated[
+        Optional[str],
+        typer.Option("--template", help="Report template: a name (default, es) or a YAML file."),
+    ] = None,
+    channel: ChannelOpt = None,
+    sheet: SheetOpt = None,
+) -> None:
+    """Load, identify, assess and check comfort of each trip: a verdict per trip, and the
+    reports with --out. Exit 1 when any trip is inconclusive, 2 when any could not be read."""
+    from .analysis import analyse_file, trip_to_dict
+    from .report.text import trip_text
+
+    ruleset = _rules(rules)
+    worst = 0
+    results = []
+    for trip in trips:
+        try:
+            result = analyse_file(trip, ruleset, sheet=sheet, channel_overrides=channel)
+        except DamperReportError as exc:
+            if len(trips) == 1:
+                raise
+            typer.echo(f"damper-report: {exc}", err=True)
+            worst = max(worst, exc.exit_code)
+            continue
+        results.append(result)
+        if out is not None:
+            for path in _write_trip(result, out, trip.stem, pdf, excel, template):
+                typer.echo(f"wrote {path}", err=True)
+        if not json_out:
+            typer.echo(trip_text(result))
+        if not result.conclusive:
+            worst = max(worst, 1)
+    if json_out:
+        payload = [trip_to_dict(r) for r in results]
+        _emit_json(payload[0] if len(trips) == 1 else {"trips": payload})
+    if worst:
+        raise typer.Exit(worst)

@@ -1,0 +1,65 @@
+"""JSON-ready, deterministic form of an ``Identification``."""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+
+import numpy as np
+
+from damper_report.oma.stabilisation import normalise_shape
+from damper_report.oma.values import Identification, Mode
+
+DIGITS = 6
+"""Significant digits of every float in the output."""
+
+
+def _r(value: float) -> float:
+    """``value`` rounded to ``DIGITS`` significant digits (0.0 stays 0.0)."""
+    value = float(value)
+    return 0.0 if value == 0 or not np.isfinite(value) else float(f"{value:.{DIGITS}g}")
+
+
+def _plain(value):
+    """Settings values as JSON types: tuples become lists, floats are rounded."""
+    if isinstance(value, (tuple, list)):
+        return [_plain(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, float):
+        return _r(value)
+    return value
+
+
+def _shape(shape: np.ndarray, names: list[str]) -> list[dict]:
+    phi = normalise_shape(shape)
+    return [{"channel": name, "magnitude": _r(abs(c)), "phase_deg": _r(np.degrees(np.angle(c)))}
+            for name, c in zip(names, phi)]
+
+
+def _mode(m: Mode, names: list[str]) -> dict:
+    return {"name": m.name, "frequency_hz": _r(m.frequency_hz),
+            "damping_ratio": _r(m.damping_ratio),
+            "frequency_spread_hz": _r(m.frequency_spread_hz),
+            "damping_spread": _r(m.damping_spread), "n_poles": m.n_poles,
+            "orders": list(m.orders), "shape": _shape(m.shape, names)}
+
+
+def identification_to_dict(ident: Identification, channel_names: list[str] | None = None
+                           ) -> dict:
+    """Modes (shapes normalised to max |φ| = 1, largest component at phase 0), missing modes,
+    every pole of the diagram, the background spectrum, every setting and the sample rate the
+    identification ran at (Hz). Floats carry 6 significant digits, so output is stable."""
+    n_ch = ident.diagram.poles[0].shape.size if ident.diagram.poles else 0
+    names = list(channel_names) if channel_names is not None else [str(i) for i in range(n_ch)]
+    return {
+        "modes": [_mode(m, names) for m in ident.modes],
+        "missing": [{"name": m.name, "low_hz": _r(m.low_hz), "high_hz": _r(m.high_hz),
+                     "reason": m.reason} for m in ident.missing],
+        "poles": [{"order": p.order, "frequency_hz": _r(p.frequency_hz),
+                   "damping_ratio": _r(p.damping_ratio), "code": p.code}
+                  for p in ident.diagram.poles],
+        "spectrum": {"frequency_hz": [_r(f) for f in ident.diagram.spectrum_hz],
+                     "value": [_r(v) for v in ident.diagram.spectrum]},
+        "settings": _plain(asdict(ident.settings)),
+        "fs_hz": _r(ident.fs_hz),
+    }

@@ -1,0 +1,155 @@
+"""Stabilisation diagram: poles over model orders, stability codes, clusters and named modes."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from scipy.cluster import hierarchy
+from scipy.spatial.distance import squareform
+
+from damper_report.oma.lsce import Poles
+from damper_report.oma.values import Missing, Mode, ModeTarget, OmaSettings, Pole
+
+
+def mac(a: np.ndarray, b: np.ndarray) -> float:
+    """Modal assurance criterion of two complex shapes (0 … 1)."""
+    return float(abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real))
+
+
+def normalise_shape(shape: np.ndarray) -> np.ndarray:
+    """Scale a complex shape to max |φ| = 1 with its largest component at phase 0."""
+    shape = np.asarray(shape, dtype=complex)
+    return shape / shape[np.argmax(np.abs(shape))]
+
+
+def _code(pole_f: float, pole_d: float, shape: np.ndarray, prev: Poles,
+          settings: OmaSettings) -> str:
+    """Stability code of one pole against the nearest (in frequency) pole of ``prev``."""
+    if prev.frequency_hz.size == 0:
+        return "o"
+    k = int(np.argmin(np.abs(prev.frequency_hz - pole_f)))
+    freq_ok = abs(pole_f - prev.frequency_hz[k]) <= settings.freq_tol * prev.frequency_hz[k]
+    if not freq_ok:
+        return "o"
+    damp_ok = abs(pole_d - prev.damping_ratio[k]) <= settings.damping_tol * prev.damping_ratio[k]
+    shape_ok = mac(shape, prev.shapes[k]) >= settings.mac_min
+    return {(True, True): "s", (False, True): "v", (True, False): "d"}.get(
+        (damp_ok, shape_ok), "f")
+
+
+def coded_poles(per_order: list[Poles], settings: OmaSettings) -> tuple[Pole, ...]:
+    """Every physical pole of every order, coded against the order before it (the first
+    order's poles are ``o``)."""
+    empty = Poles(0, np.empty(0), np.empty(0), np.empty((0, 0), complex))
+    out: list[Pole] = []
+    for prev, cur in zip([empty, *per_order[:-1]], per_order):
+        for f, d, shape in zip(cur.frequency_hz, cur.damping_ratio, cur.shapes):
+            out.append(Pole(cur.order, float(f), float(d), shape,
+                            _code(f, d, shape, prev, settings)))
+    return tuple(out)
+
+
+def clusters(poles: tuple[Pole, ...], settings: OmaSettings) -> list[list[Pole]]:
+    """Stable (``s``) poles grouped by average-linkage clustering; two poles are one tolerance
+    apart when their frequencies differ by ``freq_tol`` or their MAC falls to ``mac_min``.
+    Largest clusters first."""
+    stable = [p for p in poles if p.code == "s"]
+    if len(stable) < 2:
+        return [stable] if stable else []
+    freq = np.array([p.frequency_hz for p in stable])
+    unit = np.array([p.shape / np.linalg.norm(p.shape) for p in stable])
+    mac_matrix = np.abs(unit.conj() @ unit.T) ** 2
+    df = np.abs(freq[:, None] - freq[None, :]) / np.minimum(freq[:, None], freq[None, :])
+    dist = np.maximum(df / settings.freq_tol, (1.0 - mac_matrix) / (1.0 - settings.mac_min))
+    np.fill_diagonal(dist, 0.0)
+    labels = hierarchy.fcluster(hierarchy.linkage(squareform(dist, checks=False), "average"), 1.0,
+                                criterion="distance")
+    groups = [[p for p, lab in zip(stable, labels) if lab == k] for k in np.unique(labels)]
+    return sorted(groups, key=lambda g: (-len(g), np.median([p.frequency_hz for p in g])))
+
+
+def mode_of(group: list[Pole]) -> Mode:
+    """An unnamed mode from a cluster: median frequency and damping, standard deviations as spreads,
+    shape = normalised mean of the phase-aligned, unit-norm pole shapes."""
+    freq = np.array([p.frequency_hz for p in group])
+    damp = np.array([p.damping_ratio for p in group])
+    ref = group[int(np.argmin(np.abs(freq - np.median(freq))))].shape
+    aligned = []
+    for p in group:
+        c = np.vdot(p.shape, ref)
+        aligned.append(p.shape * (c / abs(c)) / np.linalg.norm(p.shape))
+    return Mode(None, float(np.median(freq)), float(np.median(damp)), float(freq.std()),
+                float(damp.std()), normalise_shape(np.mean(aligned, axis=0)), tuple(group))
+
+
+def phase_deg(shape: np.ndarray, channels: tuple[int, int]) -> float:
+    """Phase of ``shape[i]`` relative to ``shape[j]`` in degrees (−180 … 180)."""
+    i, j = channels
+    return float(np.degrees(np.angle(shape[i] * np.conj(shape[j]))))
+
+
+def _shape_ok(mode: Mode, target: ModeTarget, channels: tuple[int, int] | None) -> bool:
+    if target.shape is None or channels is None:
+        return True
+    in_phase = abs(phase_deg(mode.shape, channels)) < 90.0
+    return in_phase == (target.shape == "in_phase")
+
+
+def _band(target: ModeTarget) -> str:
+    return f"{target.low_hz:.2f}–{target.high_hz:.2f} Hz"
+
+
+def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[list[Pole]],
+                    taken: dict[int, str], modes: list[Mode], settings: OmaSettings) -> str:
+    """Why no cluster could be taken for ``target``, in words for an engineer."""
+    inside = [k for k, m in enumerate(modes) if target.low_hz <= m.frequency_hz <= target.high_hz]
+    big = [k for k in inside if len(groups[k]) >= settings.min_stable_poles]
+    if big and all(k in taken for k in big):
+        m = modes[big[0]]
+        return (f"the only stable column in {_band(target)} ({m.frequency_hz:.3f} Hz) was already "
+                f"taken for '{taken[big[0]]}'")
+    if big:
+        m = modes[next(k for k in big if k not in taken)]
+        want = "in phase" if target.shape == "in_phase" else "out of phase"
+        i, j = settings.shape_channels
+        return (f"stable column at {m.frequency_hz:.3f} Hz ({m.n_poles} poles) has a phase of "
+                f"{phase_deg(m.shape, (i, j)):.0f}° between channels {i} and {j}; {want} expected")
+    if inside:
+        best = max(len(groups[k]) for k in inside)
+        return (f"no stable column in {_band(target)}: best had {best} stable poles, "
+                f"{settings.min_stable_poles} needed")
+    if any(target.low_hz <= p.frequency_hz <= target.high_hz for p in poles):
+        return (f"no stable pole in {_band(target)} at orders {settings.order_min}–"
+                f"{settings.order_max} (tolerances {settings.freq_tol:.0%} frequency, "
+                f"{settings.damping_tol:.0%} damping, MAC {settings.mac_min})")
+    return (f"no physical pole in {_band(target)} at orders {settings.order_min}–"
+            f"{settings.order_max}")
+
+
+def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
+               ) -> tuple[tuple[Mode, ...], tuple[Missing, ...]]:
+    """Every cluster of at least ``min_stable_poles`` poles becomes a mode; each target takes,
+    in the given order, the free cluster inside its band whose shape agrees, with the most
+    poles and then the least relative frequency spread. Modes sorted by frequency."""
+    groups = clusters(poles, settings)
+    modes = [mode_of(g) for g in groups]
+    taken: dict[int, str] = {}
+    missing: list[Missing] = []
+    for target in settings.targets:
+        candidates = [k for k, m in enumerate(modes)
+                      if k not in taken and len(groups[k]) >= settings.min_stable_poles
+                      and target.low_hz <= m.frequency_hz <= target.high_hz
+                      and _shape_ok(m, target, settings.shape_channels)]
+        if candidates:
+            best = min(candidates, key=lambda k: (-modes[k].n_poles,
+                                                  modes[k].frequency_spread_hz
+                                                  / modes[k].frequency_hz))
+            taken[best] = target.name
+        else:
+            missing.append(Missing(target.name, target.low_hz, target.high_hz,
+                                   _missing_reason(target, poles, groups, taken, modes,
+                                                   settings)))
+    named = [replace(m, name=taken.get(k)) for k, m in enumerate(modes)
+             if len(groups[k]) >= settings.min_stable_poles]
+    return tuple(sorted(named, key=lambda m: m.frequency_hz)), tuple(missing)

@@ -1,0 +1,111 @@
+"""Plain-text summaries for the terminal: the readable side of every command's ``--json``."""
+
+from __future__ import annotations
+
+from ..analysis import TripResult
+from ..assessment.hypotheses import Assessment
+from ..assessment.validation import EmaRow
+from ..oma.values import Identification
+from ..recording import Recording
+
+
+def _table(header: list[str], rows: list[list[str]]) -> str:
+    widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h)
+              for i, h in enumerate(header)]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(header, widths)),
+             "  ".join("-" * w for w in widths)]
+    lines += ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in
+                        enumerate(zip(r, widths))) for r in rows]
+    return "\n".join(lines)
+
+
+def identification_text(ident: Identification, recording: Recording | None = None) -> str:
+    """Every mode found in the band, the named ones first, and the named ones not found."""
+    s = ident.settings
+    head = []
+    if recording is not None:
+        head.append(f"{recording.meta.source or 'recording'}: {len(recording.channels)} channels "
+                    f"({', '.join(recording.channels)}), {recording.duration_s:.0f} s at "
+                    f"{recording.fs_hz:g} Hz")
+    head.append(f"OMA-LSCE in {s.band_hz[0]:g}-{s.band_hz[1]:g} Hz at {ident.fs_hz:g} Hz, "
+                f"IRF {s.irf_method} {s.irf_length_s:g} s, orders {s.order_min}-{s.order_max}")
+    rows = [[m.name or "-", f"{m.frequency_hz:.4f}", f"±{m.frequency_spread_hz:.4f}",
+             f"{100 * m.damping_ratio:.2f}", f"±{100 * m.damping_spread:.2f}", str(m.n_poles),
+             f"{min(m.orders)}-{max(m.orders)}"]
+            for m in sorted(ident.modes, key=lambda m: (m.name is None, m.frequency_hz))]
+    body = _table(["mode", "frequency Hz", "spread", "damping %", "spread", "poles", "orders"],
+                  rows) if rows else "no stable mode in the band"
+    missing = [f"not identified: {m.name} ({m.low_hz:g}-{m.high_hz:g} Hz): {m.reason}"
+               for m in ident.missing]
+    return "\n".join([*head, "", body, *missing])
+
+
+def _fmt(value: float | None, digits: int = 2) -> str:
+    return "n/a" if value is None else f"{value:.{digits}f}"
+
+
+def assessment_text(a: Assessment) -> str:
+    """The hypothesis table laid out like the paper's Table 4, the verdict and the actions."""
+    names = [h.name for h in a.hypotheses]
+    keys: list[tuple[str, str, float, str]] = []
+    for h in a.hypotheses:
+        for e in h.estimates:
+            key = (e.mode, e.parameter, e.value, e.unit)
+            if key not in keys:
+                keys.append(key)
+    rows = []
+    for mode, parameter, value, unit in keys:
+        cells = []
+        for h in a.hypotheses:
+            est = next((e for e in h.estimates if (e.mode, e.parameter) == (mode, parameter)),
+                       None)
+            cells.append("-" if est is None else
+                         f"{est.epsilon:.2f}{'*' if est.out_of_range else ''}")
+        rows.append([f"{mode} {parameter} ({unit or '-'})", f"{value:g}", *cells])
+    rows.append(["mean X̄", "", *[_fmt(h.mean) for h in a.hypotheses]])
+    rows.append(["std σ", "", *[_fmt(h.std) for h in a.hypotheses]])
+    lines = [_table(["mode parameter", "value", *names], rows)]
+    if any(e.out_of_range for h in a.hypotheses for e in h.estimates):
+        lines.append("* outside [0, 1]")
+    lines.append("")
+    if a.inconclusive_reason is not None:
+        lines.append(f"INCONCLUSIVE: {a.inconclusive_reason}")
+    else:
+        chosen = a.hypothesis(a.selected)
+        lines.append(f"hypothesis {a.selected} ({chosen.description}): ε = {a.epsilon:.2f} ε10 "
+                     f"± {a.k * a.sigma:.2f} ({a.epsilon_low:.2f}-{a.epsilon_high:.2f}, "
+                     f"{100 * a.confidence:.2f} % confidence)")
+    lines += [f"[{act.severity}] {act.action}: {act.message}" for act in a.actions]
+    lines += [f"warning: {w}" for w in a.warnings]
+    return "\n".join(lines)
+
+
+def validation_text(rows: tuple[EmaRow, ...]) -> str:
+    """The paper's Table 3: EMA against the rules extrapolated to ε = 0."""
+    modes = [r.mode for r in rows]
+    return _table(["", *modes], [
+        ["EMA (Hz)", *[f"{r.ema_hz:.2f}" for r in rows]],
+        ["OMA at ε = 0 (Hz)", *[f"{r.oma_hz:.2f}" for r in rows]],
+        ["error (%)", *[f"{r.error_pct:.2f}" for r in rows]],
+    ])
+
+
+def trip_text(result: TripResult) -> str:
+    """One trip: what it is, the modes, the verdict, the comfort checks."""
+    m = result.meta
+    what = ", ".join(f"{k} {v}" for k, v in (("vehicle", m.vehicle), ("car", m.car),
+                                             ("date", m.datetime), ("load", m.load))
+                     if v) or "no trip metadata"
+    speed = f", {m.speed_kmh:g} km/h" if m.speed_kmh is not None else ""
+    lines = [f"== {m.source or 'trip'}: {what}{speed}; {result.duration_s:.0f} s at "
+             f"{result.fs_hz:g} Hz; rules {result.rules_name} ({result.rules_sha256[:12]})"]
+    ident = result.identification
+    modes = ", ".join(f"{md.name} {md.frequency_hz:.3f} Hz {100 * md.damping_ratio:.2f} %"
+                      for md in ident.modes if md.name) or "no named mode"
+    lines.append(f"modes: {modes}")
+    lines.append(assessment_text(result.assessment))
+    if result.comfort is not None:
+        lines += [f"comfort {c.name}: {c.value:.3g} {c.unit} {c.grade} ({c.standard})"
+                  for c in result.comfort.checks]
+    lines += [f"warning: {w}" for w in result.warnings]
+    return "\n".join(lines)

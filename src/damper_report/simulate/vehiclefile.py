@@ -1,0 +1,30 @@
+"""Vehicle model files (YAML, SI units named in the keys), validated into ``Vehicle``.
+
+A file may start with ``extends: other.yaml`` (found beside it, then among the packaged
+vehicles) and give only what differs. Errors name the file, line and key path.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+from damper_report.errors import InputError
+from damper_report.simulate.vehicle import Vehicle
+from damper_report.yamlfile import load_yaml_extending, validate
+
+DEFAULT_VEHICLE = "paper_man.yaml"
+"""The packaged default: the paper's MAN end car, preset ``paper_freq``."""
+
+
+def packaged_vehicles() -> Path:
+    """Folder of the packaged vehicle files."""
+    return Path(str(resources.files("damper_report.simulate") / "vehicles"))
+
+
+def load_vehicle(path: str | Path | None = None) -> Vehicle:
+    """The vehicle of ``path``, or the packaged default for ``None``; InputError naming
+    ``file:line key.path`` for every problem."""
+    path = packaged_vehicles() / DEFAULT_VEHICLE if path is None else Path(path)
+    data, lines = load_yaml_extending(path, (packaged_vehicles(),), InputError)
+    return validate(Vehicle, data, path, lines, InputError)

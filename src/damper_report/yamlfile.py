@@ -1,0 +1,291 @@
+"""YAML files whose every key is traced to its line, and pydantic validation whose errors name
+``file:line key.path``.
+
+``load_yaml`` has ``yaml.safe_load`` semantics; ``load_yaml_extending`` adds ``extends:`` (a
+parent file merged under the child); ``validate`` runs a pydantic model over the data and raises
+one error listing every problem, e.g.
+``rules/x.yaml:42 hypotheses.zeta2.models[3].b: expected a number, got 'l.056'``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import types
+import typing
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TypeVar
+
+import pydantic
+import yaml
+
+from .errors import DamperReportError, RuleError
+
+KeyPath = tuple[str | int, ...]
+M = TypeVar("M")
+
+
+@dataclass(frozen=True)
+class LineMap:
+    """Where each key path of a YAML document is written: path → (file, 1-based line).
+
+    A mapping key maps to the line of the key, a list item to the line where the item starts.
+    The empty path is the top of the (child) file."""
+
+    entries: Mapping[KeyPath, tuple[str, int]]
+
+    def where(self, path: Sequence[str | int]) -> tuple[str, int]:
+        """File and line of ``path``, or of its longest prefix that is in the file."""
+        path = tuple(path)
+        while path not in self.entries and path:
+            path = path[:-1]
+        return self.entries.get(path, ("?", 1))
+
+
+def format_path(path: Iterable[str | int]) -> str:
+    """``('a', 'b', 3, 'c')`` → ``a.b[3].c``; the empty path → ``(top level)``."""
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "(top level)"
+
+
+def load_yaml(path: str | Path, error_cls: type[DamperReportError] = RuleError) -> tuple[Any, LineMap]:
+    """Read a YAML file as ``yaml.safe_load`` would, with the line of every key path.
+
+    Raises ``error_cls`` on a missing or unreadable file, a syntax error or a duplicate key."""
+    name = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error_cls(f"{name}: file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise error_cls(f"{name}: cannot read the file ({exc})") from None
+    loader = yaml.SafeLoader(text)
+    try:
+        node = loader.get_single_node()
+        data = loader.construct_document(node) if node is not None else None
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark else 1
+        raise error_cls(f"{name}:{line} YAML syntax error: {exc.problem or exc.context}") from None
+    except yaml.YAMLError as exc:
+        raise error_cls(f"{name}: YAML syntax error: {exc}") from None
+    finally:
+        loader.dispose()
+    entries: dict[KeyPath, tuple[str, int]] = {(): (name, 1)}
+    if node is not None:
+        _walk(node, (), name, entries, error_cls)
+    return data, LineMap(entries)
+
+
+def _walk(node: yaml.Node, path: KeyPath, name: str, entries: dict, error_cls: type) -> None:
+    if isinstance(node, yaml.MappingNode):
+        seen: dict[Any, int] = {}
+        for key_node, value_node in node.value:
+            key = yaml.SafeLoader("").construct_object(key_node)
+            line = key_node.start_mark.line + 1
+            if key in seen and key != "<<":
+                raise error_cls(
+                    f"{name}:{line} {format_path(path + (key,))}: duplicate key "
+                    f"(first on line {seen[key]})"
+                )
+            seen[key] = line
+            entries[path + (key,)] = (name, line)
+            _walk(value_node, path + (key,), name, entries, error_cls)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            entries[path + (i,)] = (name, item.start_mark.line + 1)
+            _walk(item, path + (i,), name, entries, error_cls)
+
+
+def load_yaml_extending(
+    path: str | Path,
+    search: Sequence[Path] = (),
+    error_cls: type[DamperReportError] = RuleError,
+) -> tuple[Any, LineMap]:
+    """``load_yaml`` plus ``extends: parent.yaml``: the parent (found relative to the child's
+    folder, then in each folder of ``search``) is loaded first and the child merged over it —
+    mappings merge recursively, lists and scalars replace. Chains are followed; a cycle is an
+    error. The ``extends`` key does not appear in the result."""
+    return _load_chain(Path(path), str(path), search, error_cls, ())
+
+
+def _load_chain(
+    path: Path, name: str, search: Sequence[Path], error_cls: type, chain: tuple[Path, ...]
+) -> tuple[Any, LineMap]:
+    data, lines = load_yaml(name, error_cls)
+    if not isinstance(data, dict) or "extends" not in data:
+        return data, lines
+    parent_ref = data["extends"]
+    where = f"{name}:{lines.where(('extends',))[1]} extends"
+    if not isinstance(parent_ref, str) or not parent_ref:
+        raise error_cls(f"{where}: expected a file name, got {parent_ref!r}")
+    folders = (path.parent, *search)
+    parent = next((f / parent_ref for f in folders if (f / parent_ref).is_file()), None)
+    if parent is None:
+        looked = ", ".join(str(f) for f in folders)
+        raise error_cls(f"{where}: cannot find {parent_ref!r} (looked in {looked})")
+    chain = chain + (path.resolve(),)
+    if parent.resolve() in chain:
+        cycle = " → ".join(p.name for p in (*chain, parent.resolve()))
+        raise error_cls(f"{where}: cycle of extends ({cycle})")
+    parent_name = str(parent) if parent.parent != path.parent else str(path.parent / parent_ref)
+    base, base_lines = _load_chain(parent, parent_name, search, error_cls, chain)
+    if not isinstance(base, dict):
+        raise error_cls(f"{where}: {parent_name} is not a mapping of keys")
+    child = {k: v for k, v in data.items() if k != "extends"}
+    merged = merge(base, child)
+    entries = {
+        p: lines.entries.get(p) or base_lines.entries[p] for p in _paths(merged) if p != ("extends",)
+    }
+    entries[()] = (name, 1)
+    return merged, LineMap(entries)
+
+
+def merge(base: Any, over: Any) -> Any:
+    """``over`` merged onto ``base``: dicts recursively, anything else replaced by ``over``."""
+    if isinstance(base, dict) and isinstance(over, dict):
+        out = dict(base)
+        for key, value in over.items():
+            out[key] = merge(base[key], value) if key in base else value
+        return out
+    return over
+
+
+def _paths(data: Any, prefix: KeyPath = ()) -> Iterable[KeyPath]:
+    yield prefix
+    if isinstance(data, dict):
+        for key, value in data.items():
+            yield from _paths(value, prefix + (key,))
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            yield from _paths(value, prefix + (i,))
+
+
+def problems(model_cls: type[M], data: Any, path: str | Path, lines: LineMap) -> tuple[M | None, list[str]]:
+    """Validate ``data`` with the pydantic model ``model_cls``: the model, or ``None`` and every
+    problem as ``file:line key.path: what was expected``, in file order."""
+    try:
+        return pydantic.TypeAdapter(model_cls).validate_python(data), []
+    except pydantic.ValidationError as exc:
+        found = [_problem(model_cls, data, str(path), lines, err) for err in exc.errors()]
+    found.sort(key=lambda item: (item[0], item[1]))
+    return None, list(dict.fromkeys(text for _, _, text in found))
+
+
+def validate(
+    model_cls: type[M],
+    data: Any,
+    path: str | Path,
+    lines: LineMap,
+    error_cls: type[DamperReportError] = RuleError,
+) -> M:
+    """Validate ``data`` with ``model_cls``; raise one ``error_cls`` listing every problem (one
+    per line)."""
+    model, found = problems(model_cls, data, path, lines)
+    if model is None:
+        raise error_cls("\n".join(found))
+    return model
+
+
+def _problem(model_cls: type, data: Any, name: str, lines: LineMap, err: Mapping) -> tuple[str, int, str]:
+    keys = _data_path(data, err["loc"], err["type"])
+    file, line = lines.where(keys) if len(lines.entries) > 1 else (name, 1)
+    return file, line, f"{file}:{line} {format_path(keys)}: {_describe(model_cls, keys, err)}"
+
+
+def _data_path(data: Any, loc: Sequence[str | int], kind: str) -> KeyPath:
+    """The part of a pydantic error location that names keys of the data (drops union tags)."""
+    out: list[str | int] = []
+    current = data
+    for i, part in enumerate(loc):
+        if isinstance(current, dict) and part in current:
+            current = current[part]
+        elif isinstance(current, list) and isinstance(part, int) and 0 <= part < len(current):
+            current = current[part]
+        elif i == len(loc) - 1 and kind == "missing":
+            pass
+        else:
+            continue
+        out.append(part)
+    return tuple(out)
+
+
+_EXPECTED = {
+    "float": "expected a number",
+    "int": "expected a whole number",
+    "bool": "expected true or false",
+    "string": "expected text",
+    "dict": "expected a mapping of keys",
+    "list": "expected a list",
+    "tuple": "expected a list",
+    "dataclass": "expected a mapping of keys",
+    "model": "expected a mapping of keys",
+}
+
+
+def _describe(model_cls: type, keys: KeyPath, err: Mapping) -> str:
+    kind: str = err["type"]
+    got = err.get("input")
+    if kind == "missing":
+        return "missing (required)"
+    if kind == "extra_forbidden":
+        key = str(keys[-1]) if keys else ""
+        allowed = sorted(_allowed_keys(model_cls, keys[:-1]))
+        hint = difflib.get_close_matches(key, allowed, n=1)
+        tail = f"did you mean {hint[0]!r}?" if hint else f"expected one of {', '.join(allowed)}"
+        return f"unknown key {key!r}; {tail}"
+    if kind == "literal_error":
+        return f"expected {err['ctx']['expected']}, got {got!r}"
+    if kind in ("value_error", "assertion_error"):
+        return str(err["ctx"]["error"])
+    base = kind.split("_")[0]
+    if base in _EXPECTED:
+        return f"{_EXPECTED[base]}, got {got!r}"
+    return f"{err['msg'][0].lower()}{err['msg'][1:]}, got {got!r}"
+
+
+def _allowed_keys(model_cls: type, keys: KeyPath) -> set[str]:
+    """Field names of the model(s) that the data at ``keys`` is validated with."""
+    candidates: list[Any] = [model_cls]
+    for part in keys:
+        candidates = [t for c in candidates for t in _children(c, part)]
+    return {name for c in candidates for name in _fields(c)}
+
+
+def _fields(tp: Any) -> dict[str, Any]:
+    if isinstance(tp, type) and issubclass(tp, pydantic.BaseModel):
+        return {n: f.annotation for n, f in tp.model_fields.items()}
+    if dataclasses.is_dataclass(tp):
+        hints = typing.get_type_hints(tp)
+        return {f.name: hints[f.name] for f in dataclasses.fields(tp)}
+    return {}
+
+
+def _children(tp: Any, part: str | int) -> list[Any]:
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        return _children(typing.get_args(tp)[0], part)
+    if origin in (typing.Union, types.UnionType):
+        return [t for arg in typing.get_args(tp) for t in _children(arg, part)]
+    if isinstance(part, str) and _fields(tp):
+        field = _fields(tp).get(part)
+        return [] if field is None else _flatten(field)
+    args = typing.get_args(tp)
+    if origin in (dict, Mapping) and len(args) == 2 and isinstance(part, str):
+        return _flatten(args[1])
+    if origin in (list, tuple, Sequence) and args and isinstance(part, int):
+        return _flatten(args[0] if (origin is not tuple or args[-1] is Ellipsis) else args[min(part, len(args) - 1)])
+    return []
+
+
+def _flatten(tp: Any) -> list[Any]:
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        return _flatten(typing.get_args(tp)[0])
+    if origin in (typing.Union, types.UnionType):
+        return [t for arg in typing.get_args(tp) for t in _flatten(arg)]
+    return [tp]

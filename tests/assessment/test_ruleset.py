@@ -1,0 +1,202 @@
+"""Rule files: the packaged defaults, settings conversion, extends, and error messages that name
+file, line and key path."""
+
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+from damper_report.assessment.ruleset import (
+    check_rules,
+    effective_yaml,
+    load_rules,
+    packaged_rules_dir,
+)
+from damper_report.errors import InputError, RuleError
+from damper_report.yamlfile import load_yaml, load_yaml_extending
+
+RULES = packaged_rules_dir()
+
+
+@pytest.fixture(scope="module")
+def default():
+    return load_rules()
+
+
+def _write(folder: Path, name: str, text: str) -> Path:
+    path = folder / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_default_rules(default):
+    assert default.name == "default" and default.source == str(RULES / "default.yaml")
+    assert list(default.hypotheses) == ["zeta1", "zeta2", "zeta3"]
+    assert default.hypotheses["zeta2"].dampers == (1, 2)
+    assert default.hypotheses["zeta3"].description == "the two trailing dampers δ3, δ4"
+    m = default.hypotheses["zeta3"].models[2]
+    assert (m.mode, m.parameter, m.form, m.a, m.b) == ("pitch", "frequency", "linear", 25.4316, -54.825)
+    assert default.decision.k == 2 and round(default.decision.confidence * 100, 2) == 95.45
+    assert (default.excitation.bogie_half_distance_m, default.excitation.refuse_below) == (8.25, 0.3)
+    assert default.comfort.cc_scale[0].upper == 0.20
+    assert [a.action for a in default.actions][:4] == [
+        "repeat_measurement", "keep_in_service", "plan_inspection", "replace_dampers"]
+
+
+def test_oma_settings_convert_units_and_names(default):
+    s = default.oma_settings(["carbody_lead", "bogie_lead", "axlebox_lead", "carbody_trail"])
+    assert (s.freq_tol, s.damping_tol, s.mac_min, s.max_damping_ratio) == (0.01, 0.05, 0.98, 0.20)
+    assert [(t.name, t.low_hz, t.high_hz, t.shape) for t in s.targets] == [
+        ("bounce", 1.3, 1.8, "in_phase"), ("pitch", 1.9, 2.5, "out_of_phase")]
+    assert s.shape_channels == (0, 3) and s.references is None
+    assert (s.band_hz, s.irf_method, s.order_min, s.order_max) == ((0.5, 3.0), "next", 4, 40)
+    assert default.oma_settings(["carbody_lead", "bogie_lead"]).shape_channels is None
+
+
+def test_references_by_name(tmp_path):
+    rules = load_rules(_write(tmp_path, "r.yaml", "extends: default.yaml\n"
+                              "identification: {irf: {references: [bogie_lead]}}\n"))
+    assert rules.oma_settings(["carbody_lead", "bogie_lead"]).references == (1,)
+    assert rules.identification.irf.length_s == 12  # merged, not replaced
+    with pytest.raises(InputError, match="channel 'bogie_lead' is not in the recording"):
+        rules.oma_settings(["carbody_lead"])
+
+
+def test_load_settings(default):
+    s = default.load_settings()
+    assert [(c.name, c.column, c.role, c.required) for c in s.channels] == [
+        ("carbody_lead", "carbody_lead", "carbody", True),
+        ("carbody_trail", "carbody_trail", "carbody", False),
+        ("bogie_lead", "bogie_lead", "bogie", True),
+        ("axlebox_lead", "axlebox_lead", "axlebox", True)]
+    assert (s.time_column, s.max_gap_s, s.min_duration_s, s.band_hz) == ("time", 0.1, 120, (0.5, 3.0))
+
+
+def test_example_tuned_changes_exactly_what_it_says(default):
+    tuned = load_rules(RULES / "example-tuned.yaml")
+    a = default.model_dump(by_alias=True)
+    b = tuned.model_dump(by_alias=True)
+    assert {k for k in a if a[k] != b[k]} == {"name", "description", "hypotheses", "decision"}
+    assert {k for k in a["decision"] if a["decision"][k] != b["decision"][k]} == {"k"}
+    assert round(tuned.decision.confidence, 4) == 0.9973
+    za, zb = a["hypotheses"]["zeta1"]["models"], b["hypotheses"]["zeta1"]["models"]
+    assert [i for i in range(4) if za[i] != zb[i]] == [0]
+    assert (zb[0]["a"], zb[0]["b"]) == (9.80, -14.30)
+    assert a["hypotheses"]["zeta2"] == b["hypotheses"]["zeta2"]
+    assert tuned.sha256 != default.sha256
+
+
+def test_sha256_and_effective_yaml_round_trip(default, tmp_path):
+    assert default.sha256 == load_rules().sha256 and len(default.sha256) == 64
+    tuned = load_rules(RULES / "example-tuned.yaml")
+    text = effective_yaml(tuned)
+    assert "extends" not in yaml.safe_load(text)
+    again = load_rules(_write(tmp_path, "shown.yaml", text))
+    assert again.sha256 == tuned.sha256
+
+
+def test_lines_of_keys_and_list_items(tmp_path):
+    path = _write(tmp_path, "a.yaml", "a:\n  b: 1\n  c:\n    - x\n    - {d: 2}\n")
+    data, lines = load_yaml(path)
+    assert data == {"a": {"b": 1, "c": ["x", {"d": 2}]}}
+    assert lines.where(("a", "b"))[1] == 2 and lines.where(("a", "c", 1, "d"))[1] == 5
+    assert lines.where(("a", "zzz")) == lines.where(("a",)) == (str(path), 1)
+
+
+def test_merge_dicts_recursively_lists_replace(tmp_path):
+    _write(tmp_path, "base.yaml", "a: {x: 1, y: [1, 2]}\nb: 2\n")
+    child = _write(tmp_path, "child.yaml", "extends: base.yaml\na:\n  y: [3]\n  z: 4\n")
+    data, lines = load_yaml_extending(child)
+    assert data == {"a": {"x": 1, "y": [3], "z": 4}, "b": 2}
+    assert lines.where(("a", "x")) == (str(tmp_path / "base.yaml"), 1)
+    assert lines.where(("a", "y", 0)) == (str(child), 3)
+
+
+def _problems(tmp_path, text, name="bad.yaml"):
+    return check_rules(_write(tmp_path, name, text))
+
+
+def test_bad_number_names_file_line_and_key(tmp_path):
+    text = RULES.joinpath("default.yaml").read_text(encoding="utf-8").replace("b: 1.056}", "b: l.056}")
+    (problem,) = _problems(tmp_path, text)
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if "l.056" in s)
+    assert problem == f"{tmp_path / 'bad.yaml'}:{line} hypotheses.zeta2.models[1].b: expected a number, got 'l.056'"
+
+
+def test_every_problem_is_listed_in_one_error(tmp_path):
+    path = _write(tmp_path, "bad.yaml", "extends: default.yaml\ndecision:\n  kk: 3\n  tie: last\n"
+                  "actions:\n  - when: epsilom < 0.5\n    action: x\n    severity: ok\n    message: hi\n")
+    with pytest.raises(RuleError) as info:
+        load_rules(path)
+    assert str(info.value).splitlines() == [
+        f"{path}:3 decision.kk: unknown key 'kk'; did you mean 'k'?",
+        f"{path}:4 decision.tie: expected 'first' or 'inconclusive', got 'last'",
+        f"{path}:6 actions[0].when: unknown name 'epsilom' in 'epsilom < 0.5'; known: "
+        + str(info.value).splitlines()[2].split("; known: ")[1],
+    ]
+
+
+def test_bad_when_syntax_names_the_line_of_when(tmp_path):
+    (problem,) = _problems(tmp_path, "extends: default.yaml\nactions:\n  - action: x\n    severity: ok\n"
+                           "    message: hi\n    when: epsilon <\n")
+    assert problem.startswith(f"{tmp_path / 'bad.yaml'}:6 actions[0].when: syntax error in 'epsilon <'")
+
+
+def test_unknown_mode_and_channel(tmp_path):
+    problems = _problems(tmp_path, "extends: default.yaml\nidentification:\n  shape_channels: "
+                         "[carbody_lead, carbody_tail]\nactions:\n  - {when: roll.frequency > 1, "
+                         "action: x, severity: ok, message: hi}\n")
+    assert problems == [
+        f"{tmp_path / 'bad.yaml'}:3 identification.shape_channels[1]: unknown channel 'carbody_tail'; "
+        "expected one of carbody_lead, carbody_trail, bogie_lead, axlebox_lead",
+        f"{tmp_path / 'bad.yaml'}:5 actions[0].when: unknown mode 'roll' in 'roll.frequency > 1'; "
+        "expected one of bounce, pitch",
+    ]
+
+
+def test_model_needs_its_coefficients(tmp_path):
+    (problem,) = _problems(tmp_path, "extends: default.yaml\nhypotheses:\n  zeta1:\n    models:\n"
+                           "      - {mode: bounce, parameter: frequency, form: polynomial, a: 1}\n")
+    assert problem == (f"{tmp_path / 'bad.yaml'}:5 hypotheses.zeta1.models[0]: a polynomial model "
+                       "needs 'coefficients' (at least two, rising powers)")
+
+
+def test_problem_in_a_parent_names_the_parent(tmp_path):
+    _write(tmp_path, "parent.yaml", RULES.joinpath("default.yaml").read_text(encoding="utf-8")
+           .replace("min_stable_poles: 4", "min_stable_poles: four"))
+    (problem,) = _problems(tmp_path, "extends: parent.yaml\nname: child\n", "child.yaml")
+    assert problem.startswith(f"{tmp_path / 'parent.yaml'}:")
+    assert problem.endswith("identification.min_stable_poles: expected a whole number, got 'four'")
+
+
+@pytest.mark.parametrize(
+    "files, message",
+    [
+        ({"bad.yaml": "name: x\nextends: nothere.yaml\n"}, "bad.yaml:2 extends: cannot find 'nothere.yaml'"),
+        ({"bad.yaml": "extends: b.yaml\n", "b.yaml": "extends: bad.yaml\n"},
+         "b.yaml:1 extends: cycle of extends (bad.yaml → b.yaml → bad.yaml)"),
+        ({"bad.yaml": "extends: 3\n"}, "bad.yaml:1 extends: expected a file name, got 3"),
+        ({"bad.yaml": "name: [x\n"}, "bad.yaml:2 YAML syntax error"),
+        ({"bad.yaml": "name: a\nname: b\n"}, "bad.yaml:2 name: duplicate key (first on line 1)"),
+    ],
+)
+def test_broken_files(tmp_path, files, message):
+    for name, text in files.items():
+        _write(tmp_path, name, text)
+    (problem,) = check_rules(tmp_path / "bad.yaml")
+    assert message in problem and str(tmp_path) in problem
+    with pytest.raises(RuleError, match="extends|YAML|duplicate"):
+        load_rules(tmp_path / "bad.yaml")
+
+
+def test_missing_file():
+    with pytest.raises(RuleError, match="nope.yaml: file not found"):
+        load_rules("nope.yaml")
+
+
+def test_missing_section_and_schema_version(tmp_path):
+    problems = _problems(tmp_path, "schema: 2\nname: x\nchannels: {}\nhypotheses: {}\n")
+    assert problems[0].endswith("schema: expected 1, got 2")
+    assert any("identification: missing (required)" in p for p in problems)
+    assert not math.isnan(len(problems))

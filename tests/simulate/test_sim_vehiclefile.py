@@ -1,0 +1,72 @@
+"""Vehicle files: the packaged default, the sample, extends, and line-numbered errors."""
+
+from pathlib import Path
+
+import pytest
+
+from damper_report.errors import InputError
+from damper_report.simulate.vehicle import eigen_modes, find_mode
+from damper_report.simulate.vehiclefile import load_vehicle, packaged_vehicles
+
+SAMPLE = Path(__file__).parents[2] / "samples" / "vehicle.yaml"
+
+
+def test_default_is_the_paper_car_and_the_sample():
+    vehicle = load_vehicle(None)
+    assert vehicle == load_vehicle(SAMPLE)
+    assert vehicle.carbody.mass_kg == 24486.36          # paper Table A3
+    assert vehicle.bogie.mass_kg == 6102.44
+    assert vehicle.wheelset.mass_kg * 4 == pytest.approx(7083.52)
+    assert vehicle.carbody.bending is None and vehicle.wheelset.contact is None
+    assert (packaged_vehicles() / "paper_man.yaml").is_file()
+
+
+def write(tmp_path, text):
+    path = tmp_path / "car.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_extends_overrides_only_what_it_gives(tmp_path):
+    path = write(tmp_path, "extends: paper_man.yaml\nname: weak dampers\nsecondary:\n"
+                           "  damper_damping_n_s_per_m: 5000.0\n")
+    vehicle = load_vehicle(path)
+    base = load_vehicle()
+    assert vehicle.name == "weak dampers"
+    assert vehicle.secondary.damper_damping_n_s_per_m == 5000.0
+    assert vehicle.secondary.air_spring_stiffness_n_per_m == base.secondary.air_spring_stiffness_n_per_m
+    weak = find_mode(eigen_modes(vehicle, (1, 1, 1, 1)), "bounce").frequency_hz
+    assert 1.47 < weak < find_mode(eigen_modes(base, (1, 1, 1, 1)), "bounce").frequency_hz
+
+
+def test_options_from_the_file(tmp_path):
+    path = write(tmp_path, "extends: paper_man.yaml\ncarbody:\n  bending: {frequency_hz: 10.0, "
+                           "damping_ratio: 0.02}\nwheelset:\n  contact: {stiffness_n_per_m: 2.0e8,"
+                           " damping_n_s_per_m: 2.0e5}\n")
+    vehicle = load_vehicle(path)
+    assert vehicle.carbody.bending.frequency_hz == 10.0
+    assert vehicle.wheelset.contact.stiffness_n_per_m == 2.0e8
+    assert vehicle.carbody.mass_kg == 24486.36
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("extends: paper_man.yaml\nprimary:\n  stiffness_n_per_m: 13 kN/mm\n",
+     r"car\.yaml:3 primary\.stiffness_n_per_m: expected a number, got '13 kN/mm'"),
+    ("extends: paper_man.yaml\ncarbody:\n  mass_kg: 24486.36\n  pitch_inertia_kg_m2: -1\n",
+     r"car\.yaml:4 carbody\.pitch_inertia_kg_m2: .*greater than 0"),
+    ("extends: paper_man.yaml\nsecondary:\n  air_spring_stiffnes_n_per_m: 5.0e5\n",
+     r"car\.yaml:3 secondary\.air_spring_stiffnes_n_per_m"),
+    ("name: half a car\nhalf_bogie_distance_m: 8.25\n",
+     r"car\.yaml:1 carbody: missing"),
+    ("extends: paper_man.yaml\ncarbody: [1, 2]\n",
+     r"car\.yaml:2 carbody: expected a mapping"),
+    ("name: x\n  bad: indentation\n", r"car\.yaml:2 YAML syntax error"),
+])
+def test_bad_file_gives_a_line_numbered_error(tmp_path, text, expected):
+    with pytest.raises(InputError, match=expected):
+        load_vehicle(write(tmp_path, text))
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(InputError, match="nothere.yaml: file not found"):
+        load_vehicle(tmp_path / "nothere.yaml")
