@@ -171,8 +171,14 @@ def test_bad_channel_override_names_valid_keys(item, expected):
 
 
 def test_role_named_more_often_than_it_has_channels():
-    with pytest.raises(InputError, match="role 'bogie' has only 1 channel"):
+    with pytest.raises(InputError, match=r"every channel of role 'bogie' \(bogie_lead\) is mapped"):
         with_channel_overrides(LoadSettings(), ["bogie=A", "bogie=B"])
+
+
+def test_role_skips_a_channel_mapped_by_name():
+    settings = with_channel_overrides(LoadSettings(), ["carbody_lead=F", "carbody=R"])
+    assert [(c.name, c.column) for c in settings.channels[:2]] == [
+        ("carbody_lead", "F"), ("carbody_trail", "R")]
 
 
 def test_optional_channel_absent_is_skipped(tmp_path):

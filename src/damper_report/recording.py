@@ -150,12 +150,12 @@ _FIXED_TIME = dt.datetime(2000, 1, 1)
 def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> LoadSettings:
     """Map file columns to channels from ``KEY=COLUMN`` items (the CLI's ``--channel``).
 
-    ``KEY`` is a canonical channel name, a role (the first channel of that role not yet mapped
-    by role; naming the role again maps the next) or ``time``. A mapped channel is required.
+    ``KEY`` is a canonical channel name, a role (the first channel of that role not mapped yet;
+    naming the role again maps the next) or ``time``. A mapped channel is required.
     """
     channels = list(settings.channels)
     time_column = settings.time_column
-    role_uses: dict[str, int] = {}
+    mapped: set[int] = set()
     names = [c.name for c in channels]
     roles = list(dict.fromkeys(c.role for c in channels if c.role))
     valid = ", ".join([*names, *roles, "time"])
@@ -170,17 +170,17 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
             index = names.index(key)
         elif key in roles:
             of_role = [i for i, c in enumerate(channels) if c.role == key]
-            used = role_uses.get(key, 0)
-            if used >= len(of_role):
+            free = [i for i in of_role if i not in mapped]
+            if not free:
                 raise InputError(
-                    f"channel mapping '{item}': role '{key}' has only {len(of_role)} channel(s)"
-                    f" ({', '.join(names[i] for i in of_role)}), mapped {used + 1} times"
+                    f"channel mapping '{item}': every channel of role '{key}'"
+                    f" ({', '.join(names[i] for i in of_role)}) is mapped already"
                 )
-            role_uses[key] = used + 1
-            index = of_role[used]
+            index = free[0]
         else:
             raise InputError(f"channel mapping '{item}': unknown key '{key}'; valid keys: {valid}")
         channels[index] = replace(channels[index], column=column, required=True)
+        mapped.add(index)
     return replace(settings, channels=tuple(channels), time_column=time_column)
 
 

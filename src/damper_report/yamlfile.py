@@ -171,7 +171,11 @@ def problems(model_cls: type[M], data: Any, path: str | Path, lines: LineMap) ->
     try:
         return pydantic.TypeAdapter(model_cls).validate_python(data), []
     except pydantic.ValidationError as exc:
-        found = [_problem(model_cls, data, str(path), lines, err) for err in exc.errors()]
+        errors = [(_data_path(data, err["loc"], err["type"]), err) for err in exc.errors()]
+    # a list whose items failed is also "too short" after validation: report only the items
+    errors = [(keys, err) for keys, err in errors if err["type"] != "too_short" or not any(
+        len(other) > len(keys) and other[:len(keys)] == keys for other, _ in errors)]
+    found = [_problem(model_cls, str(path), lines, keys, err) for keys, err in errors]
     found.sort(key=lambda item: (item[0], item[1]))
     return None, list(dict.fromkeys(text for _, _, text in found))
 
@@ -191,9 +195,8 @@ def validate(
     return model
 
 
-def _problem(model_cls: type, data: Any, name: str, lines: LineMap, err: Mapping) -> tuple[str, int, str]:
-    keys = _data_path(data, err["loc"], err["type"])
-    file, line = lines.where(keys) if len(lines.entries) > 1 else (name, 1)
+def _problem(model_cls: type, name: str, lines: LineMap, keys: KeyPath, err: Mapping) -> tuple[str, int, str]:
+    file, line = lines.where(keys) if lines.entries else (name, 1)
     return file, line, f"{file}:{line} {format_path(keys)}: {_describe(model_cls, keys, err)}"
 
 
@@ -206,7 +209,7 @@ def _data_path(data: Any, loc: Sequence[str | int], kind: str) -> KeyPath:
             current = current[part]
         elif isinstance(current, list) and isinstance(part, int) and 0 <= part < len(current):
             current = current[part]
-        elif i == len(loc) - 1 and kind == "missing":
+        elif i == len(loc) - 1 and kind in ("missing", "missing_argument"):
             pass
         else:
             continue
@@ -230,9 +233,9 @@ _EXPECTED = {
 def _describe(model_cls: type, keys: KeyPath, err: Mapping) -> str:
     kind: str = err["type"]
     got = err.get("input")
-    if kind == "missing":
+    if kind in ("missing", "missing_argument"):
         return "missing (required)"
-    if kind == "extra_forbidden":
+    if kind in ("extra_forbidden", "unexpected_keyword_argument"):
         key = str(keys[-1]) if keys else ""
         allowed = sorted(_allowed_keys(model_cls, keys[:-1]))
         hint = difflib.get_close_matches(key, allowed, n=1)
@@ -240,6 +243,8 @@ def _describe(model_cls: type, keys: KeyPath, err: Mapping) -> str:
         return f"unknown key {key!r}; {tail}"
     if kind == "literal_error":
         return f"expected {err['ctx']['expected']}, got {got!r}"
+    if kind == "too_short":
+        return f"expected at least {err['ctx']['min_length']} entries, got {err['ctx']['actual_length']}"
     if kind in ("value_error", "assertion_error"):
         return str(err["ctx"]["error"])
     base = kind.split("_")[0]
@@ -258,7 +263,7 @@ def _allowed_keys(model_cls: type, keys: KeyPath) -> set[str]:
 
 def _fields(tp: Any) -> dict[str, Any]:
     if isinstance(tp, type) and issubclass(tp, pydantic.BaseModel):
-        return {n: f.annotation for n, f in tp.model_fields.items()}
+        return {f.alias or n: f.annotation for n, f in tp.model_fields.items()}
     if dataclasses.is_dataclass(tp):
         hints = typing.get_type_hints(tp)
         return {f.name: hints[f.name] for f in dataclasses.fields(tp)}

@@ -1,7 +1,6 @@
 """Rule files: the packaged defaults, settings conversion, extends, and error messages that name
 file, line and key path."""
 
-import math
 from pathlib import Path
 
 import pytest
@@ -199,4 +198,31 @@ def test_missing_section_and_schema_version(tmp_path):
     problems = _problems(tmp_path, "schema: 2\nname: x\nchannels: {}\nhypotheses: {}\n")
     assert problems[0].endswith("schema: expected 1, got 2")
     assert any("identification: missing (required)" in p for p in problems)
-    assert not math.isnan(len(problems))
+    assert problems[-1].endswith(":4 hypotheses: expected at least 1 entries, got 0")
+
+
+def test_unknown_keys_suggest_the_closest(tmp_path):
+    problems = _problems(tmp_path, "extends: default.yaml\nhypotheseis: 1\ncomfort:\n  windw_s: 3\n"
+                         "channels:\n  carbody_lead: {colum: x, role: carbody}\n")
+    assert [p.split(" ", 1)[1] for p in problems] == [
+        "hypotheseis: unknown key 'hypotheseis'; did you mean 'hypotheses'?",
+        "comfort.windw_s: unknown key 'windw_s'; did you mean 'window_s'?",
+        "channels.carbody_lead.colum: unknown key 'colum'; did you mean 'column'?",
+    ]
+    assert [p.split(" ", 1)[0] for p in problems] == [f"{tmp_path / 'bad.yaml'}:{n}" for n in (2, 4, 6)]
+
+
+def test_validate_with_another_error_class(tmp_path):
+    from pydantic import BaseModel, ConfigDict
+
+    from damper_report.yamlfile import validate
+
+    class Car(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        mass_kg: float
+
+    path = _write(tmp_path, "car.yaml", "# vehicle\nmass_kg: heavy\n")
+    data, lines = load_yaml(path, InputError)
+    with pytest.raises(InputError, match=r"car.yaml:2 mass_kg: expected a number, got 'heavy'$"):
+        validate(Car, data, path, lines, InputError)
+    assert validate(Car, {"mass_kg": 3}, path, lines).mass_kg == 3.0

@@ -49,8 +49,10 @@ def test_realisation_has_the_spectrum_rms_in_every_band():
 def test_slope_and_curvature_are_derivatives_of_the_height():
     profile = synthesise(spectrum("fra6"), 2_000.0, np.random.default_rng(1))
     dx = profile.dx_m
-    assert np.gradient(profile.r, dx)[1:-1] == pytest.approx(profile.r1[1:-1], abs=0.02 * np.std(profile.r1))
-    assert np.gradient(profile.r1, dx)[1:-1] == pytest.approx(profile.r2[1:-1], abs=0.05 * np.std(profile.r2))
+    slope = np.gradient(profile.r, dx)[1:-1]
+    curvature = np.gradient(profile.r1, dx)[1:-1]
+    assert slope == pytest.approx(profile.r1[1:-1], abs=0.02 * np.std(profile.r1))
+    assert curvature == pytest.approx(profile.r2[1:-1], abs=0.05 * np.std(profile.r2))
 
 
 def test_same_seed_same_track():
@@ -73,7 +75,8 @@ def test_trailing_wheelsets_see_the_profile_delayed():
         shift = int(round(delay * fs))
         assert u[shift:, i] == pytest.approx(u[: t.size - shift, 0], abs=1e-4 * np.std(u[:, 0]))
     # time derivatives: ṙ = V r', r̈ = V² r''
-    assert np.gradient(u[:, 0], 1 / fs)[1:-1] == pytest.approx(u[1:-1, 4], abs=0.02 * np.std(u[:, 4]))
+    rate = np.gradient(u[:, 0], 1 / fs)[1:-1]
+    assert rate == pytest.approx(u[1:-1, 4], abs=0.02 * np.std(u[:, 4]))
 
 
 def test_ramp_starts_the_track_from_zero():
@@ -84,7 +87,8 @@ def test_ramp_starts_the_track_from_zero():
     plain = wheel_inputs(profile, np.array([1.0, -1.0]), 20.0, t)
     after = t > 6.0
     assert np.array_equal(u[after], plain[after])
-    assert np.gradient(u[:, 0], 0.002)[1:-1] == pytest.approx(u[1:-1, 2], abs=0.05 * np.std(u[:, 2]))
+    rate = np.gradient(u[:, 0], 0.002)[1:-1]
+    assert rate == pytest.approx(u[1:-1, 2], abs=0.05 * np.std(u[:, 2]))
 
 
 def test_unknown_spectrum_names_the_known_ones():

@@ -6,7 +6,7 @@ import pytest
 
 from damper_report.errors import InputError
 from damper_report.simulate.vehicle import eigen_modes, find_mode
-from damper_report.simulate.vehiclefile import load_vehicle, packaged_vehicles
+from damper_report.simulate.vehiclefile import load_vehicle, packaged_vehicle, packaged_vehicles
 
 SAMPLE = Path(__file__).parents[2] / "samples" / "vehicle.yaml"
 
@@ -34,7 +34,7 @@ def test_extends_overrides_only_what_it_gives(tmp_path):
     base = load_vehicle()
     assert vehicle.name == "weak dampers"
     assert vehicle.secondary.damper_damping_n_s_per_m == 5000.0
-    assert vehicle.secondary.air_spring_stiffness_n_per_m == base.secondary.air_spring_stiffness_n_per_m
+    assert vehicle.secondary.air_spring_stiffness_n_per_m == pytest.approx(532904.9)
     weak = find_mode(eigen_modes(vehicle, (1, 1, 1, 1)), "bounce").frequency_hz
     assert 1.47 < weak < find_mode(eigen_modes(base, (1, 1, 1, 1)), "bounce").frequency_hz
 
@@ -70,3 +70,30 @@ def test_bad_file_gives_a_line_numbered_error(tmp_path, text, expected):
 def test_missing_file(tmp_path):
     with pytest.raises(InputError, match="nothere.yaml: file not found"):
         load_vehicle(tmp_path / "nothere.yaml")
+
+
+# railway-domain note §1.4-1.5: preset → (ε, f_b Hz, ζ_b %, f_p Hz, ζ_p %)
+PRESETS = {
+    "monotone": [(1.0, 1.5057, 3.450, 2.1791, 3.630), (0.5, 1.4812, 2.266, 2.1301, 2.931)],
+    "paper_fit": [(1.0, 1.550, 3.21, 2.212, 2.33), (0.1, 1.4725, 1.26, 2.1064, 1.62)],
+}
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_packaged_presets_reproduce_the_note(name):
+    vehicle = load_vehicle(packaged_vehicle(name))
+    for eps, fb, zb, fp, zp in PRESETS[name]:
+        modes = eigen_modes(vehicle, (eps,) * 4)
+        bounce, pitch = find_mode(modes, "bounce"), find_mode(modes, "pitch")
+        assert bounce.frequency_hz == pytest.approx(fb, rel=1e-3)
+        assert pitch.frequency_hz == pytest.approx(fp, rel=1e-3)
+        assert 100 * bounce.damping_ratio == pytest.approx(zb, abs=0.01)
+        assert 100 * pitch.damping_ratio == pytest.approx(zp, abs=0.01)
+    modes = eigen_modes(vehicle, (0, 0, 0, 0))
+    assert find_mode(modes, "bounce").frequency_hz == pytest.approx(1.47, rel=1e-3)
+    assert find_mode(modes, "pitch").frequency_hz == pytest.approx(2.10, rel=1e-3)
+
+
+def test_unknown_preset_names_the_known_ones():
+    with pytest.raises(InputError, match="monotone, paper_fit, paper_man"):
+        packaged_vehicle("paper")

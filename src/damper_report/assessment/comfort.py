@@ -245,10 +245,11 @@ def _checked_signal(az: np.ndarray, fs_hz: float, rules: ComfortRules) -> np.nda
             f"comfort: window_s ({rules.window_s:g} s) must be positive and section_s"
             f" ({rules.section_s:g} s) at least as long"
         )
-    if x.size < round(max(rules.window_s, MTVV_WINDOW_S) * fs_hz):
+    shortest_s = max(rules.window_s, MTVV_WINDOW_S)
+    if x.size < round(shortest_s * fs_hz):
         raise InputError(
             f"car-body acceleration: {x.size / fs_hz:.1f} s is shorter than the"
-            f" {rules.window_s:g} s comfort window"
+            f" {shortest_s:g} s comfort window"
         )
     if np.ptp(x) == 0:
         raise InputError("car-body acceleration is constant (dead sensor?): nothing to assess")
@@ -272,7 +273,7 @@ def _mean_comfort(
 ) -> tuple[tuple[float, ...], float, str]:
     """N_MV,z = 6·a_ZP95 per section, the section length used (s), and a note on coverage."""
     blocks = _block_rms(a_wb, round(rules.window_s * fs_hz))
-    per_section = max(1, round(rules.section_s / rules.window_s))
+    per_section = round(rules.section_s / rules.window_s)
     n_sections = blocks.size // per_section
     if n_sections == 0:
         used_s = blocks.size * rules.window_s
@@ -285,7 +286,11 @@ def _mean_comfort(
     sections = blocks[: n_sections * per_section].reshape(n_sections, per_section)
     values = tuple(6.0 * float(v) for v in np.percentile(sections, 95, axis=1))
     unused_s = a_wb.size / fs_hz - n_sections * rules.section_s
-    note = f"{n_sections} section(s) of {rules.section_s:g} s; the largest is reported"
+    note = (
+        f"{n_sections} sections of {rules.section_s:g} s, the largest reported"
+        if n_sections > 1
+        else f"one section of {rules.section_s:g} s"
+    )
     if unused_s >= rules.window_s:
         note += f"; the last {unused_s:.0f} s (less than a section) not used"
     return values, rules.section_s, note

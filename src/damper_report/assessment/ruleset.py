@@ -31,13 +31,12 @@ from pydantic import (
 
 from ..errors import InputError, RuleError
 from ..oma.values import ModeTarget, OmaSettings, ShapeRule
-from ..recording import ROLES, ChannelSpec, LoadSettings
+from ..recording import ChannelSpec, LoadSettings
 from ..yamlfile import LineMap, format_path, load_yaml_extending, problems
 from .actions import ActionRule, Condition, check_message, compile_condition
 from .comfort import ComfortRules, Severity
 from .regression import FORMS, Curve, Polynomial
 
-SCHEMA_VERSION = 1
 PARAMETER_UNITS = {"frequency": "Hz", "damping": "%", "ratio": ""}
 
 

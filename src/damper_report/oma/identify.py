@@ -14,6 +14,9 @@ from damper_report.oma.spectrum import first_singular_value
 from damper_report.oma.stabilisation import coded_poles, pick_modes
 from damper_report.oma.values import Diagram, Identification, OmaSettings
 
+SPECTRUM_LINES = 100
+"""Lines of the background spectrum inside the band (sets its Welch segment length)."""
+
 
 def _settings(settings: OmaSettings | None, band: tuple[float, float] | None,
               overrides: dict) -> OmaSettings:
@@ -84,5 +87,6 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     poles = coded_poles([physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
                          for n in orders], s)
     modes, missing = pick_modes(poles, s)
-    spectrum_hz, spectrum = first_singular_value(y, fs, n_lags)
+    resolution_hz = (s.band_hz[1] - s.band_hz[0]) / SPECTRUM_LINES
+    spectrum_hz, spectrum = first_singular_value(y, fs, int(round(fs / resolution_hz)))
     return Identification(modes, missing, Diagram(poles, orders, spectrum_hz, spectrum), s, fs)

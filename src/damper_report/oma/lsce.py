@@ -64,12 +64,14 @@ def all_poles(reg: Regression, order: int) -> np.ndarray:
 
 
 def _shapes(reg: Regression, s: np.ndarray, keep: np.ndarray) -> np.ndarray:
-    """Residues of all poles fitted together; for the kept ones the shape is the dominant left
-    singular vector of the (channel × reference) residue matrix, scaled by its singular value."""
+    """Residues of all decaying poles fitted together (growing ones would only blow up the
+    Vandermonde matrix); for the kept poles the shape is the dominant left singular vector of
+    the (channel × reference) residue matrix, scaled by its singular value."""
+    basis = s.real <= 0
     k = np.arange(reg.irf.shape[0])[:, None]
-    vandermonde = np.exp(s[None, :] * k * reg.dt_s)
+    vandermonde = np.exp(s[basis][None, :] * k * reg.dt_s)
     residues, *_ = np.linalg.lstsq(vandermonde, reg.irf.astype(complex), rcond=None)
-    matrices = residues[keep].reshape(-1, *reg.layout)
+    matrices = residues[keep[basis]].reshape(-1, *reg.layout)
     u, sv, _ = np.linalg.svd(matrices)
     return u[:, :, 0] * sv[:, :1]
 

@@ -283,16 +283,16 @@ def trip_pdf(r: TripResult, t: Template) -> bytes:
                             creator=f"damper-report {r.tool_version}")
     ident = r.identification
     story: list[Flowable] = [
-        *_header(r, t, st, width), Spacer(1, 8), _meta_table(r, t, st, width), Spacer(1, 12),
-        _verdict_box(r, t, st, width), *_warnings(r, t, st), PageBreak(),
+        *_header(r, t, st, width), Spacer(1, 8), _verdict_box(r, t, st, width), Spacer(1, 10),
+        _meta_table(r, t, st, width), *_warnings(r, t, st), KeepTogether(_hypotheses(r, t, st, width)),
+        PageBreak(),
         KeepTogether([_p(t.texts.section_diagram, st.h2), _p(t.texts.text_diagram, st.small),
                       _figure(plots.stabilisation_figure(ident, t), width)]),
         *_modes(r, t, st), CondPageBreak(9 * cm),
         KeepTogether([_p(t.texts.section_spectra, st.h2), _p(t.texts.text_spectra, st.small),
                       _figure(plots.spectra_figure(r.spectra.frequency_hz, r.spectra.psd,
                                                    [c.name for c in r.channels], ident, t), width)]),
-        KeepTogether(_hypotheses(r, t, st, width)),
-        *_comfort(r, t, st, width), *_channels(r, t, st), PageBreak(), *_settings(r, t, st, width),
+        *_comfort(r, t, st, width), *_channels(r, t, st), *_settings(r, t, st, width),
     ]
     doc.build(story, onFirstPage=footer, onLaterPages=footer)
     return buffer.getvalue()

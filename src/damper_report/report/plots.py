@@ -90,14 +90,14 @@ def spectra_figure(
     identification: Identification,
     template: Template,
 ) -> Figure:
-    """Auto-spectra of every channel ((m/s²)²/Hz, log) with the mode bands shaded."""
+    """Auto-spectra of every channel ((m/s²)²/Hz) on log-log axes, the mode bands shaded."""
     fig = _figure(3.0)
     ax = fig.add_subplot()
     _shade_bands(ax, identification, template)
     keep = frequency_hz > 0
     for j, name in enumerate(channels):
-        ax.semilogy(frequency_hz[keep], psd[keep, j], lw=0.9, label=name)
-    ax.set_xlim(0, float(frequency_hz[-1]))
+        ax.loglog(frequency_hz[keep], psd[keep, j], lw=0.9, label=name)
+    ax.set_xlim(float(frequency_hz[keep][0]), float(frequency_hz[-1]))
     ax.set_xlabel(f"{template.texts.frequency} (Hz)")
     ax.set_ylabel(template.texts.psd_axis)
     ax.grid(True, which="major", lw=0.3, alpha=0.5)

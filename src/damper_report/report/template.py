@@ -188,6 +188,8 @@ class Texts(_Model):
     unit: str
     grade: str
     limit: str
+    standard: str
+    note: str
     channel: str
     role: str
     rms: str

@@ -328,4 +328,5 @@ def find_mode(modes: tuple[EigenMode, ...], name: str) -> EigenMode:
     for mode in modes:
         if mode.name == name:
             return mode
-    raise InputError(f"vehicle model: no eigenmode {name!r} (found {', '.join(m.name for m in modes)})")
+    found = ", ".join(m.name for m in modes)
+    raise InputError(f"vehicle model: no eigenmode {name!r} (found {found})")

@@ -13,8 +13,8 @@ from damper_report.errors import InputError
 from damper_report.simulate.vehicle import Vehicle
 from damper_report.yamlfile import load_yaml_extending, validate
 
-DEFAULT_VEHICLE = "paper_man.yaml"
-"""The packaged default: the paper's MAN end car, preset ``paper_freq``."""
+DEFAULT_VEHICLE = "paper_man"
+"""The packaged default: the paper's MAN end car, preset ``paper_freq`` of the domain note."""
 
 
 def packaged_vehicles() -> Path:
@@ -22,9 +22,18 @@ def packaged_vehicles() -> Path:
     return Path(str(resources.files("damper_report.simulate") / "vehicles"))
 
 
+def packaged_vehicle(name: str) -> Path:
+    """The packaged vehicle file ``name`` (``paper_man``, ``monotone``, ``paper_fit``)."""
+    path = packaged_vehicles() / f"{name}.yaml"
+    if not path.is_file():
+        known = ", ".join(sorted(p.stem for p in packaged_vehicles().glob("*.yaml")))
+        raise InputError(f"vehicle {name!r}: no such packaged vehicle; expected one of {known}")
+    return path
+
+
 def load_vehicle(path: str | Path | None = None) -> Vehicle:
     """The vehicle of ``path``, or the packaged default for ``None``; InputError naming
     ``file:line key.path`` for every problem."""
-    path = packaged_vehicles() / DEFAULT_VEHICLE if path is None else Path(path)
+    path = packaged_vehicle(DEFAULT_VEHICLE) if path is None else Path(path)
     data, lines = load_yaml_extending(path, (packaged_vehicles(),), InputError)
     return validate(Vehicle, data, path, lines, InputError)

@@ -104,6 +104,8 @@ texts:
   unit: "Unit"
   grade: "Grade"
   limit: "Scale or limit"
+  standard: "Standard"
+  note: "Note"
   channel: "Channel"
   role: "Role"
   rms: "r.m.s."

@@ -1,0 +1,242 @@
+"""The trip workbook (openpyxl): Summary, Modes, Poles (with a native scatter chart of the
+stabilisation diagram), Hypotheses, Comfort, Channels, Settings.
+
+Every number is taken from the trip's JSON form (``analysis.trip_to_dict``), so the workbook
+and the JSON always agree. Damping ratios are shown in % (JSON fraction × 100), which the
+headers say; everything else is as in the JSON.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+from openpyxl import Workbook
+from openpyxl.chart import Reference, ScatterChart, Series
+from openpyxl.styles import Alignment, Font, PatternFill
+from openpyxl.utils import get_column_letter
+from openpyxl.worksheet.worksheet import Worksheet
+
+from ..analysis import TripResult, trip_to_dict
+from .plots import CODES
+from .template import Template
+from .words import action_text, hypothesis_words, meta_rows, parameter_label, verdict_text
+
+PERCENT = 100.0
+"""Damping ratio: fraction in the JSON, % in the workbook."""
+F3, F2, F4 = "0.000", "0.00", "0.0000"
+_MARKERS = {"s": "circle", "v": "triangle", "d": "square", "f": "diamond", "o": "dot"}
+
+
+def _fill(colour: str) -> PatternFill:
+    return PatternFill("solid", fgColor=colour.lstrip("#").upper())
+
+
+def _sheet(wb: Workbook, title: str, header: Sequence[str], rows: Iterable[Sequence[Any]],
+           t: Template, formats: Mapping[int, str] | None = None, widths: Sequence[int] | None = None,
+           autofilter: bool = False) -> Worksheet:
+    """A sheet with a bold, filled, frozen header row, number formats by column (0-based) and
+    column widths (characters)."""
+    ws = wb.create_sheet(title)
+    ws.append(list(header))
+    for row in rows:
+        ws.append(list(row))
+    head_font, head_fill = Font(bold=True), _fill(t.colours.header_fill)
+    for cell in ws[1]:
+        cell.font, cell.fill = head_font, head_fill
+        cell.alignment = Alignment(wrap_text=True, vertical="center")
+    ws.freeze_panes = "A2"
+    for col, fmt in (formats or {}).items():
+        for (cell,) in ws.iter_rows(min_row=2, min_col=col + 1, max_col=col + 1):
+            cell.number_format = fmt
+    for i, name in enumerate(header):
+        width = widths[i] if widths else max(10, min(40, len(str(name)) + 2))
+        ws.column_dimensions[get_column_letter(i + 1)].width = width
+    if autofilter and ws.max_row > 1:
+        ws.auto_filter.ref = ws.dimensions
+    return ws
+
+
+def _pct(x: float | None) -> float | None:
+    return None if x is None else PERCENT * x
+
+
+def _summary(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
+    tx, a = t.texts, d["assessment"]
+    rows: list[list[Any]] = [[label, value] for label, value in meta_rows(r, t)]
+    rows += [
+        [tx.verdict, verdict_text(r.assessment, t)],
+        [tx.hypothesis, hypothesis_words(r.assessment, t=t) if a["selected"] else "—"],
+        ["ε (ε10)", a["epsilon"]], ["ε − kσ (ε10)", a["epsilon_low"]],
+        ["ε + kσ (ε10)", a["epsilon_high"]], ["σ (ε10)", a["sigma"]], ["k", a["k"]],
+        ["confidence (%)", _pct(a["confidence"])],
+    ]
+    if d["reason"]:
+        rows.append([tx.reason, d["reason"]])
+    rows += [[f"{tx.action} ({getattr(tx.severity, x.severity)})", action_text(x, r.assessment, t)]
+             for x in r.assessment.actions]
+    rows += [[tx.warnings, w] for w in dict.fromkeys((*d["warnings"], *a["warnings"]))]
+    ws = _sheet(wb, tx.sheets.summary, [tx.key, tx.value], rows, t, widths=[28, 90])
+    ws.insert_rows(1)
+    ws["A1"] = tx.title
+    ws["A1"].font = Font(bold=True, size=14, color=t.colours.primary.lstrip("#").upper())
+    ws.freeze_panes = "A3"
+    for row in ws.iter_rows(min_row=3, min_col=2, max_col=2):
+        for cell in row:
+            if isinstance(cell.value, float):
+                cell.number_format = F4
+            cell.alignment = Alignment(wrap_text=True, vertical="top")
+
+
+def _modes(wb: Workbook, d: dict, t: Template) -> None:
+    tx = t.texts
+    excitation = d["excitation"]
+    header = [tx.mode, f"{tx.frequency} (Hz)", f"{tx.spread} (Hz)", f"{tx.damping} (%)",
+              f"{tx.spread} (%)", tx.n_poles, tx.orders, tx.excitation]
+    rows = [[t.mode_name(m["name"]), m["frequency_hz"], m["frequency_spread_hz"],
+             _pct(m["damping_ratio"]), _pct(m["damping_spread"]), m["n_poles"],
+             ", ".join(str(o) for o in m["orders"]), excitation.get(m["name"])]
+            for m in d["identification"]["modes"]]
+    ws = _sheet(wb, tx.sheets.modes, header, rows, t, formats={1: F4, 2: F4, 3: F3, 4: F3, 7: F2},
+                widths=[16, 15, 13, 15, 12, 12, 30, 14])
+    missing = d["identification"]["missing"]
+    if missing:
+        ws.append([])
+        ws.append([tx.section_missing])
+        ws.cell(ws.max_row, 1).font = Font(bold=True)
+        ws.append([tx.mode, f"{tx.band} (Hz)", "", tx.reason])
+        for m in missing:
+            ws.append([t.mode_name(m["name"]), m["low_hz"], m["high_hz"], t.say(m["reason"])])
+
+
+def _poles(wb: Workbook, d: dict, t: Template) -> None:
+    """Every pole, grouped by stability code (s v d f o) so that each code is one series of
+    the chart; order and frequency within a code."""
+    tx = t.texts
+    poles = sorted(d["identification"]["poles"],
+                   key=lambda p: (CODES.index(p["code"]), p["order"], p["frequency_hz"]))
+    rows = [[p["order"], p["frequency_hz"], _pct(p["damping_ratio"]), p["code"]] for p in poles]
+    ws = _sheet(wb, tx.sheets.poles, [tx.model_order, f"{tx.frequency} (Hz)", f"{tx.damping} (%)", tx.code],
+                rows, t, formats={1: F4, 2: F3}, widths=[13, 15, 16, 8], autofilter=True)
+    chart = ScatterChart()
+    chart.title = tx.section_diagram
+    chart.style = 13
+    chart.x_axis.title = f"{tx.frequency} (Hz)"
+    chart.y_axis.title = tx.model_order
+    chart.x_axis.scaling.min, chart.x_axis.scaling.max = d["identification"]["settings"]["band_hz"]
+    chart.x_axis.delete = chart.y_axis.delete = False
+    chart.height, chart.width = 11, 20
+    start = 2
+    for code in CODES:
+        n = sum(1 for p in poles if p["code"] == code)
+        if n == 0:
+            continue
+        x = Reference(ws, min_col=2, min_row=start, max_row=start + n - 1)
+        y = Reference(ws, min_col=1, min_row=start, max_row=start + n - 1)
+        series = Series(y, x, title=f"{code}: {getattr(tx.codes, code)}")
+        series.marker.symbol = _MARKERS[code]
+        series.marker.size = 6 if code == "s" else 5
+        colour = getattr(t.colours.codes, code).lstrip("#").upper()
+        series.marker.graphicalProperties.solidFill = colour
+        series.marker.graphicalProperties.line.solidFill = colour
+        series.graphicalProperties.line.noFill = True
+        chart.series.append(series)
+        start += n
+    ws.add_chart(chart, "F2")
+
+
+def _hypotheses(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
+    """Table 4 of the seed paper: a row per (mode, parameter), ε per hypothesis in columns,
+    then the mean and σ rows; the selected hypothesis' column highlighted."""
+    tx, hyps = t.texts, d["assessment"]["hypotheses"]
+    names = list(hyps)
+    keys = list(dict.fromkeys((e["mode"], e["parameter"]) for h in hyps.values() for e in h["estimates"]))
+    value = {(e["mode"], e["parameter"]): e["value"] for h in hyps.values() for e in h["estimates"]}
+    eps = {(n, e["mode"], e["parameter"]): e["epsilon"] for n, h in hyps.items() for e in h["estimates"]}
+    header = [tx.modal_shape, tx.parameter, tx.value] + [
+        f"{t.hypothesis_symbol(n)}: ε (ε10)" for n in names]
+    rows = [[t.mode_name(mode), parameter_label(parameter, t), value[(mode, parameter)]]
+            + [eps.get((n, mode, parameter)) for n in names] for mode, parameter in keys]
+    rows += [[tx.mean, "", ""] + [hyps[n]["mean"] for n in names],
+             [tx.std, "", ""] + [hyps[n]["std"] for n in names],
+             [tx.estimates, "", ""] + [hyps[n]["n"] for n in names],
+             [tx.hypothesis, "", ""] + [hypothesis_words(r.assessment, n, t) for n in names]]
+    formats = {2: F3, **{3 + i: F3 for i in range(len(names))}}
+    ws = _sheet(wb, tx.sheets.hypotheses, header, rows, t, formats=formats,
+                widths=[16, 28, 10] + [24] * len(names))
+    selected = d["assessment"]["selected"]
+    if selected is not None:
+        col = 4 + names.index(selected)
+        for (cell,) in ws.iter_rows(min_row=1, min_col=col, max_col=col):
+            cell.fill = _fill(t.colours.highlight)
+        ws.cell(1, col).value = f"{ws.cell(1, col).value} ({tx.selected})"
+    for cell in ws[ws.max_row]:
+        cell.alignment = Alignment(wrap_text=True, vertical="top")
+
+
+def _comfort(wb: Workbook, d: dict, t: Template) -> None:
+    tx, c = t.texts, d["comfort"]
+    checks = [] if c is None else c["checks"]
+    rows = [[x["name"], x["value"], x["unit"], t.say(x["grade"]), getattr(tx.severity, x["severity"]),
+             t.say(x["limits"]), x["standard"], t.say(x["note"])] for x in checks]
+    if c is None:
+        rows = [[tx.comfort_none]]
+    ws = _sheet(wb, tx.sheets.comfort, [tx.check, tx.result, tx.unit, tx.grade, tx.action, tx.limit,
+                                         tx.standard, tx.note], rows, t, formats={1: F4},
+                widths=[24, 11, 10, 20, 11, 50, 45, 60])
+    for note in [] if c is None else c["notes"]:
+        ws.append([t.say(note)])
+
+
+def _channels(wb: Workbook, d: dict, t: Template) -> None:
+    tx = t.texts
+    rows = [[c["name"], c["role"], c["mean"], c["std"], c["rms"], c["peak"]]
+            for c in d["recording"]["channels"]]
+    _sheet(wb, tx.sheets.channels, [tx.channel, tx.role, f"{tx.mean_channel} (m/s²)",
+                                    f"{tx.std_channel} (m/s²)", f"{tx.rms} (m/s²)", f"{tx.peak} (m/s²)"],
+           rows, t, formats={i: "0.00000" for i in range(2, 6)}, widths=[18, 12, 16, 16, 16, 16])
+
+
+def _flat(prefix: str, value: Any) -> Iterable[tuple[str, Any]]:
+    if isinstance(value, dict):
+        for k, v in value.items():
+            yield from _flat(f"{prefix}.{k}" if prefix else str(k), v)
+    elif isinstance(value, list) and any(isinstance(v, dict) for v in value):
+        for i, v in enumerate(value):
+            yield from _flat(f"{prefix}[{i}]", v)
+    elif isinstance(value, list):
+        yield prefix, ", ".join(str(v) for v in value)
+    else:
+        yield prefix, value
+
+
+def _settings(wb: Workbook, d: dict, t: Template) -> None:
+    tx = t.texts
+    rows = list(_flat("identification", d["identification"]["settings"]))
+    rows += [("identification.fs_hz", d["identification"]["fs_hz"]), ("rules.name", d["rules"]["name"]),
+             ("rules.sha256", d["rules"]["sha256"]), ("tool_version", d["tool_version"]),
+             ("schema", d["schema"])]
+    _sheet(wb, tx.sheets.settings, [tx.setting, tx.value], rows, t, widths=[40, 70])
+
+
+def trip_workbook(r: TripResult, t: Template) -> Workbook:
+    """The trip workbook; every value as in ``trip_to_dict(r)`` (damping ×100 in %)."""
+    d = trip_to_dict(r)
+    wb = Workbook()
+    wb.remove(wb.active)
+    _summary(wb, r, d, t)
+    _modes(wb, d, t)
+    _poles(wb, d, t)
+    _hypotheses(wb, r, d, t)
+    _comfort(wb, d, t)
+    _channels(wb, d, t)
+    _settings(wb, d, t)
+    return wb
+
+
+def trip_xlsx(r: TripResult, t: Template) -> bytes:
+    """The trip workbook as .xlsx bytes."""
+    buffer = io.BytesIO()
+    trip_workbook(r, t).save(buffer)
+    return buffer.getvalue()
