@@ -194,6 +194,50 @@ def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool,
 
 
 @app.command()
+def simulate(
+    output: Annotated[Path, typer.Option("-o", "--output", help="Recording to write: .xlsx or "
+                                         ".csv.")],
+    vehicle: Annotated[Optional[Path], typer.Option(
+        "--vehicle", help="Vehicle file (YAML). Default: the packaged paper vehicle.")] = None,
+    state: Annotated[str, typer.Option(
+        "--state", help="Damper state ε (fraction of nominal) of the degraded dampers, or four "
+        "values ε1,ε2,ε3,ε4 (δ1, δ2 leading; δ3, δ4 trailing).")] = "1.0",
+    hypothesis: Annotated[str, typer.Option(
+        "--hypothesis", help="Which dampers a single --state degrades: zeta1 (all four), zeta2 "
+        "(leading two), zeta3 (trailing two).")] = "zeta1",
+    minutes: Annotated[float, typer.Option("--minutes", help="Duration (min).")] = 10.0,
+    speed: Annotated[float, typer.Option("--speed", help="Speed (km/h).")] = 80.0,
+    track: Annotated[str, typer.Option(
+        "--track", help="Track spectrum: erri-low, erri-high, fra1 … fra6.")] = "erri-low",
+    seed: Annotated[int, typer.Option("--seed", help="Random seed of the track and noise.")] = 1,
+    fs: Annotated[float, typer.Option("--fs", help="Sample rate (Hz).")] = 100.0,
+    noise: Annotated[float, typer.Option("--noise", help="Sensor noise r.m.s. (m/s²).")] = 0.005,
+    car: Annotated[str, typer.Option("--car", help="Car number in the metadata.")] = "1",
+    when: Annotated[str, typer.Option(
+        "--datetime", help="Trip start in the metadata (ISO 8601).")] = "2026-11-02T08:00:00",
+) -> None:
+    """Simulate a trip of the vertical vehicle model over a random track and write it as a
+    recording that analyse reads, with the simulated truth in its metadata."""
+    from .recording import save_recording
+    from .simulate.trip import simulate_trip, states_for
+    from .simulate.vehiclefile import load_vehicle
+
+    values = _parse_pairs([f"state={state}"], "--state", len(state.split(",")))["state"]
+    if len(values) == 4:
+        states = tuple(values)
+    elif len(values) == 1:
+        states = states_for(hypothesis, values[0])
+    else:
+        raise InputError(f"--state {state!r}: expected one value or four (ε1,ε2,ε3,ε4)")
+    recording = simulate_trip(load_vehicle(vehicle), states, speed_kmh=speed,
+                              track=track.replace("-", "_"), minutes=minutes, fs_hz=fs,
+                              seed=seed, noise_rms=noise, car=car, datetime=when)
+    save_recording(recording, output)
+    typer.echo(f"wrote {output}: {recording.duration_s:.0f} s at {fs:g} Hz, damper states "
+               f"{', '.join(f'{v:g}' for v in states)}, {speed:g} km/h on {track}", err=True)
+
+
+@app.command()
 def analyse(
     trips: Annotated[list[Path], typer.Argument(help="Recordings (.csv or .xlsx).")],
     rules: RulesOpt = None,

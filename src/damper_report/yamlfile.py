@@ -132,7 +132,7 @@ def _load_chain(
     if parent.resolve() in chain:
         cycle = " → ".join(p.name for p in (*chain, parent.resolve()))
         raise error_cls(f"{where}: cycle of extends ({cycle})")
-    parent_name = str(parent) if parent.parent != path.parent else str(path.parent / parent_ref)
+    parent_name = str(parent)
     base, base_lines = _load_chain(parent, parent_name, search, error_cls, chain)
     if not isinstance(base, dict):
         raise error_cls(f"{where}: {parent_name} is not a mapping of keys")

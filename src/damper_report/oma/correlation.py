@@ -54,5 +54,5 @@ def random_decrement(x: np.ndarray, n_lags: int, trigger_std: float,
         if idx.size == 0:
             raise InputError(f"random decrement: channel {ref} never crosses its trigger level of "
                              f"{trigger_std:g} standard deviations; lower rd_trigger_std")
-        triggers[idx, j] = 1.0 / idx.size
+        np.add.at(triggers[:, j], idx, 1.0 / idx.size)       # a sample may trigger twice
     return _cross_correlation_sums(x, triggers, n_lags)

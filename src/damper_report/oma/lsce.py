@@ -50,8 +50,8 @@ def regression(irf: np.ndarray, dt_s: float, max_order: int) -> Regression:
     n_lags, n_ch, n_ref = irf.shape
     h = irf.reshape(n_lags, n_ch * n_ref)
     weighted = h / np.linalg.norm(h, axis=0)
-    rows = sliding_window_view(weighted, max_order + 1, axis=0)   # (lags, responses, order+1)
-    gram = np.einsum("kcm,kcn->mn", rows, rows, optimize=True)
+    rows = sliding_window_view(weighted, max_order + 1, axis=0).reshape(-1, max_order + 1)
+    gram = rows.T @ rows
     return Regression(h, (n_ch, n_ref), dt_s, gram)
 
 

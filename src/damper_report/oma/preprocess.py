@@ -5,6 +5,9 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
+STOPBAND_DB = 60.0
+"""Attenuation of the anti-alias filter where content would fold back into the band (dB)."""
+
 
 def decimation_factor(fs_hz: float, high_hz: float, oversampling: float) -> int:
     """Integer factor bringing ``fs_hz`` down to about ``oversampling`` × ``high_hz`` (never
@@ -12,15 +15,36 @@ def decimation_factor(fs_hz: float, high_hz: float, oversampling: float) -> int:
     return max(1, int(fs_hz // (oversampling * high_hz)))
 
 
+def detrend(x: np.ndarray) -> np.ndarray:
+    """Each column minus its least-squares straight line."""
+    t = np.arange(x.shape[0], dtype=float)
+    t -= t.mean()
+    x = x - x.mean(axis=0)
+    return x - np.outer(t, (t @ x) / (t @ t))
+
+
+def anti_alias_fir(q: int, fs_hz: float, high_hz: float) -> np.ndarray:
+    """Linear-phase Kaiser FIR for decimation by ``q``: flat up to ``high_hz``, ``STOPBAND_DB``
+    down from ``fs/q − high_hz``, the lowest frequency that folds back into the band."""
+    nyquist = fs_hz / 2
+    low_edge, stop_edge = high_hz, fs_hz / q - high_hz
+    numtaps, beta = signal.kaiserord(STOPBAND_DB, (stop_edge - low_edge) / nyquist)
+    numtaps += 1 - numtaps % 2                                   # odd: integer delay
+    return signal.firwin(numtaps, (low_edge + stop_edge) / 2, window=("kaiser", beta),
+                         fs=fs_hz)
+
+
 def preprocess(data: np.ndarray, fs_hz: float, high_hz: float,
                oversampling: float, decimate: bool = True) -> tuple[np.ndarray, float]:
-    """Remove each channel's linear trend, then low-pass with a zero-phase FIR (Kaiser window,
-    polyphase) and keep every q-th sample. Returns the data and its sample rate (Hz).
+    """Remove each channel's linear trend, then low-pass with a zero-phase FIR and keep every
+    q-th sample (polyphase). Returns the data (n_samples, n_channels) and its rate (Hz).
 
     No band-pass: an IIR filter would put its own poles into the impulse responses, while the
-    out-of-band content left below the band is rejected later as non-physical poles."""
-    x = signal.detrend(np.asarray(data, dtype=float), axis=0, type="linear")
+    content left below the band is rejected later as poles outside the band."""
+    x = detrend(np.asarray(data, dtype=float))
     q = decimation_factor(fs_hz, high_hz, oversampling) if decimate else 1
-    if q > 1:
-        x = signal.resample_poly(x, 1, q, axis=0)
-    return x, fs_hz / q
+    if q == 1:
+        return x, fs_hz
+    fir = anti_alias_fir(q, fs_hz, high_hz)
+    y = signal.resample_poly(np.ascontiguousarray(x.T), 1, q, axis=-1, window=fir)
+    return np.ascontiguousarray(y.T), fs_hz / q

@@ -107,13 +107,13 @@ def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[li
     big = [k for k in inside if len(groups[k]) >= settings.min_stable_poles]
     if big and all(k in taken for k in big):
         m = modes[big[0]]
-        return (f"the only stable column in {_band(target)} ({m.frequency_hz:.3f} Hz) was already "
+        return (f"the only stable column in {_band(target)} ({m.frequency_hz:.2f} Hz) was already "
                 f"taken for '{taken[big[0]]}'")
     if big:
         m = modes[next(k for k in big if k not in taken)]
         want = "in phase" if target.shape == "in_phase" else "out of phase"
         i, j = settings.shape_channels
-        return (f"stable column at {m.frequency_hz:.3f} Hz ({m.n_poles} poles) has a phase of "
+        return (f"stable column at {m.frequency_hz:.2f} Hz ({m.n_poles} poles) has a phase of "
                 f"{phase_deg(m.shape, (i, j)):.0f}° between channels {i} and {j}; {want} expected")
     if inside:
         best = max(len(groups[k]) for k in inside)

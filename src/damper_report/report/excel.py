@@ -178,7 +178,7 @@ def _hypotheses(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
 def _comfort(wb: Workbook, d: dict, t: Template) -> None:
     tx, c = t.texts, d["comfort"]
     checks = [] if c is None else c["checks"]
-    rows = [[x["name"], x["value"], x["unit"], t.say(x["grade"]), getattr(tx.severity, x["severity"]),
+    rows = [[t.say(x["name"]), x["value"], x["unit"], t.say(x["grade"]), getattr(tx.severity, x["severity"]),
              t.say(x["limits"]), x["standard"], t.say(x["note"])] for x in checks]
     if c is None:
         rows = [[tx.comfort_none]]

@@ -226,7 +226,7 @@ def _comfort(r: TripResult, t: Template, st: _Styles, width: float) -> list[Flow
     for c in r.comfort.checks:
         grade = Paragraph(f'<font color="{getattr(t.colours.severity, c.severity)}"><b>'
                           f"{escape(t.say(c.grade))}</b></font>", st.cell)
-        rows.append([c.name, f"{c.value:.3g}", c.unit, grade, t.say(c.limits)])
+        rows.append([t.say(c.name), f"{c.value:.3g}", c.unit, grade, t.say(c.limits)])
     widths = [0.22 * width, 0.1 * width, 0.09 * width, 0.17 * width, 0.42 * width]
     notes = [_p(f"• {t.say(n)}", st.small) for n in r.comfort.notes]
     return [_p(tx.section_comfort, st.h2), _table(rows, t, st, widths=widths), Spacer(1, 3), *notes]
@@ -266,8 +266,7 @@ def trip_pdf(r: TripResult, t: Template) -> bytes:
     width = page[0] - 2 * MARGIN
     st = _Styles(t)
     buffer = io.BytesIO()
-    footer_text = " · ".join(x for x in (t.organisation, t.texts.title, r.meta.vehicle, r.meta.car,
-                                         r.meta.datetime) if x)
+    footer_text = " · ".join(x for x in (t.organisation, r.meta.vehicle, r.meta.car, r.meta.datetime) if x)
 
     def footer(canvas, doc) -> None:
         canvas.saveState()

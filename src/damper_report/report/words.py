@@ -58,7 +58,7 @@ def comfort_summary(c: ComfortResult | None, t: Template) -> str:
     if c is None:
         return t.texts.comfort_none
     graded = [x for x in c.checks if x.unit != "%"][:5]
-    parts = [f"{x.name} {x.value:.2f}{(' ' + x.unit) if x.unit else ''}: {t.say(x.grade)}" for x in graded]
+    parts = [f"{t.say(x.name)} {x.value:.2f}{(' ' + x.unit) if x.unit else ''}: {t.say(x.grade)}" for x in graded]
     return f"{getattr(t.texts.severity, worst(x.severity for x in c.checks))} — " + "; ".join(parts)
 
 

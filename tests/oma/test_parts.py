@@ -1,0 +1,105 @@
+"""The building blocks against exact answers."""
+
+import json
+
+import numpy as np
+import pytest
+from scipy import linalg
+
+from damper_report.oma import Identification, ModeTarget, identification_to_dict, identify
+from damper_report.oma.correlation import next_irf, random_decrement
+from damper_report.oma.lsce import Poles, physical_poles, regression
+from damper_report.oma.preprocess import preprocess
+from damper_report.oma.stabilisation import coded_poles, mac
+from damper_report.oma.values import OmaSettings
+from damper_report.simulate.mdof import ModalTruth, state_space
+
+
+def test_preprocess_keeps_band_removes_alias_and_trend():
+    fs, t = 100.0, np.arange(60_000) / 100.0
+    band = np.sin(2 * np.pi * 1.5 * t)
+    x = (band + np.sin(2 * np.pi * 20.0 * t) + 0.01 * t)[:, None]
+    y, fs_out = preprocess(x, fs, high_hz=3.0, oversampling=4.0)
+    assert fs_out == 12.5
+    inner = slice(200, -200)                        # away from the filter's edge transients
+    np.testing.assert_allclose(y[inner, 0], band[::8][inner], atol=0.01)   # no delay, no gain
+
+
+def test_next_is_the_exact_unbiased_correlation():
+    x = np.random.default_rng(0).standard_normal((500, 3))
+    irf = next_irf(x, 20, references=(0, 2))
+    for k in (0, 7, 19):
+        direct = x[k:].T @ x[:500 - k, [0, 2]] / (500 - k)
+        np.testing.assert_allclose(irf[k], direct, atol=1e-12)
+
+
+def test_random_decrement_averages_segments_after_crossings():
+    x = np.random.default_rng(1).standard_normal((400, 2))
+    sig = random_decrement(x, 10, trigger_std=1.0, references=(1,))
+    level = x[:, 1].std()
+    above = x[:, 1] >= level
+    starts = []
+    for k in range(399):
+        if above[k] != above[k + 1]:
+            starts.append(k + (abs(x[k + 1, 1] - level) < abs(x[k, 1] - level)))
+    starts = [s for s in starts if s <= 390]
+    expected = np.mean([x[s:s + 10] for s in starts], axis=0)
+    np.testing.assert_allclose(sig[:, :, 0], expected, atol=1e-12)
+
+
+def test_lsce_recovers_exact_poles_and_shapes_from_free_decays():
+    dt, k = 0.08, np.arange(120)
+    freqs, damps = np.array([1.2, 2.3]), np.array([0.02, 0.05])
+    shapes = np.array([[1.0, 0.5], [-0.7, 1.0], [0.3, -0.4]])
+    s = -damps * 2 * np.pi * freqs + 1j * 2 * np.pi * freqs * np.sqrt(1 - damps**2)
+    decay = np.exp(np.outer(k * dt, s))                       # (lags, modes)
+    irf = 2 * np.real(np.einsum("km,im,jm->kij", decay, shapes, shapes[:2]))
+    poles = physical_poles(regression(irf, dt, 8), 4, (0.5, 3.0), 0.2)
+    np.testing.assert_allclose(poles.frequency_hz, freqs, rtol=1e-8)
+    np.testing.assert_allclose(poles.damping_ratio, damps, rtol=1e-6)
+    for m in range(2):
+        assert mac(poles.shapes[m], shapes[:, m]) == pytest.approx(1.0, abs=1e-10)
+
+
+def _poles(order, f, d, shapes):
+    return Poles(order, np.array(f), np.array(d), np.array(shapes, dtype=complex))
+
+
+def test_stability_codes_follow_the_paper():
+    s = OmaSettings(freq_tol=0.01, damping_tol=0.05, mac_min=0.98)
+    a, b = [1.0, 0.0], [0.0, 1.0]
+    prev = _poles(4, [1.0, 2.0, 3.0, 4.0], [0.02] * 4, [a, a, a, a])
+    cur = _poles(6, [1.005, 2.005, 3.005, 4.005, 5.0], [0.0201, 0.03, 0.0201, 0.03, 0.02],
+                 [a, a, b, b, a])
+    codes = [p.code for p in coded_poles([prev, cur], s)]
+    assert codes == ["o"] * 4 + ["s", "v", "d", "f", "o"]
+
+
+def test_modal_truth_is_the_eigen_solution_of_the_simulator():
+    truth = ModalTruth(np.array([1.1, 2.2]), np.array([0.03, 0.1]), np.eye(3)[:, :2] + 0.1)
+    eig = linalg.eigvals(state_space(truth)[0])
+    eig = eig[eig.imag > 0]
+    order = np.argsort(np.abs(eig))
+    np.testing.assert_allclose(np.abs(eig[order]) / (2 * np.pi), truth.frequency_hz)
+    np.testing.assert_allclose(-eig[order].real / np.abs(eig[order]), truth.damping_ratio)
+
+
+def test_serialised_identification_is_json_and_stable(five_minutes):
+    targets = (ModeTarget("bounce", 0.8, 1.2), ModeTarget("ghost", 2.6, 2.9))
+    ident: Identification = identify(five_minutes.data, 100.0, targets=targets)
+    names = ["a", "b", "c", "d"]
+    out = identification_to_dict(ident, names)
+    again = identification_to_dict(identify(five_minutes.data, 100.0, targets=targets), names)
+    assert json.dumps(out, sort_keys=True) == json.dumps(again, sort_keys=True)
+    assert set(out["settings"]) == set(OmaSettings.__dataclass_fields__)
+    assert out["settings"]["targets"][0] == {"name": "bounce", "low_hz": 0.8, "high_hz": 1.2,
+                                             "shape": None}
+    bounce = next(m for m in out["modes"] if m["name"] == "bounce")
+    mags = [c["magnitude"] for c in bounce["shape"]]
+    assert [c["channel"] for c in bounce["shape"]] == names
+    assert max(mags) == 1.0 and bounce["shape"][int(np.argmax(mags))]["phase_deg"] == 0.0
+    assert bounce["n_poles"] == len(bounce["orders"]) or bounce["n_poles"] > len(bounce["orders"])
+    assert out["missing"][0]["name"] == "ghost" and out["missing"][0]["reason"]
+    assert len(out["poles"]) == len(ident.diagram.poles)
+    assert out["fs_hz"] == 12.5
+    assert len(out["spectrum"]["frequency_hz"]) == len(out["spectrum"]["value"])

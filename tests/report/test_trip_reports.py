@@ -1,0 +1,161 @@
+"""The trip PDF and workbook: they open, say what the TripResult says, agree with the JSON,
+and are written atomically."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+
+import pytest
+from openpyxl import load_workbook
+from pypdf import PdfReader
+
+import damper_report.report as report
+from damper_report.analysis import trip_to_dict
+from damper_report.report import write_trip_reports
+from damper_report.report.template import load_template
+
+SHEETS = ["Summary", "Modes", "Poles", "Hypotheses", "Comfort", "Channels", "Settings"]
+
+
+def _texts(path) -> list[str]:
+    return [page.extract_text() for page in PdfReader(path).pages]
+
+
+@pytest.fixture(scope="module")
+def written(trip, tmp_path_factory):
+    out = tmp_path_factory.mktemp("trip")
+    paths = write_trip_reports(trip, out, "trip")
+    (out / "trip.json").write_text(json.dumps(trip_to_dict(trip)), encoding="utf-8")
+    return out, paths
+
+
+def test_writes_pdf_and_workbook(written):
+    out, paths = written
+    assert paths == [out / "trip.pdf", out / "trip.xlsx"]
+    assert sorted(p.name for p in out.iterdir()) == ["trip.json", "trip.pdf", "trip.xlsx"]
+
+
+def test_pdf_first_page_shows_verdict_hypothesis_and_trip(written, trip):
+    pages = _texts(written[0] / "trip.pdf")
+    a = trip.assessment
+    first = pages[0]
+    assert f"ε = {a.epsilon:.2f} ε10 ± {a.k * a.sigma:.2f} (95.45 %)" in first
+    description = a.hypothesis(a.selected).description
+    assert description in first
+    for fact in ("MAN-07", "M1", "2024-03-05T08:12:00", "80 km/h", "AW0", "trip_0305.xlsx",
+                 trip.rules_sha256[:12], trip.tool_version):
+        assert fact in first
+    assert all(x.message in first for x in a.actions)
+
+
+def test_pdf_has_every_section_and_the_plots(written):
+    path = written[0] / "trip.pdf"
+    text = "\n".join(_texts(path))
+    t = load_template().texts
+    for heading in (t.section_diagram, t.section_spectra, t.section_modes, t.section_hypotheses,
+                    t.section_comfort, t.section_channels, t.section_settings):
+        assert heading in text
+    images = [img for page in PdfReader(path).pages for img in page.images]
+    assert len(images) == 2
+    assert all(img.image.width >= 6.5 * 200 for img in images)  # ≥ 200 dpi over 6.7 in
+
+
+def test_pdf_table4_has_each_estimate(written, trip):
+    text = "\n".join(_texts(written[0] / "trip.pdf"))
+    for h in trip.assessment.hypotheses:
+        assert f"{h.mean:.2f}" in text and f"{h.std:.2f}" in text
+        for e in h.estimates:
+            assert f"{e.epsilon:.2f}" in text
+
+
+def test_workbook_sheets_frozen_headers_and_chart(written):
+    wb = load_workbook(written[0] / "trip.xlsx")
+    assert wb.sheetnames == SHEETS
+    assert wb["Poles"].freeze_panes == "A2" and wb["Modes"].freeze_panes == "A2"
+    assert wb["Poles"].auto_filter.ref.startswith("A1:D")
+    assert [c.value for c in wb["Poles"][1]][:4] == ["Model order", "Frequency (Hz)",
+                                                     "Damping ratio (%)", "Code"]
+
+
+def test_poles_sheet_has_every_pole_equal_to_json(written):
+    out, _ = written
+    d = json.loads((out / "trip.json").read_text(encoding="utf-8"))
+    ws = load_workbook(out / "trip.xlsx")["Poles"]
+    rows = [r[:4] for r in ws.iter_rows(min_row=2, values_only=True)]
+    expected = [(p["order"], p["frequency_hz"], 100.0 * p["damping_ratio"], p["code"])
+                for p in d["identification"]["poles"]]
+    assert len(rows) == len(expected) > 0
+    assert Counter(rows) == Counter(expected)
+
+
+def test_chart_has_one_series_per_code(trip, tmp_path):
+    wb = report.excel.trip_workbook(trip, load_template())
+    chart = wb["Poles"]._charts[0]
+    codes = Counter(p.code for p in trip.identification.diagram.poles)
+    assert len(chart.series) == len(codes)
+    for series, code in zip(chart.series, [c for c in "svdfo" if c in codes]):
+        ref = series.yVal.numRef.f
+        first, last = (int(part.split("$")[-1]) for part in ref.split("!")[1].split(":"))
+        assert last - first + 1 == codes[code]
+        assert all(wb["Poles"].cell(row, 4).value == code for row in (first, last))
+
+
+def test_workbook_values_equal_json(written):
+    out, _ = written
+    d = json.loads((out / "trip.json").read_text(encoding="utf-8"))
+    wb = load_workbook(out / "trip.xlsx")
+    modes = list(wb["Modes"].iter_rows(min_row=2, max_row=1 + len(d["identification"]["modes"]),
+                                       values_only=True))
+    for row, m in zip(modes, d["identification"]["modes"]):
+        assert row[1:5] == (m["frequency_hz"], m["frequency_spread_hz"],
+                            100.0 * m["damping_ratio"], 100.0 * m["damping_spread"])
+    hyps = d["assessment"]["hypotheses"]
+    rows = {r[0]: r for r in wb["Hypotheses"].iter_rows(min_row=2, values_only=True)}
+    assert list(rows["Mean X̄"][3:]) == [h["mean"] for h in hyps.values()]
+    assert list(rows["Standard deviation σ"][3:]) == [h["std"] for h in hyps.values()]
+    channels = [r for r in wb["Channels"].iter_rows(min_row=2, values_only=True)]
+    assert [r[4] for r in channels] == [c["rms"] for c in d["recording"]["channels"]]
+    summary = {r[0]: r[1] for r in wb["Summary"].iter_rows(min_row=3, values_only=True)}
+    assert summary["ε (ε10)"] == d["assessment"]["epsilon"]
+    assert summary["σ (ε10)"] == d["assessment"]["sigma"]
+    comfort = [r[1] for r in wb["Comfort"].iter_rows(min_row=2, values_only=True) if r[1] is not None]
+    assert comfort == [c["value"] for c in d["comfort"]["checks"]]
+
+
+def test_inconclusive_trip_gets_both_files_with_the_reason(inconclusive_trip, tmp_path):
+    paths = write_trip_reports(inconclusive_trip, tmp_path, "bad")
+    assert [p.name for p in paths] == ["bad.pdf", "bad.xlsx"]
+    first = _texts(tmp_path / "bad.pdf")[0]
+    assert load_template().texts.inconclusive in first
+    assert inconclusive_trip.inconclusive_reason in first
+    assert "ε =" not in first
+    summary = {r[0]: r[1] for r in load_workbook(tmp_path / "bad.xlsx")["Summary"]
+               .iter_rows(min_row=3, values_only=True)}
+    assert summary["Reason"] == inconclusive_trip.inconclusive_reason
+    assert summary["ε (ε10)"] is None
+
+
+def test_spanish_template_gives_spanish_reports(trip, tmp_path):
+    write_trip_reports(trip, tmp_path, "es", template="es")
+    text = "\n".join(_texts(tmp_path / "es.pdf"))
+    es, en = load_template("es").texts, load_template().texts
+    for field in ("verdict", "section_diagram", "section_modes", "section_hypotheses",
+                  "section_comfort", "section_settings", "hypothesis", "action"):
+        assert getattr(es, field) in text or getattr(es, field).upper() in text
+        assert getattr(en, field) not in text
+    assert "los dos amortiguadores" in text or "los cuatro amortiguadores" in text
+    wb = load_workbook(tmp_path / "es.xlsx")
+    assert wb.sheetnames == ["Resumen", "Modos", "Polos", "Hipótesis", "Confort", "Canales", "Parámetros"]
+
+
+def test_no_half_file_after_a_failure(trip, tmp_path, monkeypatch):
+    def broken(result, template):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(report, "trip_xlsx", broken)
+    (tmp_path / "old.xlsx").write_bytes(b"previous")
+    with pytest.raises(KeyboardInterrupt):
+        write_trip_reports(trip, tmp_path, "old", pdf=False)
+    assert [p.name for p in tmp_path.iterdir()] == ["old.xlsx"]
+    assert (tmp_path / "old.xlsx").read_bytes() == b"previous"
