@@ -76,8 +76,10 @@ def test_example_tuned_changes_exactly_what_it_says(default):
     tuned = load_rules(RULES / "example-tuned.yaml")
     a = default.model_dump(by_alias=True)
     b = tuned.model_dump(by_alias=True)
-    assert {k for k in a if a[k] != b[k]} == {"name", "description", "hypotheses", "decision"}
+    assert {k for k in a if a[k] != b[k]} == {"name", "description", "hypotheses", "decision",
+                                              "thresholds"}
     assert {k for k in a["decision"] if a["decision"][k] != b["decision"][k]} == {"k"}
+    assert (tuned.thresholds.inspect, tuned.thresholds.replace) == (0.85, 0.6)
     assert round(tuned.decision.confidence, 4) == 0.9973
     za, zb = a["hypotheses"]["zeta1"]["models"], b["hypotheses"]["zeta1"]["models"]
     assert [i for i in range(4) if za[i] != zb[i]] == [0]
@@ -226,3 +228,23 @@ def test_validate_with_another_error_class(tmp_path):
     with pytest.raises(InputError, match=r"car.yaml:2 mass_kg: expected a number, got 'heavy'$"):
         validate(Car, data, path, lines, InputError)
     assert validate(Car, {"mass_kg": 3}, path, lines).mass_kg == 3.0
+
+
+def test_thresholds_drive_the_actions(tmp_path):
+    rules = load_rules(_write(tmp_path, "t.yaml", "extends: default.yaml\n"
+                              "thresholds: {inspect: 0.75}\n"))
+    from damper_report.assessment.hypotheses import ModalValues, assess
+
+    # Table 4 modes give ε = 0.71: below 0.75 is still "plan an inspection", and with the
+    # inspection threshold at 0.70 the same car stays in service
+    paper = {"bounce": ModalValues(1.53, 0.029), "pitch": ModalValues(2.18, 0.022)}
+    assert [a.action for a in assess(paper, rules).actions] == ["plan_inspection"]
+    relaxed = load_rules(_write(tmp_path, "u.yaml", "extends: default.yaml\n"
+                                "thresholds: {inspect: 0.70}\n"))
+    assert [a.action for a in assess(paper, relaxed).actions] == ["keep_in_service"]
+
+
+def test_thresholds_must_be_ordered(tmp_path):
+    path = _write(tmp_path, "v.yaml", "extends: default.yaml\nthresholds: {replace: 0.9}\n")
+    with pytest.raises(RuleError, match=r"v.yaml:2 thresholds: replace \(0.9\) must be below"):
+        load_rules(path)

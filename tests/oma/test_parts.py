@@ -98,7 +98,7 @@ def test_serialised_identification_is_json_and_stable(five_minutes):
     mags = [c["magnitude"] for c in bounce["shape"]]
     assert [c["channel"] for c in bounce["shape"]] == names
     assert max(mags) == 1.0 and bounce["shape"][int(np.argmax(mags))]["phase_deg"] == 0.0
-    assert bounce["n_poles"] == len(bounce["orders"]) or bounce["n_poles"] > len(bounce["orders"])
+    assert bounce["n_poles"] >= len(bounce["orders"]) >= 1
     assert out["missing"][0]["name"] == "ghost" and out["missing"][0]["reason"]
     assert len(out["poles"]) == len(ident.diagram.poles)
     assert out["fs_hz"] == 12.5

@@ -18,6 +18,17 @@ from damper_report.report.template import load_template
 SHEETS = ["Summary", "Modes", "Poles", "Hypotheses", "Comfort", "Channels", "Settings"]
 
 
+def pct(fraction: float) -> float:
+    """The workbook's % of a JSON damping fraction: 100 × it, to 12 significant digits."""
+    assert fraction == pytest.approx(float(f"{100 * fraction:.12g}") / 100, rel=1e-12)
+    return float(f"{100 * fraction:.12g}")
+
+
+def excel_equal(got, expected) -> bool:
+    """Equal as Excel keeps numbers: openpyxl writes 16 significant digits."""
+    return list(got) == pytest.approx(list(expected), rel=1e-15, abs=0)
+
+
 def _texts(path) -> list[str]:
     return [page.extract_text() for page in PdfReader(path).pages]
 
@@ -83,7 +94,7 @@ def test_poles_sheet_has_every_pole_equal_to_json(written):
     d = json.loads((out / "trip.json").read_text(encoding="utf-8"))
     ws = load_workbook(out / "trip.xlsx")["Poles"]
     rows = [r[:4] for r in ws.iter_rows(min_row=2, values_only=True)]
-    expected = [(p["order"], p["frequency_hz"], 100.0 * p["damping_ratio"], p["code"])
+    expected = [(p["order"], p["frequency_hz"], pct(p["damping_ratio"]), p["code"])
                 for p in d["identification"]["poles"]]
     assert len(rows) == len(expected) > 0
     assert Counter(rows) == Counter(expected)
@@ -95,8 +106,8 @@ def test_chart_has_one_series_per_code(trip, tmp_path):
     codes = Counter(p.code for p in trip.identification.diagram.poles)
     assert len(chart.series) == len(codes)
     for series, code in zip(chart.series, [c for c in "svdfo" if c in codes]):
-        ref = series.yVal.numRef.f
-        first, last = (int(part.split("$")[-1]) for part in ref.split("!")[1].split(":"))
+        cells = series.yVal.numRef.f.split("!")[1].split(":")
+        first, last = int(cells[0].split("$")[-1]), int(cells[-1].split("$")[-1])
         assert last - first + 1 == codes[code]
         assert all(wb["Poles"].cell(row, 4).value == code for row in (first, last))
 
@@ -109,18 +120,18 @@ def test_workbook_values_equal_json(written):
                                        values_only=True))
     for row, m in zip(modes, d["identification"]["modes"]):
         assert row[1:5] == (m["frequency_hz"], m["frequency_spread_hz"],
-                            100.0 * m["damping_ratio"], 100.0 * m["damping_spread"])
+                            pct(m["damping_ratio"]), pct(m["damping_spread"]))
     hyps = d["assessment"]["hypotheses"]
     rows = {r[0]: r for r in wb["Hypotheses"].iter_rows(min_row=2, values_only=True)}
-    assert list(rows["Mean X̄"][3:]) == [h["mean"] for h in hyps.values()]
-    assert list(rows["Standard deviation σ"][3:]) == [h["std"] for h in hyps.values()]
+    assert excel_equal(rows["Mean X̄"][3:], [h["mean"] for h in hyps.values()])
+    assert excel_equal(rows["Standard deviation σ"][3:], [h["std"] for h in hyps.values()])
     channels = [r for r in wb["Channels"].iter_rows(min_row=2, values_only=True)]
     assert [r[4] for r in channels] == [c["rms"] for c in d["recording"]["channels"]]
     summary = {r[0]: r[1] for r in wb["Summary"].iter_rows(min_row=3, values_only=True)}
-    assert summary["ε (ε10)"] == d["assessment"]["epsilon"]
-    assert summary["σ (ε10)"] == d["assessment"]["sigma"]
+    assert excel_equal([summary["ε (ε10)"], summary["σ (ε10)"]],
+                       [d["assessment"]["epsilon"], d["assessment"]["sigma"]])
     comfort = [r[1] for r in wb["Comfort"].iter_rows(min_row=2, values_only=True) if r[1] is not None]
-    assert comfort == [c["value"] for c in d["comfort"]["checks"]]
+    assert excel_equal(comfort, [c["value"] for c in d["comfort"]["checks"]])
 
 
 def test_inconclusive_trip_gets_both_files_with_the_reason(inconclusive_trip, tmp_path):
@@ -129,7 +140,7 @@ def test_inconclusive_trip_gets_both_files_with_the_reason(inconclusive_trip, tm
     first = _texts(tmp_path / "bad.pdf")[0]
     assert load_template().texts.inconclusive in first
     assert inconclusive_trip.inconclusive_reason in first
-    assert "ε =" not in first
+    assert "ε10 ±" not in first
     summary = {r[0]: r[1] for r in load_workbook(tmp_path / "bad.xlsx")["Summary"]
                .iter_rows(min_row=3, values_only=True)}
     assert summary["Reason"] == inconclusive_trip.inconclusive_reason

@@ -8,7 +8,8 @@ arithmetic, ``abs``/``min``/``max``. Names (units as in the rule file: Hz, %):
   (e.g. ``"zeta1"``), ``inconclusive`` (true/false);
 - ``<mode>.frequency`` (Hz), ``<mode>.damping`` (%), ``<mode>.ratio`` for each mode of the rule file;
 - ``comfort.cc_max``, ``comfort.cc_p95``, ``comfort.nmv_z``, ``comfort.wz``, ``comfort.aw``,
-  ``comfort.bending_share``, ``excitation.bounce``, ``excitation.pitch``.
+  ``comfort.bending_share``, ``excitation.bounce``, ``excitation.pitch``;
+- ``thresholds.inspect``, ``thresholds.replace``: the rule file's ε thresholds.
 
 A rule whose condition names a value that is missing for this trip (a mode not identified, no
 verdict, comfort not computed) does not apply. **Every** rule that applies yields its action, in
@@ -38,6 +39,7 @@ MODE_PARAMETERS = ("frequency", "damping", "ratio")
 EXTRA_NAMES = (
     "comfort.cc_max", "comfort.cc_p95", "comfort.nmv_z", "comfort.wz", "comfort.aw",
     "comfort.bending_share", "excitation.bounce", "excitation.pitch",
+    "thresholds.inspect", "thresholds.replace",
 )
 _MODE_NAME = re.compile(r"^[A-Za-z_]\w*\.(frequency|damping|ratio)$")
 _FUNCTIONS = {"abs": abs, "min": min, "max": max}

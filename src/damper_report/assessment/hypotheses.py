@@ -176,6 +176,8 @@ def assess(
     for name, mode in observed.items():
         for parameter in SYMBOLS:
             values[f"{name}.{parameter}"] = mode.parameter(parameter)
+    values.update({"thresholds.inspect": rules.thresholds.inspect,
+                   "thresholds.replace": rules.thresholds.replace})
     values.update(extra_values or {})
     dampers = "" if chosen is None else ", ".join(f"δ{d}" for d in chosen.dampers)
     actions = evaluate_actions(rules.action_rules, values, dampers)

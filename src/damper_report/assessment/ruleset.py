@@ -221,6 +221,20 @@ class ExcitationRules(_Frozen):
     refuse_below: float = Field(0.3, ge=0, le=1)
 
 
+class ThresholdRules(_Frozen):
+    """ε thresholds (fractions of ε10) named in the action rules as ``thresholds.inspect`` and
+    ``thresholds.replace``; the fleet prognosis predicts when ε crosses ``replace``."""
+
+    inspect: float = Field(0.8, gt=0, le=1)
+    replace: float = Field(0.6, gt=0, le=1)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> ThresholdRules:
+        if self.replace >= self.inspect:
+            raise ValueError(f"replace ({self.replace}) must be below inspect ({self.inspect})")
+        return self
+
+
 class RuleSet(_Frozen):
     """A validated rule file. ``source`` is where it came from; ``sha256`` identifies its
     effective content (after ``extends``)."""
@@ -234,6 +248,7 @@ class RuleSet(_Frozen):
     identification: IdentificationRules
     hypotheses: dict[str, HypothesisRule] = Field(min_length=1)
     decision: DecisionRules = DecisionRules()
+    thresholds: ThresholdRules = ThresholdRules()
     actions: tuple[ActionRuleModel, ...] = ()
     comfort: ComfortRules = ComfortRules()
     excitation: ExcitationRules = ExcitationRules()

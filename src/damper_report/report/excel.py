@@ -59,7 +59,8 @@ def _sheet(wb: Workbook, title: str, header: Sequence[str], rows: Iterable[Seque
 
 
 def _pct(x: float | None) -> float | None:
-    return None if x is None else PERCENT * x
+    """Fraction → % (× 100), without binary noise (12 significant digits: the JSON has 6)."""
+    return None if x is None else float(f"{PERCENT * x:.12g}")
 
 
 def _summary(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:

@@ -99,27 +99,34 @@ decision:
   tie: first             # σ within tie_tolerance: first (file order) or inconclusive
   tie_tolerance: 0.001
 
+# ε thresholds (fractions of ε10) that the actions below and the fleet prognosis use:
+# ε ≥ inspect: in service; replace ≤ ε < inspect: plan an inspection; ε < replace: replace.
+thresholds:
+  inspect: 0.8
+  replace: 0.6
+
 # Maintenance actions: every rule whose `when` holds applies, in this order. A rule naming a
 # value this trip lacks (mode not found, no verdict, no comfort) does not apply.
 # Names: epsilon, epsilon_low, epsilon_high, sigma, hypothesis, inconclusive,
 #   bounce.frequency (Hz), bounce.damping (%), pitch.frequency, pitch.damping, <mode>.ratio,
 #   comfort.cc_max, comfort.cc_p95 (m/s²), comfort.nmv_z, comfort.wz, comfort.aw (m/s²),
-#   comfort.bending_share, excitation.bounce, excitation.pitch.
+#   comfort.bending_share, excitation.bounce, excitation.pitch,
+#   thresholds.inspect, thresholds.replace.
 # severity: ok | info | warning | alarm. Messages may use {name:.2f} and {dampers}.
 actions:
   - when: inconclusive
     action: repeat_measurement
     severity: warning
     message: "No verdict from this trip; analyse another trip of the same car."
-  - when: epsilon >= 0.8
+  - when: epsilon >= thresholds.inspect
     action: keep_in_service
     severity: ok
     message: "Dampers in service: ε = {epsilon:.2f} (hypothesis {hypothesis})."
-  - when: 0.6 <= epsilon < 0.8
+  - when: thresholds.replace <= epsilon < thresholds.inspect
     action: plan_inspection
     severity: warning
     message: "Plan an inspection of dampers {dampers}: ε = {epsilon:.2f} ({epsilon_low:.2f}-{epsilon_high:.2f})."
-  - when: epsilon < 0.6
+  - when: epsilon < thresholds.replace
     action: replace_dampers
     severity: alarm
     message: "Replace dampers {dampers}: ε = {epsilon:.2f} ({epsilon_low:.2f}-{epsilon_high:.2f})."

@@ -3,8 +3,8 @@
 extends: default.yaml
 name: example-tuned
 description: >-
-  Default rules with the ζ1 bounce-frequency model refitted on our own fleet data, and a
-  stricter coverage factor.
+  Default rules with the ζ1 bounce-frequency model refitted on our own fleet data, an earlier
+  inspection threshold and a stricter coverage factor.
 
 hypotheses:
   zeta1:
@@ -13,6 +13,9 @@ hypotheses:
       - {mode: bounce, parameter: damping,   form: exponential, a: 0.084,     b: 0.733}
       - {mode: pitch,  parameter: frequency, form: linear,      a: 8.761,     b: -18.326}
       - {mode: pitch,  parameter: damping,   form: exponential, a: 7.207e-5,  b: 4.151}
+
+thresholds:
+  inspect: 0.85   # plan an inspection below ε = 0.85 instead of 0.8 (replace stays at 0.6)
 
 decision:
   k: 3         # ε = X̄ ± 3σ (99.73 %)

@@ -1,0 +1,83 @@
+"""Templates: shipped ones validate completely, a user file may extend one, and every broken
+file gives one line naming the file, line and key."""
+
+from __future__ import annotations
+
+import pytest
+import yaml
+
+from matplotlib.figure import Figure
+from pypdf import PdfReader
+
+from damper_report.errors import InputError
+from damper_report.report import write_trip_reports
+from damper_report.report.plots import png
+from damper_report.report.template import TEMPLATES_DIR, Template, load_template
+
+
+def test_shipped_templates_are_complete_without_extends():
+    for name in ("default", "es"):
+        data = yaml.safe_load((TEMPLATES_DIR / f"{name}.yaml").read_text(encoding="utf-8"))
+        assert "extends" not in data
+        assert isinstance(load_template(name), Template)
+
+
+def test_spanish_translates_every_text():
+    en, es = load_template("default"), load_template("es")
+    names = {"codes", "severity", "sheets", "verdict_line", "param_frequency", "param_damping"}
+    same = [k for k, v in en.texts.model_dump().items() if k not in names and es.texts.model_dump()[k] == v]
+    assert same == []
+    assert es.texts.sheets.summary == "Resumen" and es.texts.verdict == "Veredicto"
+    assert set(es.hypotheses) == {"zeta1", "zeta2", "zeta3"}
+
+
+def test_extends_changes_only_what_it_gives(tmp_path):
+    path = tmp_path / "mine.yaml"
+    path.write_text('extends: default.yaml\norganisation: "Metro de Medellín"\npage_size: letter\n',
+                    encoding="utf-8")
+    t = load_template(path)
+    assert (t.organisation, t.page_size) == ("Metro de Medellín", "letter")
+    assert t.texts == load_template().texts
+
+
+@pytest.mark.parametrize(
+    ("body", "expected"),
+    [
+        ("organisation: x\ncolour: {}\n", "mine.yaml:4 colour: unknown key 'colour'; did you mean 'colours'?"),
+        ("colours:\n  primary: blue\n", "mine.yaml:4 colours.primary: expected a colour like '#1f3b5c', got 'blue'"),
+        ("page_size: A5\n", "mine.yaml:3 page_size: expected 'A4' or 'letter', got 'A5'"),
+        ("texts:\n  verdict_line: 'ε = {epsilon}'\n", "mine.yaml:4 texts.verdict_line: unknown placeholder {epsilon}"),
+        ("logo: missing.png\n", "mine.yaml:3 logo: image file not found"),
+        ("texts: [\n", "mine.yaml:4 YAML syntax error"),
+    ],
+)
+def test_broken_template_gives_one_line(tmp_path, body, expected):
+    path = tmp_path / "mine.yaml"
+    path.write_text("extends: default.yaml\n# my template\n" + body, encoding="utf-8")
+    with pytest.raises(InputError) as err:
+        load_template(path)
+    message = str(err.value)
+    assert "\n" not in message
+    assert message.startswith(str(tmp_path))
+    assert expected in message
+
+
+def test_incomplete_template_names_the_missing_key(tmp_path):
+    path = tmp_path / "bare.yaml"
+    path.write_text("organisation: x\npage_size: A4\n", encoding="utf-8")
+    with pytest.raises(InputError, match=r"bare\.yaml:1 font_size: missing \(required\)"):
+        load_template(path)
+
+
+def test_unknown_template_name_lists_the_shipped_ones():
+    with pytest.raises(InputError, match=r"template 'fr': no such template \(shipped: default, es"):
+        load_template("fr")
+
+
+def test_logo_is_found_beside_the_template(tmp_path, trip):
+    (tmp_path / "logo.png").write_bytes(png(Figure(figsize=(1, 0.5)), dpi=100))
+    path = tmp_path / "logo.yaml"
+    path.write_text("extends: default.yaml\nlogo: logo.png\n", encoding="utf-8")
+    assert load_template(path).logo == tmp_path / "logo.png"
+    write_trip_reports(trip, tmp_path, "t", excel=False, template=path)
+    assert len(PdfReader(tmp_path / "t.pdf").pages[0].images) == 1
