@@ -170,7 +170,6 @@ def analyse(recording: Recording, rules: RuleSet) -> TripResult:
     if comfort is not None:
         extra.update({f"comfort.{k}": v for k, v in comfort.values().items()})
     assessment = assess(observed, rules, extra)
-    warnings += [f"{m.name} not identified: {m.reason}" for m in ident.missing]
     return TripResult(
         meta=recording.meta, channels=_channel_stats(recording), fs_hz=recording.fs_hz,
         duration_s=recording.duration_s, spectra=_spectra(recording), identification=ident,

@@ -285,3 +285,58 @@ def analyse(
         _emit_json(payload[0] if len(trips) == 1 else {"trips": payload})
     if worst:
         raise typer.Exit(worst)
+
+
+@app.command()
+def fleet(
+    folder: Annotated[Path, typer.Argument(help="Folder of trips (.csv, .xlsx), searched "
+                                           "recursively; hidden and ~$ lock files skipped.")],
+    month: Annotated[str, typer.Option("--month", help="Month of the report, YYYY-MM.")],
+    out: Annotated[Path, typer.Option("--out", help="Write fleet-<month>.json (and the "
+                                      "store, by default) here.")],
+    workers: Annotated[
+        Optional[int], typer.Option("--workers", help="Local processes (default: every core).")
+    ] = None,
+    store: Annotated[
+        Optional[Path], typer.Option("--store", help="Results store (default: OUT/fleet.db).")
+    ] = None,
+    rules: RulesOpt = None,
+    scheduler: Annotated[
+        Optional[str],
+        typer.Option("--scheduler", help="Run the trips on this Dask scheduler, e.g. "
+                     "tcp://HOST:8786 (needs damper-report[dask]; files visible to workers)."),
+    ] = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Analyse every trip of a folder in parallel, keep each result in the store (a trip whose
+    file and rules are unchanged is not analysed again) and write the month's fleet summary,
+    ranking, trends and prognosis. Exit 2 when any trip could not be read, else 1 when any
+    was inconclusive, else 0."""
+    from rich.console import Console
+    from rich.progress import Progress
+
+    from .atomic import write_text
+    from .fleet import FleetSettings, check_month, fleet_month, fleet_text, fleet_to_dict, run_fleet
+
+    check_month(month)
+    ruleset = _rules(rules)
+    with Progress(console=Console(stderr=True), transient=True,
+                  disable=not sys.stderr.isatty()) as bar:
+        task = bar.add_task("analysing trips", total=None)
+        report = run_fleet(folder, ruleset, store or out / "fleet.db", workers=workers,
+                           scheduler=scheduler,
+                           progress=lambda done, total: bar.update(task, completed=done,
+                                                                   total=total))
+    result = fleet_month(report.store, month, FleetSettings())
+    payload = fleet_to_dict(result)
+    json_path = out / f"fleet-{month}.json"
+    write_text(json_path, json.dumps(payload, indent=2, ensure_ascii=False) + "\n")
+    # The fleet PDF and workbook (report/fleet.py) are written here, from `result`.
+    typer.echo(f"wrote {json_path} ({len(report.analysed)} trips analysed, "
+               f"{len(report.rows) - len(report.analysed)} reused from the store)", err=True)
+    if json_out:
+        _emit_json(payload)
+    else:
+        typer.echo(fleet_text(result))
+    if report.exit_code:
+        raise typer.Exit(report.exit_code)

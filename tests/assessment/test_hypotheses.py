@@ -161,6 +161,9 @@ def test_assessment_to_dict_is_json_and_deterministic(rules):
     z1 = d["hypotheses"]["zeta1"]
     assert z1["description"] == "all four secondary vertical dampers" and z1["dampers"] == [1, 2, 3, 4]
     assert z1["estimates"][0]["model"] == {"form": "linear", "a": 9.577, "b": -13.95, "formula": "ε = 9.577·Ω − 13.95"}
-    assert (d["selected"], d["epsilon"], d["sigma"], d["k"]) == ("zeta1", a.epsilon, a.sigma, 2.0)
+    assert (d["selected"], d["k"]) == ("zeta1", 2.0)
+    assert (d["epsilon"], d["sigma"]) == (pytest.approx(a.epsilon, rel=1e-5),
+                                          pytest.approx(a.sigma, rel=1e-5))
+    assert len(repr(d["epsilon"])) <= 9  # rounded to 6 significant digits
     assert [x["action"] for x in d["actions"]] == ["plan_inspection", "check_ride_comfort"]
     assert d["inconclusive_reason"] is None and d["warnings"] == []

@@ -9,7 +9,7 @@ They describe ride comfort as context and for fleet trends; they do not classify
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
@@ -18,6 +18,7 @@ from pydantic import ConfigDict
 
 from damper_report.assessment.weighting import DEFINED_UP_TO_HZ, apply_weighting
 from damper_report.errors import InputError, RuleError
+from damper_report.jsonable import plain
 
 Severity = Literal["ok", "info", "warning", "alarm"]
 
@@ -489,12 +490,6 @@ def _checks(v: dict[str, Any], nmv_note: str, rules: ComfortRules) -> tuple[Comf
 
 def comfort_to_dict(result: ComfortResult) -> dict[str, Any]:
     """``result`` as plain JSON types (lists, floats, strings), in a fixed order."""
-    return _plain(asdict(result))
+    return plain(result)
 
 
-def _plain(obj: Any) -> Any:
-    if isinstance(obj, dict):
-        return {k: _plain(v) for k, v in obj.items()}
-    if isinstance(obj, (tuple, list)):
-        return [_plain(v) for v in obj]
-    return obj

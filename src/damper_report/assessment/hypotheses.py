@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..jsonable import plain
 from ..oma.values import Identification
 from .actions import Action, Value, evaluate_actions
 from .regression import Curve
@@ -191,8 +192,9 @@ def _curve_dict(curve: Curve, parameter: str) -> dict:
 
 
 def assessment_to_dict(a: Assessment) -> dict:
-    """JSON-ready, deterministic form of an assessment (ε as a fraction of the nominal ε10)."""
-    return {
+    """JSON-ready, deterministic form of an assessment (ε as a fraction of the nominal ε10;
+    floats to ``jsonable.DIGITS`` significant digits)."""
+    return plain({
         "hypotheses": {
             h.name: {
                 "description": h.description,
@@ -221,4 +223,4 @@ def assessment_to_dict(a: Assessment) -> dict:
         "warnings": list(a.warnings),
         "inconclusive_reason": a.inconclusive_reason,
         "epsilon_unit": "fraction of nominal ε10",
-    }
+    })

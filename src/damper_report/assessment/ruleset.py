@@ -136,6 +136,9 @@ class ModelRule(_Frozen):
     a: float | None = None
     b: float | None = None
     coefficients: tuple[float, ...] | None = None
+    domain: RisingBand | None = None
+    """Polynomial only: the x range (file units) on which the model is monotone; inverting
+    (e.g. ε = 0 for validation) takes the solution inside it."""
     r: float | None = Field(None, ge=-1, le=1)
     """Fit quality (correlation coefficient √R²), informative."""
 
@@ -151,6 +154,8 @@ class ModelRule(_Frozen):
                 raise ValueError(f"a {self.form} model needs both 'a' and 'b'")
             if self.coefficients is not None:
                 raise ValueError(f"a {self.form} model takes 'a' and 'b', not 'coefficients'")
+            if self.domain is not None:
+                raise ValueError(f"a {self.form} model takes no 'domain' (polynomials only)")
             if self.form in ("exponential", "power") and self.a <= 0:
                 raise ValueError(f"a {self.form} model needs a > 0, got {self.a}")
             if self.a == 0 or (self.b == 0 and self.form != "linear"):
@@ -160,7 +165,7 @@ class ModelRule(_Frozen):
     @property
     def curve(self) -> Curve:
         if self.form == "polynomial":
-            return Polynomial(self.coefficients)
+            return Polynomial(self.coefficients, self.domain)
         return FORMS[self.form](self.a, self.b)
 
     @property
@@ -235,6 +240,50 @@ class ThresholdRules(_Frozen):
         return self
 
 
+FormName = Literal["linear", "exponential", "power", "polynomial"]
+
+
+class CalibrationRules(_Frozen):
+    """How ``calibrate`` turns a modal table into models: the candidate forms (polynomial =
+    degree 2) and the least |R| (ε predicted against ε simulated) of a model it keeps."""
+
+    min_r: float = Field(0.96, ge=0, le=1)
+    forms: tuple[FormName, ...] = Field(("linear", "exponential", "power", "polynomial"),
+                                        min_length=1)
+
+
+class FitRecord(_Frozen):
+    """One (hypothesis, mode, parameter) fit of a calibration: the chosen form (None when no
+    form could be fitted), its R and number of points, and whether the rules use it."""
+
+    hypothesis: str
+    mode: str
+    parameter: Literal["frequency", "damping", "ratio"]
+    form: FormName | None
+    r: float | None
+    n: int
+    used: bool
+    note: str = ""
+
+
+class Provenance(_Frozen):
+    """Where generated rules came from (written by ``calibrate``, informative)."""
+
+    tool: str
+    date: str
+    source: Literal["vehicle", "recordings", "table"]
+    inputs: tuple[str, ...] = ()
+    """Vehicle file, recording files or table file."""
+    inputs_sha256: tuple[str, ...] = ()
+    speed_kmh: float | None = None
+    track: str | None = None
+    seeds: tuple[int, ...] = ()
+    minutes: float | None = None
+    epsilons: tuple[float, ...] = ()
+    min_r: float
+    fits: tuple[FitRecord, ...] = ()
+
+
 class RuleSet(_Frozen):
     """A validated rule file. ``source`` is where it came from; ``sha256`` identifies its
     effective content (after ``extends``)."""
@@ -252,6 +301,8 @@ class RuleSet(_Frozen):
     actions: tuple[ActionRuleModel, ...] = ()
     comfort: ComfortRules = ComfortRules()
     excitation: ExcitationRules = ExcitationRules()
+    calibration: CalibrationRules = CalibrationRules()
+    provenance: Provenance | None = None
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
     _source: str = PrivateAttr("")
@@ -353,8 +404,22 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
     return found
 
 
+def resolve_rules_path(path: str | Path | None) -> Path:
+    """The rule file ``path``; a bare name that is no file here (``sample-vehicle`` or
+    ``sample-vehicle.yaml``) is looked up among the packaged rule files; None = default.yaml."""
+    if path is None:
+        return packaged_rules_dir() / "default.yaml"
+    path = Path(path)
+    if path.exists() or path.parent != Path("."):
+        return path
+    for candidate in (packaged_rules_dir() / path.name, packaged_rules_dir() / f"{path.name}.yaml"):
+        if candidate.is_file():
+            return candidate
+    return path
+
+
 def _problems(path: str | Path | None) -> tuple[RuleSet | None, list[str]]:
-    name = str(packaged_rules_dir() / "default.yaml") if path is None else str(path)
+    name = str(resolve_rules_path(path))
     data, lines = load_yaml_extending(name, (packaged_rules_dir(),), RuleError)
     rules, found = problems(RuleSet, data, name, lines)
     if rules is None:
@@ -372,7 +437,8 @@ def _at(lines: LineMap, key: tuple, text: str) -> str:
 
 
 def load_rules(path: str | Path | None = None) -> RuleSet:
-    """Load and validate a rule file (None = the packaged ``default.yaml``). RuleError listing
+    """Load and validate a rule file (None = the packaged ``default.yaml``; a bare name may
+    be a packaged rule file, see ``resolve_rules_path``). RuleError listing
     every problem as ``file:line key.path: what was expected``."""
     rules, found = _problems(path)
     if rules is None:

@@ -104,10 +104,11 @@ def save_row(conn: sqlite3.Connection, row: TripRow) -> None:
                      astuple(row))
 
 
-def forget(conn: sqlite3.Connection, paths: Iterable[str]) -> None:
-    """Delete the rows of ``paths`` in one transaction."""
+def forget_failed(conn: sqlite3.Connection, paths: Iterable[str]) -> None:
+    """Delete the rows of ``paths`` that record a failure, in one transaction."""
     with conn:
-        conn.executemany("DELETE FROM trips WHERE path = ?", [(p,) for p in paths])
+        conn.executemany("DELETE FROM trips WHERE path = ? AND status = 'failed'",
+                         [(p,) for p in paths])
 
 
 def load_rows(conn: sqlite3.Connection) -> tuple[TripRow, ...]:

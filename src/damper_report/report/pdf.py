@@ -227,7 +227,7 @@ def _comfort(r: TripResult, t: Template, st: _Styles, width: float) -> list[Flow
         grade = Paragraph(f'<font color="{getattr(t.colours.severity, c.severity)}"><b>'
                           f"{escape(t.say(c.grade))}</b></font>", st.cell)
         rows.append([t.say(c.name), f"{c.value:.3g}", c.unit, grade, t.say(c.limits)])
-    widths = [0.22 * width, 0.1 * width, 0.09 * width, 0.17 * width, 0.42 * width]
+    widths = [0.2 * width, 0.12 * width, 0.1 * width, 0.16 * width, 0.42 * width]
     notes = [_p(f"• {t.say(n)}", st.small) for n in r.comfort.notes]
     return [_p(tx.section_comfort, st.h2), _table(rows, t, st, widths=widths), Spacer(1, 3), *notes]
 

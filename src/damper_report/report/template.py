@@ -170,7 +170,6 @@ class Texts(_Model):
     spectrum_axis: str
     psd_axis: str
     band: str
-    picked: str
     mode: str
     modal_shape: str
     parameter: str

@@ -103,6 +103,8 @@ def trip_text(result: TripResult) -> str:
     modes = ", ".join(f"{md.name} {md.frequency_hz:.3f} Hz {100 * md.damping_ratio:.2f} %"
                       for md in ident.modes if md.name) or "no named mode"
     lines.append(f"modes: {modes}")
+    lines += [f"not identified: {md.name} ({md.low_hz:g}-{md.high_hz:g} Hz): {md.reason}"
+              for md in ident.missing]
     lines.append(assessment_text(result.assessment))
     if result.comfort is not None:
         lines += [f"comfort {c.name}: {c.value:.3g} {c.unit} {c.grade} ({c.standard})"

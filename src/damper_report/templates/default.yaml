@@ -86,7 +86,6 @@ texts:
   spectrum_axis: "Background spectrum"
   psd_axis: "PSD ((m/s²)²/Hz)"
   band: "mode band"
-  picked: "picked mode"
   mode: "Mode"
   modal_shape: "Modal shape"
   parameter: "Parameter"

@@ -109,7 +109,6 @@ texts:
   spectrum_axis: "Espectro de fondo"
   psd_axis: "DEP ((m/s²)²/Hz)"
   band: "banda del modo"
-  picked: "modo elegido"
   mode: "Modo"
   modal_shape: "Forma modal"
   parameter: "Parámetro"

@@ -1,0 +1,191 @@
+"""A fleet run: every trip of a folder analysed in parallel, each result kept in the store.
+
+The per-trip function ``analyse_trip`` is the same for the local process pool and for a Dask
+cluster; the store is written only where the run is driven, one transaction per trip.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from datetime import datetime
+from pathlib import Path
+
+from ..analysis import TripResult, analyse_file, trip_to_dict
+from ..assessment.ruleset import RuleSet
+from ..errors import DamperReportError, InputError
+from .discovery import content_sha256, find_trips
+from .store import TripRow, forget_failed, load_rows, open_store, save_row, stored_keys
+
+SEVERITY_RANK = {"ok": 0, "info": 1, "warning": 2, "alarm": 3}
+Progress = Callable[[int, int], None]
+"""Called with (trips done, trips to analyse) at the start and after each trip."""
+
+
+@dataclass(frozen=True)
+class Job:
+    """One trip to analyse: its file and the fingerprint of its content."""
+
+    path: str
+    content_sha256: str
+
+
+@dataclass(frozen=True)
+class RunReport:
+    """The outcome of a fleet run over one folder."""
+
+    rows: tuple[TripRow, ...]
+    """The row of every trip found, in path order."""
+    analysed: tuple[str, ...]
+    """Paths analysed by this run (the others were reused from the store)."""
+    store: tuple[TripRow, ...]
+    """Every row of the store after the run (all folders, all months)."""
+
+    @property
+    def exit_code(self) -> int:
+        """2 if any trip could not be read, else 1 if any was inconclusive, else 0."""
+        return max((row.exit_code for row in self.rows), default=0)
+
+
+def _identity(vehicle: str | None, car: str | None, path: Path) -> tuple[str, str, list[str]]:
+    """(vehicle, car) from the metadata; a missing car is the file's folder name."""
+    notes = []
+    if not car:
+        car = path.parent.name
+        notes.append(f"car {car!r} taken from the folder name (no 'car' in the metadata)")
+    return vehicle or "", car, notes
+
+
+def _month(text: str | None) -> tuple[str | None, list[str]]:
+    """``YYYY-MM`` of an ISO 8601 date-time, or ``None`` with a note saying why."""
+    if not text:
+        return None, ["no trip date ('datetime') in the metadata: not placed in a month"]
+    try:
+        return datetime.fromisoformat(text).strftime("%Y-%m"), []
+    except ValueError:
+        return None, [f"trip date {text!r} is not ISO 8601: not placed in a month"]
+
+
+def _top_action(result: TripResult) -> tuple[str | None, str | None]:
+    """The most severe action of the trip (the first one on ties)."""
+    actions = result.assessment.actions
+    if not actions:
+        return None, None
+    top = max(actions, key=lambda a: SEVERITY_RANK[a.severity])
+    return top.action, top.severity
+
+
+def _result_row(job: Job, result: TripResult) -> TripRow:
+    meta, a = result.meta, result.assessment
+    vehicle, car, notes = _identity(meta.vehicle, meta.car, Path(job.path))
+    month, date_notes = _month(meta.datetime)
+    action, severity = _top_action(result)
+    return TripRow(
+        path=job.path, content_sha256=job.content_sha256, rules_sha256=result.rules_sha256,
+        vehicle=vehicle, car=car, notes="; ".join(notes + date_notes) or None,
+        datetime=meta.datetime, month=month,
+        status="ok" if result.conclusive else "inconclusive",
+        reason=result.inconclusive_reason, epsilon=a.epsilon, epsilon_low=a.epsilon_low,
+        epsilon_high=a.epsilon_high, sigma=a.sigma, hypothesis=a.selected, action=action,
+        severity=severity,
+        trip_json=json.dumps(trip_to_dict(result), ensure_ascii=False, separators=(",", ":")),
+    )
+
+
+def _error_row(job: Job, rules: RuleSet, exc: DamperReportError) -> TripRow:
+    vehicle, car, notes = _identity(None, None, Path(job.path))
+    return TripRow(
+        path=job.path, content_sha256=job.content_sha256, rules_sha256=rules.sha256,
+        vehicle=vehicle, car=car, notes="; ".join(notes) or None, datetime=None, month=None,
+        status="inconclusive" if exc.exit_code == 1 else "failed", reason=str(exc),
+        epsilon=None, epsilon_low=None, epsilon_high=None, sigma=None, hypothesis=None,
+        action=None, severity=None, trip_json=None,
+    )
+
+
+def analyse_trip(job: Job, rules: RuleSet) -> TripRow:
+    """The stored row of one trip; an error the user can cause becomes a row with its
+    one-line reason instead of stopping the run."""
+    try:
+        return _result_row(job, analyse_file(job.path, rules))
+    except DamperReportError as exc:
+        return _error_row(job, rules, exc)
+
+
+def _inline(jobs: list[Job], rules: RuleSet) -> Iterator[TripRow]:
+    return (analyse_trip(job, rules) for job in jobs)
+
+
+def _process_pool(jobs: list[Job], rules: RuleSet, workers: int) -> Iterator[TripRow]:
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = [pool.submit(analyse_trip, job, rules) for job in jobs]
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        finally:
+            for future in futures:
+                future.cancel()
+
+
+def _dask_cluster(jobs: list[Job], rules: RuleSet, address: str) -> Iterator[TripRow]:
+    try:
+        from dask.distributed import Client, as_completed as dask_completed
+    except ImportError:
+        raise InputError('--scheduler needs Dask: pip install "damper-report[dask]"') from None
+    try:
+        client = Client(address, timeout=10)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError(f"--scheduler {address}: cannot reach the Dask scheduler ({exc})") \
+            from None
+    with client:
+        shared = client.scatter(rules, broadcast=True)
+        futures = [client.submit(analyse_trip, job, shared, pure=False) for job in jobs]
+        try:
+            for future in dask_completed(futures):
+                yield future.result()
+        finally:
+            client.cancel(futures)
+
+
+def _results(jobs: list[Job], rules: RuleSet, workers: int | None,
+             scheduler: str | None) -> Iterable[TripRow]:
+    if scheduler:
+        return _dask_cluster(jobs, rules, scheduler)
+    workers = workers or os.cpu_count() or 1
+    if workers < 1:
+        raise InputError(f"--workers {workers}: expected 1 or more")
+    if workers == 1 or len(jobs) <= 1:
+        return _inline(jobs, rules)
+    return _process_pool(jobs, rules, min(workers, len(jobs)))
+
+
+def run_fleet(root: str | Path, rules: RuleSet, store: str | Path, *,
+              workers: int | None = None, scheduler: str | None = None,
+              progress: Progress | None = None) -> RunReport:
+    """Analyse every trip under ``root`` whose content or rule set changed since the store
+    last saw it, on ``workers`` local processes (default: every core; 1 = in this process)
+    or on the Dask scheduler at ``scheduler``; every result is stored as it arrives."""
+    trips = find_trips(root)
+    with contextlib.closing(open_store(store)) as conn:
+        known = stored_keys(conn)
+        folder = f"{Path(root).resolve().as_posix()}/"
+        forget_failed(conn, [p for p in known if p.startswith(folder) and not Path(p).exists()])
+        jobs = [Job(path.as_posix(), content_sha256(path)) for path in trips]
+        todo = [job for job in jobs
+                if known.get(job.path) != (job.content_sha256, rules.sha256)]
+        done = 0
+        if progress:
+            progress(done, len(todo))
+        for row in _results(todo, rules, workers, scheduler):
+            save_row(conn, row)
+            done += 1
+            if progress:
+                progress(done, len(todo))
+        everything = load_rows(conn)
+    by_path = {row.path: row for row in everything}
+    return RunReport(rows=tuple(by_path[job.path] for job in jobs),
+                     analysed=tuple(sorted(job.path for job in todo)), store=everything)
