@@ -1,20 +1,31 @@
 """Benchmark of ``damper_report.oma.identify`` (not a test): time, peak memory and accuracy
-on 10, 30 and 60 minutes of 6-channel, 100 Hz data with known modes, and the IRF-estimator
-study behind the defaults. Run: ``PYTHONPATH=src python benchmarks/bench_identify.py``."""
+on 10, 30 and 60 minutes of 6-channel, 100 Hz data with known modes, the IRF-estimator
+study behind the defaults, and bounce/pitch accuracy on simulated vehicle trips with the rule
+file's settings. Run: ``PYTHONPATH=src python benchmarks/bench_identify.py``."""
 
 from __future__ import annotations
 
 import time
 import tracemalloc
+from dataclasses import replace
 
 import numpy as np
 from scipy import signal
 
+from damper_report.assessment.ruleset import load_rules
 from damper_report.oma import Identification, OmaSettings, identify
 from damper_report.oma.lsce import physical_poles, regression
 from damper_report.oma.preprocess import preprocess
 from damper_report.oma.stabilisation import coded_poles, pick_modes
 from damper_report.simulate.mdof import simulate_modes
+from damper_report.simulate.trip import simulate_trip, states_for
+from damper_report.simulate.vehicle import eigen_modes, find_mode
+from damper_report.simulate.vehiclefile import load_vehicle
+
+VEHICLE_CASES = [("zeta1", 1.0), ("zeta1", 0.7), ("zeta1", 0.3), ("zeta2", 0.5), ("zeta3", 0.2)]
+"""Damper cases of the vehicle-trip study (hypothesis, ε)."""
+ROUND_1 = {"irf_start_s": 0.0, "responses": None, "column_codes": ("s",), "min_fully_stable": 0}
+"""The identification settings before round 2 (with the rule file's 12 s or the 4 s IRF)."""
 
 # car-like: roll 0.8, bounce 1.47, pitch 2.10 Hz in band; bogie-like modes above it
 FREQ_HZ = [0.8, 1.47, 2.10, 5.0, 7.5, 9.0, 18.0]
@@ -92,11 +103,66 @@ def accuracy_welch(minutes: float, nperseg_s: float, seeds=range(8)):
             np.isnan(e[:, :, 0]).sum(axis=0))
 
 
+def vehicle_trips(speed_kmh: float, seeds, minutes: float = 10.0):
+    """(recording, eigen truth {name: (Hz, fraction)}) of every damper case and seed."""
+    vehicle = load_vehicle(None)
+    for hypothesis, eps in VEHICLE_CASES:
+        states = states_for(hypothesis, eps) if eps < 1 else (1.0, 1.0, 1.0, 1.0)
+        modes = eigen_modes(vehicle, states)
+        truth = {n: (find_mode(modes, n).frequency_hz, find_mode(modes, n).damping_ratio)
+                 for n in ("bounce", "pitch")}
+        for seed in seeds:
+            yield simulate_trip(vehicle, states, speed_kmh=speed_kmh, minutes=minutes,
+                                seed=seed), truth
+
+
+def vehicle_accuracy(trips, **overrides):
+    """Per mode (bounce, pitch): missed count, frequency rms / max and damping mean / rms of the
+    relative errors (%), with the rule file's settings and ``overrides``."""
+    rules = load_rules(None)
+    errs = {"bounce": [], "pitch": []}
+    for rec, truth in trips:
+        ident = identify(rec.data, rec.fs_hz,
+                         settings=replace(rules.oma_settings(rec.channels), **overrides))
+        for name, (f, z) in truth.items():
+            m = ident.mode(name)
+            errs[name].append((m.frequency_hz / f - 1, m.damping_ratio / z - 1) if m
+                              else (np.nan, np.nan))
+    out = {}
+    for name, e in errs.items():
+        e = np.array(e) * 100
+        ok = e[~np.isnan(e[:, 0])]
+        out[name] = (len(e) - len(ok), len(e), np.sqrt(np.mean(ok[:, 0] ** 2)),
+                     np.abs(ok[:, 0]).max(), ok[:, 1].mean(), np.sqrt(np.mean(ok[:, 1] ** 2)))
+    return out
+
+
+def vehicle_table() -> None:
+    print("Vehicle trips, 10 min, 4 channels, ERRI low (rule-file settings): relative errors %")
+    print("| speed, seeds | settings | mode | missed | f rms | f max | ξ mean | ξ rms |")
+    print("|---|---|---|---|---|---|---|---|")
+    studies = [(80.0, range(100, 104)), (80.0, range(200, 212)), (60.0, range(100, 102)),
+               (100.0, range(100, 102))]
+    settings = [("round 1, IRF 12 s", {**ROUND_1, "irf_length_s": 12.0}),
+                ("round 1, IRF 4 s", {**ROUND_1, "irf_length_s": 4.0}), ("defaults", {})]
+    for speed, seeds in studies:
+        trips = list(vehicle_trips(speed, seeds))
+        for label, overrides in settings:
+            if label != "defaults" and seeds != range(100, 104):
+                continue
+            for name, (miss, n, f_rms, f_max, z_mean, z_rms) in vehicle_accuracy(
+                    trips, **overrides).items():
+                print(f"| {speed:.0f} km/h, {seeds.start}–{seeds.stop - 1} | {label} | {name} | "
+                      f"{miss}/{n} | {f_rms:.2f} | {f_max:.2f} | {z_mean:+.1f} | {z_rms:.1f} |")
+
+
 def fmt(v):
     return " / ".join(f"{x:.2f}" for x in v)
 
 
 def main() -> None:
+    vehicle_table()
+    print()
     print("| minutes | best time (ms) | median (ms) | peak traced memory (MiB) | input (MiB) |")
     print("|---|---|---|---|---|")
     for minutes in (10, 20, 30, 60):

@@ -7,6 +7,7 @@ project's family become one line on stderr and the exit code they carry (2 bad i
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
 from pathlib import Path
@@ -159,21 +160,36 @@ def rules_show(
 @rules_app.command("validate")
 def rules_validate(
     ema: Annotated[
-        list[str],
+        Optional[list[str]],
         typer.Option("--ema", help="EMA frequency with dampers removed, NAME=HZ, e.g. "
                      "bounce=1.47. Repeatable."),
-    ],
+    ] = None,
+    vehicle: Annotated[Optional[Path], typer.Option(
+        "--vehicle", help="Vehicle file (YAML): compare with its own eigenfrequencies with "
+        "the dampers removed instead of --ema.")] = None,
     rules: RulesOpt = None,
     json_out: JsonOpt = False,
 ) -> None:
     """Extrapolate the all-four (zeta1) frequency models to ε = 0 and compare with EMA
-    frequencies (the paper's Table 3)."""
+    frequencies, or with a vehicle model's dampers-removed eigenfrequencies (Table 3)."""
     from .assessment.validation import validate_against_ema
     from .jsonable import plain
     from .report.text import validation_text
 
-    frequencies = {name: values[0] for name, values in _parse_pairs(ema, "--ema", 1).items()}
-    rows = validate_against_ema(_rules(rules), frequencies)
+    if (ema is None) == (vehicle is None):
+        raise InputError("rules validate: give --ema NAME=HZ (repeatable) or --vehicle FILE")
+    ruleset = _rules(rules)
+    if vehicle is not None:
+        from .calibrate import dampers_removed_frequencies
+        from .simulate.vehiclefile import load_vehicle
+
+        frequencies = dampers_removed_frequencies(load_vehicle(vehicle),
+                                                  tuple(ruleset.identification.modes))
+        if not json_out:
+            typer.echo(f"EMA = eigenfrequencies of {vehicle} with the dampers removed")
+    else:
+        frequencies = {name: values[0] for name, values in _parse_pairs(ema, "--ema", 1).items()}
+    rows = validate_against_ema(ruleset, frequencies)
     if json_out:
         _emit_json({"table3": plain(rows)})
     else:
@@ -235,6 +251,111 @@ def simulate(
     save_recording(recording, output)
     typer.echo(f"wrote {output}: {recording.duration_s:.0f} s at {fs:g} Hz, damper states "
                f"{', '.join(f'{v:g}' for v in states)}, {speed:g} km/h on {track}", err=True)
+
+
+def _forms(items: list[str] | None) -> dict[str, tuple[str, ...]]:
+    """``PARAMETER=FORM[,FORM]`` items → {parameter: forms}; InputError when malformed."""
+    from .assessment.regression import FORMS
+
+    out = {}
+    for item in items or []:
+        parameter, _, forms = item.partition("=")
+        names = tuple(f.strip() for f in forms.split(",") if f.strip())
+        if parameter not in ("frequency", "damping", "ratio") or not names or not set(names) <= FORMS.keys():
+            raise InputError(f"--form {item!r}: expected PARAMETER=FORM[,FORM] with PARAMETER "
+                             f"frequency, damping or ratio and FORM one of {', '.join(FORMS)}")
+        out[parameter] = names
+    return out
+
+
+def _progress_bar(label: str):
+    """A rich progress callback on a terminal (stderr), None when piped."""
+    if not sys.stderr.isatty():
+        return None, None
+    from rich.console import Console
+    from rich.progress import Progress
+
+    bar = Progress(console=Console(stderr=True), transient=True)
+    task = bar.add_task(label, total=None)
+    return bar, lambda done, total: bar.update(task, completed=done, total=total)
+
+
+@app.command()
+def calibrate(
+    output: Annotated[Path, typer.Option("-o", "--output", help="Rule file to write (YAML); "
+                                         "the table (.table.csv/.xlsx) and the report "
+                                         "(.report.pdf) are written beside it.")],
+    vehicle: Annotated[Optional[Path], typer.Option(
+        "--vehicle", help="Vehicle file (YAML) for the virtual test. Default: the packaged "
+        "paper vehicle.")] = None,
+    recordings: Annotated[Optional[Path], typer.Option(
+        "--recordings", help="Folder of recordings whose metadata give the damper states "
+        "(hypothesis + epsilon, or damper_states).")] = None,
+    table: Annotated[Optional[Path], typer.Option(
+        "--table", help="Modal table (.csv/.xlsx) laid out like the paper's Table 2.")] = None,
+    rules: Annotated[Optional[Path], typer.Option(
+        "--rules", help="Base rules: identification, hypotheses, calibration.min_r. Default: "
+        "the packaged paper rule set.")] = None,
+    speed: Annotated[float, typer.Option("--speed", help="Speed (km/h).")] = 80.0,
+    track: Annotated[str, typer.Option(
+        "--track", help="Track spectrum: erri-low, erri-high, fra1 … fra6.")] = "erri-low",
+    seeds: Annotated[int, typer.Option("--seeds", help="Track realisations per state "
+                                       "(seeds 1…N).", min=1)] = 3,
+    minutes: Annotated[float, typer.Option("--minutes", help="Trip duration (min).")] = 10.0,
+    epsilons: Annotated[str, typer.Option(
+        "--epsilons", help="Damper states ε of the virtual test, comma-separated.")] =
+        "0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0",
+    form: Annotated[Optional[list[str]], typer.Option(
+        "--form", help="Candidate forms of one parameter, e.g. frequency=linear or "
+        "damping=exponential,power. Repeatable. Default: the rule file's calibration.forms.")]
+        = None,
+    name: Annotated[Optional[str], typer.Option("--name", help="Name of the new rules "
+                                                "(default: the output file's stem).")] = None,
+    workers: Annotated[int, typer.Option("--workers", help="Parallel processes.", min=1)] = 1,
+    date: Annotated[Optional[str], typer.Option(
+        "--date", help="Date written in the provenance (default: today).")] = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """The paper's virtual test (or recordings, or a table) → regression fits → a rule file."""
+    from .calibrate import (VirtualTest, calibrate as run_calibrate, read_table,
+                            recordings_table, virtual_table, write_calibration)
+    from .calibrate.summary import fits_dict, fits_text
+    from .simulate.vehiclefile import DEFAULT_VEHICLE, load_vehicle, packaged_vehicle
+
+    if sum(x is not None for x in (vehicle, recordings, table)) > 1:
+        raise InputError("calibrate: give one of --vehicle, --recordings, --table")
+    base = _rules(rules)
+    forms = _forms(form)
+    steps = _parse_pairs([f"epsilons={epsilons}"], "--epsilons", len(epsilons.split(",")))
+    bar, progress = _progress_bar("calibrate")
+    test = None
+    with bar or contextlib.nullcontext():
+        if table is not None:
+            modal, source, inputs, label = read_table(table, tuple(base.hypotheses)), "table", (str(table),), table.stem
+        elif recordings is not None:
+            if not recordings.is_dir():
+                raise InputError(f"--recordings {recordings}: not a folder")
+            paths = sorted(p for p in recordings.iterdir() if p.suffix.lower() in (".csv", ".xlsx"))
+            modal = recordings_table(paths, base, workers, progress)
+            source, inputs, label = "recordings", tuple(str(p) for p in paths), recordings.name
+        else:
+            vehicle_path = vehicle or packaged_vehicle(DEFAULT_VEHICLE)
+            model = load_vehicle(vehicle_path)
+            test = VirtualTest(speed_kmh=speed, track=track.replace("-", "_"),
+                               seeds=tuple(range(1, seeds + 1)), minutes=minutes,
+                               epsilons=tuple(steps["epsilons"]))
+            modal = virtual_table(model, base, test, workers, progress)
+            source, inputs, label = "vehicle", (str(vehicle_path),), model.name
+    result = run_calibrate(modal, base, source, inputs, test, date, forms)
+    new_rules, files = write_calibration(result, base, output, name or output.stem, label)
+    for path in (files.table_csv, files.table_xlsx, files.report_pdf, files.rules):
+        typer.echo(f"wrote {path}", err=True)
+    if json_out:
+        _emit_json({"rules": str(files.rules), "sha256": new_rules.sha256,
+                    "table_csv": str(files.table_csv), "table_xlsx": str(files.table_xlsx),
+                    "report_pdf": str(files.report_pdf), "fits": fits_dict(result.fits)})
+    else:
+        typer.echo(fits_text(result.fits, base.calibration.min_r))
 
 
 @app.command()

@@ -57,7 +57,7 @@ def test_references_by_name(tmp_path):
     rules = load_rules(_write(tmp_path, "r.yaml", "extends: default.yaml\n"
                               "identification: {irf: {references: [bogie_lead]}}\n"))
     assert rules.oma_settings(["carbody_lead", "bogie_lead"]).references == (1,)
-    assert rules.identification.irf.length_s == 12  # merged, not replaced
+    assert rules.identification.irf.length_s == 4  # merged, not replaced
     with pytest.raises(InputError, match="channel 'bogie_lead' is not in the recording"):
         rules.oma_settings(["carbody_lead"])
 

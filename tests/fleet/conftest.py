@@ -1,53 +1,17 @@
-"""A small simulated fleet (made once per session): three cars over three months, one of them
-degrading, plus a corrupt file and a too-short trip; and rules fitted to the simulator."""
+"""A small simulated fleet (made once per session): three cars, two of them over three months
+and one degrading, plus a corrupt file and a too-short trip; and rules fitted to the simulator."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pytest
-import yaml
+from fleet_fixtures import CORRUPT, SHORT, TRIPS, VEHICLE, simulator_rules
 
-from damper_report.assessment.ruleset import load_rules, packaged_rules_dir
+from damper_report.assessment.ruleset import load_rules
 from damper_report.recording import save_recording
 from damper_report.simulate.trip import simulate_trip, states_for
-from damper_report.simulate.vehicle import eigen_modes, find_mode
 from damper_report.simulate.vehiclefile import load_vehicle
-
-VEHICLE = "T-9"
-# car → [(trip date-time, ε of all four dampers)]
-TRIPS = {
-    "01": [("2026-09-08T08:00:00", 1.0), ("2026-10-06T08:00:00", 1.0),
-           ("2026-11-03T08:00:00", 1.0)],
-    "02": [("2026-09-08T09:00:00", 1.0), ("2026-10-06T09:00:00", 0.85),
-           ("2026-11-03T09:00:00", 0.7)],
-    "03": [("2026-11-04T08:00:00", 1.0), ("2026-11-18T08:00:00", 1.0)],
-}
-CORRUPT = "02/2026-11-10_broken.csv"
-SHORT = "03/2026-11-20_short.csv"
-
-
-def simulator_rules(path: Path, k: float = 2.0) -> Path:
-    """The default rules with one hypothesis (all four dampers) whose bounce and pitch
-    frequency models are straight lines fitted to the simulator's eigenfrequencies."""
-    vehicle = load_vehicle(None)
-    eps = np.linspace(0.3, 1.0, 8)
-    models = []
-    for mode in ("bounce", "pitch"):
-        f = [find_mode(eigen_modes(vehicle, states_for("zeta1", e)), mode).frequency_hz
-             for e in eps]
-        a, b = np.polyfit(f, eps, 1)
-        models.append({"mode": mode, "parameter": "frequency", "form": "linear",
-                       "a": float(a), "b": float(b)})
-    doc = yaml.safe_load((packaged_rules_dir() / "default.yaml").read_text(encoding="utf-8"))
-    doc["name"] = "simulator"
-    doc["identification"]["min_stable_poles"] = 2
-    doc["decision"]["k"] = k
-    doc["hypotheses"] = {"zeta1": {"description": "all four dampers", "dampers": [1, 2, 3, 4],
-                                   "models": models}}
-    path.write_text(yaml.safe_dump(doc, sort_keys=False, allow_unicode=True), encoding="utf-8")
-    return path
 
 
 @pytest.fixture(scope="session")

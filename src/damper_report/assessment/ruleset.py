@@ -84,8 +84,10 @@ class RecordingRules(_Frozen):
 
 class IrfRules(_Frozen):
     method: Literal["next", "rd"] = "next"
-    length_s: float = Field(12.0, gt=0)
+    length_s: float = Field(4.0, gt=0)
+    start_s: float = Field(0.0, ge=0)
     references: tuple[str, ...] | None = None
+    responses: tuple[str, ...] | None = None
     rd_trigger_std: float = Field(1.0, gt=0)
 
 
@@ -105,6 +107,7 @@ class StabilityRules(_Frozen):
     frequency_pct: float = Field(1.0, gt=0)
     damping_pct: float = Field(5.0, gt=0)
     mac_min: float = Field(0.98, gt=0, le=1)
+    column_codes: tuple[Literal["s", "v", "d", "f"], ...] = Field(("s", "v"), min_length=1)
 
 
 class ModeRule(_Frozen):
@@ -123,6 +126,7 @@ class IdentificationRules(_Frozen):
     stability: StabilityRules = StabilityRules()
     max_damping_pct: float = Field(20.0, gt=0, le=100)
     min_stable_poles: int = Field(4, ge=1)
+    min_fully_stable: int = Field(2, ge=0)
     modes: dict[str, ModeRule]
     shape_channels: tuple[str, str] | None = None
 
@@ -243,13 +247,19 @@ class ThresholdRules(_Frozen):
 FormName = Literal["linear", "exponential", "power", "polynomial"]
 
 
+_ALL_FORMS: tuple[FormName, ...] = ("linear", "exponential", "power", "polynomial")
+
+
 class CalibrationRules(_Frozen):
-    """How ``calibrate`` turns a modal table into models: the candidate forms (polynomial =
-    degree 2) and the least |R| (ε predicted against ε simulated) of a model it keeps."""
+    """How ``calibrate`` turns a modal table into models: the candidate forms per parameter
+    (polynomial = degree 2) and the least |R| (ε predicted against ε simulated) of a model it
+    keeps. Frequency models default to forms that reach ε = 0 (linear, polynomial), so that
+    they can be validated against the dampers-removed frequencies (paper §7)."""
 
     min_r: float = Field(0.96, ge=0, le=1)
-    forms: tuple[FormName, ...] = Field(("linear", "exponential", "power", "polynomial"),
-                                        min_length=1)
+    forms: dict[Literal["frequency", "damping", "ratio"],
+                Annotated[tuple[FormName, ...], Field(min_length=1)]] = {
+        "frequency": ("linear", "polynomial"), "damping": _ALL_FORMS, "ratio": _ALL_FORMS}
 
 
 class FitRecord(_Frozen):
@@ -262,8 +272,11 @@ class FitRecord(_Frozen):
     form: FormName | None
     r: float | None
     n: int
+    """Runs (trips) with the mode identified; the fit goes through their mean per state."""
     used: bool
     note: str = ""
+    rms_epsilon: float | None = None
+    """R.m.s. ε error of the single runs under the fitted model."""
 
 
 class Provenance(_Frozen):
@@ -342,7 +355,8 @@ class RuleSet(_Frozen):
     def oma_settings(self, channel_names: Sequence[str]) -> OmaSettings:
         """The ``identification`` section for a recording with ``channel_names`` (canonical
         names, in column order): % → fractions, names → indices. ``shape_channels`` is None when
-        one of them is not recorded; a missing reference channel is an InputError."""
+        one of them is not recorded; a missing reference channel is an InputError; response
+        channels not recorded are left out, and when none is recorded every channel responds."""
         ident = self.identification
         index = {n: i for i, n in enumerate(channel_names)}
         refs = ident.irf.references
@@ -353,13 +367,16 @@ class RuleSet(_Frozen):
                 f"the recording (has {', '.join(channel_names)})"
             )
         shape = ident.shape_channels
+        responses = [index[r] for r in ident.irf.responses or () if r in index]
         return OmaSettings(
             band_hz=ident.band_hz,
             decimate=ident.decimate,
             oversampling=ident.oversampling,
             irf_method=ident.irf.method,
             irf_length_s=ident.irf.length_s,
+            irf_start_s=ident.irf.start_s,
             references=None if refs is None else tuple(index[r] for r in refs),
+            responses=tuple(responses) or None,
             rd_trigger_std=ident.irf.rd_trigger_std,
             order_min=ident.orders.min,
             order_max=ident.orders.max,
@@ -368,7 +385,9 @@ class RuleSet(_Frozen):
             freq_tol=ident.stability.frequency_pct / 100.0,
             damping_tol=ident.stability.damping_pct / 100.0,
             mac_min=ident.stability.mac_min,
+            column_codes=ident.stability.column_codes,
             min_stable_poles=ident.min_stable_poles,
+            min_fully_stable=ident.min_fully_stable,
             targets=tuple(ModeTarget(n, m.band_hz[0], m.band_hz[1], m.shape)
                           for n, m in ident.modes.items()),
             shape_channels=(index[shape[0]], index[shape[1]])

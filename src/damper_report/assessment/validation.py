@@ -1,6 +1,8 @@
 """Validation of the regression rules against experimental modal analysis (seed paper §7,
 Table 3): the frequency models of the all-dampers hypothesis, extrapolated to ε = 0 (dampers
-removed), should give the EMA frequencies of the car with its dampers removed.
+removed), should give the EMA frequencies of the car with its dampers removed. A quadratic
+model whose monotone domain ends at its vertex before reaching ε = 0 (the frequency stops
+falling there, as a Maxwell damper's does) is read at its vertex.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .regression import Curve, Polynomial
 from .ruleset import RuleSet
 
 
@@ -46,9 +49,21 @@ def validate_against_ema(
             try:
                 oma_hz = float(curve.invert(0.0))
             except ValueError:
-                oma_hz = math.nan
+                oma_hz = _vertex(curve)
         if not math.isfinite(oma_hz):
             raise InputError(f"{rules.source}: hypotheses.{name} {mode} frequency model "
                              f"{curve.formula('Ω')} has no single frequency at ε = 0")
         rows.append(EmaRow(mode, float(ema_hz), oma_hz, 100.0 * abs(oma_hz - ema_hz) / ema_hz))
     return tuple(rows)
+
+
+def _vertex(curve: Curve) -> float:
+    """The vertex x of a quadratic that is an end of its domain, else NaN."""
+    if not isinstance(curve, Polynomial) or curve.domain is None or len(curve.coefficients) != 3:
+        return math.nan
+    c0, c1, c2 = curve.coefficients
+    if c2 == 0:
+        return math.nan
+    vertex = -c1 / (2 * c2)
+    near = min(abs(vertex - end) for end in curve.domain)
+    return vertex if near <= 1e-6 * max(1.0, abs(vertex)) else math.nan

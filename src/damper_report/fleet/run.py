@@ -132,6 +132,8 @@ def _process_pool(jobs: list[Job], rules: RuleSet, workers: int) -> Iterator[Tri
 
 
 def _dask_cluster(jobs: list[Job], rules: RuleSet, address: str) -> Iterator[TripRow]:
+    """Connect to the scheduler now (so a wrong address or a missing Dask is reported even
+    when nothing is left to analyse) and yield the rows as the cluster finishes them."""
     try:
         from dask.distributed import Client, as_completed as dask_completed
     except ImportError:
@@ -141,21 +143,26 @@ def _dask_cluster(jobs: list[Job], rules: RuleSet, address: str) -> Iterator[Tri
     except (OSError, TimeoutError, ValueError) as exc:
         raise InputError(f"--scheduler {address}: cannot reach the Dask scheduler ({exc})") \
             from None
-    with client:
-        shared = client.scatter(rules, broadcast=True)
-        futures = [client.submit(analyse_trip, job, shared, pure=False) for job in jobs]
-        try:
-            for future in dask_completed(futures):
-                yield future.result()
-        finally:
-            client.cancel(futures)
+
+    def rows() -> Iterator[TripRow]:
+        with client:
+            shared = client.scatter(rules, broadcast=True)
+            futures = [client.submit(analyse_trip, job, shared, pure=False) for job in jobs]
+            try:
+                for future in dask_completed(futures):
+                    yield future.result()
+            finally:
+                client.cancel(futures)
+
+    return rows()
 
 
 def _results(jobs: list[Job], rules: RuleSet, workers: int | None,
              scheduler: str | None) -> Iterable[TripRow]:
     if scheduler:
         return _dask_cluster(jobs, rules, scheduler)
-    workers = workers or os.cpu_count() or 1
+    if workers is None:
+        workers = os.cpu_count() or 1
     if workers < 1:
         raise InputError(f"--workers {workers}: expected 1 or more")
     if workers == 1 or len(jobs) <= 1:
@@ -168,7 +175,9 @@ def run_fleet(root: str | Path, rules: RuleSet, store: str | Path, *,
               progress: Progress | None = None) -> RunReport:
     """Analyse every trip under ``root`` whose content or rule set changed since the store
     last saw it, on ``workers`` local processes (default: every core; 1 = in this process)
-    or on the Dask scheduler at ``scheduler``; every result is stored as it arrives."""
+    or on the Dask scheduler at ``scheduler`` (its workers must see the same paths). Each
+    result is stored as it arrives; failed rows of files no longer under ``root`` are
+    dropped."""
     trips = find_trips(root)
     with contextlib.closing(open_store(store)) as conn:
         known = stored_keys(conn)

@@ -17,12 +17,13 @@ def fleet_text(month: FleetMonth) -> str:
              f"{s.inconclusive} inconclusive, {s.failed} could not be analysed"]
     trends = {(t.vehicle, t.car): t for t in month.trends}
     for rank in month.ranking:
-        delta = "new" if rank.delta_epsilon is None else f"{rank.delta_epsilon:+.2f}"
+        delta = ("new" if rank.previous_month is None else
+                 f"{_number(rank.delta_epsilon, '+.2f')} since {rank.previous_month}")
         trend = trends[(rank.vehicle, rank.car)].prognosis.message
         name = " ".join(part for part in (rank.vehicle, rank.car) if part)
         lines.append(f"  {name}: ε {_number(rank.epsilon)} ({_number(rank.epsilon_low)}-"
                      f"{_number(rank.epsilon_high)}) {rank.hypothesis or '-'} "
                      f"{rank.action or '-'} [{delta}]; {trend}")
-    lines += [f"  failed {f.path}: {f.reason}" for f in month.failures]
+    lines += [f"  failed: {f.reason}" for f in month.failures]
     lines += [f"  undated {path}: in no month" for path in month.undated]
     return "\n".join(lines)

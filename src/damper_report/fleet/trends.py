@@ -21,21 +21,21 @@ from .store import TripRow
 
 JSON_SCHEMA = "damper-report/fleet@1"
 SEVERITIES = ("alarm", "warning", "info", "ok")
-SIGMA_FLOOR = 1e-3
-"""Smallest trip σ used as a weight (a hypothesis whose estimates agree exactly has σ = 0)."""
 _MONTH = re.compile(r"^\d{4}-(0[1-9]|1[0-2])$")
 _EPOCH = datetime(1970, 1, 1, tzinfo=timezone.utc)
 
 
 @dataclass(frozen=True)
 class FleetSettings:
-    """Fleet thresholds on ε (fractions of ε10), the history a prognosis needs (months) and
-    the coverage factor ``k`` of its interval."""
+    """Fleet thresholds on ε (fractions of ε10), the history a prognosis needs (months), the
+    coverage factor ``k`` of its interval, and the smallest trip σ used as a weight: a trip σ
+    comes from 2-4 estimates and can be near 0 by chance."""
 
     replace_below: float = 0.6
     inspect_below: float = 0.8
     min_months: int = 3
     k: float = 2.0
+    sigma_floor: float = 0.05
 
 
 @dataclass(frozen=True)
@@ -72,7 +72,8 @@ class CarRank:
     band: Literal["replace", "inspect", "ok", "unknown"]
     """ε against ``FleetSettings.replace_below`` / ``inspect_below``."""
     delta_epsilon: float | None
-    """ε minus the latest ε of ``previous_month``; ``None`` when the car is new."""
+    """ε minus the latest ε of ``previous_month``; ``None`` when the car is new (no
+    ``previous_month``) or has no verdict this month."""
     previous_month: str | None
     """The latest earlier month with a verdict for this car."""
 
@@ -163,7 +164,7 @@ def _wls(t: np.ndarray, y: np.ndarray, sigma: np.ndarray, degree: int
     """Polynomial fit of ``degree`` weighted by 1/σ²: coefficients (constant first) and their
     covariance, scaled up by the reduced χ² when the scatter exceeds the σ."""
     x = np.vander(t, degree + 1, increasing=True)
-    w = 1.0 / np.maximum(sigma, SIGMA_FLOOR) ** 2
+    w = 1.0 / sigma**2
     cov = np.linalg.inv(x.T @ (w[:, None] * x))
     coef = cov @ (x.T @ (w * y))
     dof = len(y) - degree - 1
@@ -200,13 +201,16 @@ def _rank(car_rows: Sequence[TripRow], earlier: Sequence[TripRow], s: FleetSetti
                    shown.action, shown.severity, _band(shown.epsilon, s), delta, previous_month)
 
 
-def _points(rows: Sequence[TripRow]) -> tuple[MonthPoint, ...]:
+def _sigmas(rows: Sequence[TripRow], s: FleetSettings) -> np.ndarray:
+    return np.maximum([r.sigma or 0.0 for r in rows], s.sigma_floor)
+
+
+def _points(rows: Sequence[TripRow], s: FleetSettings) -> tuple[MonthPoint, ...]:
     points = []
     for month in sorted({r.month for r in rows}):
         of_month = [r for r in rows if r.month == month]
         eps = np.array([r.epsilon for r in of_month])
-        sigma = np.array([r.sigma or 0.0 for r in of_month])
-        coef, cov = _wls(np.zeros(len(eps)), eps, sigma, 0)
+        coef, cov = _wls(np.zeros(len(eps)), eps, _sigmas(of_month, s), 0)
         points.append(MonthPoint(month, len(of_month), float(coef[0]), float(np.sqrt(cov[0, 0]))))
     return tuple(points)
 
@@ -224,8 +228,7 @@ def prognosis(rows: Sequence[TripRow], s: FleetSettings) -> Prognosis:
                          f"{s.min_months} needed")
     days = np.array([trip_days(r.datetime) for r in rows])
     t0 = float(days.mean())
-    (a, b), cov = _wls(days - t0, np.array([r.epsilon for r in rows]),
-                       np.array([r.sigma or 0.0 for r in rows]), 1)
+    (a, b), cov = _wls(days - t0, np.array([r.epsilon for r in rows]), _sigmas(rows, s), 1)
     sb = float(np.sqrt(cov[1, 1]))
     per_year = dict(slope_per_year=float(b) * 365.25, slope_sigma_per_year=sb * 365.25)
     if b + s.k * sb >= 0:
@@ -277,7 +280,7 @@ def fleet_month(rows: Iterable[TripRow], month: str,
             continue
         ranking.append(_rank(of_month, [r for r in history if r.month < month], settings))
         states.append(_latest(of_month))
-        trends[key] = CarTrend(*key, _points(_conclusive(history)), prognosis(history, settings))
+        trends[key] = CarTrend(*key, _points(_conclusive(history), settings), prognosis(history, settings))
     ranking.sort(key=_worst_first)
     month_rows = [r for r in dated if r.month == month]
     return FleetMonth(

@@ -49,14 +49,45 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings) -> None:
         raise InputError(f"model orders {s.order_min}–{s.order_max} step {s.order_step}: "
                          "expected 2 <= order_min <= order_max and order_step >= 1")
     n_ch = x.shape[1]
-    for key, idx in (("references", s.references or ()), ("shape_channels",
-                                                          s.shape_channels or ())):
+    if not (s.irf_length_s > 0 and s.irf_start_s >= 0):
+        raise InputError(f"irf_length_s = {s.irf_length_s:g} s and irf_start_s = "
+                         f"{s.irf_start_s:g} s: expected a length > 0 and a start >= 0")
+    if not s.column_codes or not set(s.column_codes) <= set("svdfo"):
+        raise InputError(f"column_codes {list(s.column_codes)}: expected some of s, v, d, f, o")
+    for key, idx in (("references", s.references or ()), ("responses", s.responses or ()),
+                     ("shape_channels", s.shape_channels or ())):
         out = [i for i in idx if not 0 <= i < n_ch]
         if out:
             raise InputError(f"{key}: channel {out[0]} does not exist, the data has {n_ch} "
                              f"channels (0–{n_ch - 1})")
     if s.irf_method not in ("next", "rd"):
         raise InputError(f"irf_method '{s.irf_method}': expected 'next' or 'rd'")
+
+
+def supported_order(n_lags: int, n_responses: int) -> int:
+    """Largest model order ``n`` whose recurrence fit has at least two equations per unknown:
+    ``(n_lags − n) · n_responses ≥ 2 n``."""
+    return n_lags * n_responses // (n_responses + 2)
+
+
+def _supported_orders(s: OmaSettings, n_lags: int, n_channels: int, fs_hz: float
+                      ) -> tuple[OmaSettings, tuple[str, ...]]:
+    """``s`` with ``order_max`` lowered (on the order grid) to what ``n_lags`` lags of the
+    impulse responses support, and a note saying so; an InputError below ``order_min``."""
+    n_responses = (len(s.responses) if s.responses is not None else n_channels) * \
+        len(s.references if s.references is not None else range(n_channels))
+    most = supported_order(n_lags, n_responses)
+    if most >= s.order_max:
+        return s, ()
+    if most < s.order_min:
+        raise InputError(f"irf_length_s = {s.irf_length_s:g} s gives {n_lags} lags at "
+                         f"{fs_hz:g} Hz: with {n_responses} impulse response(s) they support "
+                         f"model orders up to {most}, below order_min = {s.order_min}; "
+                         "lengthen irf_length_s or record more channels")
+    capped = s.order_min + (most - s.order_min) // s.order_step * s.order_step
+    note = (f"order_max lowered from {s.order_max} to {capped}: {n_lags} lags of "
+            f"{n_responses} impulse response(s) support no higher model order")
+    return replace(s, order_max=capped), (note,)
 
 
 def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
@@ -68,25 +99,23 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     x = np.asarray(data, dtype=float)
     _check(x, fs_hz, s)
     y, fs = preprocess(x, fs_hz, s.band_hz[1], s.oversampling, s.decimate)
-    n_lags = int(round(s.irf_length_s * fs))
-    n_responses = x.shape[1] * len(s.references or range(x.shape[1]))
-    if (n_lags - s.order_max) * n_responses < 2 * s.order_max:
-        raise InputError(f"irf_length_s = {s.irf_length_s:g} s gives {n_lags} lags at {fs:g} Hz: "
-                         f"too few for order_max = {s.order_max} with {n_responses} impulse "
-                         "responses; lengthen irf_length_s or lower order_max")
-    if y.shape[0] < 4 * n_lags:
+    start, n_lags = int(round(s.irf_start_s * fs)), int(round(s.irf_length_s * fs))
+    if y.shape[0] < 4 * (start + n_lags):
         raise InputError(f"record of {x.shape[0] / fs_hz:.1f} s is too short for "
-                         f"irf_length_s = {s.irf_length_s:g} s: at least "
-                         f"{4 * s.irf_length_s:g} s expected")
+                         f"irf_start_s + irf_length_s = {s.irf_start_s + s.irf_length_s:g} s: "
+                         f"at least {4 * (s.irf_start_s + s.irf_length_s):g} s expected")
+    s, notes = _supported_orders(s, n_lags, x.shape[1], fs)
     if s.irf_method == "next":
-        irf = next_irf(y, n_lags, s.references)
+        irf = next_irf(y, start + n_lags, s.references)
     else:
-        irf = random_decrement(y, n_lags, s.rd_trigger_std, s.references)
-    reg = regression(irf, 1.0 / fs, s.order_max)
+        irf = random_decrement(y, start + n_lags, s.rd_trigger_std, s.references)
+    responses = list(s.responses) if s.responses is not None else slice(None)
+    reg = regression(irf[start:, responses], 1.0 / fs, s.order_max)
     orders = tuple(range(s.order_min, s.order_max + 1, s.order_step))
     poles = coded_poles([physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
                          for n in orders], s)
     modes, missing = pick_modes(poles, s)
     resolution_hz = (s.band_hz[1] - s.band_hz[0]) / SPECTRUM_LINES
     spectrum_hz, spectrum = first_singular_value(y, fs, int(round(fs / resolution_hz)))
-    return Identification(modes, missing, Diagram(poles, orders, spectrum_hz, spectrum), s, fs)
+    return Identification(modes, missing, Diagram(poles, orders, spectrum_hz, spectrum), s, fs,
+                          notes)

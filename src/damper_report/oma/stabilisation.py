@@ -51,10 +51,10 @@ def coded_poles(per_order: list[Poles], settings: OmaSettings) -> tuple[Pole, ..
 
 
 def clusters(poles: tuple[Pole, ...], settings: OmaSettings) -> list[list[Pole]]:
-    """Stable (``s``) poles grouped by average-linkage clustering; two poles are one tolerance
-    apart when their frequencies differ by ``freq_tol`` or their MAC falls to ``mac_min``.
-    Largest clusters first."""
-    stable = [p for p in poles if p.code == "s"]
+    """Column poles (codes ``column_codes``) grouped by average-linkage clustering; two poles
+    are one tolerance apart when their frequencies differ by ``freq_tol`` or their MAC falls to
+    ``mac_min``. Largest clusters first."""
+    stable = [p for p in poles if p.code in settings.column_codes]
     if len(stable) < 2:
         return [stable] if stable else []
     freq = np.array([p.frequency_hz for p in stable])
@@ -100,11 +100,19 @@ def _band(target: ModeTarget) -> str:
     return f"{target.low_hz:.2f}–{target.high_hz:.2f} Hz"
 
 
+def is_mode(group: list[Pole], settings: OmaSettings) -> bool:
+    """Whether a column is a physical mode: at least ``min_stable_poles`` poles, of which at
+    least ``min_fully_stable`` are ``s`` (noise columns can keep frequency and shape over a
+    few orders, but their damping jumps at every order)."""
+    return (len(group) >= settings.min_stable_poles
+            and sum(p.code == "s" for p in group) >= settings.min_fully_stable)
+
+
 def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[list[Pole]],
                     taken: dict[int, str], modes: list[Mode], settings: OmaSettings) -> str:
     """Why no cluster could be taken for ``target``, in words for an engineer."""
     inside = [k for k, m in enumerate(modes) if target.low_hz <= m.frequency_hz <= target.high_hz]
-    big = [k for k in inside if len(groups[k]) >= settings.min_stable_poles]
+    big = [k for k in inside if is_mode(groups[k], settings)]
     if big and all(k in taken for k in big):
         m = modes[big[0]]
         return (f"the only stable column in {_band(target)} ({m.frequency_hz:.2f} Hz) was already "
@@ -116,20 +124,23 @@ def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[li
         return (f"stable column at {m.frequency_hz:.2f} Hz ({m.n_poles} poles) has a phase of "
                 f"{phase_deg(m.shape, (i, j)):.0f}° between channels {i} and {j}; {want} expected")
     if inside:
-        best = max(len(groups[k]) for k in inside)
-        return (f"no stable column in {_band(target)}: best had {best} stable poles, "
-                f"{settings.min_stable_poles} needed")
+        best = max(inside, key=lambda k: len(groups[k]))
+        n_s = sum(p.code == "s" for p in groups[best])
+        return (f"no stable column in {_band(target)}: best had {len(groups[best])} stable poles "
+                f"({n_s} of code s), {settings.min_stable_poles} ({settings.min_fully_stable}) "
+                "needed")
     if any(target.low_hz <= p.frequency_hz <= target.high_hz for p in poles):
-        return (f"no stable pole in {_band(target)} at orders {settings.order_min}–"
-                f"{settings.order_max} (tolerances {settings.freq_tol:.0%} frequency, "
-                f"{settings.damping_tol:.0%} damping, MAC {settings.mac_min})")
+        return (f"no stable pole (codes {', '.join(settings.column_codes)}) in {_band(target)} "
+                f"at orders {settings.order_min}–{settings.order_max} (tolerances "
+                f"{settings.freq_tol:.0%} frequency, {settings.damping_tol:.0%} damping, "
+                f"MAC {settings.mac_min})")
     return (f"no physical pole in {_band(target)} at orders {settings.order_min}–"
             f"{settings.order_max}")
 
 
 def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
                ) -> tuple[tuple[Mode, ...], tuple[Missing, ...]]:
-    """Every cluster of at least ``min_stable_poles`` poles becomes a mode; each target takes,
+    """Every cluster that ``is_mode`` becomes a mode; each target takes,
     in the given order, the free cluster inside its band whose shape agrees, with the most
     poles and then the least relative frequency spread. Modes sorted by frequency."""
     groups = clusters(poles, settings)
@@ -138,7 +149,7 @@ def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
     missing: list[Missing] = []
     for target in settings.targets:
         candidates = [k for k, m in enumerate(modes)
-                      if k not in taken and len(groups[k]) >= settings.min_stable_poles
+                      if k not in taken and is_mode(groups[k], settings)
                       and target.low_hz <= m.frequency_hz <= target.high_hz
                       and _shape_ok(m, target, settings.shape_channels)]
         if candidates:
@@ -151,5 +162,5 @@ def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
                                    _missing_reason(target, poles, groups, taken, modes,
                                                    settings)))
     named = [replace(m, name=taken.get(k)) for k, m in enumerate(modes)
-             if len(groups[k]) >= settings.min_stable_poles]
+             if is_mode(groups[k], settings)]
     return tuple(sorted(named, key=lambda m: m.frequency_hz)), tuple(missing)

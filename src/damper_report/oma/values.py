@@ -45,17 +45,27 @@ class OmaSettings:
     irf_method: Literal["next", "rd"] = "next"
     """``next``: correlation functions (natural excitation technique); ``rd``: random decrement."""
     irf_length_s: float = 4.0
-    """Length of the positive-lag impulse-response estimate used by LSCE (s). Short on purpose:
-    the estimation noise of a correlation function does not decay with lag while the modes do,
-    so a long tail adds noise and biases damping low (see benchmarks/README.md, identify)."""
+    """Length of the impulse-response window fitted by LSCE (s), from ``irf_start_s``. Short on
+    purpose: the estimation noise of a correlation function does not decay with lag while the
+    modes do, so a long tail adds noise and biases damping low (benchmarks/README.md)."""
+    irf_start_s: float = 0.0
+    """First lag fitted by LSCE (s). A correlation function is a free decay only at lags beyond
+    the memory of the excitation: 0 for independent white forces, at least the largest delay
+    when the inputs are delayed copies of one another (a vehicle on a track)."""
     references: tuple[int, ...] | None = None
     """Reference channel indices for the correlation functions; ``None`` = every channel."""
+    responses: tuple[int, ...] | None = None
+    """Channel indices whose correlation functions with the references enter LSCE; ``None`` =
+    every channel. Leave out channels that carry the excitation rather than the modes: their
+    correlations are no free decays, yet weigh in the fit as much as the others."""
     rd_trigger_std: float = 1.0
     """Random decrement: level-crossing trigger at this many standard deviations."""
     order_min: int = 4
     order_max: int = 40
     order_step: int = 2
-    """Model orders (number of poles of the AR model) from ``order_min`` to ``order_max``."""
+    """Model orders (number of poles of the AR model) from ``order_min`` to ``order_max``;
+    ``order_max`` is lowered to what the impulse responses support (see
+    ``Identification.notes``)."""
     max_damping_ratio: float = 0.20
     """Poles with damping above this (fraction) are not physical for this purpose."""
     freq_tol: float = 0.01
@@ -64,8 +74,15 @@ class OmaSettings:
     """Relative damping change allowed against the previous order (5 %)."""
     mac_min: float = 0.98
     """Least modal assurance criterion for a shape-stable pole."""
+    column_codes: tuple[StabilityCode, ...] = ("s", "v")
+    """Stability codes of the poles that form the stable columns (clusters). Frequency and
+    shape (``s``, ``v``) by default: damping estimates scatter between orders by more than any
+    useful damping tolerance, and the mode's damping is the median of its column anyway."""
     min_stable_poles: int = 4
-    """Least number of stable poles a cluster needs to count as a physical mode."""
+    """Least number of column poles (codes ``column_codes``) a cluster needs to count as a
+    physical mode."""
+    min_fully_stable: int = 2
+    """Least number of those that must be ``s`` (damping stable too)."""
     targets: tuple[ModeTarget, ...] = ()
     shape_channels: tuple[int, int] | None = None
     """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)
@@ -137,6 +154,8 @@ class Identification:
     settings: OmaSettings
     fs_hz: float
     """Sample rate the identification ran at (after decimation), Hz."""
+    notes: tuple[str, ...] = ()
+    """What the identification changed of the settings, and why (for the engineer)."""
 
     def mode(self, name: str) -> Mode | None:
         """The mode named ``name``, or ``None`` when it was not identified."""

@@ -43,16 +43,28 @@ identification:
   oversampling: 4        # decimate to about this × the upper band edge
   irf:
     method: next         # impulse responses by next (correlation functions) or rd (random decrement)
-    length_s: 12         # positive-lag length used by LSCE
+    start_s: 1.0         # first lag fitted by LSCE (s). The four wheelsets see the same track, delayed
+                         #   by up to (wheelbase + bogie distance)/speed = 19 m / 22 m/s = 0.86 s at
+                         #   80 km/h: only beyond that lag are the correlations free decays
+    length_s: 4          # length of the fitted window (s) from start_s: about 1.5 decay times
+                         #   1/(ξω) of the car-body modes; longer tails add noise, bias damping low
     references: null     # reference channels (names); null = every channel
+    responses: [carbody_lead, carbody_trail]  # channels whose correlations LSCE fits (those recorded;
+                         #   none recorded = every channel). Axle box and bogie carry the track input,
+                         #   not free decays of the car body; they stay useful as references
     rd_trigger_std: 1.0  # random decrement trigger level, in standard deviations
-  orders: {min: 4, max: 40, step: 2}   # model orders of the stabilisation diagram
+  orders: {min: 4, max: 40, step: 2}   # model orders of the stabilisation diagram (max is lowered to
+                         #   what the impulse responses support, e.g. 16 for one channel; said in notes)
   stability:             # a pole is stable against the previous order when…
     frequency_pct: 1     # …its frequency changed by less than 1 %
     damping_pct: 5       # …its damping by less than 5 %
     mac_min: 0.98        # …and its shape has MAC ≥ 0.98
+    column_codes: [s, v] # poles of these codes form the columns: s (all three stable) and v (frequency
+                         #   and shape); damping alone scatters by more than 5 % between orders
   max_damping_pct: 20    # poles with more damping are not physical here
-  min_stable_poles: 4    # a stable column needs at least this many poles to be a mode
+  min_stable_poles: 4    # a stable column needs at least this many poles (codes column_codes) to be a mode,
+  min_fully_stable: 2    #   of which this many of code s (noise columns keep f and shape a few orders,
+                         #   never their damping)
   modes:                 # car-body modes of interest (paper §5): picked in these bands
     bounce: {band_hz: [1.3, 1.8], shape: in_phase}      # φ2, both ends move together
     pitch:  {band_hz: [1.9, 2.5], shape: out_of_phase}  # φ4, the ends move in opposition

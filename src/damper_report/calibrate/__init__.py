@@ -1,0 +1,104 @@
+"""Calibration: the seed paper's virtual test (or recordings, or a modal table) → regression
+fits → a rule file for one vehicle.
+
+``calibrate(table, base, ...)`` fits a modal table; ``virtual_table`` / ``recordings_table`` /
+``read_table`` make one; ``write_calibration`` writes the rules, the table (CSV, Excel) and
+the PDF report beside each other.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+from dataclasses import dataclass
+from pathlib import Path
+
+from .. import __version__
+from ..assessment.ruleset import Provenance, RuleSet, load_rules
+from ..simulate.vehicle import Vehicle, eigen_modes
+from .cases import EPSILONS, VirtualTest, hypothesis_states, recordings_table, virtual_table
+from .figure import write_report
+from .fitting import ModelFit, best_fit, fit_table
+from .rulefile import fit_records, rules_yaml
+from .table import ModalTable, read_table, write_table
+
+__all__ = [
+    "EPSILONS", "Calibration", "CalibrationFiles", "ModalTable", "ModelFit", "VirtualTest",
+    "best_fit", "calibrate", "dampers_removed_frequencies", "file_sha256", "hypothesis_states", "read_table",
+    "recordings_table", "virtual_table", "write_calibration",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class Calibration:
+    """A modal table, its fits and where it came from."""
+
+    table: ModalTable
+    fits: tuple[ModelFit, ...]
+    provenance: Provenance
+
+
+@dataclass(frozen=True)
+class CalibrationFiles:
+    rules: Path
+    table_csv: Path
+    table_xlsx: Path
+    report_pdf: Path
+
+
+def file_sha256(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def calibrate(table: ModalTable, base: RuleSet, source: str, inputs: tuple[str, ...] = (),
+              test: VirtualTest | None = None, date: str | None = None,
+              forms: dict[str, tuple[str, ...]] | None = None) -> Calibration:
+    """Fit every (hypothesis, mode, parameter) of ``table`` with the base rules'
+    ``calibration`` settings; ``forms`` (parameter → forms) narrows the candidate forms, e.g.
+    the paper's {frequency: linear, damping: exponential}. ``date`` defaults to today."""
+    settings = base.calibration
+    fits = []
+    for parameter in ("frequency", "damping", "ratio"):
+        allowed = (forms or {}).get(parameter) or settings.forms.get(parameter, ("linear",))
+        sub = ModalTable(table.rows, tuple(k for k in table.keys if k[1] == parameter))
+        fits += fit_table(sub, allowed, settings.min_r)
+    order = {k: i for i, k in enumerate(table.keys)}
+    hyps = {h: i for i, h in enumerate(table.hypotheses)}
+    fits.sort(key=lambda f: (hyps[f.hypothesis], order[(f.mode, f.parameter)]))
+    provenance = Provenance(
+        tool=f"damper-report {__version__} calibrate", date=date or _dt.date.today().isoformat(),
+        source=source, inputs=inputs,
+        inputs_sha256=tuple(file_sha256(p) for p in inputs if Path(p).is_file()),
+        speed_kmh=test.speed_kmh if test else None, track=test.track if test else None,
+        seeds=test.seeds if test else (), minutes=test.minutes if test else None,
+        epsilons=test.epsilons if test else tuple(sorted({r.epsilon for r in table.rows})),
+        min_r=settings.min_r, fits=fit_records(fits))
+    return Calibration(table, tuple(fits), provenance)
+
+
+def write_calibration(calibration: Calibration, base: RuleSet, out: Path, name: str,
+                      vehicle: str) -> tuple[RuleSet, CalibrationFiles]:
+    """Write ``out`` (the rules) and beside it ``<stem>.table.csv``, ``<stem>.table.xlsx`` and
+    ``<stem>.report.pdf``, each atomically; the rules are loaded back (so they are valid).
+    The table and report are written even when the rules cannot be (InconclusiveError)."""
+    from ..atomic import write_text
+
+    out = Path(out)
+    files = CalibrationFiles(out, out.with_suffix(".table.csv"), out.with_suffix(".table.xlsx"),
+                             out.with_suffix(".report.pdf"))
+    write_table(calibration.table, files.table_csv, files.table_xlsx)
+    write_report(calibration.table, calibration.fits, files.report_pdf,
+                 f"{name}: regression models ε(x) per hypothesis ({calibration.provenance.source})")
+    write_text(out, rules_yaml(base, calibration.fits, calibration.provenance, name, vehicle))
+    return load_rules(out), files
+
+
+def dampers_removed_frequencies(vehicle: Vehicle, names: tuple[str, ...]) -> dict[str, float]:
+    """Eigenfrequencies (Hz) of the vehicle model with every damper removed (ε = 0, the
+    paper's EMA condition) for the mode ``names`` it has (e.g. bounce, pitch)."""
+    modes = eigen_modes(vehicle, (0.0, 0.0, 0.0, 0.0))
+    found = {}
+    for mode in modes:
+        if mode.name in names and mode.name not in found:
+            found[mode.name] = mode.frequency_hz
+    return {n: found[n] for n in names if n in found}

@@ -1,0 +1,159 @@
+"""The cases of a calibration: simulated trips over damper states (the paper's virtual test)
+or recordings whose damper states are known, each identified with ``analysis.analyse`` so
+that calibration and analysis can never disagree."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..analysis import TripResult, analyse, load_trip
+from ..assessment.hypotheses import observed_from_identification
+from ..assessment.ruleset import RuleSet
+from ..errors import InputError
+from ..recording import Recording
+from ..simulate.trip import simulate_trip
+from ..simulate.vehicle import Vehicle, check_states
+from .fitting import PARAMETERS
+from .table import Key, ModalTable, Row, make_table
+
+EPSILONS = tuple(round(0.1 * i, 1) for i in range(1, 11))
+"""The paper's damper states ε1..ε10 (fraction of nominal)."""
+Progress = Callable[[int, int], None]
+"""Called with (cases done, cases in all) after each case."""
+
+
+@dataclass(frozen=True)
+class VirtualTest:
+    """The virtual test: every hypothesis × ``epsilons`` × ``seeds``, trips of ``minutes``
+    (min) at ``speed_kmh`` (km/h) on the track spectrum ``track`` (e.g. ``erri_low``)."""
+
+    speed_kmh: float = 80.0
+    track: str = "erri_low"
+    seeds: tuple[int, ...] = (1, 2, 3)
+    minutes: float = 10.0
+    epsilons: tuple[float, ...] = EPSILONS
+
+
+def hypothesis_states(rules: RuleSet, hypothesis: str, epsilon: float) -> tuple[float, ...]:
+    """Damper states ε1..ε4: the hypothesis' dampers at ``epsilon``, the others nominal."""
+    dampers = rules.hypotheses[hypothesis].dampers
+    return check_states(tuple(epsilon if d in dampers else 1.0 for d in (1, 2, 3, 4)))
+
+
+def observed_values(result: TripResult, rules: RuleSet) -> dict[Key, float]:
+    """The modal parameters analyse used for a trip, (mode, parameter) → value in the rule
+    file's units (Hz, %, ratio); modes refused for poor excitation are left out, as in
+    ``analyse``."""
+    ident = result.identification
+    refused = {name for name, factor in result.excitation
+               if factor < rules.excitation.refuse_below}
+    observed = observed_from_identification(ident, ident.settings.shape_channels)
+    out = {}
+    for name, modal in observed.items():
+        if name in refused:
+            continue
+        for parameter in PARAMETERS:
+            value = modal.parameter(parameter)
+            out[(name, parameter)] = math.nan if value is None else float(value)
+    return out
+
+
+def _simulate_and_observe(vehicle: Vehicle, rules: RuleSet, test: VirtualTest,
+                          states: tuple[float, ...], seed: int) -> dict[Key, float]:
+    recording = simulate_trip(vehicle, states, speed_kmh=test.speed_kmh, track=test.track,
+                              minutes=test.minutes, seed=seed)
+    return observed_values(analyse(recording, rules), rules)
+
+
+def _run(tasks: list, function: Callable, workers: int, progress: Progress | None) -> list:
+    """``function(*task)`` for every task, in a process pool when ``workers`` > 1; results in
+    task order."""
+    total = len(tasks)
+    results: list = [None] * total
+    if workers <= 1:
+        for i, task in enumerate(tasks):
+            results[i] = function(*task)
+            if progress:
+                progress(i + 1, total)
+        return results
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = {pool.submit(function, *task): i for i, task in enumerate(tasks)}
+        for done, future in enumerate(as_completed(futures), start=1):
+            results[futures[future]] = future.result()
+            if progress:
+                progress(done, total)
+    return results
+
+
+def virtual_table(vehicle: Vehicle, rules: RuleSet, test: VirtualTest, workers: int = 1,
+                  progress: Progress | None = None) -> ModalTable:
+    """The modal table of the virtual test (one simulation per distinct damper states and
+    seed; ε = 1 is the same nominal car for every hypothesis)."""
+    cases = [(h, eps, run, seed, hypothesis_states(rules, h, eps))
+             for h in rules.hypotheses for eps in test.epsilons
+             for run, seed in enumerate(test.seeds)]
+    unique = list(dict.fromkeys((states, seed) for *_, seed, states in cases))
+    tasks = [(vehicle, rules, test, states, seed) for states, seed in unique]
+    observed = dict(zip(unique, _run(tasks, _simulate_and_observe, workers, progress)))
+    return make_table(Row(h, eps, run, observed[(states, seed)])
+                      for h, eps, run, seed, states in cases)
+
+
+def known_states(recording: Recording, rules: RuleSet, where: str) -> list[tuple[str, float]]:
+    """The (hypothesis, ε) a recording was made at, from its metadata: ``hypothesis`` +
+    ``epsilon``, or ``damper_states: e1,e2,e3,e4``; a nominal car (ε = 1) counts for every
+    hypothesis. InputError when the metadata says neither or names an unknown pattern."""
+    meta = recording.meta
+    hypothesis, epsilon, states = meta.get("hypothesis"), meta.get("epsilon"), meta.get("damper_states")
+    try:
+        if epsilon is not None and float(epsilon) == 1.0:
+            return [(h, 1.0) for h in rules.hypotheses]
+        if hypothesis is not None and epsilon is not None:
+            if hypothesis not in rules.hypotheses:
+                raise InputError(f"{where}: metadata hypothesis {hypothesis!r} is not in the rules "
+                                 f"(expected one of {', '.join(rules.hypotheses)})")
+            return [(hypothesis, float(epsilon))]
+        if states is not None:
+            values = tuple(float(v) for v in states.split(","))
+            return _pattern(values, rules, where)
+    except ValueError:
+        raise InputError(f"{where}: metadata epsilon {epsilon!r} / damper_states {states!r}: "
+                         f"expected numbers") from None
+    raise InputError(f"{where}: metadata has neither 'hypothesis' + 'epsilon' nor "
+                     f"'damper_states' (the known damper states a calibration needs)")
+
+
+def _pattern(values: tuple[float, ...], rules: RuleSet, where: str) -> list[tuple[str, float]]:
+    check_states(values)
+    if min(values) == max(values) == 1.0:
+        return [(h, 1.0) for h in rules.hypotheses]
+    degraded = {d for d, v in zip((1, 2, 3, 4), values) if v != 1.0}
+    levels = {v for v in values if v != 1.0}
+    for name, hyp in rules.hypotheses.items():
+        if set(hyp.dampers) == degraded and len(levels) == 1:
+            return [(name, levels.pop())]
+    raise InputError(f"{where}: damper_states {', '.join(f'{v:g}' for v in values)} match no "
+                     f"hypothesis of the rules ({', '.join(rules.hypotheses)})")
+
+
+def _observe_file(path: Path, rules: RuleSet) -> tuple[list[tuple[str, float]], dict[Key, float]]:
+    recording = load_trip(path, rules)
+    return known_states(recording, rules, str(path)), observed_values(analyse(recording, rules), rules)
+
+
+def recordings_table(paths: Sequence[Path], rules: RuleSet, workers: int = 1,
+                     progress: Progress | None = None) -> ModalTable:
+    """The modal table of recordings with known damper states (see ``known_states``)."""
+    if not paths:
+        raise InputError("calibrate --recordings: no .csv or .xlsx recordings found")
+    found = _run([(Path(p), rules) for p in paths], _observe_file, workers, progress)
+    rows, runs = [], {}
+    for states, values in found:
+        for hypothesis, eps in states:
+            run = runs[(hypothesis, eps)] = runs.get((hypothesis, eps), -1) + 1
+            rows.append(Row(hypothesis, eps, run, values))
+    return make_table(rows)

@@ -1,0 +1,128 @@
+"""Regression models from a modal table: per (hypothesis, mode, parameter) the form that fits
+best, kept when it is monotone and its |R| reaches the rule file's ``calibration.min_r``.
+
+With several runs (seeds, recordings) per damper state the fit goes through the mean of the
+identified values at each state, as the paper's Table 2 has one value per state; R then judges
+the trend, and ``rms_epsilon`` (the ε error of the single runs) their scatter.
+
+"Best" is the highest adjusted R² of ε predicted against ε simulated (the same measure for
+every form; adjusted so that the three-coefficient polynomial must earn its extra term). A
+polynomial whose vertex lies inside the data's x range is not monotone there, so it cannot be
+inverted and is not a candidate; linear, exponential and power forms are always monotone. R in
+the rules and the provenance is √R² of ε (for a linear fit, the paper's √R²).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..assessment.regression import Curve, Fit, Polynomial, fit
+from .table import Key, ModalTable
+
+PARAMETERS = ("frequency", "damping", "ratio")
+
+
+@dataclass(frozen=True)
+class ModelFit:
+    """The chosen fit of one (hypothesis, mode, parameter); ``fit`` None when no form could be
+    fitted (``note`` says why); ``r`` = √R² of ε; ``used`` when |r| ≥ the threshold."""
+
+    hypothesis: str
+    mode: str
+    parameter: str
+    fit: Fit | None
+    r: float | None
+    n: int
+    used: bool
+    note: str
+    x: np.ndarray
+    epsilon: np.ndarray
+    rms_epsilon: float | None = None
+    """R.m.s. of ε predicted from each single run against its true ε."""
+
+    @property
+    def form(self) -> str | None:
+        return None if self.fit is None else _form_name(self.fit.curve)
+
+
+def _form_name(curve: Curve) -> str:
+    return type(curve).__name__.lower()
+
+
+def monotone_domain(curve: Polynomial, low: float, high: float) -> tuple[float, float] | None:
+    """The x range around [low, high] on which the degree-2 ``curve`` is monotone (from its
+    vertex to one data span beyond the data), or None when the vertex is inside [low, high]."""
+    c = curve.coefficients
+    if len(c) < 3 or c[2] == 0:
+        return (max(0.0, low - (high - low)), high + (high - low))
+    vertex = -c[1] / (2 * c[2])
+    if vertex <= low:
+        return (max(0.0, vertex), high + (high - low))
+    if vertex >= high:
+        return (max(0.0, low - (high - low)), vertex)
+    return None
+
+
+def _scored(form: str, x: np.ndarray, eps: np.ndarray) -> tuple[Fit, float, float] | None:
+    """The fit of ``form``, its R² and adjusted R² of ε; None when it cannot be fitted or
+    is not monotone over the data."""
+    try:
+        result = fit(form, x, eps)
+    except ValueError:
+        return None
+    curve = result.curve
+    if isinstance(curve, Polynomial):
+        domain = monotone_domain(curve, float(x.min()), float(x.max()))
+        if domain is None:
+            return None
+        curve = Polynomial(curve.coefficients, domain)
+        result = Fit(curve, result.r, result.r2, result.n)
+    predicted = np.array([curve.evaluate(v) for v in x])
+    total = float(np.sum((eps - eps.mean()) ** 2))
+    r2 = 1.0 - float(np.sum((eps - predicted) ** 2)) / total if total > 0 else 0.0
+    terms = 2 if form == "polynomial" else 1
+    adjusted = 1.0 - (1.0 - r2) * (x.size - 1) / (x.size - terms - 1)
+    return result, r2, adjusted
+
+
+def best_fit(x: np.ndarray, eps: np.ndarray, forms: Sequence[str]) -> tuple[Fit, float] | None:
+    """The candidate of ``forms`` with the highest adjusted R² of ε, and its R = √R²."""
+    scored = [s for s in (_scored(f, x, eps) for f in forms) if s is not None]
+    if not scored:
+        return None
+    chosen, r2, _ = max(scored, key=lambda s: s[2])
+    return chosen, float(np.sqrt(max(r2, 0.0)))
+
+
+def fit_table(table: ModalTable, forms: Sequence[str], min_r: float) -> tuple[ModelFit, ...]:
+    """Every (hypothesis, mode, parameter) of ``table`` fitted (see the module docstring)."""
+    out = []
+    for hypothesis in table.hypotheses:
+        for key in table.keys:
+            out.append(_fit_one(table, hypothesis, key, forms, min_r))
+    return tuple(out)
+
+
+def _fit_one(table: ModalTable, hypothesis: str, key: Key, forms: Sequence[str],
+             min_r: float) -> ModelFit:
+    x, eps = table.series(hypothesis, key)
+    mode, parameter = key
+    if np.unique(eps).size < 3:
+        return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
+                        f"identified at {np.unique(eps).size} damper states; at least 3 needed",
+                        x, eps)
+    states = np.unique(eps)
+    means = np.array([x[eps == e].mean() for e in states])
+    found = best_fit(means, states, forms)
+    if found is None:
+        return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
+                        f"no monotone fit among {', '.join(forms)}", x, eps)
+    result, r = found
+    used = r >= min_r
+    note = "" if used else f"|R| {r:.3f} < {min_r:g}: left out"
+    single = np.array([result.curve.evaluate(v) for v in x])
+    rms = float(np.sqrt(np.mean((single - eps) ** 2)))
+    return ModelFit(hypothesis, mode, parameter, result, r, int(x.size), used, note, x, eps, rms)

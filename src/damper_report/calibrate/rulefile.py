@@ -1,0 +1,82 @@
+"""The calibrated rule file: ``extends`` the base rules, replaces every hypothesis' models with
+the fitted ones and records where they came from (``provenance``)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import yaml
+
+from ..assessment.regression import Polynomial
+from ..assessment.ruleset import FitRecord, Provenance, RuleSet, packaged_rules_dir
+from ..errors import InconclusiveError
+from .fitting import ModelFit
+
+
+def _number(value: float) -> float:
+    """``value`` with 10 significant digits (enough for polynomial coefficients)."""
+    return float(f"{value:.10g}")
+
+
+def model_entry(model: ModelFit) -> dict:
+    """The rule file's entry of a fitted model (x in Hz, % or ratio)."""
+    curve = model.fit.curve
+    entry: dict = {"mode": model.mode, "parameter": model.parameter, "form": model.form}
+    if isinstance(curve, Polynomial):
+        entry["coefficients"] = [_number(c) for c in curve.coefficients]
+        entry["domain"] = [_number(v) for v in curve.domain]
+    else:
+        entry["a"], entry["b"] = _number(curve.a), _number(curve.b)
+    entry["r"] = round(model.r, 4)
+    return entry
+
+
+def fit_records(fits: Sequence[ModelFit]) -> tuple[FitRecord, ...]:
+    return tuple(FitRecord(hypothesis=f.hypothesis, mode=f.mode, parameter=f.parameter,
+                           form=f.form, r=None if f.r is None else round(f.r, 4), n=f.n,
+                           used=f.used, note=f.note,
+                           rms_epsilon=None if f.rms_epsilon is None else round(f.rms_epsilon, 4))
+                 for f in fits)
+
+
+def _extends(base: RuleSet) -> str:
+    source = Path(base.source)
+    return source.name if source.parent == packaged_rules_dir() else str(source.resolve())
+
+
+def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, name: str,
+               vehicle: str) -> str:
+    """The calibrated rule file as YAML text. InconclusiveError when a hypothesis of ``base``
+    is left without any usable model (the parent's models would otherwise show through)."""
+    hypotheses = {}
+    for hyp_name, hyp in base.hypotheses.items():
+        models = [model_entry(f) for f in fits if f.hypothesis == hyp_name and f.used]
+        if not models:
+            tried = [f for f in fits if f.hypothesis == hyp_name]
+            best = max((f.r for f in tried if f.r is not None), default=None)
+            raise InconclusiveError(
+                f"calibration: hypothesis {hyp_name} has no model with |R| ≥ "
+                f"{provenance.min_r:g} (best {'none' if best is None else f'{best:.3f}'} over "
+                f"{len(tried)} fits); add damper states or seeds, or lower calibration.min_r")
+        hypotheses[hyp_name] = {"description": hyp.description, "dampers": list(hyp.dampers),
+                                "models": models}
+    left_out = [f for f in fits if not f.used]
+    header = [
+        f"# Rules calibrated by {provenance.tool} on {provenance.date} from {provenance.source}",
+        f"# ({', '.join(provenance.inputs) or 'no file'}). Units: frequency Hz, damping %,",
+        "# ratio = leading/trailing car-body amplitude; ε is a fraction of the nominal ε10.",
+        f"# Every model's r is √R² of ε; models with |r| < {provenance.min_r:g} are left out:",
+        *[f"#   {f.hypothesis} {f.mode} {f.parameter}: {f.note}" for f in left_out],
+        "",
+    ]
+    top = {"extends": _extends(base), "schema": 1, "name": name,
+           "description": f"Calibrated for {vehicle} by the virtual test of the seed paper "
+                          f"(regenerate with damper-report calibrate).",
+           "vehicle": vehicle}
+    body = [yaml.safe_dump(top, sort_keys=False, allow_unicode=True, width=100),
+            yaml.safe_dump({"hypotheses": hypotheses}, sort_keys=False, allow_unicode=True,
+                           width=100, default_flow_style=None),
+            yaml.safe_dump({"provenance": provenance.model_dump(mode="json")}, sort_keys=False,
+                           allow_unicode=True, width=100, default_flow_style=None)]
+    return "\n".join(header) + "\n".join(body)

@@ -1,0 +1,26 @@
+"""A calibration as text for people and as JSON for machines (CLI output)."""
+
+from __future__ import annotations
+
+from .fitting import ModelFit
+
+
+def fits_text(fits: tuple[ModelFit, ...], min_r: float) -> str:
+    """One line per fit: hypothesis, mode, parameter, form, R, runs, r.m.s. ε error of the
+    single runs, used or why not."""
+    rows = [("hypothesis", "mode", "parameter", "form", "R", "n", "rms ε", "")]
+    rows += [(f.hypothesis, f.mode, f.parameter, f.form or "-",
+              "-" if f.r is None else f"{f.r:.4f}", str(f.n),
+              "-" if f.rms_epsilon is None else f"{f.rms_epsilon:.3f}",
+              "used" if f.used else f.note)
+             for f in fits]
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip() for row in rows]
+    used = sum(f.used for f in fits)
+    return "\n".join([*lines, f"{used} of {len(fits)} models kept (|R| ≥ {min_r:g})"])
+
+
+def fits_dict(fits: tuple[ModelFit, ...]) -> list[dict]:
+    return [{"hypothesis": f.hypothesis, "mode": f.mode, "parameter": f.parameter,
+             "form": f.form, "r": f.r, "n": f.n,
+             "rms_epsilon": f.rms_epsilon, "used": f.used, "note": f.note} for f in fits]

@@ -1,0 +1,154 @@
+"""The modal table of a calibration (the seed paper's Table 2): identified modal parameters per
+hypothesis, damper state ε and run, read from and written to CSV and Excel.
+
+File layout (one row per ε and run, as Table 2): columns ``epsilon``, ``run`` (optional) and
+``<hypothesis>.<mode>.<quantity>`` with quantity ``frequency_hz`` (Hz), ``damping_pct`` (%)
+or ``ratio`` (leading/trailing car-body amplitude); an empty cell = not identified.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..atomic import write_bytes, write_text
+from ..errors import InputError
+
+QUANTITIES = {"frequency": "frequency_hz", "damping": "damping_pct", "ratio": "ratio"}
+"""Model parameter → column suffix (the rule file's units: Hz, %, ratio)."""
+Key = tuple[str, str]
+"""(mode, parameter), e.g. ("bounce", "frequency")."""
+
+
+@dataclass(frozen=True)
+class Row:
+    """One identified case: ``values`` (mode, parameter) → value in Hz, % or ratio; NaN or
+    absent = not identified."""
+
+    hypothesis: str
+    epsilon: float
+    run: int
+    values: Mapping[Key, float]
+
+
+@dataclass(frozen=True, eq=False)
+class ModalTable:
+    """Rows of identified cases and the (mode, parameter) columns they fill."""
+
+    rows: tuple[Row, ...]
+    keys: tuple[Key, ...]
+
+    @property
+    def hypotheses(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(r.hypothesis for r in self.rows))
+
+    def series(self, hypothesis: str, key: Key) -> tuple[np.ndarray, np.ndarray]:
+        """Identified values x and their ε for one hypothesis and column (NaN rows dropped)."""
+        pairs = [(r.values.get(key, math.nan), r.epsilon) for r in self.rows
+                 if r.hypothesis == hypothesis]
+        x = np.array([p[0] for p in pairs], dtype=float)
+        eps = np.array([p[1] for p in pairs], dtype=float)
+        keep = np.isfinite(x)
+        return x[keep], eps[keep]
+
+
+def make_table(rows: Iterable[Row]) -> ModalTable:
+    """A table of ``rows``, with the columns that have at least one identified value."""
+    rows = tuple(rows)
+    keys = dict.fromkeys(k for r in rows for k, v in r.values.items() if math.isfinite(v))
+    return ModalTable(rows, tuple(keys))
+
+
+def _column(hypothesis: str, key: Key) -> str:
+    return f"{hypothesis}.{key[0]}.{QUANTITIES[key[1]]}"
+
+
+def table_frame(table: ModalTable) -> pd.DataFrame:
+    """The table in file layout: one row per (ε, run), a column per hypothesis × mode ×
+    parameter."""
+    records: dict[tuple[float, int], dict[str, float]] = {}
+    for row in table.rows:
+        record = records.setdefault((row.epsilon, row.run), {})
+        record.update({_column(row.hypothesis, k): row.values.get(k, math.nan) for k in table.keys})
+    columns = [_column(h, k) for h in table.hypotheses for k in table.keys]
+    return pd.DataFrame([{"epsilon": e, "run": r, **rec} for (e, r), rec in sorted(records.items())],
+                        columns=["epsilon", "run", *columns])
+
+
+def write_table(table: ModalTable, csv_path: Path, xlsx_path: Path) -> None:
+    """The table as CSV and as an Excel sheet ``table2`` (both written atomically)."""
+    frame = table_frame(table)
+    write_text(csv_path, frame.to_csv(index=False, float_format="%.6g", lineterminator="\n"))
+    buffer = io.BytesIO()
+    with pd.ExcelWriter(buffer, engine="openpyxl") as writer:
+        frame.to_excel(writer, sheet_name="table2", index=False)
+    write_bytes(xlsx_path, buffer.getvalue())
+
+
+def _parse_column(path: Path, name: str, hypotheses: Sequence[str] | None) -> tuple[str, Key]:
+    parts = name.split(".")
+    suffixes = {v: k for k, v in QUANTITIES.items()}
+    if len(parts) != 3 or parts[2] not in suffixes or not parts[0] or not parts[1]:
+        raise InputError(f"{path}: column {name!r}: expected 'epsilon', 'run' or "
+                         f"HYPOTHESIS.MODE.QUANTITY with QUANTITY one of "
+                         f"{', '.join(QUANTITIES.values())} (e.g. zeta1.bounce.frequency_hz)")
+    if hypotheses is not None and parts[0] not in hypotheses:
+        raise InputError(f"{path}: column {name!r}: unknown hypothesis {parts[0]!r}; expected "
+                         f"one of {', '.join(hypotheses)}")
+    return parts[0], (parts[1], suffixes[parts[2]])
+
+
+def _numbers(path: Path, frame: pd.DataFrame, name: str) -> np.ndarray:
+    raw = frame[name]
+    values = pd.to_numeric(raw, errors="coerce")
+    bad = values.isna() & raw.notna() & (raw.astype(str).str.strip() != "")
+    if bad.any():
+        row = int(np.flatnonzero(bad.to_numpy())[0])
+        raise InputError(f"{path}: column {name!r}, row {row + 2}: expected a number, got "
+                         f"{raw.iloc[row]!r}")
+    return values.to_numpy(dtype=float)
+
+
+def read_table(path: str | Path, hypotheses: Sequence[str] | None = None) -> ModalTable:
+    """A modal table from a ``.csv`` or ``.xlsx`` file (first sheet) in the layout above;
+    ``hypotheses`` (e.g. the rule file's) are the names allowed. InputError naming the file,
+    column and row of what is wrong."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: file not found")
+    suffix = path.suffix.lower()
+    if suffix not in (".csv", ".xlsx"):
+        raise InputError(f"{path}: unsupported table type '{path.suffix}'; expected .csv or .xlsx")
+    try:
+        frame = (pd.read_csv(path, comment="#", dtype=str) if suffix == ".csv"
+                 else pd.read_excel(path, sheet_name=0, dtype=str, engine="calamine"))
+    except (ValueError, OSError, pd.errors.ParserError) as exc:
+        raise InputError(f"{path}: cannot read the table ({exc})") from None
+    frame.columns = [str(c).strip() for c in frame.columns]
+    if "epsilon" not in frame.columns:
+        raise InputError(f"{path}: no column 'epsilon' (the damper state of each row, 0.1-1.0)")
+    eps = _numbers(path, frame, "epsilon")
+    if np.isnan(eps).any():
+        row = int(np.flatnonzero(np.isnan(eps))[0])
+        raise InputError(f"{path}: column 'epsilon', row {row + 2}: expected a number")
+    runs = (_numbers(path, frame, "run") if "run" in frame.columns
+            else pd.Series(eps).groupby(eps).cumcount().to_numpy(dtype=float))
+    columns = [c for c in frame.columns if c not in ("epsilon", "run")]
+    parsed = {c: _parse_column(path, c, hypotheses) for c in columns}
+    values = {c: _numbers(path, frame, c) for c in columns}
+    rows = []
+    for i in range(len(frame)):
+        per_hyp: dict[str, dict[Key, float]] = {}
+        for c, (hyp, key) in parsed.items():
+            if math.isfinite(values[c][i]):
+                per_hyp.setdefault(hyp, {})[key] = float(values[c][i])
+        rows += [Row(hyp, float(eps[i]), int(runs[i]), vals) for hyp, vals in per_hyp.items()]
+    if not rows:
+        raise InputError(f"{path}: the table has no identified values")
+    return make_table(rows)

@@ -1,0 +1,75 @@
+"""``calibrate --table``: the paper's Table 2 gives back the paper's ζ1 coefficients."""
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from damper_report.assessment.ruleset import load_rules
+from damper_report.calibrate import calibrate, read_table
+from damper_report.calibrate.table import write_table
+from damper_report.cli import app
+from damper_report.errors import InputError
+
+TABLE2 = Path(__file__).parents[2] / "samples" / "paper_table2.csv"
+PAPER_FORMS = {"frequency": ("linear",), "damping": ("exponential",)}
+
+
+def _models(rules, hypothesis):
+    return {(m.mode, m.parameter): m for m in rules.hypotheses[hypothesis].models}
+
+
+def test_table2_reproduces_the_printed_zeta1_models(tmp_path):
+    out = tmp_path / "paper.yaml"
+    result = CliRunner().invoke(app, ["calibrate", "--table", str(TABLE2), "--form",
+                                      "frequency=linear", "--form", "damping=exponential",
+                                      "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    zeta1 = _models(load_rules(out), "zeta1")
+    bounce_f, bounce_d = zeta1[("bounce", "frequency")], zeta1[("bounce", "damping")]
+    # Printed: ε = 9.577·Ω − 13.950 and 0.084·e^(0.733·ξ). A least-squares refit of the
+    # printed (rounded) table differs by < 1 % in the linear and < 6 % in the exponential.
+    assert bounce_f.a == pytest.approx(9.577, rel=0.01)
+    assert bounce_f.b == pytest.approx(-13.950, rel=0.01)
+    assert bounce_d.a == pytest.approx(0.084, rel=0.06)
+    assert bounce_d.b == pytest.approx(0.733, rel=0.06)
+    # Table 4 of the paper: Ω = 1.53 Hz and ξ = 2.90 % both mean ε ≈ 0.70 under ζ1.
+    assert bounce_f.curve.evaluate(1.53) == pytest.approx(0.70, abs=0.02)
+    assert bounce_d.curve.evaluate(2.90) == pytest.approx(0.70, abs=0.03)
+    assert zeta1[("pitch", "frequency")].a == pytest.approx(8.761, rel=0.02)
+    for name in (out.with_suffix(".table.csv"), out.with_suffix(".report.pdf")):
+        assert name.stat().st_size > 0
+
+
+def test_outliers_are_left_out_and_said_so():
+    base = load_rules()
+    result = calibrate(read_table(TABLE2, tuple(base.hypotheses)), base, "table", (str(TABLE2),),
+                       forms=PAPER_FORMS)
+    fit = next(f for f in result.fits if (f.hypothesis, f.mode, f.parameter) == ("zeta2", "pitch", "damping"))
+    assert not fit.used and "left out" in fit.note     # the 9.562 % at ε7 in Table 2
+    record = next(r for r in result.provenance.fits if (r.hypothesis, r.mode, r.parameter) == ("zeta2", "pitch", "damping"))
+    assert record.used is False and record.r < 0.96
+
+
+def test_table_round_trip(tmp_path):
+    table = read_table(TABLE2)
+    write_table(table, tmp_path / "t.csv", tmp_path / "t.xlsx")
+    for path in (tmp_path / "t.csv", tmp_path / "t.xlsx"):
+        again = read_table(path)
+        assert again.keys == table.keys
+        x, eps = again.series("zeta3", ("pitch", "damping"))
+        assert x[6] == pytest.approx(2.308) and eps[6] == pytest.approx(0.7)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("epsilon,zeta1.bounce.freq\n0.1,1.5\n", "column 'zeta1.bounce.freq': expected"),
+    ("epsilon,zeta1.bounce.frequency_hz\n0.1,1.5\n0.2,abc\n", "column 'zeta1.bounce.frequency_hz', row 3: expected a number, got 'abc'"),
+    ("eps,zeta1.bounce.frequency_hz\n0.1,1.5\n", "no column 'epsilon'"),
+    ("epsilon,zeta9.bounce.frequency_hz\n0.1,1.5\n", "unknown hypothesis 'zeta9'"),
+])
+def test_bad_tables_name_file_column_and_row(tmp_path, text, message):
+    path = tmp_path / "bad.csv"
+    path.write_text(text)
+    with pytest.raises(InputError, match="bad.csv") as info:
+        read_table(path, ("zeta1", "zeta2", "zeta3"))
+    assert message in str(info.value)

@@ -1,0 +1,93 @@
+"""``calibrate --vehicle`` on a small grid and ``calibrate --recordings``; ``rules validate
+--vehicle``."""
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from damper_report.assessment.ruleset import load_rules
+from damper_report.calibrate import read_table
+from damper_report.calibrate.cases import known_states
+from damper_report.cli import app
+from damper_report.errors import InputError
+from damper_report.recording import Recording, TripMeta, save_recording
+from damper_report.simulate.trip import simulate_trip, states_for
+from damper_report.simulate.vehiclefile import load_vehicle
+
+import numpy as np
+
+
+@pytest.fixture(scope="module")
+def small_calibration(tmp_path_factory):
+    """4 states × 3 hypotheses × 1 seed × 5 min (10 distinct simulations)."""
+    out = tmp_path_factory.mktemp("cal") / "small.yaml"
+    result = CliRunner().invoke(app, ["calibrate", "--epsilons", "0.1,0.4,0.7,1.0", "--seeds",
+                                      "1", "--minutes", "5", "--date", "2026-12-01", "--json",
+                                      "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    return out, json.loads(result.stdout)
+
+
+def test_small_virtual_test_writes_valid_rules_table_and_report(small_calibration):
+    out, summary = small_calibration
+    rules = load_rules(out)
+    prov = rules.provenance
+    assert (prov.source, prov.speed_kmh, prov.track, prov.seeds, prov.minutes) == (
+        "vehicle", 80.0, "erri_low", (1,), 5.0)
+    assert prov.date == "2026-12-01" and len(prov.inputs_sha256[0]) == 64
+    assert len(prov.fits) == len(summary["fits"]) and set(rules.hypotheses) == {"zeta1", "zeta2", "zeta3"}
+    kept = {(m.mode, m.parameter) for m in rules.hypotheses["zeta1"].models}
+    assert all(m.r >= 0.96 for h in rules.hypotheses.values() for m in h.models)
+    assert ("bounce", "frequency") in kept
+    # The bounce frequency rises with ε (dampers stiffen the suspension): ε(Ω) must rise too.
+    curve = next(m.curve for m in rules.hypotheses["zeta1"].models if m.mode == "bounce" and m.parameter == "frequency")
+    assert curve.evaluate(1.50) < curve.evaluate(1.55)
+    assert out.with_suffix(".report.pdf").read_bytes()[:4] == b"%PDF"
+    table = read_table(out.with_suffix(".table.xlsx"))
+    assert set(table.hypotheses) == {"zeta1", "zeta2", "zeta3"}
+
+
+def test_validate_against_the_vehicle():
+    vehicle = Path(__file__).parents[2] / "samples" / "vehicle.yaml"
+    result = CliRunner().invoke(app, ["rules", "validate", "--vehicle", str(vehicle),
+                                      "--rules", "sample-vehicle", "--json"])
+    assert result.exit_code == 0, result.output
+    rows = {r["mode"]: r for r in json.loads(result.stdout)["table3"]}
+    # The packaged vehicle is tuned to the paper's EMA with dampers removed: 1.47 / 2.10 Hz.
+    assert rows["bounce"]["ema_hz"] == pytest.approx(1.47, abs=1e-3)
+    assert rows["pitch"]["ema_hz"] == pytest.approx(2.10, abs=1e-3)
+    # the calibrated ζ1 frequency models extrapolated to ε = 0 (paper: errors < 1 %)
+    assert rows["bounce"]["error_pct"] < 3.0 and rows["pitch"]["error_pct"] < 3.0
+    text = CliRunner().invoke(app, ["rules", "validate", "--vehicle", str(vehicle), "--rules",
+                                    "sample-vehicle"]).output
+    assert "EMA (Hz)             1.47   2.10" in text
+
+
+def test_recordings_with_known_states(tmp_path):
+    vehicle = load_vehicle()
+    for eps, seed in ((0.2, 11), (0.5, 12), (0.8, 13), (1.0, 14)):
+        rec = simulate_trip(vehicle, states_for("zeta1", eps), minutes=5, seed=seed)
+        save_recording(rec, tmp_path / f"zeta1_{eps}.csv", digits=7)
+    out = tmp_path / "rec.yaml"
+    result = CliRunner().invoke(app, ["calibrate", "--recordings", str(tmp_path), "-o", str(out)])
+    table = read_table(out.with_suffix(".table.csv"))
+    assert sorted({r.epsilon for r in table.rows if r.hypothesis == "zeta1"}) == [0.2, 0.5, 0.8, 1.0]
+    # the nominal trip (ε = 1) belongs to every hypothesis; only zeta1 has other states
+    assert {r.hypothesis for r in table.rows if r.epsilon == 1.0} == {"zeta1", "zeta2", "zeta3"}
+    # only zeta1 was recorded at several states: the others cannot be calibrated
+    assert "hypothesis zeta2 has no model" in str(result.exception)
+
+
+def test_known_states_from_metadata():
+    rules = load_rules()
+    def rec(**extra):
+        return Recording(("a",), ("carbody",), np.zeros((2, 1)), 100.0,
+                         TripMeta(extra=tuple((k, str(v)) for k, v in extra.items())))
+    assert known_states(rec(hypothesis="zeta2", epsilon=0.7), rules, "f") == [("zeta2", 0.7)]
+    assert known_states(rec(damper_states="1,1,0.3,0.3"), rules, "f") == [("zeta3", 0.3)]
+    with pytest.raises(InputError, match="f: damper_states 0.3, 1, 1, 1 match no hypothesis"):
+        known_states(rec(damper_states="0.3,1,1,1"), rules, "f")
+    with pytest.raises(InputError, match="f: metadata has neither 'hypothesis'"):
+        known_states(rec(), rules, "f")

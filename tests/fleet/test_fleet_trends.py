@@ -1,0 +1,101 @@
+"""Fleet computations on hand-made store rows with a known truth."""
+
+from __future__ import annotations
+
+import json
+from datetime import timedelta
+
+import numpy as np
+import pytest
+from fleet_fixtures import START, row
+
+from damper_report.errors import InputError
+from damper_report.fleet import FleetSettings, fleet_month, fleet_to_dict, prognosis
+
+def test_exact_linear_wear_crosses_on_the_true_date():
+    # ε = 1 − 0.005/day: 0.6 is reached 80 days after START
+    rows = [row("07", d, 1 - 0.005 * d) for d in range(0, 75, 5)]
+    p = prognosis(rows, FleetSettings())
+    assert p.status == "crossing" and p.months == 3
+    assert p.date == str(START + timedelta(days=80))
+    assert p.slope_per_year == pytest.approx(-0.005 * 365.25)
+    assert p.date_low <= p.date <= p.date_high
+
+
+def test_crossing_interval_covers_the_truth_about_as_often_as_k_says():
+    rng = np.random.default_rng(3)
+    days = np.arange(0, 95, 3)
+    truth = str(START + timedelta(days=80))
+    covered = 0
+    for _ in range(300):
+        eps = 1 - 0.005 * days + rng.normal(0, 0.05, days.size)
+        p = prognosis([row("07", int(d), float(e)) for d, e in zip(days, eps)], FleetSettings())
+        covered += p.status == "crossing" and p.date_low <= truth <= p.date_high
+    assert 0.90 <= covered / 300 <= 0.99   # k = 2: 95 %
+
+
+def test_no_date_without_three_months_or_with_a_flat_or_rising_trend():
+    short = prognosis([row("07", d, 1 - 0.005 * d) for d in (0, 10, 40)], FleetSettings())
+    assert short.status == "not_enough_history" and short.date is None
+    rising = prognosis([row("07", d, 0.7 + 0.001 * d) for d in range(0, 90, 10)],
+                       FleetSettings())
+    assert rising.status == "no_falling_trend" and rising.date is None
+    flat = prognosis([row("07", d, 0.8 + (0.02 if d % 20 else -0.02)) for d in range(0, 90, 10)],
+                     FleetSettings())
+    assert flat.status == "no_falling_trend"
+    assert prognosis([row("07", d, 1 - 0.005 * d) for d in (0, 10, 40)],
+                     FleetSettings(min_months=2)).status == "crossing"
+
+
+def _fleet() -> list[TripRow]:
+    return [
+        row("A", 0, 0.95), row("A", 31, 0.93), row("A", 45, 0.90), row("A", 50, None,
+            status="inconclusive", action="repeat_measurement", severity="warning"),
+        row("B", 2, 0.85), row("B", 33, 0.70, action="plan_inspection", severity="warning"),
+        row("B", 40, 0.55, action="replace_dampers", severity="alarm"),
+        row("C", 34, 0.75, action="plan_inspection", severity="warning"),
+        row("D", 3, 0.99),                                            # nothing in February
+        row("A", 70, 0.2, action="replace_dampers", severity="alarm"),  # March: after the month
+        row("X", 0, None, status="failed"),
+    ]
+
+
+def test_month_ranks_worst_first_with_change_since_the_previous_month():
+    month = fleet_month(_fleet(), "2026-02")
+    assert [r.car for r in month.ranking] == ["B", "C", "A"]
+    b, c, a = month.ranking
+    assert (b.epsilon, b.action, b.band) == (0.55, "replace_dampers", "replace")
+    assert b.delta_epsilon == pytest.approx(0.55 - 0.85) and b.previous_month == "2026-01"
+    assert (c.delta_epsilon, c.previous_month, c.band) == (None, None, "inspect")
+    assert a.epsilon == 0.90 and a.delta_epsilon == pytest.approx(-0.05)
+    assert [t.car for t in month.trends] == ["B", "C", "A"]
+    assert [(p.month, p.trips) for p in month.trends[2].points] == [("2026-01", 1),
+                                                                      ("2026-02", 2)]
+    assert month.trends[2].points[1].epsilon == pytest.approx(0.915)
+
+
+def test_summary_takes_each_car_state_from_its_latest_trip():
+    s = fleet_month(_fleet(), "2026-02").summary
+    assert (s.trips, s.inconclusive, s.failed, s.cars) == (6, 1, 1, 3)
+    # A's latest February trip is inconclusive (warning), B's is an alarm, C's a warning
+    assert s.cars_by_severity == (("alarm", 1), ("warning", 2))
+    assert s.cars_by_action == (("plan_inspection", 1), ("repeat_measurement", 1),
+                                ("replace_dampers", 1))
+
+
+def test_failures_of_unknown_date_are_listed_and_json_is_deterministic():
+    month = fleet_month(_fleet(), "2026-02")
+    assert [(f.path, f.reason) for f in month.failures] == [("/fleet/X/0.csv", "bad file")]
+    first = json.dumps(fleet_to_dict(month), allow_nan=False, sort_keys=False)
+    again = json.dumps(fleet_to_dict(fleet_month(list(reversed(_fleet())), "2026-02")),
+                       allow_nan=False)
+    assert first == again
+    payload = json.loads(first)
+    assert payload["schema"] == "damper-report/fleet@1"
+    assert payload["summary"]["cars_by_severity"] == {"alarm": 1, "warning": 2}
+
+
+@pytest.mark.parametrize("text", ["2026-13", "2026-1", "11-2026", "2026-11-03"])
+def test_month_must_be_year_and_month(text):
+    with pytest.raises(InputError, match=r"--month .*YYYY-MM"):
+        fleet_month(_fleet(), text)
