@@ -11,6 +11,13 @@ Documented behaviour:
   ``tie: first`` the first in file order is chosen (and a warning names the others), with
   ``tie: inconclusive`` there is no verdict.
 - An estimate outside [0, 1] is kept as computed (never clipped) and flagged ``out_of_range``.
+- Expectations (``expect`` of a hypothesis: value ± tolerance of a parameter it has no model
+  for, e.g. the amplitude ratio ≈ 1 under "all four"): a measured value outside refuses the
+  hypothesis — it keeps its estimates and σ but is not chosen, and a warning names the failed
+  check. A parameter that was not measured (no ``carbody_trail`` → no ratio; mode not
+  identified) cannot be checked: the check is recorded as ``not_checked``, warned about, and
+  does not refuse. The least σ decides among the hypotheses that are not refused; when every
+  hypothesis with enough estimates is refused, there is no verdict.
 
 ε, X̄, σ are fractions of the nominal ε10; damping is converted to % for the rule's models.
 """
@@ -26,7 +33,7 @@ from ..jsonable import plain
 from ..oma.values import Identification
 from .actions import Action, Value, evaluate_actions
 from .regression import Curve
-from .ruleset import RuleSet
+from .ruleset import PARAMETER_UNITS, RuleSet
 
 SYMBOLS = {"frequency": "Ω", "damping": "ξ", "ratio": "r"}
 
@@ -61,9 +68,37 @@ class Estimate:
 
 
 @dataclass(frozen=True)
+class Check:
+    """An expectation of a hypothesis against the measurement, in ``unit`` (Hz, %, '');
+    ``measured`` None when the parameter was not measured."""
+
+    hypothesis: str
+    mode: str
+    parameter: str
+    expected: float
+    tolerance: float
+    unit: str
+    measured: float | None
+
+    @property
+    def status(self) -> str:
+        """``held`` (|measured − expected| ≤ tolerance), ``failed`` or ``not_checked``."""
+        if self.measured is None:
+            return "not_checked"
+        return "held" if abs(self.measured - self.expected) <= self.tolerance else "failed"
+
+    def describe(self) -> str:
+        """E.g. ``bounce.ratio = 1.24 outside the expected 1.008 ± 0.035``."""
+        unit = f" {self.unit}" if self.unit else ""
+        where = "within" if self.status == "held" else "outside"
+        return (f"{self.mode}.{self.parameter} = {self.measured:.4g}{unit} {where} the expected "
+                f"{self.expected:.4g} ± {self.tolerance:.2g}{unit}")
+
+
+@dataclass(frozen=True)
 class HypothesisResult:
-    """Estimates of one hypothesis, their mean and sample σ (None below two estimates), and
-    the models that could not be evaluated (``mode.parameter``)."""
+    """Estimates of one hypothesis, their mean and sample σ (None below two estimates), the
+    models that could not be evaluated (``mode.parameter``) and its expectation checks."""
 
     name: str
     description: str
@@ -73,6 +108,12 @@ class HypothesisResult:
     std: float | None
     n: int
     missing: tuple[str, ...]
+    checks: tuple[Check, ...]
+
+    @property
+    def refused(self) -> bool:
+        """True when a measured value contradicts one of its expectations."""
+        return any(c.status == "failed" for c in self.checks)
 
 
 @dataclass(frozen=True)
@@ -123,23 +164,34 @@ def _evaluate(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]) ->
         eps = model.curve.evaluate(x)
         estimates.append(Estimate(name, model.mode, model.parameter, x, model.unit, model.curve,
                                   eps, not 0.0 <= eps <= 1.0))
+    checks = []
+    for mode_name, parameter, rule in hyp.expectations:
+        mode = observed.get(mode_name)
+        checks.append(Check(name, mode_name, parameter, rule.value, rule.tolerance,
+                            PARAMETER_UNITS[parameter],
+                            None if mode is None else mode.parameter(parameter)))
     values = np.array([e.epsilon for e in estimates])
     return HypothesisResult(
         name, hyp.description, hyp.dampers, tuple(estimates),
         float(values.mean()) if values.size else None,
         float(values.std(ddof=1)) if values.size >= 2 else None,
-        int(values.size), tuple(missing),
+        int(values.size), tuple(missing), tuple(checks),
     )
 
 
 def _select(results: Sequence[HypothesisResult], rules: RuleSet) -> tuple[HypothesisResult | None, str | None, list[str]]:
     """The chosen hypothesis, or the reason there is none; warnings."""
     decision = rules.decision
-    usable = [h for h in results if h.n >= decision.min_estimates]
-    if not usable:
+    enough = [h for h in results if h.n >= decision.min_estimates]
+    if not enough:
         most = max(h.n for h in results)
         return None, (f"fewer than {decision.min_estimates} estimates for every hypothesis "
                       f"(at most {most})"), []
+    usable = [h for h in enough if not h.refused]
+    if not usable:
+        failed = "; ".join(f"{c.hypothesis}: {c.describe()}" for h in enough for c in h.checks
+                           if c.status == "failed")
+        return None, f"every hypothesis is refused by its expectations ({failed})", []
     least = min(h.std for h in usable)
     tied = [h for h in usable if h.std - least <= decision.tie_tolerance]
     if len(tied) == 1:
@@ -160,6 +212,11 @@ def assess(
     results = tuple(_evaluate(name, rules, observed) for name in rules.hypotheses)
     warnings = [f"mode {m!r} not identified" for m in rules.identification.modes if m not in observed]
     warnings += [f"{h.name}: {', '.join(h.missing)} not evaluated" for h in results if h.missing]
+    warnings += [f"{h.name}: expected {', '.join(c.mode + '.' + c.parameter for c in unchecked)} "
+                 f"not checked (not measured)"
+                 for h in results if (unchecked := [c for c in h.checks if c.status == "not_checked"])]
+    warnings += [f"{c.hypothesis} refused: {c.describe()}"
+                 for h in results for c in h.checks if c.status == "failed"]
     warnings += [f"{e.hypothesis}: ε from {e.mode}.{e.parameter} = {e.value:g} {e.unit} is "
                  f"{e.epsilon:.3f}, outside [0, 1]"
                  for h in results for e in h.estimates if e.out_of_range]
@@ -209,6 +266,13 @@ def assessment_to_dict(a: Assessment) -> dict:
                 "std": h.std,
                 "n": h.n,
                 "missing": list(h.missing),
+                "expectations": [
+                    {"mode": c.mode, "parameter": c.parameter, "expected": c.expected,
+                     "tolerance": c.tolerance, "unit": c.unit, "measured": c.measured,
+                     "status": c.status}
+                    for c in h.checks
+                ],
+                "refused": h.refused,
             }
             for h in a.hypotheses
         },

@@ -8,6 +8,7 @@ parent file (next to the child, then the packaged rules folder) under the child.
 
 from __future__ import annotations
 
+import difflib
 import hashlib
 import importlib.resources
 import json
@@ -177,10 +178,25 @@ class ModelRule(_Frozen):
         return PARAMETER_UNITS[self.parameter]
 
 
+class ExpectationRule(_Frozen):
+    """A value a hypothesis predicts for a parameter it has no model for, in the file's units
+    (Hz, %, ratio): a measurement outside ``value`` ± ``tolerance`` refuses the hypothesis."""
+
+    value: float
+    tolerance: float = Field(gt=0)
+
+
 class HypothesisRule(_Frozen):
     description: str
     dampers: tuple[Annotated[int, Field(ge=1, le=4)], ...] = Field(min_length=1)
     models: tuple[ModelRule, ...] = Field(min_length=1)
+    expect: dict[str, ExpectationRule] = {}
+    """``MODE.PARAMETER`` (e.g. ``bounce.ratio``) → the value expected under this hypothesis."""
+
+    @property
+    def expectations(self) -> tuple[tuple[str, str, ExpectationRule], ...]:
+        """(mode, parameter, rule) of every ``expect`` entry, in file order."""
+        return tuple((*key.partition(".")[::2], rule) for key, rule in self.expect.items())
 
 
 class DecisionRules(_Frozen):
@@ -254,9 +270,12 @@ class CalibrationRules(_Frozen):
     """How ``calibrate`` turns a modal table into models: the candidate forms per parameter
     (polynomial = degree 2) and the least |R| (ε predicted against ε simulated) of a model it
     keeps. Frequency models default to forms that reach ε = 0 (linear, polynomial), so that
-    they can be validated against the dampers-removed frequencies (paper §7)."""
+    they can be validated against the dampers-removed frequencies (paper §7). A left-out
+    (hypothesis, mode, parameter) whose values are steady across ε becomes an ``expect`` entry
+    of mean ± ``expect_k`` × the standard deviation of its runs."""
 
     min_r: float = Field(0.96, ge=0, le=1)
+    expect_k: float = Field(3.0, gt=0)
     forms: dict[Literal["frequency", "damping", "ratio"],
                 Annotated[tuple[FormName, ...], Field(min_length=1)]] = {
         "frequency": ("linear", "polynomial"), "damping": _ALL_FORMS, "ratio": _ALL_FORMS}
@@ -277,6 +296,8 @@ class FitRecord(_Frozen):
     note: str = ""
     rms_epsilon: float | None = None
     """R.m.s. ε error of the single runs under the fitted model."""
+    expect: ExpectationRule | None = None
+    """The expectation written for a left-out fit whose values are steady across ε."""
 
 
 class Provenance(_Frozen):
@@ -405,6 +426,8 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
             if model.mode not in modes:
                 found.append((("hypotheses", name, "models", i, "mode"),
                               f"unknown mode {model.mode!r}; expected one of {', '.join(modes)}"))
+        for key in hyp.expect:
+            found += [(("hypotheses", name, "expect", key), text) for text in _expect_key(key, modes)]
     names = [("shape_channels",), ("irf", "references")]
     for key in names:
         value = rules.identification
@@ -420,6 +443,23 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
             if param in PARAMETER_UNITS and head not in modes and head not in ("comfort", "excitation"):
                 found.append((("actions", i, "when"), f"unknown mode {head!r} in {action.when.text!r}; "
                               f"expected one of {', '.join(modes)}"))
+    return found
+
+
+def _choice(kind: str, got: str, allowed: Sequence[str]) -> str:
+    hint = difflib.get_close_matches(got, allowed, n=1)
+    tail = f"did you mean {hint[0]!r}?" if hint else f"expected one of {', '.join(allowed)}"
+    return f"unknown {kind} {got!r} in the key; {tail}"
+
+
+def _expect_key(key: str, modes: Sequence[str]) -> list[str]:
+    """Problems of an ``expect`` key (``MODE.PARAMETER``)."""
+    mode, dot, parameter = key.partition(".")
+    if not dot or not mode or "." in parameter:
+        return [f"expected a key MODE.PARAMETER (e.g. bounce.ratio), got {key!r}"]
+    found = [] if mode in modes else [_choice("mode", mode, list(modes))]
+    if parameter not in PARAMETER_UNITS:
+        found.append(_choice("parameter", parameter, list(PARAMETER_UNITS)))
     return found
 
 

@@ -54,14 +54,14 @@ def calibrate(table: ModalTable, base: RuleSet, source: str, inputs: tuple[str, 
               test: VirtualTest | None = None, date: str | None = None,
               forms: dict[str, tuple[str, ...]] | None = None) -> Calibration:
     """Fit every (hypothesis, mode, parameter) of ``table`` with the base rules'
-    ``calibration`` settings; ``forms`` (parameter → forms) narrows the candidate forms, e.g.
+    ``calibration`` settings (left-out steady ones become expectations); ``forms`` (parameter → forms) narrows the candidate forms, e.g.
     the paper's {frequency: linear, damping: exponential}. ``date`` defaults to today."""
     settings = base.calibration
     fits = []
     for parameter in ("frequency", "damping", "ratio"):
         allowed = (forms or {}).get(parameter) or settings.forms.get(parameter, ("linear",))
         sub = ModalTable(table.rows, tuple(k for k in table.keys if k[1] == parameter))
-        fits += fit_table(sub, allowed, settings.min_r)
+        fits += fit_table(sub, allowed, settings.min_r, settings.expect_k)
     order = {k: i for i, k in enumerate(table.keys)}
     hyps = {h: i for i, h in enumerate(table.hypotheses)}
     fits.sort(key=lambda f: (hyps[f.hypothesis], order[(f.mode, f.parameter)]))

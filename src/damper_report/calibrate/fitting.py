@@ -3,7 +3,9 @@ best, kept when it is monotone and its |R| reaches the rule file's ``calibration
 
 With several runs (seeds, recordings) per damper state the fit goes through the mean of the
 identified values at each state, as the paper's Table 2 has one value per state; R then judges
-the trend, and ``rms_epsilon`` (the ε error of the single runs) their scatter.
+the trend, and ``rms_epsilon`` (the ε error of the single runs) their scatter. A fit left out
+(no monotone form, or |R| too low) is judged for steadiness (see ``expectation``): steady
+values become the hypothesis' expected value instead of a model.
 
 "Best" is the highest adjusted R² of ε predicted against ε simulated (the same measure for
 every form; adjusted so that the three-coefficient polynomial must earn its extra term). A
@@ -20,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..assessment.regression import Curve, Fit, Polynomial, fit
+from .expectation import Steadiness, steadiness
 from .table import Key, ModalTable
 
 PARAMETERS = ("frequency", "damping", "ratio")
@@ -42,6 +45,14 @@ class ModelFit:
     epsilon: np.ndarray
     rms_epsilon: float | None = None
     """R.m.s. of ε predicted from each single run against its true ε."""
+    steadiness: Steadiness | None = None
+    """For a left-out fit: whether its values are steady across ε (then an expectation)."""
+
+    @property
+    def expected(self) -> tuple[float, float] | None:
+        """(value, tolerance) the rules expect for a left-out steady fit, else None."""
+        s = self.steadiness
+        return None if s is None or not s.steady else (s.mean, s.tolerance)
 
     @property
     def form(self) -> str | None:
@@ -97,17 +108,19 @@ def best_fit(x: np.ndarray, eps: np.ndarray, forms: Sequence[str]) -> tuple[Fit,
     return chosen, float(np.sqrt(max(r2, 0.0)))
 
 
-def fit_table(table: ModalTable, forms: Sequence[str], min_r: float) -> tuple[ModelFit, ...]:
-    """Every (hypothesis, mode, parameter) of ``table`` fitted (see the module docstring)."""
+def fit_table(table: ModalTable, forms: Sequence[str], min_r: float,
+              expect_k: float) -> tuple[ModelFit, ...]:
+    """Every (hypothesis, mode, parameter) of ``table`` fitted (see the module docstring);
+    a left-out steady one expects mean ± ``expect_k`` × the std of its runs."""
     out = []
     for hypothesis in table.hypotheses:
         for key in table.keys:
-            out.append(_fit_one(table, hypothesis, key, forms, min_r))
+            out.append(_fit_one(table, hypothesis, key, forms, min_r, expect_k))
     return tuple(out)
 
 
 def _fit_one(table: ModalTable, hypothesis: str, key: Key, forms: Sequence[str],
-             min_r: float) -> ModelFit:
+             min_r: float, expect_k: float) -> ModelFit:
     x, eps = table.series(hypothesis, key)
     mode, parameter = key
     if np.unique(eps).size < 3:
@@ -118,11 +131,15 @@ def _fit_one(table: ModalTable, hypothesis: str, key: Key, forms: Sequence[str],
     means = np.array([x[eps == e].mean() for e in states])
     found = best_fit(means, states, forms)
     if found is None:
+        steady = steadiness(x, eps, expect_k)
         return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
-                        f"no monotone fit among {', '.join(forms)}", x, eps)
+                        f"no monotone fit among {', '.join(forms)}; {steady.note()}", x, eps,
+                        steadiness=steady)
     result, r = found
     used = r >= min_r
-    note = "" if used else f"|R| {r:.3f} < {min_r:g}: left out"
+    steady = None if used else steadiness(x, eps, expect_k)
+    note = "" if steady is None else f"|R| {r:.3f} < {min_r:g}: left out; {steady.note()}"
     single = np.array([result.curve.evaluate(v) for v in x])
     rms = float(np.sqrt(np.mean((single - eps) ** 2)))
-    return ModelFit(hypothesis, mode, parameter, result, r, int(x.size), used, note, x, eps, rms)
+    return ModelFit(hypothesis, mode, parameter, result, r, int(x.size), used, note, x, eps, rms,
+                    steady)

@@ -1,5 +1,6 @@
 """The calibrated rule file: ``extends`` the base rules, replaces every hypothesis' models with
-the fitted ones and records where they came from (``provenance``)."""
+the fitted ones and its expectations with the steady left-out fits' (see ``expectation``),
+and records where they came from (``provenance``)."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from pathlib import Path
 import yaml
 
 from ..assessment.regression import Polynomial
-from ..assessment.ruleset import FitRecord, Provenance, RuleSet, packaged_rules_dir
+from ..assessment.ruleset import ExpectationRule, FitRecord, Provenance, RuleSet, packaged_rules_dir
 from ..errors import InconclusiveError
 from .fitting import ModelFit
 
@@ -32,11 +33,20 @@ def model_entry(model: ModelFit) -> dict:
     return entry
 
 
+def expectation_entry(model: ModelFit) -> ExpectationRule | None:
+    """The rule file's ``expect`` entry of a left-out steady fit (value in Hz, % or ratio)."""
+    if model.expected is None:
+        return None
+    value, tolerance = model.expected
+    return ExpectationRule(value=round(value, 4), tolerance=float(f"{tolerance:.2g}"))
+
+
 def fit_records(fits: Sequence[ModelFit]) -> tuple[FitRecord, ...]:
     return tuple(FitRecord(hypothesis=f.hypothesis, mode=f.mode, parameter=f.parameter,
                            form=f.form, r=None if f.r is None else round(f.r, 4), n=f.n,
                            used=f.used, note=f.note,
-                           rms_epsilon=None if f.rms_epsilon is None else round(f.rms_epsilon, 4))
+                           rms_epsilon=None if f.rms_epsilon is None else round(f.rms_epsilon, 4),
+                           expect=expectation_entry(f))
                  for f in fits)
 
 
@@ -59,14 +69,17 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
                 f"calibration: hypothesis {hyp_name} has no model with |R| ≥ "
                 f"{provenance.min_r:g} (best {'none' if best is None else f'{best:.3f}'} over "
                 f"{len(tried)} fits); add damper states or seeds, or lower calibration.min_r")
+        expect = {f"{f.mode}.{f.parameter}": entry.model_dump() for f in fits
+                  if f.hypothesis == hyp_name and (entry := expectation_entry(f)) is not None}
         hypotheses[hyp_name] = {"description": hyp.description, "dampers": list(hyp.dampers),
-                                "models": models}
+                                "models": models, "expect": expect}
     left_out = [f for f in fits if not f.used]
     header = [
         f"# Rules calibrated by {provenance.tool} on {provenance.date} from {provenance.source}",
         f"# ({', '.join(provenance.inputs) or 'no file'}). Units: frequency Hz, damping %,",
         "# ratio = leading/trailing car-body amplitude; ε is a fraction of the nominal ε10.",
-        f"# Every model's r is √R² of ε; models with |r| < {provenance.min_r:g} are left out:",
+        f"# Every model's r is √R² of ε; models with |r| < {provenance.min_r:g} are left out;",
+        "# those steady across ε become `expect` entries (value ± tolerance; outside → refused):",
         *[f"#   {f.hypothesis} {f.mode} {f.parameter}: {f.note}" for f in left_out],
         "",
     ]
