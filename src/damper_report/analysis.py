@@ -97,13 +97,27 @@ def load_trip(path: str | Path, rules: RuleSet, *, sheet: str | None = None,
 def identify_recording(recording: Recording, rules: RuleSet,
                        band_hz: tuple[float, float] | None = None) -> Identification:
     """OMA-LSCE of every channel of ``recording`` with the rule file's settings; with
-    ``band_hz`` (Hz) only the named modes whose band lies inside it are looked for."""
+    ``band_hz`` (Hz) only the named modes whose band lies inside it are looked for. With the
+    trip's speed known, the fit starts no earlier than the track delay between the first and
+    the last wheelset, past which the correlation functions are free decays."""
     settings = rules.oma_settings(recording.channels)
+    delay = _track_delay_s(recording, rules)
+    if delay is not None and delay > settings.irf_start_s:
+        settings = replace(settings, irf_start_s=round(delay, 3))
     if band_hz is not None:
         low, high = float(band_hz[0]), float(band_hz[1])
         targets = tuple(t for t in settings.targets if low <= t.low_hz and t.high_hz <= high)
         settings = replace(settings, band_hz=(low, high), targets=targets)
     return identify(recording.data, recording.fs_hz, settings=settings)
+
+
+def _track_delay_s(recording: Recording, rules: RuleSet) -> float | None:
+    """Time (s) the last wheelset runs behind the first at the trip's speed, or None."""
+    speed = recording.meta.speed_kmh
+    if speed is None or speed <= 0:
+        return None
+    ex = rules.excitation
+    return 2.0 * (ex.bogie_half_distance_m + ex.half_wheelbase_m) / (speed / 3.6)
 
 
 def _channel_stats(recording: Recording) -> tuple[ChannelStats, ...]:

@@ -13,6 +13,7 @@ from damper_report.assessment.hypotheses import (
     observed_from_identification,
 )
 from damper_report.assessment.ruleset import load_rules
+from damper_report.errors import RuleError
 from damper_report.oma.values import Diagram, Identification, Mode, OmaSettings
 
 PAPER = {"bounce": ModalValues(1.53, 0.0290), "pitch": ModalValues(2.18, 0.0220)}
@@ -167,3 +168,113 @@ def test_assessment_to_dict_is_json_and_deterministic(rules):
     assert len(repr(d["epsilon"])) <= 9  # rounded to 6 significant digits
     assert [x["action"] for x in d["actions"]] == ["plan_inspection", "check_ride_comfort"]
     assert d["inconclusive_reason"] is None and d["warnings"] == []
+
+
+# --- expectations: values a hypothesis predicts for parameters it cannot invert -------------
+
+EXPECT_RATIO = """
+hypotheses:
+  zeta1:
+    expect:
+      - {mode: bounce, parameter: ratio, value: 1.00, tolerance: 0.04}
+"""
+
+
+def _with_ratio(ratio):
+    return {"bounce": ModalValues(1.53, 0.0290, ratio), "pitch": ModalValues(2.18, 0.0220, 1.0)}
+
+
+def test_default_rules_expect_nothing(rules):
+    assert all(h.expect == () for h in rules.hypotheses.values())
+    assert all(h.checks == () and not h.refused for h in assess(PAPER, rules).hypotheses)
+
+
+def test_expectation_that_holds_changes_nothing(tmp_path, rules):
+    a = assess(_with_ratio(1.03), _extending(tmp_path, EXPECT_RATIO))
+    (check,) = a.hypothesis("zeta1").checks
+    assert (check.measured, check.expected, check.tolerance, check.status) == (1.03, 1.0, 0.04, "held")
+    assert a.selected == "zeta1" and a.epsilon == assess(PAPER, rules).epsilon
+    assert a.warnings == ()
+
+
+def test_failed_expectation_refuses_and_the_least_sigma_of_the_rest_wins(tmp_path):
+    a = assess(_with_ratio(1.24), _extending(tmp_path, EXPECT_RATIO))
+    z1 = a.hypothesis("zeta1")
+    assert z1.refused and z1.checks[0].status == "failed"
+    assert round(z1.std, 2) == 0.04          # its estimates and σ are kept (Table 4) …
+    assert a.selected == "zeta2"             # … but ζ2 (Table 4: X̄ 0.63, σ 0.08) is chosen
+    assert (round(a.epsilon, 2), round(a.sigma, 2)) == (0.63, 0.08)
+    assert "zeta1 refused: bounce.ratio = 1.24 outside the expected 1 ± 0.04" in a.warnings
+    d = assessment_to_dict(a)["hypotheses"]["zeta1"]
+    assert d["refused"] is True
+    assert d["expectations"] == [{"mode": "bounce", "parameter": "ratio", "expected": 1.0,
+                                  "tolerance": 0.04, "unit": "", "measured": 1.24,
+                                  "status": "failed"}]
+    assert assessment_to_dict(a)["hypotheses"]["zeta2"]["expectations"] == []
+
+
+def test_just_inside_below_holds_and_just_outside_above_fails(tmp_path):
+    rules = _extending(tmp_path, EXPECT_RATIO)
+    assert assess(_with_ratio(0.961), rules).hypothesis("zeta1").checks[0].status == "held"
+    assert assess(_with_ratio(1.041), rules).hypothesis("zeta1").checks[0].status == "failed"
+
+
+def test_unmeasured_parameter_is_not_checked_and_does_not_refuse(tmp_path, rules):
+    # no carbody_trail → no amplitude ratio: the expectation cannot be checked
+    a = assess(PAPER, _extending(tmp_path, EXPECT_RATIO))
+    (check,) = a.hypothesis("zeta1").checks
+    assert check.measured is None and check.status == "not_checked"
+    assert not a.hypothesis("zeta1").refused
+    assert a.selected == "zeta1" and a.epsilon == assess(PAPER, rules).epsilon
+    assert a.warnings == ("zeta1: expected bounce.ratio not checked (not measured)",)
+    assert assessment_to_dict(a)["hypotheses"]["zeta1"]["expectations"][0]["status"] == "not_checked"
+
+
+def test_every_hypothesis_refused_is_inconclusive(tmp_path):
+    text = "hypotheses:\n" + "".join(
+        f"  {h}:\n    expect:\n      - {{mode: pitch, parameter: frequency, value: 2.0, tolerance: 0.05}}\n"
+        for h in ("zeta1", "zeta2", "zeta3"))
+    a = assess(PAPER, _extending(tmp_path, text))
+    assert a.selected is None and a.epsilon is None
+    assert a.inconclusive_reason.startswith("every hypothesis is refused by its expectations")
+    assert "zeta3: pitch.frequency = 2.18 Hz outside the expected 2 ± 0.05 Hz" in a.inconclusive_reason
+    assert [x.action for x in a.actions] == ["repeat_measurement"]
+
+
+def test_child_file_replaces_the_expect_list(tmp_path):
+    parent = tmp_path / "parent.yaml"
+    parent.write_text("extends: default.yaml\n" + EXPECT_RATIO, encoding="utf-8")
+    child = tmp_path / "child.yaml"
+    child.write_text("extends: parent.yaml\nhypotheses:\n  zeta1:\n    expect: []\n", encoding="utf-8")
+    assert load_rules(parent).hypotheses["zeta1"].expect[0].value == 1.0
+    assert load_rules(child).hypotheses["zeta1"].expect == ()
+
+
+@pytest.mark.parametrize("entry, message", [
+    ("{mode: bounse, parameter: ratio, value: 1.0, tolerance: 0.04}",
+     "hypotheses.zeta1.expect[0].mode: unknown mode 'bounse'; did you mean 'bounce'?"),
+    ("{mode: bounce, parameter: ration, value: 1.0, tolerance: 0.04}",
+     "hypotheses.zeta1.expect[0].parameter: expected 'frequency', 'damping' or 'ratio', got 'ration'"),
+    ("{mode: bounce, parameter: ratio, value: 1.0, tolerence: 0.04}",
+     "hypotheses.zeta1.expect[0].tolerence: unknown key 'tolerence'; did you mean 'tolerance'?"),
+    ("{mode: bounce, parameter: ratio, value: 1.0, tolerance: 0}",
+     "hypotheses.zeta1.expect[0].tolerance: input should be greater than 0, got 0"),
+])
+def test_bad_expectations_name_file_line_and_key(tmp_path, entry, message):
+    path = tmp_path / "bad.yaml"
+    path.write_text(f"extends: default.yaml\nhypotheses:\n  zeta1:\n    expect:\n      - {entry}\n",
+                    encoding="utf-8")
+    with pytest.raises(RuleError) as info:
+        load_rules(path)
+    assert f"{path}:5 {message}" in str(info.value).splitlines()
+
+
+def test_an_expectation_given_twice_is_an_error(tmp_path):
+    path = tmp_path / "twice.yaml"
+    path.write_text("extends: default.yaml\nhypotheses:\n  zeta1:\n    expect:\n"
+                    "      - {mode: bounce, parameter: ratio, value: 1.0, tolerance: 0.04}\n"
+                    "      - {mode: bounce, parameter: ratio, value: 1.1, tolerance: 0.04}\n",
+                    encoding="utf-8")
+    with pytest.raises(RuleError, match=r"twice.yaml:6 hypotheses.zeta1.expect\[1\]: "
+                                        r"bounce.ratio is expected twice"):
+        load_rules(path)

@@ -33,7 +33,7 @@ from ..jsonable import plain
 from ..oma.values import Identification
 from .actions import Action, Value, evaluate_actions
 from .regression import Curve
-from .ruleset import PARAMETER_UNITS, RuleSet
+from .ruleset import RuleSet
 
 SYMBOLS = {"frequency": "Ω", "damping": "ξ", "ratio": "r"}
 
@@ -165,11 +165,10 @@ def _evaluate(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]) ->
         estimates.append(Estimate(name, model.mode, model.parameter, x, model.unit, model.curve,
                                   eps, not 0.0 <= eps <= 1.0))
     checks = []
-    for mode_name, parameter, rule in hyp.expectations:
-        mode = observed.get(mode_name)
-        checks.append(Check(name, mode_name, parameter, rule.value, rule.tolerance,
-                            PARAMETER_UNITS[parameter],
-                            None if mode is None else mode.parameter(parameter)))
+    for rule in hyp.expect:
+        mode = observed.get(rule.mode)
+        checks.append(Check(name, rule.mode, rule.parameter, rule.value, rule.tolerance,
+                            rule.unit, None if mode is None else mode.parameter(rule.parameter)))
     values = np.array([e.epsilon for e in estimates])
     return HypothesisResult(
         name, hyp.description, hyp.dampers, tuple(estimates),

@@ -182,21 +182,22 @@ class ExpectationRule(_Frozen):
     """A value a hypothesis predicts for a parameter it has no model for, in the file's units
     (Hz, %, ratio): a measurement outside ``value`` ± ``tolerance`` refuses the hypothesis."""
 
+    mode: str
+    parameter: Literal["frequency", "damping", "ratio"]
     value: float
     tolerance: float = Field(gt=0)
+
+    @property
+    def unit(self) -> str:
+        return PARAMETER_UNITS[self.parameter]
 
 
 class HypothesisRule(_Frozen):
     description: str
     dampers: tuple[Annotated[int, Field(ge=1, le=4)], ...] = Field(min_length=1)
     models: tuple[ModelRule, ...] = Field(min_length=1)
-    expect: dict[str, ExpectationRule] = {}
-    """``MODE.PARAMETER`` (e.g. ``bounce.ratio``) → the value expected under this hypothesis."""
-
-    @property
-    def expectations(self) -> tuple[tuple[str, str, ExpectationRule], ...]:
-        """(mode, parameter, rule) of every ``expect`` entry, in file order."""
-        return tuple((*key.partition(".")[::2], rule) for key, rule in self.expect.items())
+    expect: tuple[ExpectationRule, ...] = ()
+    """Values expected under this hypothesis (a list, so a child file replaces it whole)."""
 
 
 class DecisionRules(_Frozen):
@@ -426,8 +427,14 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
             if model.mode not in modes:
                 found.append((("hypotheses", name, "models", i, "mode"),
                               f"unknown mode {model.mode!r}; expected one of {', '.join(modes)}"))
-        for key in hyp.expect:
-            found += [(("hypotheses", name, "expect", key), text) for text in _expect_key(key, modes)]
+        seen = set()
+        for i, rule in enumerate(hyp.expect):
+            where = ("hypotheses", name, "expect", i)
+            if rule.mode not in modes:
+                found.append((where + ("mode",), _unknown("mode", rule.mode, list(modes))))
+            elif (rule.mode, rule.parameter) in seen:
+                found.append((where, f"{rule.mode}.{rule.parameter} is expected twice"))
+            seen.add((rule.mode, rule.parameter))
     names = [("shape_channels",), ("irf", "references")]
     for key in names:
         value = rules.identification
@@ -446,21 +453,10 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
     return found
 
 
-def _choice(kind: str, got: str, allowed: Sequence[str]) -> str:
+def _unknown(kind: str, got: str, allowed: Sequence[str]) -> str:
     hint = difflib.get_close_matches(got, allowed, n=1)
     tail = f"did you mean {hint[0]!r}?" if hint else f"expected one of {', '.join(allowed)}"
-    return f"unknown {kind} {got!r} in the key; {tail}"
-
-
-def _expect_key(key: str, modes: Sequence[str]) -> list[str]:
-    """Problems of an ``expect`` key (``MODE.PARAMETER``)."""
-    mode, dot, parameter = key.partition(".")
-    if not dot or not mode or "." in parameter:
-        return [f"expected a key MODE.PARAMETER (e.g. bounce.ratio), got {key!r}"]
-    found = [] if mode in modes else [_choice("mode", mode, list(modes))]
-    if parameter not in PARAMETER_UNITS:
-        found.append(_choice("parameter", parameter, list(PARAMETER_UNITS)))
-    return found
+    return f"unknown {kind} {got!r}; {tail}"
 
 
 def resolve_rules_path(path: str | Path | None) -> Path:

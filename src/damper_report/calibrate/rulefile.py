@@ -38,7 +38,8 @@ def expectation_entry(model: ModelFit) -> ExpectationRule | None:
     if model.expected is None:
         return None
     value, tolerance = model.expected
-    return ExpectationRule(value=round(value, 4), tolerance=float(f"{tolerance:.2g}"))
+    return ExpectationRule(mode=model.mode, parameter=model.parameter, value=round(value, 4),
+                           tolerance=float(f"{tolerance:.2g}"))
 
 
 def fit_records(fits: Sequence[ModelFit]) -> tuple[FitRecord, ...]:
@@ -69,8 +70,8 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
                 f"calibration: hypothesis {hyp_name} has no model with |R| ≥ "
                 f"{provenance.min_r:g} (best {'none' if best is None else f'{best:.3f}'} over "
                 f"{len(tried)} fits); add damper states or seeds, or lower calibration.min_r")
-        expect = {f"{f.mode}.{f.parameter}": entry.model_dump() for f in fits
-                  if f.hypothesis == hyp_name and (entry := expectation_entry(f)) is not None}
+        expect = [entry.model_dump() for f in fits
+                  if f.hypothesis == hyp_name and (entry := expectation_entry(f)) is not None]
         hypotheses[hyp_name] = {"description": hyp.description, "dampers": list(hyp.dampers),
                                 "models": models, "expect": expect}
     left_out = [f for f in fits if not f.used]

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 from .fitting import ModelFit
+from .rulefile import expectation_entry
 
 
 def fits_text(fits: tuple[ModelFit, ...], min_r: float) -> str:
     """One line per fit: hypothesis, mode, parameter, form, R, runs, r.m.s. ε error of the
-    single runs, used or why not."""
+    single runs, used or why not (and the expectation written instead)."""
     rows = [("hypothesis", "mode", "parameter", "form", "R", "n", "rms ε", "")]
     rows += [(f.hypothesis, f.mode, f.parameter, f.form or "-",
               "-" if f.r is None else f"{f.r:.4f}", str(f.n),
@@ -17,10 +18,20 @@ def fits_text(fits: tuple[ModelFit, ...], min_r: float) -> str:
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip() for row in rows]
     used = sum(f.used for f in fits)
-    return "\n".join([*lines, f"{used} of {len(fits)} models kept (|R| ≥ {min_r:g})"])
+    expected = sum(f.expected is not None for f in fits)
+    return "\n".join([*lines, f"{used} of {len(fits)} models kept (|R| ≥ {min_r:g}), "
+                              f"{expected} left-out steady ones expected"])
 
 
 def fits_dict(fits: tuple[ModelFit, ...]) -> list[dict]:
+    """Per fit; ``expect`` is {value, tolerance} (Hz, %, ratio, as written in the rules) for a
+    left-out steady fit."""
     return [{"hypothesis": f.hypothesis, "mode": f.mode, "parameter": f.parameter,
              "form": f.form, "r": f.r, "n": f.n,
-             "rms_epsilon": f.rms_epsilon, "used": f.used, "note": f.note} for f in fits]
+             "rms_epsilon": f.rms_epsilon, "used": f.used, "note": f.note,
+             "expect": _expect(f)} for f in fits]
+
+
+def _expect(fit: ModelFit) -> dict | None:
+    entry = expectation_entry(fit)
+    return None if entry is None else {"value": entry.value, "tolerance": entry.tolerance}

@@ -45,7 +45,9 @@ identification:
     method: next         # impulse responses by next (correlation functions) or rd (random decrement)
     start_s: 1.0         # first lag fitted by LSCE (s). The four wheelsets see the same track, delayed
                          #   by up to (wheelbase + bogie distance)/speed = 19 m / 22 m/s = 0.86 s at
-                         #   80 km/h: only beyond that lag are the correlations free decays
+                         #   80 km/h: only beyond that lag are the correlations free decays. With the
+                         #   trip's speed known the fit starts after 2·(excitation.bogie_half_distance_m
+                         #   + excitation.half_wheelbase_m)/speed when that is later (1.71 s at 40 km/h)
     length_s: 4          # length of the fitted window (s) from start_s: about 1.5 decay times
                          #   1/(ξω) of the car-body modes; longer tails add noise, bias damping low
     references: null     # reference channels (names); null = every channel
@@ -76,6 +78,16 @@ identification:
 #   power ε = a·x^b | polynomial ε = c0 + c1·x + … (coefficients: [c0, c1, …]);
 # r: correlation coefficient √R² of the fit (informative; the paper gives > 0.98 for Ω and
 #   > 0.96 for ξ, not per model).
+# expect (optional, not in the paper; this file has none): values a hypothesis predicts for a
+#   parameter it cannot invert, e.g. the bounce amplitude ratio stays ≈ 1 when all four dampers
+#   wear alike: `expect: [{mode: bounce, parameter: ratio, value: 1.008, tolerance: 0.035}]`
+#   (x in the same units as the models). A measured value outside value ± tolerance refuses the
+#   hypothesis (it keeps its estimates and σ, is not chosen, a warning names the check); the
+#   least σ decides among the others, and if all are refused there is no verdict. A parameter
+#   not measured (mode not found; ratio without carbody_trail) is not checked and refuses
+#   nothing (a warning says so). `calibrate` writes these from its modal table for left-out
+#   models whose values are steady across ε: mean ± calibration.expect_k (3) × std of the runs.
+#   A list, so a file that extends this one replaces it whole (`expect: []` clears it).
 hypotheses:
   zeta1:
     description: all four secondary vertical dampers

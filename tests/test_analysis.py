@@ -1,0 +1,74 @@
+"""The analysis chain: speed-dependent fit start, excitation gate, determinism."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from damper_report.analysis import analyse, trip_to_dict
+from damper_report.assessment.ruleset import load_rules
+from damper_report.simulate.trip import simulate_trip, states_for
+from damper_report.simulate.vehicle import eigen_modes, find_mode
+
+
+@pytest.fixture(scope="module")
+def rules():
+    return load_rules("sample-vehicle")
+
+
+def _trip(vehicle, speed_kmh, seed=21, states=(1.0, 1.0, 1.0, 1.0)):
+    return simulate_trip(vehicle, states, speed_kmh=speed_kmh, minutes=10, seed=seed)
+
+
+def test_fit_starts_after_the_track_delay_at_low_speed(vehicle, rules):
+    # 2·(8.25 + 1.25) m at 52 km/h = 1.315 s: the four wheelsets are correlated up to there
+    result = analyse(_trip(vehicle, 52.0), rules)
+    assert result.identification.settings.irf_start_s == pytest.approx(1.315, abs=1e-3)
+    truth = eigen_modes(vehicle, (1.0, 1.0, 1.0, 1.0))
+    for name in ("bounce", "pitch"):
+        mode = result.identification.mode(name)
+        assert mode is not None, name
+        assert mode.frequency_hz == pytest.approx(find_mode(truth, name).frequency_hz, rel=0.01)
+
+
+def test_rule_start_kept_at_high_speed(vehicle, rules):
+    result = analyse(_trip(vehicle, 100.0), rules)
+    assert result.identification.settings.irf_start_s == rules.identification.irf.start_s
+
+
+def test_mode_not_excited_at_a_critical_speed_is_not_used(vehicle, rules):
+    # near 60 km/h the bogie distance cancels the bounce input (domain note §2.2)
+    result = analyse(_trip(vehicle, 58.0, states=states_for("zeta1", 0.5)), rules)
+    factors = dict(result.excitation)
+    assert factors["bounce"] < rules.excitation.refuse_below < factors["pitch"]
+    assert any("bounce hardly excited at 58 km/h" in w for w in result.warnings)
+    used = {e.mode for h in result.assessment.hypotheses for e in h.estimates}
+    assert "bounce" not in used
+
+
+def test_no_excited_mode_means_inconclusive(vehicle, rules):
+    # at 60 km/h neither bounce (0.01) nor pitch (0.27) is excited enough to be trusted
+    result = analyse(_trip(vehicle, 60.0, states=states_for("zeta1", 0.5)), rules)
+    assert not result.conclusive
+    assert "fewer than" in result.inconclusive_reason
+
+
+def test_well_excited_modes_are_used_at_80_kmh(vehicle, rules):
+    result = analyse(_trip(vehicle, 80.0), rules)
+    assert min(dict(result.excitation).values()) > rules.excitation.warn_below
+    assert not any("excited" in w for w in result.warnings)
+
+
+def test_trip_json_is_deterministic_and_complete(vehicle, rules):
+    recording = _trip(vehicle, 80.0, seed=5)
+    first = json.dumps(trip_to_dict(analyse(recording, rules)))
+    second = json.dumps(trip_to_dict(analyse(recording, rules)))
+    assert first == second
+    d = json.loads(first)
+    assert d["schema"] == "damper-report/trip@1" and d["status"] == "ok"
+    assert {m["name"] for m in d["identification"]["modes"]} >= {"bounce", "pitch"}
+    assert d["assessment"]["selected"] in ("zeta1", "zeta2", "zeta3")
+    assert d["comfort"]["nmv_z"] > 0
+    assert set(d["spectra"]["psd"]) == {"carbody_lead", "carbody_trail", "bogie_lead",
+                                        "axlebox_lead"}

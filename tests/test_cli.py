@@ -1,0 +1,128 @@
+"""The command line as a user meets it: exit codes, one-line errors, JSON contracts."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import damper_report
+
+SRC = str(Path(damper_report.__file__).resolve().parent.parent)
+
+
+def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    return subprocess.run([sys.executable, "-m", "damper_report", *map(str, args)], cwd=cwd,
+                          capture_output=True, text=True, env=env, timeout=300)
+
+
+def one_line_error(proc: subprocess.CompletedProcess) -> str:
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    return lines[0]
+
+
+def test_assess_reproduces_table4_as_json():
+    proc = run("assess", "--mode", "bounce=1.53,2.90", "--mode", "pitch=2.18,2.20", "--json")
+    assert proc.returncode == 0, proc.stderr
+    d = json.loads(proc.stdout)
+    table = {h: [round(e["epsilon"], 2) for e in d["hypotheses"][h]["estimates"]]
+             for h in ("zeta1", "zeta2", "zeta3")}
+    assert table == {"zeta1": [0.70, 0.70, 0.77, 0.67], "zeta2": [0.57, 0.58, 0.61, 0.75],
+                     "zeta3": [0.48, 0.42, 0.62, 0.72]}
+    assert [round(d["hypotheses"][h]["mean"], 2) for h in table] == [0.71, 0.63, 0.56]
+    assert [round(d["hypotheses"][h]["std"], 2) for h in table] == [0.04, 0.08, 0.14]
+    assert d["selected"] == "zeta1" and round(d["epsilon"], 2) == 0.71
+    assert round(d["k"] * d["sigma"], 2) == 0.09 and round(d["confidence"], 4) == 0.9545
+
+
+def test_rules_validate_prints_table3():
+    proc = run("rules", "validate", "--ema", "bounce=1.47", "--ema", "pitch=2.10")
+    assert proc.returncode == 0, proc.stderr
+    rows = {line.split()[0]: line.split()[-2:] for line in proc.stdout.splitlines()[2:]}
+    assert rows["OMA"] == ["1.46", "2.09"] and rows["error"] == ["0.91", "0.39"]
+
+
+def test_bad_mode_argument_is_one_line_and_exit_2():
+    proc = run("assess", "--mode", "bounce=1.53")
+    assert proc.returncode == 2
+    assert "--mode 'bounce=1.53': expected NAME=VALUE,VALUE" in one_line_error(proc)
+
+
+def test_missing_file_is_one_line_and_exit_2(tmp_path):
+    proc = run("analyse", tmp_path / "nope.xlsx")
+    assert proc.returncode == 2
+    assert "nope.xlsx" in one_line_error(proc)
+
+
+def test_rules_check_lists_problems_and_exits_2(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("extends: default.yaml\ndecision: {k: two}\nthreshold: {inspect: 0.7}\n")
+    proc = run("rules", "check", bad)
+    assert proc.returncode == 2
+    assert f"{bad}:2 decision.k:" in proc.stderr
+    assert "did you mean 'thresholds'?" in proc.stderr
+    assert run("rules", "check", Path(SRC) / "damper_report/rules/example-tuned.yaml"
+               ).returncode == 0
+
+
+def test_rules_show_loads_back_to_the_same_rules(tmp_path):
+    shown = run("rules", "show", "example-tuned")
+    assert shown.returncode == 0, shown.stderr
+    copy = tmp_path / "shown.yaml"
+    copy.write_text(shown.stdout)
+    from damper_report.assessment.ruleset import load_rules
+
+    assert load_rules(copy).sha256 == load_rules("example-tuned").sha256
+
+
+def test_simulate_then_identify_json(tmp_path):
+    trip = tmp_path / "t.csv"
+    proc = run("simulate", "--state", "0.5", "--hypothesis", "zeta2", "--minutes", "5",
+               "--seed", "3", "-o", trip)
+    assert proc.returncode == 0, proc.stderr
+    proc = run("identify", trip, "--json")
+    assert proc.returncode == 0, proc.stderr
+    d = json.loads(proc.stdout)
+    assert {"modes", "poles", "settings"} <= d.keys()
+    named = {m["name"]: m for m in d["modes"] if m["name"]}
+    assert set(named) == {"bounce", "pitch"}
+    for m in d["modes"]:
+        assert {"name", "frequency_hz", "damping_ratio", "frequency_spread_hz",
+                "damping_spread", "n_poles", "shape"} <= m.keys()
+    assert {p["code"] for p in d["poles"]} <= set("svdfo")
+    assert all({"order", "frequency_hz", "damping_ratio", "code"} <= p.keys() for p in d["poles"])
+
+
+def test_identify_as_a_general_oma_tool(tmp_path):
+    # any structure: every numeric column, a band of the user's choice, no railway names
+    from damper_report.recording import Recording, TripMeta, save_recording
+    from damper_report.simulate.mdof import simulate_modes
+
+    rec = simulate_modes([6.0, 11.0], [0.02, 0.015], [[1.0, 0.5], [0.6, -1.0], [-0.4, 0.8]],
+                         duration_s=300, fs_hz=100, seed=2)
+    path = tmp_path / "bridge.csv"
+    save_recording(Recording(("s1", "s2", "s3"), (None, None, None), rec.data, 100.0,
+                             TripMeta()), path)
+    proc = run("identify", path, "--channels", "all", "--band", "4", "14", "--json")
+    assert proc.returncode == 0, proc.stderr
+    found = sorted(m["frequency_hz"] for m in json.loads(proc.stdout)["modes"])
+    assert found == [pytest.approx(6.0, rel=0.005), pytest.approx(11.0, rel=0.005)]
+
+
+def test_analyse_writes_three_files_and_a_batch_goes_on(tmp_path, worn_trip_csv):
+    broken = tmp_path / "broken.xlsx"
+    broken.write_bytes(b"not a workbook")
+    out = tmp_path / "reports"
+    proc = run("analyse", worn_trip_csv, broken, "--rules", "sample-vehicle", "--out", out)
+    assert proc.returncode == 2  # the worst of the batch: one file could not be read
+    assert "broken.xlsx" in proc.stderr and "Traceback" not in proc.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["worn.json", "worn.pdf", "worn.xlsx"]
+    assert "hypothesis zeta1" in proc.stdout
+    d = json.loads((out / "worn.json").read_text())
+    assert d["status"] == "ok" and abs(d["assessment"]["epsilon"] - 0.6) < 0.1
