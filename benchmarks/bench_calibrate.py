@@ -6,8 +6,9 @@ Run: PYTHONPATH=src python benchmarks/bench_calibrate.py [--rules FILE] [--worke
 1. ``calibrate`` of the packaged vehicle: 3 hypotheses × 10 states × seeds at ``--minutes``
    (skipped with ``--skip-calibration``; then ``--rules`` is used, default sample-vehicle.yaml).
 2. End-to-end: trips at held-out seeds (101…) for every hypothesis × ε in 0.2, 0.4, 0.6, 0.8,
-   analysed with the calibrated rules: mean and worst |ε error|, hypothesis hit rate (ζ1, and
-   ζ2/ζ3 separately), and how often the right one of ζ2/ζ3 beats the other.
+   analysed with the calibrated rules: mean and worst |ε error|, hypothesis hit rate and what
+   the misses chose, how often the true hypothesis was refused by its own expectations, how
+   often the right one of ζ2/ζ3 beats the other, and the ζ2/ζ3 hit rate at ε ≤ 0.6.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from __future__ import annotations
 import argparse
 import tempfile
 import time
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -52,26 +54,36 @@ def end_to_end(rules, minutes: float) -> None:
                 rec = simulate_trip(vehicle, hypothesis_states(rules, hypothesis, eps),
                                     minutes=minutes, seed=seed)
                 a = analyse(rec, rules).assessment
-                sig = {h.name: h.std for h in a.hypotheses}
-                rows.append((hypothesis, eps, seed, a.selected, a.epsilon, sig))
-    print("| hypothesis | trips | verdicts | hit rate | mean abs ε error | worst abs ε error |")
+                rows.append((hypothesis, eps, seed, a))
+    print("| true hypothesis | verdicts | selected right | mean abs ε error | worst abs ε error "
+          "| true one refused |")
     print("|---|---|---|---|---|---|")
     for hypothesis in rules.hypotheses:
         mine = [r for r in rows if r[0] == hypothesis]
-        done = [r for r in mine if r[4] is not None]
-        hits = [r for r in done if r[3] == hypothesis]
-        err = np.array([abs(r[4] - r[1]) for r in done])
-        print(f"| {hypothesis} | {len(mine)} | {len(done)} | {len(hits)}/{len(done)} | "
-              f"{err.mean():.3f} | {err.max():.3f} |" if done else f"| {hypothesis} | {len(mine)} | 0 | - | - | - |")
+        done = [r for r in mine if r[3].epsilon is not None]
+        hits = [r for r in done if r[3].selected == hypothesis]
+        wrong = Counter(r[3].selected for r in done if r[3].selected != hypothesis)
+        where = ", ".join(f"{n} → {h}" for h, n in sorted(wrong.items()))
+        err = np.array([abs(r[3].epsilon - r[1]) for r in done])
+        refused = sum(r[3].hypothesis(hypothesis).refused for r in mine)
+        print(f"| {hypothesis} | {len(done)}/{len(mine)} | {len(hits)}/{len(done)}"
+              f"{f' ({where})' if where else ''} | "
+              + (f"{err.mean():.3f} | {err.max():.3f}" if done else "- | -")
+              + f" | {refused}/{len(mine)} |")
     pairs = [r for r in rows if r[0] in ("zeta2", "zeta3")]
     other = {"zeta2": "zeta3", "zeta3": "zeta2"}
-    right = [r for r in pairs if r[5].get(r[0]) is not None and r[5].get(other[r[0]]) is not None
-             and r[5][r[0]] < r[5][other[r[0]]]]
+    right = [r for r in pairs if r[3].hypothesis(r[0]).std is not None
+             and r[3].hypothesis(other[r[0]]).std is not None
+             and r[3].hypothesis(r[0]).std < r[3].hypothesis(other[r[0]]).std]
     print(f"\nζ2/ζ3 trips where the true one has the smaller σ of the two: {len(right)}/{len(pairs)}")
+    clear = [r for r in pairs if r[1] <= 0.6]
+    print(f"ζ2/ζ3 trips at ε ≤ 0.6 selected right: "
+          f"{sum(r[3].selected == r[0] for r in clear)}/{len(clear)}")
     for r in rows:
-        if r[3] != r[0] or r[4] is None or abs(r[4] - r[1]) > 0.1:
-            print(f"  miss: true {r[0]} ε {r[1]} seed {r[2]} → {r[3]} ε "
-                  f"{'-' if r[4] is None else f'{r[4]:.2f}'}")
+        a = r[3]
+        if a.selected != r[0] or a.epsilon is None or abs(a.epsilon - r[1]) > 0.1:
+            print(f"  miss: true {r[0]} ε {r[1]} seed {r[2]} → {a.selected} ε "
+                  f"{'-' if a.epsilon is None else f'{a.epsilon:.2f}'}")
 
 
 def main() -> None:

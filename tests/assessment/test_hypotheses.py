@@ -236,7 +236,8 @@ def test_every_hypothesis_refused_is_inconclusive(tmp_path):
         for h in ("zeta1", "zeta2", "zeta3"))
     a = assess(PAPER, _extending(tmp_path, text))
     assert a.selected is None and a.epsilon is None
-    assert a.inconclusive_reason.startswith("every hypothesis is refused by its expectations")
+    assert a.inconclusive_reason.startswith(
+        "every hypothesis with 2+ estimates is refused by its expectations")
     assert "zeta3: pitch.frequency = 2.18 Hz outside the expected 2 ± 0.05 Hz" in a.inconclusive_reason
     assert [x.action for x in a.actions] == ["repeat_measurement"]
 

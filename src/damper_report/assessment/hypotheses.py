@@ -88,7 +88,8 @@ class Check:
         return "held" if abs(self.measured - self.expected) <= self.tolerance else "failed"
 
     def describe(self) -> str:
-        """E.g. ``bounce.ratio = 1.24 outside the expected 1.008 ± 0.035``."""
+        """A checked expectation in words, e.g. ``bounce.ratio = 1.24 outside the expected
+        1.008 ± 0.035``."""
         unit = f" {self.unit}" if self.unit else ""
         where = "within" if self.status == "held" else "outside"
         return (f"{self.mode}.{self.parameter} = {self.measured:.4g}{unit} {where} the expected "
@@ -190,7 +191,8 @@ def _select(results: Sequence[HypothesisResult], rules: RuleSet) -> tuple[Hypoth
     if not usable:
         failed = "; ".join(f"{c.hypothesis}: {c.describe()}" for h in enough for c in h.checks
                            if c.status == "failed")
-        return None, f"every hypothesis is refused by its expectations ({failed})", []
+        return None, (f"every hypothesis with {decision.min_estimates}+ estimates is refused by "
+                      f"its expectations ({failed})"), []
     least = min(h.std for h in usable)
     tied = [h for h in usable if h.std - least <= decision.tie_tolerance]
     if len(tied) == 1:

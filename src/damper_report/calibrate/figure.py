@@ -17,7 +17,8 @@ _LABELS = {"frequency": "Ω (Hz)", "damping": "ξ (%)", "ratio": "lead/trail amp
 
 def write_report(table: ModalTable, fits: Sequence[ModelFit], path: Path, title: str) -> None:
     """A one-page PDF: identified value against ε (points) and the fitted ε(x) (solid when
-    the rules use it, dashed when it is left out), with R in the legend."""
+    the rules use it, dashed when it is left out), with R in the legend; a shaded band for
+    a left-out steady fit's expectation (value ± tolerance)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -34,6 +35,10 @@ def write_report(table: ModalTable, fits: Sequence[ModelFit], path: Path, title:
             for f in (f for f in fits if f.mode == mode and f.parameter == parameter):
                 colour = colours[f.hypothesis]
                 ax.plot(f.epsilon, f.x, "o", ms=3, color=colour, alpha=0.6)
+                if f.expected is not None:
+                    value, tolerance = f.expected
+                    ax.axhspan(value - tolerance, value + tolerance, color=colour, alpha=0.15,
+                               label=f"{f.hypothesis} expects {value:.4g} ± {tolerance:.2g}")
                 if f.fit is None or f.x.size == 0:
                     continue
                 grid = np.linspace(f.x.min(), f.x.max(), 100)
