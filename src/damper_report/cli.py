@@ -29,7 +29,8 @@ app.add_typer(rules_app, name="rules")
 
 RulesOpt = Annotated[
     Optional[Path],
-    typer.Option("--rules", help="Rule file (YAML). Default: the packaged paper rule set."),
+    typer.Option("--rules", help="Rule file (YAML), or a packaged rule set by name: default "
+                 "(the paper's), example-tuned, sample-vehicle. Default: default."),
 ]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable JSON on stdout.")]
 ChannelOpt = Annotated[
@@ -437,7 +438,7 @@ def fleet(
     from rich.progress import Progress
 
     from .atomic import write_text
-    from .fleet import FleetSettings, check_month, fleet_month, fleet_text, fleet_to_dict, run_fleet
+    from .fleet import check_month, fleet_month, fleet_settings, fleet_text, fleet_to_dict, run_fleet
 
     check_month(month)
     ruleset = _rules(rules)
@@ -448,7 +449,7 @@ def fleet(
                            scheduler=scheduler,
                            progress=lambda done, total: bar.update(task, completed=done,
                                                                    total=total))
-    result = fleet_month(report.store, month, FleetSettings())
+    result = fleet_month(report.store, month, fleet_settings(ruleset))
     payload = fleet_to_dict(result)
     json_path = out / f"fleet-{month}.json"
     write_text(json_path, json.dumps(payload, indent=2, ensure_ascii=False) + "\n")

@@ -99,3 +99,15 @@ def test_failures_of_unknown_date_are_listed_and_json_is_deterministic():
 def test_month_must_be_year_and_month(text):
     with pytest.raises(InputError, match=r"--month .*YYYY-MM"):
         fleet_month(_fleet(), text)
+
+
+def test_fleet_settings_come_from_the_rule_file(tmp_path):
+    from damper_report.assessment.ruleset import load_rules
+    from damper_report.fleet import fleet_settings
+
+    path = tmp_path / "r.yaml"
+    path.write_text("extends: default.yaml\nthresholds: {replace: 0.5}\n"
+                    "prognosis: {min_months: 4}\ndecision: {k: 3}\n")
+    s = fleet_settings(load_rules(path))
+    assert (s.replace_below, s.inspect_below, s.min_months, s.k, s.sigma_floor) == (
+        0.5, 0.8, 4, 3.0, 0.05)

@@ -319,6 +319,15 @@ class Provenance(_Frozen):
     fits: tuple[FitRecord, ...] = ()
 
 
+class PrognosisRules(_Frozen):
+    """The fleet prognosis of when a car's ε crosses ``thresholds.replace``: the months of
+    history it needs, and the smallest trip σ used as a weight (a trip σ comes from 2–4
+    estimates and can be near 0 by chance). Its interval is ± ``decision.k`` σ."""
+
+    min_months: int = Field(3, ge=2)
+    sigma_floor: float = Field(0.05, gt=0)
+
+
 class RuleSet(_Frozen):
     """A validated rule file. ``source`` is where it came from; ``sha256`` identifies its
     effective content (after ``extends``)."""
@@ -333,6 +342,7 @@ class RuleSet(_Frozen):
     hypotheses: dict[str, HypothesisRule] = Field(min_length=1)
     decision: DecisionRules = DecisionRules()
     thresholds: ThresholdRules = ThresholdRules()
+    prognosis: PrognosisRules = PrognosisRules()
     actions: tuple[ActionRuleModel, ...] = ()
     comfort: ComfortRules = ComfortRules()
     excitation: ExcitationRules = ExcitationRules()

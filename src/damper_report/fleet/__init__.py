@@ -7,12 +7,12 @@ from .store import SCHEMA_VERSION, TripRow, load_rows, open_store
 from .text import fleet_text
 from .trends import (
     CarRank, CarTrend, Failure, FleetMonth, FleetSettings, MonthPoint, Prognosis, Summary,
-    check_month, fleet_month, fleet_to_dict, prognosis,
+    check_month, fleet_month, fleet_settings, fleet_to_dict, prognosis,
 )
 
 __all__ = [
     "SCHEMA_VERSION", "CarRank", "CarTrend", "Failure", "FleetMonth", "FleetSettings", "Job",
     "MonthPoint", "Prognosis", "RunReport", "Summary", "TripRow", "analyse_trip",
-    "check_month", "content_sha256", "find_trips", "fleet_month", "fleet_text",
+    "check_month", "content_sha256", "find_trips", "fleet_month", "fleet_settings", "fleet_text",
     "fleet_to_dict", "load_rows", "open_store", "prognosis", "run_fleet",
 ]

@@ -15,6 +15,7 @@ from typing import Literal
 
 import numpy as np
 
+from ..assessment.ruleset import RuleSet
 from ..errors import InputError
 from ..jsonable import plain
 from .store import TripRow
@@ -36,6 +37,14 @@ class FleetSettings:
     min_months: int = 3
     k: float = 2.0
     sigma_floor: float = 0.05
+
+
+def fleet_settings(rules: RuleSet) -> FleetSettings:
+    """The fleet settings a rule file gives: its ε thresholds, prognosis and coverage k."""
+    return FleetSettings(replace_below=rules.thresholds.replace,
+                         inspect_below=rules.thresholds.inspect,
+                         min_months=rules.prognosis.min_months, k=rules.decision.k,
+                         sigma_floor=rules.prognosis.sigma_floor)
 
 
 @dataclass(frozen=True)

@@ -129,6 +129,12 @@ thresholds:
   inspect: 0.8
   replace: 0.6
 
+# Fleet prognosis: a weighted linear trend of each car's ε over the months in the results store
+# predicts the date it crosses thresholds.replace, ± decision.k σ.
+prognosis:
+  min_months: 3          # fewer months of history: "not enough history"
+  sigma_floor: 0.05      # smallest trip σ used as a weight (a σ from 2-4 estimates can be ~0)
+
 # Maintenance actions: every rule whose `when` holds applies, in this order. A rule naming a
 # value this trip lacks (mode not found, no verdict, no comfort) does not apply.
 # Names: epsilon, epsilon_low, epsilon_high, sigma, hypothesis, inconclusive,
