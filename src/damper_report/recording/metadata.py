@@ -1,0 +1,78 @@
+"""Metadata of a recording file: trip fields, sample rate (Hz) and units."""
+
+from __future__ import annotations
+
+import datetime as dt
+import re
+from dataclasses import dataclass
+
+from ..errors import InputError
+from .tables import _cell_text, _Table
+from .values import G_MS2, TripMeta
+
+_META_ALIASES = {"speed": "speed_kmh", "track_section": "section", "fs": "sample_rate_hz"}
+_META_TEXT_FIELDS = ("vehicle", "car", "datetime", "load", "section", "direction")
+_UNIT_ALIASES = {
+    "m/s2": "m/s2", "m/s^2": "m/s2", "m/s²": "m/s2", "ms-2": "m/s2", "m/s/s": "m/s2",
+    "ms^-2": "m/s2", "m·s-2": "m/s2", "m·s^-2": "m/s2", "g": "g",
+}
+_UNIT_FACTORS = {"m/s2": 1.0, "g": G_MS2}
+
+
+@dataclass(frozen=True)
+class _Meta:
+    """Metadata of a file: trip fields, and the sample rate (Hz) and units if it gives them."""
+
+    trip: TripMeta
+    fs_hz: float | None
+    units: str | None
+
+
+def _parse_meta(table: _Table, source: str) -> _Meta:
+    where = table.meta_where
+    known: dict[str, object] = {}
+    extra: list[tuple[str, str]] = []
+    for raw_key, value in table.meta:
+        key = re.sub(r"\s+", "_", raw_key.strip().casefold())
+        key = _META_ALIASES.get(key, key)
+        if key in (*_META_TEXT_FIELDS, "speed_kmh", "sample_rate_hz", "units", "date", "time"):
+            known[key] = value
+        else:
+            extra.append((raw_key.strip(), _cell_text(value)))
+    text = {k: _cell_text(v) or None for k, v in known.items()}
+    if text.get("datetime") is None and text.get("date"):
+        date = known["date"]
+        day = date.date().isoformat() if isinstance(date, dt.datetime) else text["date"]
+        text["datetime"] = f"{day}T{text['time']}" if text.get("time") else day
+    elif text.get("time"):
+        extra.append(("time", text["time"]))
+    units = text.get("units")
+    trip = TripMeta(
+        **{k: text.get(k) for k in _META_TEXT_FIELDS},
+        speed_kmh=_meta_number(known, "speed_kmh", where),
+        source=source,
+        extra=tuple(extra),
+    )
+    fs = _meta_number(known, "sample_rate_hz", where)
+    if fs is not None and not fs > 0:
+        raise InputError(f"{where}: metadata sample_rate_hz is {fs:g}; expected a rate > 0 Hz")
+    return _Meta(trip, fs, _unit(units, f"{where}: metadata 'units'") if units else None)
+
+
+def _meta_number(known: dict[str, object], key: str, where: str) -> float | None:
+    value = known.get(key)
+    if value is None or _cell_text(value) == "":
+        return None
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return float(value)
+    try:
+        return float(str(value).strip().replace(",", "."))
+    except ValueError:
+        raise InputError(f"{where}: metadata '{key}' is '{value}'; expected a number") from None
+
+
+def _unit(text: str, what: str) -> str:
+    unit = _UNIT_ALIASES.get(text.strip().replace(" ", "").casefold())
+    if unit is None:
+        raise InputError(f"{what}: unknown unit '{text}'; expected m/s2 or g")
+    return unit
