@@ -414,8 +414,8 @@ def fleet(
     folder: Annotated[Path, typer.Argument(help="Folder of trips (.csv, .xlsx), searched "
                                            "recursively; hidden and ~$ lock files skipped.")],
     month: Annotated[str, typer.Option("--month", help="Month of the report, YYYY-MM.")],
-    out: Annotated[Path, typer.Option("--out", help="Write fleet-<month>.json (and the "
-                                      "store, by default) here.")],
+    out: Annotated[Path, typer.Option("--out", help="Write fleet-<month>.pdf, .xlsx and .json "
+                                      "(and the store, by default) here.")],
     workers: Annotated[
         Optional[int], typer.Option("--workers", help="Local processes (default: every core).")
     ] = None,
@@ -427,6 +427,10 @@ def fleet(
         Optional[str],
         typer.Option("--scheduler", help="Run the trips on this Dask scheduler, e.g. "
                      "tcp://HOST:8786 (needs damper-report[dask]; files visible to workers)."),
+    ] = None,
+    template: Annotated[
+        Optional[str],
+        typer.Option("--template", help="Report template: a name (default, es) or a YAML file."),
     ] = None,
     json_out: JsonOpt = False,
 ) -> None:
@@ -453,9 +457,13 @@ def fleet(
     payload = fleet_to_dict(result)
     json_path = out / f"fleet-{month}.json"
     write_text(json_path, json.dumps(payload, indent=2, ensure_ascii=False) + "\n")
-    # The fleet PDF and workbook (report/fleet.py) are written here, from `result`.
-    typer.echo(f"wrote {json_path} ({len(report.analysed)} trips analysed, "
-               f"{len(report.rows) - len(report.analysed)} reused from the store)", err=True)
+    from .report.fleet import write_fleet_reports
+
+    written = [json_path, *write_fleet_reports(result, out, trips=report.store,
+                                               template=template)]
+    typer.echo(f"wrote {', '.join(str(p) for p in written)} ({len(report.analysed)} trips "
+               f"analysed, {len(report.rows) - len(report.analysed)} reused from the store)",
+               err=True)
     if json_out:
         _emit_json(payload)
     else:

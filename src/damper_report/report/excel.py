@@ -9,53 +9,25 @@ headers say; everything else is as in the JSON.
 from __future__ import annotations
 
 import io
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable
 from typing import Any
 
 from openpyxl import Workbook
 from openpyxl.chart import Reference, ScatterChart, Series
-from openpyxl.styles import Alignment, Font, PatternFill
-from openpyxl.utils import get_column_letter
-from openpyxl.worksheet.worksheet import Worksheet
+from openpyxl.styles import Alignment, Font
 
 from ..analysis import TripResult, trip_to_dict
 from .plots import CODES
+from .sheets import F2, F3, F4, argb, fill, sheet, title_row
 from .template import Template
-from .words import action_text, hypothesis_words, meta_rows, parameter_label, verdict_text
+from .words import (
+    action_text, expectation_text, hypothesis_words, inconclusive_reasons, meta_rows,
+    parameter_label, verdict_text,
+)
 
 PERCENT = 100.0
 """Damping ratio: fraction in the JSON, % in the workbook."""
-F3, F2, F4 = "0.000", "0.00", "0.0000"
 _MARKERS = {"s": "circle", "v": "triangle", "d": "square", "f": "diamond", "o": "dot"}
-
-
-def _fill(colour: str) -> PatternFill:
-    return PatternFill("solid", fgColor=colour.lstrip("#").upper())
-
-
-def _sheet(wb: Workbook, title: str, header: Sequence[str], rows: Iterable[Sequence[Any]],
-           t: Template, formats: Mapping[int, str] | None = None, widths: Sequence[int] | None = None,
-           autofilter: bool = False) -> Worksheet:
-    """A sheet with a bold, filled, frozen header row, number formats by column (0-based) and
-    column widths (characters)."""
-    ws = wb.create_sheet(title)
-    ws.append(list(header))
-    for row in rows:
-        ws.append(list(row))
-    head_font, head_fill = Font(bold=True), _fill(t.colours.header_fill)
-    for cell in ws[1]:
-        cell.font, cell.fill = head_font, head_fill
-        cell.alignment = Alignment(wrap_text=True, vertical="center")
-    ws.freeze_panes = "A2"
-    for col, fmt in (formats or {}).items():
-        for (cell,) in ws.iter_rows(min_row=2, min_col=col + 1, max_col=col + 1):
-            cell.number_format = fmt
-    for i, name in enumerate(header):
-        width = widths[i] if widths else max(10, min(40, len(str(name)) + 2))
-        ws.column_dimensions[get_column_letter(i + 1)].width = width
-    if autofilter and ws.max_row > 1:
-        ws.auto_filter.ref = ws.dimensions
-    return ws
 
 
 def _pct(x: float | None) -> float | None:
@@ -74,15 +46,12 @@ def _summary(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
         ["confidence (%)", _pct(a["confidence"])],
     ]
     if d["reason"]:
-        rows.append([tx.reason, d["reason"]])
+        rows += [list(reason) for reason in inconclusive_reasons(r, t)]
     rows += [[f"{tx.action} ({getattr(tx.severity, x.severity)})", action_text(x, r.assessment, t)]
              for x in r.assessment.actions]
     rows += [[tx.warnings, w] for w in dict.fromkeys((*d["warnings"], *a["warnings"]))]
-    ws = _sheet(wb, tx.sheets.summary, [tx.key, tx.value], rows, t, widths=[28, 90])
-    ws.insert_rows(1)
-    ws["A1"] = tx.title
-    ws["A1"].font = Font(bold=True, size=14, color=t.colours.primary.lstrip("#").upper())
-    ws.freeze_panes = "A3"
+    ws = sheet(wb, tx.sheets.summary, [tx.key, tx.value], rows, t, widths=[28, 90])
+    title_row(ws, tx.title, t)
     for row in ws.iter_rows(min_row=3, min_col=2, max_col=2):
         for cell in row:
             if isinstance(cell.value, float):
@@ -99,7 +68,7 @@ def _modes(wb: Workbook, d: dict, t: Template) -> None:
              _pct(m["damping_ratio"]), _pct(m["damping_spread"]), m["n_poles"],
              ", ".join(str(o) for o in m["orders"]), excitation.get(m["name"])]
             for m in d["identification"]["modes"]]
-    ws = _sheet(wb, tx.sheets.modes, header, rows, t, formats={1: F4, 2: F4, 3: F3, 4: F3, 7: F2},
+    ws = sheet(wb, tx.sheets.modes, header, rows, t, formats={1: F4, 2: F4, 3: F3, 4: F3, 7: F2},
                 widths=[16, 15, 13, 15, 12, 12, 30, 14])
     missing = d["identification"]["missing"]
     if missing:
@@ -118,7 +87,7 @@ def _poles(wb: Workbook, d: dict, t: Template) -> None:
     poles = sorted(d["identification"]["poles"],
                    key=lambda p: (CODES.index(p["code"]), p["order"], p["frequency_hz"]))
     rows = [[p["order"], p["frequency_hz"], _pct(p["damping_ratio"]), p["code"]] for p in poles]
-    ws = _sheet(wb, tx.sheets.poles, [tx.model_order, f"{tx.frequency} (Hz)", f"{tx.damping} (%)", tx.code],
+    ws = sheet(wb, tx.sheets.poles, [tx.model_order, f"{tx.frequency} (Hz)", f"{tx.damping} (%)", tx.code],
                 rows, t, formats={1: F4, 2: F3}, widths=[13, 15, 16, 8], autofilter=True)
     chart = ScatterChart()
     chart.title = tx.section_diagram
@@ -138,7 +107,7 @@ def _poles(wb: Workbook, d: dict, t: Template) -> None:
         series = Series(y, x, title=f"{code}: {getattr(tx.codes, code)}")
         series.marker.symbol = _MARKERS[code]
         series.marker.size = 6 if code == "s" else 5
-        colour = getattr(t.colours.codes, code).lstrip("#").upper()
+        colour = argb(getattr(t.colours.codes, code))
         series.marker.graphicalProperties.solidFill = colour
         series.marker.graphicalProperties.line.solidFill = colour
         series.graphicalProperties.line.noFill = True
@@ -162,18 +131,20 @@ def _hypotheses(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
     rows += [[tx.mean, "", ""] + [hyps[n]["mean"] for n in names],
              [tx.std, "", ""] + [hyps[n]["std"] for n in names],
              [tx.estimates, "", ""] + [hyps[n]["n"] for n in names],
+             [tx.expectation, "", ""] + [expectation_text(h, t) for h in r.assessment.hypotheses],
              [tx.hypothesis, "", ""] + [hypothesis_words(r.assessment, n, t) for n in names]]
     formats = {2: F3, **{3 + i: F3 for i in range(len(names))}}
-    ws = _sheet(wb, tx.sheets.hypotheses, header, rows, t, formats=formats,
+    ws = sheet(wb, tx.sheets.hypotheses, header, rows, t, formats=formats,
                 widths=[16, 28, 10] + [24] * len(names))
     selected = d["assessment"]["selected"]
     if selected is not None:
         col = 4 + names.index(selected)
         for (cell,) in ws.iter_rows(min_row=1, min_col=col, max_col=col):
-            cell.fill = _fill(t.colours.highlight)
+            cell.fill = fill(t.colours.highlight)
         ws.cell(1, col).value = f"{ws.cell(1, col).value} ({tx.selected})"
-    for cell in ws[ws.max_row]:
-        cell.alignment = Alignment(wrap_text=True, vertical="top")
+    for row in ws.iter_rows(min_row=ws.max_row - 1):
+        for cell in row:
+            cell.alignment = Alignment(wrap_text=True, vertical="top")
 
 
 def _comfort(wb: Workbook, d: dict, t: Template) -> None:
@@ -183,7 +154,7 @@ def _comfort(wb: Workbook, d: dict, t: Template) -> None:
              t.say(x["limits"]), x["standard"], t.say(x["note"])] for x in checks]
     if c is None:
         rows = [[tx.comfort_none]]
-    ws = _sheet(wb, tx.sheets.comfort, [tx.check, tx.result, tx.unit, tx.grade, tx.action, tx.limit,
+    ws = sheet(wb, tx.sheets.comfort, [tx.check, tx.result, tx.unit, tx.grade, tx.action, tx.limit,
                                          tx.standard, tx.note], rows, t, formats={1: F4},
                 widths=[24, 11, 10, 20, 11, 50, 45, 60])
     for note in [] if c is None else c["notes"]:
@@ -194,7 +165,7 @@ def _channels(wb: Workbook, d: dict, t: Template) -> None:
     tx = t.texts
     rows = [[c["name"], c["role"], c["mean"], c["std"], c["rms"], c["peak"]]
             for c in d["recording"]["channels"]]
-    _sheet(wb, tx.sheets.channels, [tx.channel, tx.role, f"{tx.mean_channel} (m/s²)",
+    sheet(wb, tx.sheets.channels, [tx.channel, tx.role, f"{tx.mean_channel} (m/s²)",
                                     f"{tx.std_channel} (m/s²)", f"{tx.rms} (m/s²)", f"{tx.peak} (m/s²)"],
            rows, t, formats={i: "0.00000" for i in range(2, 6)}, widths=[18, 12, 16, 16, 16, 16])
 
@@ -218,7 +189,7 @@ def _settings(wb: Workbook, d: dict, t: Template) -> None:
     rows += [("identification.fs_hz", d["identification"]["fs_hz"]), ("rules.name", d["rules"]["name"]),
              ("rules.sha256", d["rules"]["sha256"]), ("tool_version", d["tool_version"]),
              ("schema", d["schema"])]
-    _sheet(wb, tx.sheets.settings, [tx.setting, tx.value], rows, t, widths=[40, 70])
+    sheet(wb, tx.sheets.settings, [tx.setting, tx.value], rows, t, widths=[40, 70])
 
 
 def trip_workbook(r: TripResult, t: Template) -> Workbook:

@@ -12,7 +12,7 @@ import string
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, field_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict
 
 from ..errors import InputError
 from ..yamlfile import load_yaml_extending, validate
@@ -89,37 +89,42 @@ class SeverityTexts(_Model):
     alarm: str
 
 
+def _sheet_name(value: str) -> str:
+    if not 0 < len(value) <= 31 or set(value) & set("[]:*?/\\"):
+        raise ValueError(f"expected a sheet name of 1-31 characters without []:*?/\\, got {value!r}")
+    return value
+
+
+SheetName = Annotated[str, AfterValidator(_sheet_name)]
+"""A workbook sheet name: at most 31 characters, no ``[]:*?/\\``."""
+
+
 class SheetNames(_Model):
-    """Workbook sheet names (at most 31 characters, no ``[]:*?/\\``)."""
+    """Sheet names of the trip workbook."""
 
-    summary: str
-    modes: str
-    poles: str
-    hypotheses: str
-    comfort: str
-    channels: str
-    settings: str
+    summary: SheetName
+    modes: SheetName
+    poles: SheetName
+    hypotheses: SheetName
+    comfort: SheetName
+    channels: SheetName
+    settings: SheetName
 
-    @field_validator("*")
-    @classmethod
-    def _sheet_name(cls, value: str) -> str:
-        if not 0 < len(value) <= 31 or set(value) & set("[]:*?/\\"):
-            raise ValueError(f"expected a sheet name of 1-31 characters without []:*?/\\, got {value!r}")
+
+def placeholders(*allowed: str):
+    """A validator of a format text that may use only the placeholders ``allowed``."""
+
+    def check(value: str) -> str:
+        names = {name for _, name, _, _ in string.Formatter().parse(value) if name is not None}
+        unknown = names - set(allowed)
+        if unknown:
+            raise ValueError(
+                f"unknown placeholder {{{sorted(unknown)[0]}}}; expected some of "
+                + ", ".join("{" + n + "}" for n in sorted(allowed))
+            )
         return value
 
-
-_VERDICT_FIELDS = {"eps", "half_width", "low", "high", "confidence", "k", "hypothesis"}
-
-
-def _verdict_format(value: str) -> str:
-    names = {name for _, name, _, _ in string.Formatter().parse(value) if name is not None}
-    unknown = names - _VERDICT_FIELDS
-    if unknown:
-        raise ValueError(
-            f"unknown placeholder {{{sorted(unknown)[0]}}}; expected some of "
-            + ", ".join("{" + n + "}" for n in sorted(_VERDICT_FIELDS))
-        )
-    return value
+    return AfterValidator(check)
 
 
 class Texts(_Model):
@@ -141,7 +146,8 @@ class Texts(_Model):
     tool_version: str
     not_given: str
     verdict: str
-    verdict_line: Annotated[str, AfterValidator(_verdict_format)]
+    verdict_line: Annotated[str, placeholders("eps", "half_width", "low", "high", "confidence", "k",
+                                              "hypothesis")]
     """Placeholders: {eps} {half_width} {low} {high} {confidence} {k} {hypothesis}."""
     degradation: str
     """Placeholder {percent}: degradation relative to the nominal damper, %."""
@@ -205,9 +211,113 @@ class Texts(_Model):
     epsilon_head: str
     """Head of the hypothesis columns: technical state ε (fraction of ε10)."""
     estimates: str
+    expectation: str
+    """Row head of the hypotheses' expectation checks."""
+    check_line: Annotated[str, placeholders("mode", "parameter", "measured", "expected",
+                                            "tolerance", "unit")]
+    """A failed expectation, e.g. ``{mode} {parameter} {measured:.3g}{unit} outside
+    {expected:.3g} ± {tolerance:.2g}{unit}``."""
+    check_refused: str
+    check_held: str
+    check_not_checked: str
     codes: CodeTexts
     severity: SeverityTexts
     sheets: SheetNames
+
+
+class FleetSheetNames(_Model):
+    """Sheet names of the fleet workbook."""
+
+    summary: SheetName
+    ranking: SheetName
+    trends: SheetName
+    prognosis: SheetName
+    failures: SheetName
+    trips: SheetName
+
+
+class BandTexts(_Model):
+    """ε against the fleet thresholds."""
+
+    replace: str
+    inspect: str
+    ok: str
+    unknown: str
+
+
+class StatusTexts(_Model):
+    """Outcome of a trip of the fleet."""
+
+    ok: str
+    inconclusive: str
+    failed: str
+
+
+class FleetTexts(_Model):
+    """Every fixed text of the fleet reports."""
+
+    title: str
+    subtitle: str
+    month: str
+    cars: str
+    trips: str
+    inconclusive: str
+    failed: str
+    section_summary: str
+    cars_by_state: str
+    cars_by_action: str
+    section_ranking: str
+    text_ranking: str
+    rank: str
+    car: str
+    latest_trip: str
+    epsilon: str
+    interval: str
+    sigma: str
+    hypothesis: str
+    action: str
+    severity: str
+    band: str
+    change: str
+    change_line: Annotated[str, placeholders("delta", "month")]
+    """Placeholders: {delta} (ε this month minus the earlier month's), {month}."""
+    new: str
+    previous_month: str
+    section_chart: str
+    text_chart: str
+    inspect_line: Annotated[str, placeholders("threshold")]
+    replace_line: Annotated[str, placeholders("threshold")]
+    section_trends: str
+    text_trends: str
+    date_axis: str
+    prognosis: str
+    crossing: Annotated[str, placeholders("threshold", "date", "low", "high", "k")]
+    not_enough_history: Annotated[str, placeholders("months", "needed")]
+    no_falling_trend: Annotated[str, placeholders("slope", "spread")]
+    no_date: str
+    """Shown for a crossing date beyond the calendar (year 9999)."""
+    status: str
+    threshold: str
+    months: str
+    slope: str
+    slope_sigma: str
+    date: str
+    date_low: str
+    date_high: str
+    section_failures: str
+    no_failures: str
+    file: str
+    reason: str
+    notes: str
+    undated: str
+    settings: str
+    vehicle: str
+    bands: BandTexts
+    statuses: StatusTexts
+    actions: dict[str, str] = {}
+    """Short names of the rule file's actions (``replace_dampers`` → ``Replace dampers``);
+    an action not listed is shown by its name."""
+    sheets: FleetSheetNames
 
 
 class Template(_Model):
@@ -220,6 +330,7 @@ class Template(_Model):
     font_size: float
     colours: Colours
     texts: Texts
+    fleet: FleetTexts
     mode_names: dict[str, str] = {}
     """Words for mode names (``bounce`` → ``bounce φ2``); a name not listed is shown as is."""
     hypothesis_symbols: dict[str, str] = {}

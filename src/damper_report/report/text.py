@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..analysis import TripResult
-from ..assessment.hypotheses import Assessment
+from ..assessment.hypotheses import Assessment, HypothesisResult
 from ..assessment.validation import EmaRow
 from ..oma.values import Identification
 from ..recording import Recording
@@ -44,8 +44,19 @@ def _fmt(value: float | None, digits: int = 2) -> str:
     return "n/a" if value is None else f"{value:.{digits}f}"
 
 
+def _expectation(h: HypothesisResult) -> str:
+    """``REFUSED`` when a measured value contradicts an expectation (the warnings say which),
+    else ``held``, ``not checked`` or ``-`` without expectations."""
+    if h.refused:
+        return "REFUSED"
+    if any(c.status == "not_checked" for c in h.checks):
+        return "not checked"
+    return "held" if h.checks else "-"
+
+
 def assessment_text(a: Assessment) -> str:
-    """The hypothesis table laid out like the paper's Table 4, the verdict and the actions."""
+    """The hypothesis table laid out like the paper's Table 4 (with the expectation checks:
+    a refused hypothesis is not chosen), the verdict and the actions."""
     names = [h.name for h in a.hypotheses]
     keys: list[tuple[str, str, float, str]] = []
     for h in a.hypotheses:
@@ -64,6 +75,8 @@ def assessment_text(a: Assessment) -> str:
         rows.append([f"{mode} {parameter} ({unit or '-'})", f"{value:g}", *cells])
     rows.append(["mean X̄", "", *[_fmt(h.mean) for h in a.hypotheses]])
     rows.append(["std σ", "", *[_fmt(h.std) for h in a.hypotheses]])
+    if any(h.checks for h in a.hypotheses):
+        rows.append(["expectations", "", *[_expectation(h) for h in a.hypotheses]])
     lines = [_table(["mode parameter", "value", *names], rows)]
     if any(e.out_of_range for h in a.hypotheses for e in h.estimates):
         lines.append("* outside [0, 1]")

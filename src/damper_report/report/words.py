@@ -6,7 +6,7 @@ from __future__ import annotations
 from ..analysis import TripResult
 from ..assessment.actions import Action
 from ..assessment.comfort import ComfortResult
-from ..assessment.hypotheses import Assessment
+from ..assessment.hypotheses import Assessment, Check, HypothesisResult
 from .template import Template
 
 SEVERITY_ORDER = {"ok": 0, "info": 1, "warning": 2, "alarm": 3}
@@ -32,16 +32,48 @@ def verdict_text(a: Assessment, t: Template) -> str:
     )
 
 
+def hypothesis_label(name: str, description: str | None, t: Template | None = None) -> str:
+    """``ζ2 — the two leading dampers δ1, δ2``: the template's symbol and words for ``name``
+    when it has them, else ``description`` (the rule file's); the symbol alone without either."""
+    words = t.hypotheses.get(name, description) if t is not None else description
+    symbol = t.hypothesis_symbol(name) if t is not None else name
+    return symbol if words is None else f"{symbol} — {words}"
+
+
 def hypothesis_words(a: Assessment, name: str | None = None, t: Template | None = None) -> str:
-    """``ζ2 — the two leading dampers δ1, δ2`` for hypothesis ``name`` (default: the selected),
-    in the template's words when it has them, else the rule file's description."""
+    """``hypothesis_label`` of hypothesis ``name`` (default: the selected) of ``a``."""
     name = name or a.selected
     if name is None:
         return "—"
-    h = a.hypothesis(name)
-    words = t.hypotheses.get(name, h.description) if t is not None else h.description
-    symbol = t.hypothesis_symbol(name) if t is not None else name
-    return f"{symbol} — {words}"
+    return hypothesis_label(name, a.hypothesis(name).description, t)
+
+
+def check_text(c: Check, t: Template) -> str:
+    """A failed expectation in the template's words (``bounce φ2 amplitude ratio … = 1.24
+    outside the expected 1.008 ± 0.035``)."""
+    unit = f" {c.unit}" if c.unit else ""
+    return t.texts.check_line.format(
+        mode=t.mode_name(c.mode), parameter=parameter_name(c.parameter, t), measured=c.measured,
+        expected=c.expected, tolerance=c.tolerance, unit=unit)
+
+
+def expectation_text(h: HypothesisResult, t: Template) -> str:
+    """``refused: <each failed check>``, ``held``, ``not checked (not measured)`` or ``—``
+    when the hypothesis has no expectations."""
+    failed = [c for c in h.checks if c.status == "failed"]
+    if failed:
+        return f"{t.texts.check_refused}: " + "; ".join(check_text(c, t) for c in failed)
+    if any(c.status == "not_checked" for c in h.checks):
+        return t.texts.check_not_checked
+    return t.texts.check_held if h.checks else "—"
+
+
+def inconclusive_reasons(r: TripResult, t: Template) -> list[tuple[str, str]]:
+    """Why there is no verdict, as (label, text): the assessment's reason, then each named
+    mode not identified with its band and reason."""
+    return [(t.texts.reason, r.inconclusive_reason or "")] + [
+        (t.texts.section_missing, f"{t.mode_name(m.name)} ({m.low_hz:g}–{m.high_hz:g} Hz): {t.say(m.reason)}")
+        for m in r.identification.missing]
 
 
 def action_text(action: Action, a: Assessment, t: Template) -> str:
@@ -88,3 +120,8 @@ def meta_rows(r: TripResult, t: Template) -> list[tuple[str, str]]:
 def parameter_label(parameter: str, t: Template) -> str:
     """``Ω (Hz)``, ``ξ (%)`` or the amplitude-ratio label."""
     return getattr(t.texts, f"param_{parameter}")
+
+
+def parameter_name(parameter: str, t: Template) -> str:
+    """The parameter's label without its unit (``Ω``, ``ξ``, ``amplitude ratio lead/trail``)."""
+    return parameter_label(parameter, t).split(" (")[0]
