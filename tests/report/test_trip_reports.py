@@ -170,3 +170,20 @@ def test_no_half_file_after_a_failure(trip, tmp_path, monkeypatch):
         write_trip_reports(trip, tmp_path, "old", pdf=False)
     assert [p.name for p in tmp_path.iterdir()] == ["old.xlsx"]
     assert (tmp_path / "old.xlsx").read_bytes() == b"previous"
+
+
+def test_table4_groups_each_modes_rows_under_its_name(worn_trip_csv, tmp_path):
+    # over the hypotheses of calibrated rules the rows come interleaved (ζ1: bounce Ω, pitch Ω;
+    # ζ2 adds bounce r, pitch r): each mode must still head its own rows in the table
+    from damper_report.analysis import analyse_file
+    from damper_report.assessment.ruleset import load_rules
+
+    rules = load_rules("sample-vehicle")
+    rows = list(dict.fromkeys((m.mode, m.parameter) for h in rules.hypotheses.values()
+                              for m in h.models))
+    assert rows[0][0] != rows[1][0] and rows[0][0] == rows[2][0]  # the premise: interleaved
+    (path,) = write_trip_reports(analyse_file(worn_trip_csv, rules), tmp_path, "t", excel=False)
+    first_page = _texts(path)[0]
+    table = first_page[first_page.index("Modal shape"):]
+    assert table.count("bounce φ2") == 1 and table.count("pitch φ4") == 1
+    assert table.index("bounce φ2") < table.index("pitch φ4")

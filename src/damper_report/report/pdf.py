@@ -101,6 +101,8 @@ def _hypotheses(r: TripResult, t: Template, st: Styles, width: float) -> list[Fl
     a, tx = r.assessment, t.texts
     names = [h.name for h in a.hypotheses]
     keys = list(dict.fromkeys((e.mode, e.parameter) for h in a.hypotheses for e in h.estimates))
+    modes = list(dict.fromkeys(m for m, _ in keys))
+    keys.sort(key=lambda key: modes.index(key[0]))  # the rows of one mode together, for its span
     value = {(e.mode, e.parameter): e.value for h in a.hypotheses for e in h.estimates}
     eps = {(h.name, e.mode, e.parameter): e.epsilon for h in a.hypotheses for e in h.estimates}
     head = [[tx.modal_shape, tx.parameter, "", tx.epsilon_head] + [""] * (len(names) - 1),
