@@ -248,3 +248,10 @@ def test_thresholds_must_be_ordered(tmp_path):
     path = _write(tmp_path, "v.yaml", "extends: default.yaml\nthresholds: {replace: 0.9}\n")
     with pytest.raises(RuleError, match=r"v.yaml:2 thresholds: replace \(0.9\) must be below"):
         load_rules(path)
+
+
+def test_rules_by_name_and_an_unknown_name():
+    assert load_rules("example-tuned").name == "example-tuned"
+    with pytest.raises(RuleError, match=r"rule file 'nope' not found.*packaged: default, "
+                                        r"example-tuned, sample-vehicle"):
+        load_rules("nope")

@@ -480,7 +480,9 @@ def resolve_rules_path(path: str | Path | None) -> Path:
     for candidate in (packaged_rules_dir() / path.name, packaged_rules_dir() / f"{path.name}.yaml"):
         if candidate.is_file():
             return candidate
-    return path
+    known = ", ".join(sorted(p.stem for p in packaged_rules_dir().glob("*.yaml")))
+    raise RuleError(f"rule file {str(path)!r} not found, and no packaged rule set of that name "
+                    f"(packaged: {known})")
 
 
 def _problems(path: str | Path | None) -> tuple[RuleSet | None, list[str]]:
