@@ -191,9 +191,9 @@ def test_broken_files(tmp_path, files, message):
         load_rules(tmp_path / "bad.yaml")
 
 
-def test_missing_file():
+def test_missing_file(tmp_path):
     with pytest.raises(RuleError, match="nope.yaml: file not found"):
-        load_rules("nope.yaml")
+        load_rules(tmp_path / "nope.yaml")
 
 
 def test_missing_section_and_schema_version(tmp_path):
