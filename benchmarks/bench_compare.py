@@ -156,7 +156,8 @@ def score(modes, truth):
 
 def study(cases, method):
     """cases: (data, fs, truth [(f, ξ)], settings), stopped after ``BUDGET_S``. Returns records
-    run, median time (s), total spurious and per true mode: missed, f rms %, ξ mean %, ξ rms %."""
+    run, median and best time (s), total spurious and per true mode: missed, f rms %, ξ mean %,
+    ξ rms %."""
     errs, times, spurious = [], [], 0
     for data, fs, truth, settings in cases:
         if sum(times) > BUDGET_S:
@@ -169,7 +170,7 @@ def study(cases, method):
         spurious += s
     e = np.array(errs) * 100                                      # cases × modes × (f, ξ)
     with np.errstate(invalid="ignore"):
-        return (len(times), float(np.median(times)), spurious, np.isnan(e[:, :, 0]).sum(axis=0),
+        return (len(times), float(np.median(times)), min(times), spurious, np.isnan(e[:, :, 0]).sum(axis=0),
                 np.sqrt(np.nanmean(e[:, :, 0] ** 2, axis=0)), np.nanmean(e[:, :, 1], axis=0),
                 np.sqrt(np.nanmean(e[:, :, 1] ** 2, axis=0)))
 
@@ -193,14 +194,14 @@ def main() -> None:
     rules = load_rules(None)
     vehicle = [(rec.data, rec.fs_hz, [t["bounce"], t["pitch"]], rules.oma_settings(rec.channels))
                for rec, t in vehicle_trips(80.0, range(100, 104))]
-    print("| data | method | records | median time (s) | missed | spurious | f rms % "
+    print("| data | method | records | median / best time (s) | missed | spurious | f rms % "
           "| ξ mean % | ξ rms % |")
     print("|---|---|---|---|---|---|---|---|---|")
     for label, cases in (("MDOF 0.8/1.47/2.10 Hz, 10 min, 6 ch", mdof),
                          ("vehicle 80 km/h, 10 min, 4 ch: bounce / pitch", vehicle)):
         for name, method in METHODS:
-            n, t, spurious, missed, f_rms, z_mean, z_rms = study(cases, method)
-            print(f"| {label} | {name} | {n} | {t:.2f} | {' / '.join(map(str, missed))} | "
+            n, t, best, spurious, missed, f_rms, z_mean, z_rms = study(cases, method)
+            print(f"| {label} | {name} | {n} | {t:.2f} / {best:.2f} | {' / '.join(map(str, missed))} | "
                   f"{spurious} | {fmt(f_rms)} | {fmt(z_mean, 1)} | {fmt(z_rms, 1)} |",
                   flush=True)
 

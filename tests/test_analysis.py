@@ -45,6 +45,9 @@ def test_mode_not_excited_at_a_critical_speed_is_not_used(vehicle, rules):
     assert any("bounce hardly excited at 58 km/h" in w for w in result.warnings)
     used = {e.mode for h in result.assessment.hypotheses for e in h.estimates}
     assert "bounce" not in used
+    assert "mode 'bounce' not used: the track hardly excited it at this speed" in \
+        result.assessment.warnings
+    assert not any("bounce' not identified" in w for w in result.assessment.warnings)
 
 
 def test_no_excited_mode_means_inconclusive(vehicle, rules):

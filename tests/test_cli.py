@@ -51,7 +51,7 @@ def test_rules_validate_prints_table3():
 def test_bad_mode_argument_is_one_line_and_exit_2():
     proc = run("assess", "--mode", "bounce=1.53")
     assert proc.returncode == 2
-    assert "--mode 'bounce=1.53': expected NAME=VALUE,VALUE" in one_line_error(proc)
+    assert "--mode 'bounce=1.53': expected NAME=NUMBER,NUMBER" in one_line_error(proc)
 
 
 def test_missing_file_is_one_line_and_exit_2(tmp_path):
@@ -126,3 +126,29 @@ def test_analyse_writes_three_files_and_a_batch_goes_on(tmp_path, worn_trip_csv)
     assert "hypothesis zeta1" in proc.stdout
     d = json.loads((out / "worn.json").read_text())
     assert d["status"] == "ok" and abs(d["assessment"]["epsilon"] - 0.6) < 0.1
+
+
+def test_unknown_mode_nan_and_zero_ema_are_refused():
+    proc = run("assess", "--mode", "bounc=1.53,2.9", "--mode", "pitch=2.18,2.2")
+    assert proc.returncode == 2 and "no mode of that name" in one_line_error(proc)
+    proc = run("assess", "--mode", "bounce=nan,2.9")
+    assert proc.returncode == 2 and "NAME=NUMBER,NUMBER" in one_line_error(proc)
+    proc = run("rules", "validate", "--ema", "bounce=0")
+    assert proc.returncode == 2 and "above 0 Hz" in one_line_error(proc)
+
+
+def test_same_named_trips_would_overwrite_and_are_refused(tmp_path, worn_trip_csv):
+    for folder in ("a", "b"):
+        (tmp_path / folder).mkdir()
+        (tmp_path / folder / "trip.csv").write_bytes(worn_trip_csv.read_bytes())
+    proc = run("analyse", tmp_path / "a/trip.csv", tmp_path / "b/trip.csv", "--out",
+               tmp_path / "out")
+    assert proc.returncode == 2 and "would overwrite each other" in one_line_error(proc)
+    assert not (tmp_path / "out").exists()
+
+
+def test_bad_template_stops_before_any_output(tmp_path, worn_trip_csv):
+    proc = run("analyse", worn_trip_csv, "--out", tmp_path / "out", "--template",
+               tmp_path / "missing.yaml")
+    assert proc.returncode == 2 and "missing.yaml" in one_line_error(proc)
+    assert not (tmp_path / "out").exists()

@@ -183,7 +183,8 @@ def analyse(recording: Recording, rules: RuleSet) -> TripResult:
     extra = {f"excitation.{name}": factor for name, factor in factors}
     if comfort is not None:
         extra.update({f"comfort.{k}": v for k, v in comfort.values().items()})
-    assessment = assess(observed, rules, extra)
+    unused = {name: "not used: the track hardly excited it at this speed" for name in refused}
+    assessment = assess(observed, rules, extra, unavailable=unused)
     return TripResult(
         meta=recording.meta, channels=_channel_stats(recording), fs_hz=recording.fs_hz,
         duration_s=recording.duration_s, spectra=_spectra(recording), identification=ident,

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Annotated, Optional
@@ -69,8 +70,8 @@ def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[st
             numbers = [float(v) for v in values.split(",")] if sep else []
         except ValueError:
             numbers = []
-        if not name or len(numbers) != n_values:
-            shape = ",".join(["VALUE"] * n_values)
+        if not name or len(numbers) != n_values or not all(math.isfinite(v) for v in numbers):
+            shape = ",".join(["NUMBER"] * n_values)
             raise InputError(f"{option} {item!r}: expected NAME={shape}")
         parsed[name.strip()] = numbers
     return parsed
@@ -126,6 +127,10 @@ def assess(
     ruleset = _rules(rules)
     observed = {name: ModalValues(frequency_hz=f, damping_ratio=d / 100.0)
                 for name, (f, d) in _parse_pairs(mode, "--mode", 2).items()}
+    unknown = sorted(set(observed) - set(ruleset.identification.modes))
+    if unknown:
+        raise InputError(f"--mode {unknown[0]}: the rules {ruleset.name!r} have no mode of that "
+                         f"name; expected {', '.join(ruleset.identification.modes)}")
     result = run_assess(observed, ruleset)
     if json_out:
         _emit_json(assessment_to_dict(result))
@@ -197,8 +202,7 @@ def rules_validate(
         typer.echo(validation_text(rows))
 
 
-def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool,
-                template: str | None) -> list[Path]:
+def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) -> list[Path]:
     """``<stem>.json`` and the reports, each written atomically."""
     from .analysis import trip_to_dict
     from .atomic import write_text
@@ -383,6 +387,15 @@ def analyse(
     from .report.text import trip_text
 
     ruleset = _rules(rules)
+    if out is not None:
+        from .report.template import load_template
+
+        template = load_template(template)  # a bad template stops before any trip is analysed
+        stems = [t.stem for t in trips]
+        twice = sorted({s for s in stems if stems.count(s) > 1})
+        if twice:
+            raise InputError(f"--out {out}: several trips are called {twice[0]!r}; their reports "
+                             "would overwrite each other (analyse them into separate folders)")
     worst = 0
     results = []
     for trip in trips:

@@ -255,3 +255,35 @@ def test_rules_by_name_and_an_unknown_name():
     with pytest.raises(RuleError, match=r"rule file 'nope' not found.*packaged: default, "
                                         r"example-tuned, sample-vehicle"):
         load_rules("nope")
+
+
+def test_a_misspelt_response_channel_is_an_error(tmp_path):
+    found = _problems(tmp_path, "extends: default.yaml\nidentification:\n  irf:\n"
+                      "    responses: [carbody_laed, carbody_trail]\n")
+    assert any(":4 identification.irf.responses[0]: unknown channel 'carbody_laed'" in p
+               for p in found), found
+
+
+def test_shape_channels_must_be_responses(tmp_path):
+    found = _problems(tmp_path, "extends: default.yaml\nidentification:\n"
+                      "  irf: {responses: [carbody_lead, bogie_lead]}\n")
+    assert any("identification.shape_channels: ['carbody_lead', 'carbody_trail'] must be among"
+               in p for p in found), found
+
+
+def test_channel_order_does_not_change_the_shape_ratio(tmp_path):
+    # responses listed trailing-first, bogie among them: the ratio is still lead / trail
+    from damper_report.analysis import identify_recording
+    from damper_report.assessment.hypotheses import observed_from_identification
+    from damper_report.simulate.trip import simulate_trip, states_for
+    from damper_report.simulate.vehiclefile import load_vehicle
+
+    rec = simulate_trip(load_vehicle(None), states_for("zeta2", 0.2), minutes=5, seed=4)
+    ratios = []
+    for responses in ("[carbody_lead, carbody_trail]", "[bogie_lead, carbody_trail, carbody_lead]"):
+        path = tmp_path / "r.yaml"
+        path.write_text(f"extends: default.yaml\nidentification:\n  irf: {{responses: {responses}}}\n")
+        ident = identify_recording(rec, load_rules(path))
+        observed = observed_from_identification(ident, ident.settings.shape_channels)
+        ratios.append(observed["bounce"].ratio)
+    assert ratios[0] > 1.1 and ratios[1] == pytest.approx(ratios[0], rel=0.05)

@@ -142,12 +142,13 @@ def observed_from_identification(
     ident: Identification, shape_channels: tuple[int, int] | None
 ) -> dict[str, ModalValues]:
     """Named modes of an identification; ``ratio`` = |φ_lead|/|φ_trail| of the two car-body
-    channels ``shape_channels`` (indices into the shape), None without them."""
+    channels ``shape_channels`` (data-channel indices, leading first), None without them."""
     out = {}
     for name, mode in ident.named.items():
         ratio = None
         if shape_channels is not None:
-            lead, trail = (abs(mode.shape[i]) for i in shape_channels)
+            lead, trail = (abs(mode.shape[ident.settings.shape_position(i)])
+                           for i in shape_channels)
             ratio = float(lead / trail) if trail > 0 else None
         out[name] = ModalValues(mode.frequency_hz, mode.damping_ratio, ratio)
     return out
@@ -207,11 +208,15 @@ def assess(
     observed: Mapping[str, ModalValues],
     rules: RuleSet,
     extra_values: Mapping[str, float] | None = None,
+    unavailable: Mapping[str, str] | None = None,
 ) -> Assessment:
     """The verdict for the modes ``observed`` (name → ModalValues) under ``rules``;
-    ``extra_values`` (dotted name → value, e.g. ``comfort.nmv_z``) feed the action rules."""
+    ``extra_values`` (dotted name → value, e.g. ``comfort.nmv_z``) feed the action rules;
+    ``unavailable`` says why a mode of the rules is not observed (default: not identified)."""
     results = tuple(_evaluate(name, rules, observed) for name in rules.hypotheses)
-    warnings = [f"mode {m!r} not identified" for m in rules.identification.modes if m not in observed]
+    why = unavailable or {}
+    warnings = [f"mode {m!r} {why.get(m, 'not identified')}"
+                for m in rules.identification.modes if m not in observed]
     warnings += [f"{h.name}: {', '.join(h.missing)} not evaluated" for h in results if h.missing]
     warnings += [f"{h.name}: expected {', '.join(c.mode + '.' + c.parameter for c in unchecked)} "
                  f"not checked (not measured)"

@@ -76,7 +76,7 @@ class RecordingRules(_Frozen):
     time_column: str = "time"
     units: Literal["m/s2", "g"] = "m/s2"
     all_channels: bool = False
-    max_gap_s: float = Field(0.0, ge=0)
+    max_gap_s: float = Field(0.1, ge=0)
     min_duration_s: float = Field(120.0, gt=0)
     min_fs_factor: float = Field(4.0, ge=2)
     flat_std: float = Field(1e-6, ge=0)
@@ -86,7 +86,7 @@ class RecordingRules(_Frozen):
 class IrfRules(_Frozen):
     method: Literal["next", "rd"] = "next"
     length_s: float = Field(4.0, gt=0)
-    start_s: float = Field(0.0, ge=0)
+    start_s: float = Field(1.0, ge=0)
     references: tuple[str, ...] | None = None
     responses: tuple[str, ...] | None = None
     rd_trigger_std: float = Field(1.0, gt=0)
@@ -445,7 +445,7 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
             elif (rule.mode, rule.parameter) in seen:
                 found.append((where, f"{rule.mode}.{rule.parameter} is expected twice"))
             seen.add((rule.mode, rule.parameter))
-    names = [("shape_channels",), ("irf", "references")]
+    names = [("shape_channels",), ("irf", "references"), ("irf", "responses")]
     for key in names:
         value = rules.identification
         for part in key:
@@ -454,6 +454,13 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
             if ch not in channels:
                 found.append((("identification", *key, i),
                               f"unknown channel {ch!r}; expected one of {', '.join(channels)}"))
+    ident = rules.identification
+    if ident.shape_channels and ident.irf.responses and \
+            set(ident.shape_channels) <= set(channels) and \
+            not set(ident.shape_channels) <= set(ident.irf.responses):
+        found.append((("identification", "shape_channels"),
+                      f"{list(ident.shape_channels)} must be among identification.irf.responses "
+                      f"{list(ident.irf.responses)}: a mode shape has entries for responses only"))
     for i, action in enumerate(rules.actions):
         for n in sorted(action.when.names):
             head, _, param = n.partition(".")

@@ -41,6 +41,8 @@ def validate_against_ema(
     models = {m.mode: m for m in rules.hypotheses[name].models if m.parameter == "frequency"}
     rows = []
     for mode, ema_hz in ema.items():
+        if not ema_hz > 0:
+            raise InputError(f"--ema {mode}={ema_hz:g}: expected a frequency above 0 Hz")
         if mode not in models:
             raise InputError(f"--ema {mode}: hypothesis {name} of {rules.source} has no frequency "
                              f"model for mode {mode!r} (has {', '.join(models) or 'none'})")

@@ -60,6 +60,10 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings) -> None:
         if out:
             raise InputError(f"{key}: channel {out[0]} does not exist, the data has {n_ch} "
                              f"channels (0–{n_ch - 1})")
+    if s.responses is not None and s.shape_channels is not None \
+            and not set(s.shape_channels) <= set(s.responses):
+        raise InputError(f"shape_channels {list(s.shape_channels)} must be among the responses "
+                         f"{list(s.responses)}: a mode shape has entries for responses only")
     if s.irf_method not in ("next", "rd"):
         raise InputError(f"irf_method '{s.irf_method}': expected 'next' or 'rd'")
 

@@ -13,10 +13,12 @@ DIGITS = 6
 """Significant digits of every float in the output."""
 
 
-def _r(value: float) -> float:
-    """``value`` rounded to ``DIGITS`` significant digits (0.0 stays 0.0)."""
+def _r(value: float) -> float | None:
+    """``value`` rounded to ``DIGITS`` significant digits; None (JSON null) when not finite."""
     value = float(value)
-    return 0.0 if value == 0 or not np.isfinite(value) else float(f"{value:.{DIGITS}g}")
+    if not np.isfinite(value):
+        return None
+    return 0.0 if value == 0 else float(f"{value:.{DIGITS}g}")
 
 
 def _plain(value):
@@ -52,6 +54,8 @@ def identification_to_dict(ident: Identification, channel_names: list[str] | Non
     stable."""
     n_ch = ident.diagram.poles[0].shape.size if ident.diagram.poles else 0
     names = list(channel_names) if channel_names is not None else [str(i) for i in range(n_ch)]
+    if ident.settings.responses is not None:  # a shape has entries for the responses only
+        names = [names[i] for i in ident.settings.responses]
     return {
         "modes": [_mode(m, names) for m in ident.modes],
         "missing": [{"name": m.name, "low_hz": _r(m.low_hz), "high_hz": _r(m.high_hz),

@@ -121,8 +121,9 @@ def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[li
         m = modes[next(k for k in big if k not in taken)]
         want = "in phase" if target.shape == "in_phase" else "out of phase"
         i, j = settings.shape_channels
+        positions = (settings.shape_position(i), settings.shape_position(j))
         return (f"stable column at {m.frequency_hz:.2f} Hz ({m.n_poles} poles) has a phase of "
-                f"{phase_deg(m.shape, (i, j)):.0f}° between channels {i} and {j}; {want} expected")
+                f"{phase_deg(m.shape, positions):.0f}° between channels {i} and {j}; {want} expected")
     if inside:
         best = max(inside, key=lambda k: len(groups[k]))
         n_s = sum(p.code == "s" for p in groups[best])
@@ -138,6 +139,13 @@ def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[li
             f"{settings.order_max}")
 
 
+def _shape_positions(settings: OmaSettings) -> tuple[int, int] | None:
+    """Positions of ``settings.shape_channels`` in a mode shape, or None."""
+    if settings.shape_channels is None:
+        return None
+    return tuple(settings.shape_position(c) for c in settings.shape_channels)
+
+
 def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
                ) -> tuple[tuple[Mode, ...], tuple[Missing, ...]]:
     """Every cluster that ``is_mode`` becomes a mode; each target takes,
@@ -151,7 +159,7 @@ def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
         candidates = [k for k, m in enumerate(modes)
                       if k not in taken and is_mode(groups[k], settings)
                       and target.low_hz <= m.frequency_hz <= target.high_hz
-                      and _shape_ok(m, target, settings.shape_channels)]
+                      and _shape_ok(m, target, _shape_positions(settings))]
         if candidates:
             best = min(candidates, key=lambda k: (-modes[k].n_poles,
                                                   modes[k].frequency_spread_hz

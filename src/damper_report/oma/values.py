@@ -88,6 +88,11 @@ class OmaSettings:
     """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)
     whose relative phase confirms ``ModeTarget.shape``; ``None`` = no shape check."""
 
+    def shape_position(self, channel: int) -> int:
+        """Where data channel ``channel`` stands in a mode shape, which has one entry per
+        response channel (every channel when ``responses`` is None)."""
+        return channel if self.responses is None else self.responses.index(channel)
+
 
 @dataclass(frozen=True, eq=False)
 class Pole:
