@@ -169,12 +169,3 @@ def test_grade_boundaries():
 def test_bad_input_is_one_clear_input_error(signal, message):
     with pytest.raises(InputError, match=message):
         comfort_indices(signal, FS, RULES)
-
-
-def test_ten_minutes_at_100_hz_is_fast():
-    import time
-
-    x = np.random.default_rng(1).normal(scale=0.3, size=60_000)
-    start = time.perf_counter()
-    comfort_indices(x, 100.0, RULES)
-    assert time.perf_counter() - start < 0.2

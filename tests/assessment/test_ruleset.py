@@ -287,3 +287,14 @@ def test_channel_order_does_not_change_the_shape_ratio(tmp_path):
         observed = observed_from_identification(ident, ident.settings.shape_channels)
         ratios.append(observed["bounce"].ratio)
     assert ratios[0] > 1.1 and ratios[1] == pytest.approx(ratios[0], rel=0.05)
+
+
+@pytest.mark.parametrize("comfort, message", [
+    ("{window_s: 0}", "window_s (0.0) must be > 0"),
+    ("{cc_scale: [{upper: 0.2, label: a}, {upper: 0.1, label: b}, {upper: null, label: c}]}",
+     "cc_scale: grades must rise"),
+    ("{nmv_scale: [{upper: 1.5, label: a}]}", "nmv_scale: grades must rise"),
+])
+def test_comfort_settings_analyse_would_refuse_are_caught_on_load(tmp_path, comfort, message):
+    found = _problems(tmp_path, f"extends: default.yaml\ncomfort: {comfort}\n")
+    assert any(":2 comfort:" in p and message in p for p in found), found

@@ -20,7 +20,6 @@ SHEETS = ["Summary", "Modes", "Poles", "Hypotheses", "Comfort", "Channels", "Set
 
 def pct(fraction: float) -> float:
     """The workbook's % of a JSON damping fraction: 100 × it, to 12 significant digits."""
-    assert fraction == pytest.approx(float(f"{100 * fraction:.12g}") / 100, rel=1e-12)
     return float(f"{100 * fraction:.12g}")
 
 

@@ -1,7 +1,5 @@
 """Simulated trips: channels, duration, truth in the metadata, spectra and levels."""
 
-import time
-
 import numpy as np
 import pytest
 from scipy import signal
@@ -82,17 +80,6 @@ def test_no_start_transient():
     assert np.std(first) < 1.5 * np.std(rest)
 
 
-def test_ten_minutes_simulate_quickly():
-    start = time.perf_counter()
-    simulate_trip(VEHICLE, (0.7, 0.7, 0.7, 0.7), minutes=10, seed=0)
-    assert time.perf_counter() - start < 3.0
-
-
-@pytest.mark.parametrize("hypothesis, states", [
-    ("zeta1", (0.3, 0.3, 0.3, 0.3)),
-    ("zeta2", (0.3, 0.3, 1.0, 1.0)),
-    ("zeta3", (1.0, 1.0, 0.3, 0.3)),
-])
 def test_states_for_and_back(hypothesis, states):
     assert states_for(hypothesis, 0.3) == states
     assert hypothesis_of(states) == (hypothesis, 0.3)

@@ -8,7 +8,8 @@ arithmetic, ``abs``/``min``/``max``. Names (units as in the rule file: Hz, %):
   (e.g. ``"zeta1"``), ``inconclusive`` (true/false);
 - ``<mode>.frequency`` (Hz), ``<mode>.damping`` (%), ``<mode>.ratio`` for each mode of the rule file;
 - ``comfort.cc_max``, ``comfort.cc_p95``, ``comfort.nmv_z``, ``comfort.wz``, ``comfort.aw``,
-  ``comfort.bending_share``, ``excitation.bounce``, ``excitation.pitch``;
+  ``comfort.bending_share``, ``comfort.crest_factor``, ``comfort.mtvv``, ``comfort.vdv``,
+  ``excitation.bounce``, ``excitation.pitch``;
 - ``thresholds.inspect``, ``thresholds.replace``: the rule file's ε thresholds.
 
 A rule whose condition names a value that is missing for this trip (a mode not identified, no
@@ -35,10 +36,10 @@ from .comfort import Severity
 Value = float | str | bool | None
 
 VERDICT_NAMES = ("epsilon", "epsilon_low", "epsilon_high", "sigma", "hypothesis", "inconclusive")
-MODE_PARAMETERS = ("frequency", "damping", "ratio")
 EXTRA_NAMES = (
     "comfort.cc_max", "comfort.cc_p95", "comfort.nmv_z", "comfort.wz", "comfort.aw",
-    "comfort.bending_share", "excitation.bounce", "excitation.pitch",
+    "comfort.bending_share", "comfort.crest_factor", "comfort.mtvv", "comfort.vdv",
+    "excitation.bounce", "excitation.pitch",
     "thresholds.inspect", "thresholds.replace",
 )
 _MODE_NAME = re.compile(r"^[A-Za-z_]\w*\.(frequency|damping|ratio)$")

@@ -93,6 +93,24 @@ class ComfortRules:
     bending_share_limit: float = 0.30
     """Flag when this share of the Wb-weighted variance lies in ``bending_band_hz``."""
 
+    def __post_init__(self) -> None:
+        """Checked when a rule file is loaded, so that ``rules check`` finds what ``analyse``
+        would refuse (ValueError: pydantic reports it with file, line and key)."""
+        if not 0 < self.window_s <= self.section_s:
+            raise ValueError(f"window_s ({self.window_s}) must be > 0 and at most section_s "
+                             f"({self.section_s})")
+        low, high = self.bending_band_hz
+        if not 0 < low < high:
+            raise ValueError(f"bending_band_hz {list(self.bending_band_hz)}: expected 0 < low < high")
+        if not 0 < self.bending_share_limit <= 1:
+            raise ValueError(f"bending_share_limit ({self.bending_share_limit}): expected 0-1")
+        for name in ("cc_scale", "nmv_scale", "sperling_scale", "iso_scale"):
+            uppers = [g.upper for g in getattr(self, name)]
+            if not uppers or uppers[-1] is not None or None in uppers[:-1] or \
+                    any(a >= b for a, b in zip(uppers[:-2], uppers[1:-1])):
+                raise ValueError(f"{name}: grades must rise, with 'upper: null' on the last "
+                                 f"only (got {uppers})")
+
 
 _SCALE_NAMES = {
     EN12299_CC: "EN 12299:2009 (informative)",

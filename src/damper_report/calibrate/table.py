@@ -139,6 +139,9 @@ def read_table(path: str | Path, hypotheses: Sequence[str] | None = None) -> Mod
         raise InputError(f"{path}: column 'epsilon', row {row + 2}: expected a number")
     runs = (_numbers(path, frame, "run") if "run" in frame.columns
             else pd.Series(eps).groupby(eps).cumcount().to_numpy(dtype=float))
+    if np.isnan(runs).any():
+        row = int(np.flatnonzero(np.isnan(runs))[0])
+        raise InputError(f"{path}: column 'run', row {row + 2}: expected a whole number")
     columns = [c for c in frame.columns if c not in ("epsilon", "run")]
     parsed = {c: _parse_column(path, c, hypotheses) for c in columns}
     values = {c: _numbers(path, frame, c) for c in columns}

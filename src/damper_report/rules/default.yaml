@@ -140,7 +140,8 @@ prognosis:
 # Names: epsilon, epsilon_low, epsilon_high, sigma, hypothesis, inconclusive,
 #   bounce.frequency (Hz), bounce.damping (%), pitch.frequency, pitch.damping, <mode>.ratio,
 #   comfort.cc_max, comfort.cc_p95 (m/s²), comfort.nmv_z, comfort.wz, comfort.aw (m/s²),
-#   comfort.bending_share, excitation.bounce, excitation.pitch,
+#   comfort.bending_share (fraction), comfort.crest_factor, comfort.mtvv, comfort.vdv,
+#   excitation.bounce, excitation.pitch,
 #   thresholds.inspect, thresholds.replace.
 # severity: ok | info | warning | alarm. Messages may use {name:.2f} and {dampers}.
 actions:
