@@ -80,6 +80,11 @@ def test_no_start_transient():
     assert np.std(first) < 1.5 * np.std(rest)
 
 
+@pytest.mark.parametrize("hypothesis, states", [
+    ("zeta1", (0.3, 0.3, 0.3, 0.3)),
+    ("zeta2", (0.3, 0.3, 1.0, 1.0)),
+    ("zeta3", (1.0, 1.0, 0.3, 0.3)),
+])
 def test_states_for_and_back(hypothesis, states):
     assert states_for(hypothesis, 0.3) == states
     assert hypothesis_of(states) == (hypothesis, 0.3)
