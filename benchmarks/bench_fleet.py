@@ -2,9 +2,10 @@
 
 The trips are simulated once into a cache folder (default /tmp/damper-report-bench-fleet):
 each car's dampers wear linearly from a car-specific ε over three months. Then: the timed
-fleet run (fresh store), the re-run (everything reused), the fleet month and its JSON
-("render": what exists before report/fleet.py), and a per-stage profile on a sample of trips
-in one process (read, identify, assess = analyse − identify, trip JSON).
+fleet run (fresh store), the re-run (everything reused), the fleet month with its JSON, PDF
+and workbook ("render"), and a per-stage profile on a sample of trips in one process (read,
+identify, assess = analyse − identify, trip JSON). Rules: the packaged ``sample-vehicle``,
+calibrated for the simulated vehicle.
 
 Run: PYTHONPATH=src python benchmarks/bench_fleet.py [cache-folder] [workers]
 """
@@ -23,8 +24,9 @@ import numpy as np
 
 from damper_report.analysis import analyse, identify_recording, load_trip, trip_to_dict
 from damper_report.assessment.ruleset import load_rules
-from damper_report.fleet import fleet_month, fleet_to_dict, run_fleet
+from damper_report.fleet import fleet_month, fleet_settings, fleet_to_dict, run_fleet
 from damper_report.recording import save_recording
+from damper_report.report.fleet import write_fleet_reports
 from damper_report.simulate.trip import simulate_trip, states_for
 from damper_report.simulate.vehiclefile import load_vehicle
 
@@ -76,7 +78,7 @@ def profile(paths: list[Path], rules) -> dict[str, float]:
 
 
 def main(cache: Path, workers: int) -> None:
-    rules = load_rules(None)
+    rules = load_rules("sample-vehicle")
     start = time.perf_counter()
     paths = generate(cache, workers)
     print(f"trips ready: {len(paths)} in {time.perf_counter() - start:.0f} s ({cache})")
@@ -89,15 +91,16 @@ def main(cache: Path, workers: int) -> None:
         again = run_fleet(cache, rules, store, workers=workers)
         rerun_s = time.perf_counter() - start
         start = time.perf_counter()
-        month = fleet_month(again.store, MONTHS[-1])
+        month = fleet_month(again.store, MONTHS[-1], fleet_settings(rules))
         text = json.dumps(fleet_to_dict(month), indent=2, ensure_ascii=False)
+        write_fleet_reports(month, Path(tmp) / "out", trips=again.store)
         render_s = time.perf_counter() - start
         store_mb = store.stat().st_size / 1e6
     statuses = {s: sum(r.status == s for r in report.rows) for s in ("ok", "inconclusive", "failed")}
     print(f"fleet run ({workers} workers): {run_s:.0f} s for {len(report.analysed)} trips "
           f"({run_s / len(paths):.3f} s/trip wall), {statuses}; store {store_mb:.0f} MB")
-    print(f"re-run (all reused): {rerun_s:.1f} s; fleet month + JSON ({len(text) / 1e3:.0f} kB): "
-          f"{render_s:.2f} s")
+    print(f"re-run (all reused): {rerun_s:.1f} s; fleet month + JSON ({len(text) / 1e3:.0f} kB)"
+          f" + PDF + workbook: {render_s:.2f} s")
     stages = profile(paths[::len(paths) // SAMPLE][:SAMPLE], rules)
     print("per trip, one process: " + ", ".join(f"{k} {v:.3f} s" for k, v in stages.items()))
 
