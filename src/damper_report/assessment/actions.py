@@ -24,6 +24,7 @@ from __future__ import annotations
 import ast
 import re
 import string
+import typing
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -153,6 +154,15 @@ class Action:
     action: str
     severity: Severity
     message: str
+
+
+SEVERITIES: tuple[Severity, ...] = typing.get_args(Severity)
+"""The severities, least severe first: ok, info, warning, alarm."""
+
+
+def most_severe(actions: Iterable[Action]) -> Action | None:
+    """The most severe of ``actions`` (the first on ties), or None when there is none."""
+    return max(actions, key=lambda a: SEVERITIES.index(a.severity), default=None)
 
 
 def evaluate_actions(

@@ -16,12 +16,12 @@ from datetime import datetime
 from pathlib import Path
 
 from ..analysis import TripResult, analyse_file, trip_to_dict
+from ..assessment.actions import most_severe
 from ..assessment.ruleset import RuleSet
 from ..errors import DamperReportError, InputError
 from .discovery import content_sha256, find_trips
 from .store import TripRow, forget_failed, load_rows, open_store, save_row, stored_keys
 
-SEVERITY_RANK = {"ok": 0, "info": 1, "warning": 2, "alarm": 3}
 Progress = Callable[[int, int], None]
 """Called with (trips done, trips to analyse) at the start and after each trip."""
 
@@ -72,11 +72,8 @@ def _month(text: str | None) -> tuple[str | None, list[str]]:
 
 def _top_action(result: TripResult) -> tuple[str | None, str | None]:
     """The most severe action of the trip (the first one on ties)."""
-    actions = result.assessment.actions
-    if not actions:
-        return None, None
-    top = max(actions, key=lambda a: SEVERITY_RANK[a.severity])
-    return top.action, top.severity
+    top = most_severe(result.assessment.actions)
+    return (None, None) if top is None else (top.action, top.severity)
 
 
 def _result_row(job: Job, result: TripResult) -> TripRow:

@@ -15,13 +15,13 @@ from typing import Literal
 
 import numpy as np
 
+from ..assessment.actions import SEVERITIES
 from ..assessment.ruleset import RuleSet
 from ..errors import InputError
 from ..jsonable import plain
 from .store import TripRow
 
 JSON_SCHEMA = "damper-report/fleet@1"
-SEVERITIES = ("alarm", "warning", "info", "ok")
 _MONTH = re.compile(r"^\d{4}-(0[1-9]|1[0-2])$")
 _EPOCH = datetime(1970, 1, 1, tzinfo=timezone.utc)
 
@@ -260,7 +260,7 @@ def _summary(states: Sequence[TripRow], month_rows: Sequence[TripRow], failed: i
     return Summary(
         trips=len(month_rows), inconclusive=sum(r.status == "inconclusive" for r in month_rows),
         failed=failed, cars=len(states),
-        cars_by_severity=tuple((sev, by_severity[sev]) for sev in SEVERITIES if by_severity[sev]),
+        cars_by_severity=tuple((sev, by_severity[sev]) for sev in reversed(SEVERITIES) if by_severity[sev]),
         cars_by_action=tuple(sorted(by_action.items())),
     )
 

@@ -16,12 +16,13 @@ from reportlab.platypus import (
 )
 
 from ..analysis import TripResult
+from ..assessment.actions import SEVERITIES
 from ..assessment.hypotheses import HypothesisResult
 from . import plots
 from .layout import Styles, build, coloured, figure, header, labelled, para, table, text_width
 from .template import Template
 from .words import (
-    SEVERITY_ORDER, action_text, comfort_summary, expectation_text, hypothesis_words,
+    action_text, comfort_summary, expectation_text, hypothesis_words,
     inconclusive_reasons, meta_rows, parameter_label, verdict_severity, verdict_text,
 )
 
@@ -53,7 +54,7 @@ def _verdict_box(r: TripResult, t: Template, st: Styles, width: float) -> Table:
         inner.append(labelled(texts.hypothesis, hypothesis_words(a, t=t), st.body))
     else:
         inner += [labelled(label, text, st.body) for label, text in inconclusive_reasons(r, t)]
-    for action in sorted(a.actions, key=lambda x: -SEVERITY_ORDER[x.severity]):
+    for action in sorted(a.actions, key=lambda x: -SEVERITIES.index(x.severity)):
         c = getattr(t.colours.severity, action.severity)
         inner.append(Paragraph(
             f'<b>{escape(texts.action)}:</b> <font color="{c}"><b>'

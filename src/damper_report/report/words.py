@@ -4,17 +4,14 @@ workbook so that both say the same. Formatting only; every number comes from the
 from __future__ import annotations
 
 from ..analysis import TripResult
-from ..assessment.actions import Action
+from ..assessment.actions import SEVERITIES, Action
 from ..assessment.comfort import ComfortResult
 from ..assessment.hypotheses import Assessment, Check, HypothesisResult
 from .template import Template
 
-SEVERITY_ORDER = {"ok": 0, "info": 1, "warning": 2, "alarm": 3}
-
-
 def worst(severities) -> str:
     """The most severe of ``severities`` (``ok`` when there is none)."""
-    return max(severities, key=SEVERITY_ORDER.__getitem__, default="ok")
+    return max(severities, key=SEVERITIES.index, default="ok")
 
 
 def verdict_severity(a: Assessment) -> str:
