@@ -75,3 +75,16 @@ def test_trip_json_is_deterministic_and_complete(vehicle, rules):
     assert d["comfort"]["nmv_z"] > 0
     assert set(d["spectra"]["psd"]) == {"carbody_lead", "carbody_trail", "bogie_lead",
                                         "axlebox_lead"}
+
+
+def test_one_carbody_channel_says_what_it_cannot_tell(vehicle, rules):
+    from damper_report.recording import Recording
+
+    rec = _trip(vehicle, 80.0, states=states_for("zeta2", 0.4))
+    keep = [0, 2, 3]  # carbody_lead, bogie_lead, axlebox_lead: the paper's sensors
+    three = Recording(tuple(rec.channels[i] for i in keep), tuple(rec.roles[i] for i in keep),
+                      rec.data[:, keep], rec.fs_hz, rec.meta)
+    result = analyse(three, rules)
+    assert result.identification.mode("bounce") and result.identification.mode("pitch")
+    assert any(w.startswith("carbody_trail not recorded") for w in result.warnings)
+    assert not any("not recorded" in w for w in analyse(rec, rules).warnings)

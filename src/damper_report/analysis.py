@@ -179,6 +179,12 @@ def analyse(recording: Recording, rules: RuleSet) -> TripResult:
     observed = {name: values for name, values
                 in observed_from_identification(ident, settings.shape_channels).items()
                 if name not in refused}
+    if settings.shape_channels is None and rules.identification.shape_channels is not None:
+        lead, trail = rules.identification.shape_channels
+        warnings.append(f"{trail if lead in recording.channels else lead} not recorded: without "
+                        "the front/rear amplitude ratio, two worn dampers (zeta2, zeta3) and all "
+                        "four (zeta1) are told apart by frequency and damping alone, which the "
+                        "mirror symmetry of the car makes unreliable")
     comfort = _comfort(recording, rules)
     extra = {f"excitation.{name}": factor for name, factor in factors}
     if comfort is not None:
