@@ -17,6 +17,7 @@ from .assessment.comfort import ComfortResult, comfort_indices, comfort_to_dict
 from .assessment.excitation import filter_factor
 from .assessment.hypotheses import (
     Assessment,
+    ModalValues,
     assess,
     assessment_to_dict,
     observed_from_identification,
@@ -64,6 +65,8 @@ class TripResult:
     comfort: ComfortResult | None
     excitation: tuple[tuple[str, float], ...]
     """Geometric-filter factor of each named mode at the trip's speed (0 = not excited)."""
+    observed: tuple[tuple[str, ModalValues], ...]
+    """The modal values the assessment used (modes refused for poor excitation left out)."""
     rules_name: str
     rules_sha256: str
     tool_version: str
@@ -194,7 +197,8 @@ def analyse(recording: Recording, rules: RuleSet) -> TripResult:
     return TripResult(
         meta=recording.meta, channels=_channel_stats(recording), fs_hz=recording.fs_hz,
         duration_s=recording.duration_s, spectra=_spectra(recording), identification=ident,
-        assessment=assessment, comfort=comfort, excitation=factors, rules_name=rules.name,
+        assessment=assessment, comfort=comfort, excitation=factors,
+        observed=tuple(observed.items()), rules_name=rules.name,
         rules_sha256=rules.sha256, tool_version=__version__, warnings=tuple(warnings),
     )
 

@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..analysis import TripResult, analyse, load_trip
-from ..assessment.hypotheses import observed_from_identification
 from ..assessment.ruleset import RuleSet
 from ..errors import InputError
 from ..recording import Recording
@@ -44,18 +43,11 @@ def hypothesis_states(rules: RuleSet, hypothesis: str, epsilon: float) -> tuple[
     return check_states(tuple(epsilon if d in dampers else 1.0 for d in (1, 2, 3, 4)))
 
 
-def observed_values(result: TripResult, rules: RuleSet) -> dict[Key, float]:
+def observed_values(result: TripResult) -> dict[Key, float]:
     """The modal parameters analyse used for a trip, (mode, parameter) → value in the rule
-    file's units (Hz, %, ratio); modes refused for poor excitation are left out, as in
-    ``analyse``."""
-    ident = result.identification
-    refused = {name for name, factor in result.excitation
-               if factor < rules.excitation.refuse_below}
-    observed = observed_from_identification(ident, ident.settings.shape_channels)
+    file's units (Hz, %, ratio)."""
     out = {}
-    for name, modal in observed.items():
-        if name in refused:
-            continue
+    for name, modal in result.observed:
         for parameter in PARAMETERS:
             value = modal.parameter(parameter)
             out[(name, parameter)] = math.nan if value is None else float(value)
@@ -66,7 +58,7 @@ def _simulate_and_observe(vehicle: Vehicle, rules: RuleSet, test: VirtualTest,
                           states: tuple[float, ...], seed: int) -> dict[Key, float]:
     recording = simulate_trip(vehicle, states, speed_kmh=test.speed_kmh, track=test.track,
                               minutes=test.minutes, seed=seed)
-    return observed_values(analyse(recording, rules), rules)
+    return observed_values(analyse(recording, rules))
 
 
 def _run(tasks: list, function: Callable, workers: int, progress: Progress | None) -> list:
@@ -142,7 +134,7 @@ def _pattern(values: tuple[float, ...], rules: RuleSet, where: str) -> list[tupl
 
 def _observe_file(path: Path, rules: RuleSet) -> tuple[list[tuple[str, float]], dict[Key, float]]:
     recording = load_trip(path, rules)
-    return known_states(recording, rules, str(path)), observed_values(analyse(recording, rules), rules)
+    return known_states(recording, rules, str(path)), observed_values(analyse(recording, rules))
 
 
 def recordings_table(paths: Sequence[Path], rules: RuleSet, workers: int = 1,
