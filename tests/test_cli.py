@@ -152,3 +152,10 @@ def test_bad_template_stops_before_any_output(tmp_path, worn_trip_csv):
                tmp_path / "missing.yaml")
     assert proc.returncode == 2 and "missing.yaml" in one_line_error(proc)
     assert not (tmp_path / "out").exists()
+
+
+def test_same_input_gives_byte_identical_json_across_processes(worn_trip_csv):
+    first = run("analyse", worn_trip_csv, "--rules", "sample-vehicle", "--json")
+    second = run("analyse", worn_trip_csv, "--rules", "sample-vehicle", "--json")
+    assert first.returncode == 0, first.stderr
+    assert first.stdout == second.stdout and json.loads(first.stdout)["status"] == "ok"
