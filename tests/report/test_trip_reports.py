@@ -155,6 +155,8 @@ def test_spanish_template_gives_spanish_reports(trip, tmp_path):
         assert getattr(es, field) in text or getattr(es, field).upper() in text
         assert getattr(en, field) not in text
     assert "los dos amortiguadores" in text or "los cuatro amortiguadores" in text
+    # the comfort scales come from the rule file in English: their grades are translated too
+    assert "muy confortable" in text and "very comfortable" not in text
     wb = load_workbook(tmp_path / "es.xlsx")
     assert wb.sheetnames == ["Resumen", "Modos", "Polos", "Hipótesis", "Confort", "Canales", "Parámetros"]
 

@@ -151,7 +151,7 @@ def _comfort(wb: Workbook, d: dict, t: Template) -> None:
     tx, c = t.texts, d["comfort"]
     checks = [] if c is None else c["checks"]
     rows = [[t.say(x["name"]), x["value"], x["unit"], t.say(x["grade"]), getattr(tx.severity, x["severity"]),
-             t.say(x["limits"]), x["standard"], t.say(x["note"])] for x in checks]
+             t.say_within(x["limits"]), x["standard"], t.say(x["note"])] for x in checks]
     if c is None:
         rows = [[tx.comfort_none]]
     ws = sheet(wb, tx.sheets.comfort, [tx.check, tx.result, tx.unit, tx.grade, tx.action, tx.limit,

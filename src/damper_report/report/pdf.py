@@ -155,7 +155,7 @@ def _comfort(r: TripResult, t: Template, st: Styles, width: float) -> list[Flowa
     rows: list[list] = [[tx.check, tx.result, tx.unit, tx.grade, tx.limit]]
     for c in r.comfort.checks:
         grade = coloured(t.say(c.grade), getattr(t.colours.severity, c.severity), st.cell)
-        rows.append([t.say(c.name), f"{c.value:.3g}", c.unit, grade, t.say(c.limits)])
+        rows.append([t.say(c.name), f"{c.value:.3g}", c.unit, grade, t.say_within(c.limits)])
     widths = [0.2 * width, 0.1 * width, 0.08 * width, 0.24 * width, 0.38 * width]
     notes = [para(f"• {t.say(n)}", st.small) for n in r.comfort.notes]
     return [para(tx.section_comfort, st.h2), table(rows, t, st, widths=widths), Spacer(1, 3), *notes]

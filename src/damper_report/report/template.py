@@ -347,6 +347,15 @@ class Template(_Model):
         """``text`` from a rule file in the template's language (unchanged when not listed)."""
         return self.words.get(text, text)
 
+    def say_within(self, text: str) -> str:
+        """``text`` with every listed phrase in it translated, longest first (a comfort scale
+        such as "< 0.2 very comfortable; 0.2–0.3 comfortable; …")."""
+        if text in self.words or not self.words:
+            return self.say(text)
+        phrases = sorted(self.words, key=len, reverse=True)
+        pattern = re.compile("|".join(rf"(?<![\w]){re.escape(p)}(?![\w])" for p in phrases))
+        return pattern.sub(lambda m: self.words[m.group(0)], text)
+
     def mode_name(self, name: str | None) -> str:
         return self.mode_names.get(name, name) if name is not None else "—"
 
