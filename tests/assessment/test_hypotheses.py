@@ -279,3 +279,10 @@ def test_an_expectation_given_twice_is_an_error(tmp_path):
     with pytest.raises(RuleError, match=r"twice.yaml:6 hypotheses.zeta1.expect\[1\]: "
                                         r"bounce.ratio is expected twice"):
         load_rules(path)
+
+
+def test_inconclusive_reason_names_the_missing_modes(rules):
+    a = assess({}, rules, unavailable={"bounce": "not used: the track hardly excited it"})
+    assert a.epsilon is None and a.selected is None
+    assert a.inconclusive_reason.endswith(
+        "; modes: bounce not used: the track hardly excited it, pitch not identified")

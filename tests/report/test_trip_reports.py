@@ -138,7 +138,7 @@ def test_inconclusive_trip_gets_both_files_with_the_reason(inconclusive_trip, tm
     assert [p.name for p in paths] == ["bad.pdf", "bad.xlsx"]
     first = _texts(tmp_path / "bad.pdf")[0]
     assert load_template().texts.inconclusive in first
-    assert inconclusive_trip.inconclusive_reason in first
+    assert inconclusive_trip.inconclusive_reason in " ".join(first.split())
     assert "ε10 ±" not in first
     summary = {r[0]: r[1] for r in load_workbook(tmp_path / "bad.xlsx")["Summary"]
                .iter_rows(min_row=3, values_only=True)}

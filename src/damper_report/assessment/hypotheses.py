@@ -228,6 +228,10 @@ def assess(
                  for h in results for e in h.estimates if e.out_of_range]
     chosen, reason, tie_warnings = _select(results, rules)
     warnings += tie_warnings
+    absent = [f"{m} {why.get(m, 'not identified')}" for m in rules.identification.modes
+              if m not in observed]
+    if reason is not None and absent:
+        reason += f"; modes: {', '.join(absent)}"
     k = rules.decision.k
     eps = sigma = low = high = None
     if chosen is not None:
