@@ -213,3 +213,8 @@ def test_workbook_with_a_broken_sheet(tmp_path):
                 payload = payload[: len(payload) // 2]
             dst.writestr(item, payload)
     assert "not a valid .xlsx workbook (file is corrupt)" in message(path)
+
+
+def test_a_folder_is_not_a_recording(tmp_path):
+    with pytest.raises(InputError, match="is a folder; expected a recording .* fleet"):
+        load_recording(tmp_path)

@@ -38,6 +38,9 @@ class _Table:
 
 
 def _read_table(path: Path, sheet: str | None) -> _Table:
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder; expected a recording (.csv or .xlsx) — for a "
+                         "folder of trips use 'damper-report fleet'")
     if not path.is_file():
         raise InputError(f"{path}: file not found")
     suffix = path.suffix.lower()
