@@ -195,11 +195,16 @@ def rules_validate(
             typer.echo(f"EMA = eigenfrequencies of {vehicle} with the dampers removed")
     else:
         frequencies = {name: values[0] for name, values in _parse_pairs(ema, "--ema", 1).items()}
-    rows = validate_against_ema(ruleset, frequencies)
+    rows = validate_against_ema(ruleset, frequencies, only_modelled=vehicle is not None)
+    unmodelled = sorted(set(frequencies) - {r.mode for r in rows})
     if json_out:
-        _emit_json({"table3": plain(rows)})
-    else:
+        _emit_json({"table3": plain(rows), "no_model": unmodelled})
+        return
+    if rows:
         typer.echo(validation_text(rows))
+    for mode in unmodelled:
+        typer.echo(f"{mode}: the all-four hypothesis of {ruleset.name!r} has no frequency model "
+                   "for it (left out by calibration): not validated")
 
 
 def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) -> list[Path]:

@@ -22,3 +22,17 @@ def test_other_hypothesis_and_unknown_mode():
     assert row.oma_hz == pytest.approx(19.567 / 13.161)
     with pytest.raises(InputError, match="no frequency model for mode 'roll'"):
         validate_against_ema(rules, {"roll": 0.80})
+
+
+def test_a_mode_without_a_model_is_left_out_only_when_asked(tmp_path):
+    path = tmp_path / "r.yaml"
+    path.write_text("extends: default.yaml\nhypotheses:\n  zeta1:\n    description: all four\n"
+                    "    dampers: [1, 2, 3, 4]\n    models:\n"
+                    "      - {mode: bounce, parameter: frequency, form: linear, a: 9.577, b: -13.95}\n"
+                    "      - {mode: bounce, parameter: damping, form: exponential, a: 0.084, b: 0.733}\n")
+    rules = load_rules(path)
+    ema = {"bounce": 1.47, "pitch": 2.10}
+    with pytest.raises(InputError, match="no frequency model for mode 'pitch'"):
+        validate_against_ema(rules, ema)
+    rows = validate_against_ema(rules, ema, only_modelled=True)
+    assert [r.mode for r in rows] == ["bounce"] and round(rows[0].oma_hz, 2) == 1.46

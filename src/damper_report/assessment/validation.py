@@ -29,10 +29,12 @@ class EmaRow:
 
 
 def validate_against_ema(
-    rules: RuleSet, ema: Mapping[str, float], hypothesis: str | None = None
+    rules: RuleSet, ema: Mapping[str, float], hypothesis: str | None = None,
+    only_modelled: bool = False,
 ) -> tuple[EmaRow, ...]:
     """Table 3 of the paper for ``ema`` (mode → EMA frequency, Hz). ``hypothesis`` defaults to
-    the one with all four dampers (ζ1). InputError for a mode without a frequency model."""
+    the one with all four dampers (ζ1). InputError for a mode without a frequency model,
+    unless ``only_modelled`` (then such a mode is left out of the table)."""
     name = hypothesis or next(
         (n for n, h in rules.hypotheses.items() if set(h.dampers) == {1, 2, 3, 4}), None)
     if name not in rules.hypotheses:
@@ -43,6 +45,8 @@ def validate_against_ema(
     for mode, ema_hz in ema.items():
         if not ema_hz > 0:
             raise InputError(f"--ema {mode}={ema_hz:g}: expected a frequency above 0 Hz")
+        if mode not in models and only_modelled:
+            continue
         if mode not in models:
             raise InputError(f"--ema {mode}: hypothesis {name} of {rules.source} has no frequency "
                              f"model for mode {mode!r} (has {', '.join(models) or 'none'})")
