@@ -15,7 +15,8 @@ import shutil
 from pathlib import Path
 
 from damper_report.assessment.ruleset import load_rules, packaged_rules_dir
-from damper_report.calibrate import VirtualTest, calibrate, file_sha256, virtual_table, write_calibration
+from damper_report.atomic import content_sha256
+from damper_report.calibrate import VirtualTest, calibrate, virtual_table, write_calibration
 from damper_report.recording import save_recording
 from damper_report.simulate.trip import simulate_trip, states_for
 from damper_report.simulate.vehiclefile import load_vehicle
@@ -91,7 +92,7 @@ def main() -> None:
     if args.calibrate:
         make_rules(vehicle_file, args.workers)
     for path in sorted(HERE.glob("trip.*")):
-        print(f"{path.name}  {file_sha256(path)[:16]}")
+        print(f"{path.name}  {content_sha256(path)[:16]}")
 
 
 if __name__ == "__main__":

@@ -1,11 +1,11 @@
-"""Atomic file output: write to a temporary file beside the target, then rename.
-
-A failure or Ctrl-C while writing leaves the previous file (or none), never half a file.
+"""Files: atomic output (a temporary file beside the target, then a rename: a failure or
+Ctrl-C while writing leaves the previous file, or none, never half a file) and content hashes.
 """
 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import tempfile
 from collections.abc import Iterator
@@ -44,3 +44,9 @@ def write_bytes(target: str | os.PathLike, payload: bytes) -> None:
 def write_text(target: str | os.PathLike, text: str) -> None:
     """Write UTF-8 ``text`` to ``target`` atomically."""
     write_bytes(target, text.encode("utf-8"))
+
+
+def content_sha256(path: str | os.PathLike) -> str:
+    """SHA-256 of the bytes of ``path`` (hex)."""
+    with open(path, "rb") as handle:
+        return hashlib.file_digest(handle, "sha256").hexdigest()

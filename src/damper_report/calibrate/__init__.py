@@ -9,11 +9,11 @@ the PDF report beside each other.
 from __future__ import annotations
 
 import datetime as _dt
-import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 
 from .. import __version__
+from ..atomic import content_sha256
 from ..assessment.ruleset import Provenance, RuleSet, load_rules
 from ..simulate.vehicle import Vehicle, eigen_modes
 from .cases import EPSILONS, VirtualTest, hypothesis_states, recordings_table, virtual_table
@@ -24,7 +24,7 @@ from .table import ModalTable, read_table, write_table
 
 __all__ = [
     "EPSILONS", "Calibration", "CalibrationFiles", "ModalTable", "ModelFit", "VirtualTest",
-    "best_fit", "calibrate", "dampers_removed_frequencies", "file_sha256", "hypothesis_states", "read_table",
+    "best_fit", "calibrate", "dampers_removed_frequencies", "hypothesis_states", "read_table",
     "recordings_table", "virtual_table", "write_calibration",
 ]
 
@@ -46,10 +46,6 @@ class CalibrationFiles:
     report_pdf: Path
 
 
-def file_sha256(path: str | Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-
-
 def calibrate(table: ModalTable, base: RuleSet, source: str, inputs: tuple[str, ...] = (),
               test: VirtualTest | None = None, date: str | None = None,
               forms: dict[str, tuple[str, ...]] | None = None) -> Calibration:
@@ -68,7 +64,7 @@ def calibrate(table: ModalTable, base: RuleSet, source: str, inputs: tuple[str, 
     provenance = Provenance(
         tool=f"damper-report {__version__} calibrate", date=date or _dt.date.today().isoformat(),
         source=source, inputs=inputs,
-        inputs_sha256=tuple(file_sha256(p) for p in inputs if Path(p).is_file()),
+        inputs_sha256=tuple(content_sha256(p) for p in inputs if Path(p).is_file()),
         speed_kmh=test.speed_kmh if test else None, track=test.track if test else None,
         seeds=test.seeds if test else (), minutes=test.minutes if test else None,
         epsilons=test.epsilons if test else tuple(sorted({r.epsilon for r in table.rows})),

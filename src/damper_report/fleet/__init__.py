@@ -1,7 +1,8 @@
 """Many trips: discovery, parallel analysis, the results store, and the fleet month
 (summary, ranking, trends, prognosis) computed from the store."""
 
-from .discovery import content_sha256, find_trips
+from ..atomic import content_sha256
+from .discovery import find_trips
 from .run import Job, RunReport, analyse_trip, run_fleet
 from .store import SCHEMA_VERSION, TripRow, load_rows, open_store
 from .text import fleet_text

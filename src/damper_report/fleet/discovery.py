@@ -1,8 +1,7 @@
-"""Finding the trips of a fleet folder and fingerprinting their content."""
+"""Finding the trips of a fleet folder."""
 
 from __future__ import annotations
 
-import hashlib
 import os
 from pathlib import Path
 
@@ -24,9 +23,3 @@ def find_trips(root: str | Path) -> tuple[Path, ...]:
                   if not name.startswith((".", "~$"))
                   and Path(name).suffix.lower() in TRIP_SUFFIXES]
     return tuple(sorted(found))
-
-
-def content_sha256(path: str | Path) -> str:
-    """SHA-256 of the bytes of ``path`` (hex)."""
-    with open(path, "rb") as handle:
-        return hashlib.file_digest(handle, "sha256").hexdigest()

@@ -19,7 +19,8 @@ from ..analysis import TripResult, analyse_file, trip_to_dict
 from ..assessment.actions import most_severe
 from ..assessment.ruleset import RuleSet
 from ..errors import DamperReportError, InputError
-from .discovery import content_sha256, find_trips
+from ..atomic import content_sha256
+from .discovery import find_trips
 from .store import TripRow, forget_failed, load_rows, open_store, save_row, stored_keys
 
 Progress = Callable[[int, int], None]
