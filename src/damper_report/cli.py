@@ -460,7 +460,8 @@ def fleet(
     from rich.progress import Progress
 
     from .atomic import write_text
-    from .fleet import check_month, fleet_month, fleet_settings, fleet_text, fleet_to_dict, run_fleet
+    from .fleet import check_month, fleet_month, fleet_settings, fleet_to_dict, run_fleet
+    from .report.text import fleet_text
 
     check_month(month)
     ruleset = _rules(rules)

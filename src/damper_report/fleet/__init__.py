@@ -5,7 +5,6 @@ from ..atomic import content_sha256
 from .discovery import find_trips
 from .run import Job, RunReport, analyse_trip, run_fleet
 from .store import SCHEMA_VERSION, TripRow, load_rows, open_store
-from .text import fleet_text
 from .trends import (
     CarRank, CarTrend, Failure, FleetMonth, FleetSettings, MonthPoint, Prognosis, Summary,
     check_month, fleet_month, fleet_settings, fleet_to_dict, prognosis,
@@ -14,6 +13,6 @@ from .trends import (
 __all__ = [
     "SCHEMA_VERSION", "CarRank", "CarTrend", "Failure", "FleetMonth", "FleetSettings", "Job",
     "MonthPoint", "Prognosis", "RunReport", "Summary", "TripRow", "analyse_trip",
-    "check_month", "content_sha256", "find_trips", "fleet_month", "fleet_settings", "fleet_text",
+    "check_month", "content_sha256", "find_trips", "fleet_month", "fleet_settings",
     "fleet_to_dict", "load_rows", "open_store", "prognosis", "run_fleet",
 ]

@@ -1,10 +1,12 @@
-"""Plain-text summaries for the terminal: the readable side of every command's ``--json``."""
+"""Plain-text summaries for the terminal: the readable side of every command's ``--json``
+(trips, identification, assessment, validation, the fleet month)."""
 
 from __future__ import annotations
 
 from ..analysis import TripResult
 from ..assessment.hypotheses import Assessment, HypothesisResult
 from ..assessment.validation import EmaRow
+from ..fleet.trends import FleetMonth
 from ..oma.values import Identification
 from ..recording import Recording
 
@@ -40,8 +42,8 @@ def identification_text(ident: Identification, recording: Recording | None = Non
     return "\n".join([*head, "", body, *missing])
 
 
-def _fmt(value: float | None, digits: int = 2) -> str:
-    return "n/a" if value is None else f"{value:.{digits}f}"
+def _fmt(value: float | None, spec: str = ".2f") -> str:
+    return "n/a" if value is None else format(value, spec)
 
 
 def _expectation(h: HypothesisResult) -> str:
@@ -123,4 +125,24 @@ def trip_text(result: TripResult) -> str:
         lines += [f"comfort {c.name}: {c.value:.3g} {c.unit} {c.grade} ({c.standard})"
                   for c in result.comfort.checks]
     lines += [f"warning: {w}" for w in result.warnings]
+    return "\n".join(lines)
+
+
+def fleet_text(month: FleetMonth) -> str:
+    """Summary, ranking (worst first) with prognosis, and the failed trips of ``month``."""
+    s = month.summary
+    states = ", ".join(f"{n} {sev}" for sev, n in s.cars_by_severity) or "none"
+    lines = [f"Fleet {month.month}: {s.cars} cars ({states}); {s.trips} trips analysed, "
+             f"{s.inconclusive} inconclusive, {s.failed} could not be analysed"]
+    trends = {(t.vehicle, t.car): t for t in month.trends}
+    for rank in month.ranking:
+        delta = ("new" if rank.previous_month is None else
+                 f"{_fmt(rank.delta_epsilon, '+.2f')} since {rank.previous_month}")
+        trend = trends[(rank.vehicle, rank.car)].prognosis.message
+        name = " ".join(part for part in (rank.vehicle, rank.car) if part)
+        lines.append(f"  {name}: ε {_fmt(rank.epsilon)} ({_fmt(rank.epsilon_low)}-"
+                     f"{_fmt(rank.epsilon_high)}) {rank.hypothesis or '-'} "
+                     f"{rank.action or '-'} [{delta}]; {trend}")
+    lines += [f"  failed: {f.reason}" for f in month.failures]
+    lines += [f"  undated {path}: in no month" for path in month.undated]
     return "\n".join(lines)
