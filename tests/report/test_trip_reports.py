@@ -72,11 +72,16 @@ def test_pdf_has_every_section_and_the_plots(written):
 
 
 def test_pdf_table4_has_each_estimate(written, trip):
-    text = "\n".join(_texts(written[0] / "trip.pdf"))
-    for h in trip.assessment.hypotheses:
-        assert f"{h.mean:.2f}" in text and f"{h.std:.2f}" in text
-        for e in h.estimates:
-            assert f"{e.epsilon:.2f}" in text
+    # each row of the table reads: parameter, value, then ε under ζ1 ζ2 ζ3 in that order
+    lines = _texts(written[0] / "trip.pdf")[0].splitlines()
+    hyps = trip.assessment.hypotheses
+    row = {line.split(" ")[0]: line for line in lines}
+    assert row["Mean"].endswith(" ".join(f"{h.mean:.2f}" for h in hyps))
+    assert row["Standard"].endswith(" ".join(f"{h.std:.2f}" for h in hyps))
+    for mode, parameter in dict.fromkeys((e.mode, e.parameter) for h in hyps for e in h.estimates):
+        cells = [next((f"{e.epsilon:.2f}" for e in h.estimates
+                       if (e.mode, e.parameter) == (mode, parameter)), "—") for h in hyps]
+        assert any(line.endswith(" ".join(cells)) for line in lines), (mode, parameter, cells)
 
 
 def test_workbook_sheets_frozen_headers_and_chart(written):
