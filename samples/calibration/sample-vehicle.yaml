@@ -1,16 +1,16 @@
-# Rules calibrated by damper-report 0.1.0 calibrate on 2026-12-13 from vehicle
+# Rules calibrated by damper-report 0.1.0 calibrate on 2026-12-15 from vehicle
 # (samples/vehicle.yaml). Units: frequency Hz, damping %,
 # ratio = leading/trailing car-body amplitude; ε is a fraction of the nominal ε10.
 # Every model's r is √R² of ε; models with |r| < 0.96 are left out;
 # those steady across ε become `expect` entries (value ± tolerance; outside → refused):
-#   zeta1 bounce damping: |R| 0.670 < 0.96: left out; not steady (state means std 0.94 > runs std 0.228): no expectation
-#   zeta1 bounce ratio: |R| 0.353 < 0.96: left out; steady: expect 1.008 ± 0.035
-#   zeta1 pitch damping: |R| 0.032 < 0.96: left out; not steady (state means std 0.786 > runs std 0.239): no expectation
-#   zeta1 pitch ratio: |R| 0.417 < 0.96: left out; steady: expect 0.9992 ± 0.021
-#   zeta2 bounce damping: |R| 0.635 < 0.96: left out; not steady (state means std 0.507 > runs std 0.252): no expectation
-#   zeta2 pitch damping: |R| 0.134 < 0.96: left out; not steady (state means std 0.33 > runs std 0.242): no expectation
-#   zeta3 bounce damping: |R| 0.637 < 0.96: left out; not steady (state means std 0.508 > runs std 0.251): no expectation
-#   zeta3 pitch damping: |R| 0.137 < 0.96: left out; not steady (state means std 0.333 > runs std 0.241): no expectation
+#   zeta1 bounce damping: |R| 0.810 < 0.96: left out; not steady (state means std 0.795 > runs std 0.243): no expectation
+#   zeta1 bounce ratio: |R| 0.377 < 0.96: left out; steady: expect 0.9893 ± 0.031
+#   zeta1 pitch damping: |R| 0.055 < 0.96: left out; not steady (state means std 0.601 > runs std 0.446): no expectation
+#   zeta1 pitch ratio: |R| 0.619 < 0.96: left out; steady: expect 1.003 ± 0.017
+#   zeta2 bounce damping: |R| 0.837 < 0.96: left out; not steady (state means std 0.539 > runs std 0.205): no expectation
+#   zeta2 pitch damping: |R| 0.061 < 0.96: left out; steady: expect 2.852 ± 1.3
+#   zeta3 bounce damping: |R| 0.833 < 0.96: left out; not steady (state means std 0.536 > runs std 0.203): no expectation
+#   zeta3 pitch damping: |R| 0.071 < 0.96: left out; steady: expect 2.839 ± 1.3
 extends: default.yaml
 schema: 1
 name: sample-vehicle
@@ -26,18 +26,18 @@ hypotheses:
     - mode: bounce
       parameter: frequency
       form: polynomial
-      coefficients: [66.26564768, -95.99853532, 34.69789467]
-      domain: [1.383348129, 1.651146434]
-      r: 0.9966
+      coefficients: [107.2929233, -152.1666996, 53.91171712]
+      domain: [1.411258144, 1.629874346]
+      r: 0.9985
     - mode: pitch
       parameter: frequency
       form: polynomial
-      coefficients: [140.7665063, -134.3133757, 32.07069178]
-      domain: [2.094020557, 2.393888343]
-      r: 0.9886
+      coefficients: [175.6067838, -166.9099585, 39.69120429]
+      domain: [2.102606377, 2.378376326]
+      r: 0.9915
     expect:
-    - {mode: bounce, parameter: ratio, value: 1.0083, tolerance: 0.035}
-    - {mode: pitch, parameter: ratio, value: 0.9992, tolerance: 0.021}
+    - {mode: bounce, parameter: ratio, value: 0.9893, tolerance: 0.031}
+    - {mode: pitch, parameter: ratio, value: 1.0026, tolerance: 0.017}
   zeta2:
     description: the two leading dampers δ1, δ2
     dampers: [1, 2]
@@ -45,23 +45,24 @@ hypotheses:
     - mode: bounce
       parameter: frequency
       form: polynomial
-      coefficients: [325.0553638, -439.050738, 148.2537231]
-      domain: [1.480741019, 1.611962729]
-      r: 0.9968
+      coefficients: [307.5133171, -422.1552746, 144.7510001]
+      domain: [1.458211945, 1.590868865]
+      r: 0.9977
     - mode: bounce
       parameter: ratio
       form: polynomial
-      coefficients: [10.65589482, -14.74261395, 5.074876014]
-      domain: [0.7524826908, 1.452509767]
-      r: 0.9953
+      coefficients: [16.52328466, -25.51979576, 9.918505968]
+      domain: [0.7502908095, 1.286473782]
+      r: 0.9958
     - mode: pitch
       parameter: frequency
       form: polynomial
-      coefficients: [738.4757138, -677.6202582, 155.4744697]
-      domain: [2.179201059, 2.319020945]
-      r: 0.9893
-    - {mode: pitch, parameter: ratio, form: power, a: 0.9959731358, b: 17.18663675, r: 0.9942}
-    expect: []
+      coefficients: [844.3398358, -775.5301432, 178.1095979]
+      domain: [2.177114969, 2.306930663]
+      r: 0.9936
+    - {mode: pitch, parameter: ratio, form: exponential, a: 1.397175122e-08, b: 18.0157887, r: 0.9954}
+    expect:
+    - {mode: pitch, parameter: damping, value: 2.8521, tolerance: 1.3}
   zeta3:
     description: the two trailing dampers δ3, δ4
     dampers: [3, 4]
@@ -69,27 +70,28 @@ hypotheses:
     - mode: bounce
       parameter: frequency
       form: polynomial
-      coefficients: [312.3476763, -422.533879, 142.8883873]
-      domain: [1.478545202, 1.612054799]
-      r: 0.997
+      coefficients: [369.561787, -503.0779216, 171.132176]
+      domain: [1.46985194, 1.591169364]
+      r: 0.9975
     - mode: bounce
       parameter: ratio
       form: polynomial
-      coefficients: [2.386264056, -8.439019399, 6.986465769]
-      domain: [0.6039548233, 1.203724795]
-      r: 0.9976
+      coefficients: [0.2650426978, -3.604871099, 4.340335707]
+      domain: [0.4152756079, 1.197081106]
+      r: 0.9973
     - mode: pitch
       parameter: frequency
       form: polynomial
-      coefficients: [742.5934345, -681.3834457, 156.3340199]
-      domain: [2.179255181, 2.318774733]
-      r: 0.9899
-    - {mode: pitch, parameter: ratio, form: power, a: 0.9356650924, b: -16.90101838, r: 0.9893}
-    expect: []
+      coefficients: [865.9911285, -795.1002174, 182.530965]
+      domain: [2.177987218, 2.306833144]
+      r: 0.9936
+    - {mode: pitch, parameter: ratio, form: exponential, a: 12861410.83, b: -16.35430015, r: 0.9955}
+    expect:
+    - {mode: pitch, parameter: damping, value: 2.8394, tolerance: 1.3}
 
 provenance:
   tool: damper-report 0.1.0 calibrate
-  date: '2026-12-13'
+  date: '2026-12-15'
   source: vehicle
   inputs: [samples/vehicle.yaml]
   inputs_sha256: [4a0fd620c0bec764d60e76d6b3626a7958d7e0fa72713b970e129156827f26fa]
@@ -100,61 +102,75 @@ provenance:
   epsilons: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
   min_r: 0.96
   fits:
-  - {hypothesis: zeta1, mode: bounce, parameter: frequency, form: polynomial, r: 0.9966, n: 30, used: true,
-    note: '', rms_epsilon: 0.028, expect: null}
-  - {hypothesis: zeta1, mode: bounce, parameter: damping, form: linear, r: 0.6699, n: 30, used: false,
-    note: '|R| 0.670 < 0.96: left out; not steady (state means std 0.94 > runs std 0.228): no expectation',
-    rms_epsilon: 0.217, expect: null}
+  - {hypothesis: zeta1, mode: bounce, parameter: frequency, form: polynomial, r: 0.9985, n: 30, used: true,
+    note: '', rms_epsilon: 0.0618, expect: null}
+  - {hypothesis: zeta1, mode: bounce, parameter: damping, form: exponential, r: 0.8101, n: 30, used: false,
+    note: '|R| 0.810 < 0.96: left out; not steady (state means std 0.795 > runs std 0.243): no expectation',
+    rms_epsilon: 0.1946, expect: null}
   - hypothesis: zeta1
     mode: bounce
     parameter: ratio
     form: linear
-    r: 0.353
+    r: 0.377
     n: 30
     used: false
-    note: '|R| 0.353 < 0.96: left out; steady: expect 1.008 ± 0.035'
-    rms_epsilon: 0.3582
-    expect: {mode: bounce, parameter: ratio, value: 1.0083, tolerance: 0.035}
-  - {hypothesis: zeta1, mode: pitch, parameter: frequency, form: polynomial, r: 0.9886, n: 30, used: true,
-    note: '', rms_epsilon: 0.0531, expect: null}
-  - {hypothesis: zeta1, mode: pitch, parameter: damping, form: linear, r: 0.0316, n: 30, used: false,
-    note: '|R| 0.032 < 0.96: left out; not steady (state means std 0.786 > runs std 0.239): no expectation',
-    rms_epsilon: 0.2871, expect: null}
+    note: '|R| 0.377 < 0.96: left out; steady: expect 0.9893 ± 0.031'
+    rms_epsilon: 0.2874
+    expect: {mode: bounce, parameter: ratio, value: 0.9893, tolerance: 0.031}
+  - {hypothesis: zeta1, mode: pitch, parameter: frequency, form: polynomial, r: 0.9915, n: 30, used: true,
+    note: '', rms_epsilon: 0.0538, expect: null}
+  - {hypothesis: zeta1, mode: pitch, parameter: damping, form: linear, r: 0.055, n: 30, used: false, note: '|R|
+      0.055 < 0.96: left out; not steady (state means std 0.601 > runs std 0.446): no expectation', rms_epsilon: 0.287,
+    expect: null}
   - hypothesis: zeta1
     mode: pitch
     parameter: ratio
     form: linear
-    r: 0.4166
+    r: 0.6192
     n: 30
     used: false
-    note: '|R| 0.417 < 0.96: left out; steady: expect 0.9992 ± 0.021'
-    rms_epsilon: 0.4219
-    expect: {mode: pitch, parameter: ratio, value: 0.9992, tolerance: 0.021}
-  - {hypothesis: zeta2, mode: bounce, parameter: frequency, form: polynomial, r: 0.9968, n: 30, used: true,
-    note: '', rms_epsilon: 0.0354, expect: null}
-  - {hypothesis: zeta2, mode: bounce, parameter: damping, form: linear, r: 0.6347, n: 30, used: false,
-    note: '|R| 0.635 < 0.96: left out; not steady (state means std 0.507 > runs std 0.252): no expectation',
-    rms_epsilon: 0.2352, expect: null}
-  - {hypothesis: zeta2, mode: bounce, parameter: ratio, form: polynomial, r: 0.9953, n: 30, used: true,
-    note: '', rms_epsilon: 0.058, expect: null}
-  - {hypothesis: zeta2, mode: pitch, parameter: frequency, form: polynomial, r: 0.9893, n: 30, used: true,
-    note: '', rms_epsilon: 0.0797, expect: null}
-  - {hypothesis: zeta2, mode: pitch, parameter: damping, form: linear, r: 0.1344, n: 30, used: false,
-    note: '|R| 0.134 < 0.96: left out; not steady (state means std 0.33 > runs std 0.242): no expectation',
-    rms_epsilon: 0.2857, expect: null}
-  - {hypothesis: zeta2, mode: pitch, parameter: ratio, form: power, r: 0.9942, n: 30, used: true, note: '',
-    rms_epsilon: 0.085, expect: null}
-  - {hypothesis: zeta3, mode: bounce, parameter: frequency, form: polynomial, r: 0.997, n: 30, used: true,
-    note: '', rms_epsilon: 0.0327, expect: null}
-  - {hypothesis: zeta3, mode: bounce, parameter: damping, form: linear, r: 0.6368, n: 30, used: false,
-    note: '|R| 0.637 < 0.96: left out; not steady (state means std 0.508 > runs std 0.251): no expectation',
-    rms_epsilon: 0.2347, expect: null}
-  - {hypothesis: zeta3, mode: bounce, parameter: ratio, form: polynomial, r: 0.9976, n: 30, used: true,
-    note: '', rms_epsilon: 0.0653, expect: null}
-  - {hypothesis: zeta3, mode: pitch, parameter: frequency, form: polynomial, r: 0.9899, n: 30, used: true,
-    note: '', rms_epsilon: 0.079, expect: null}
-  - {hypothesis: zeta3, mode: pitch, parameter: damping, form: linear, r: 0.1374, n: 30, used: false,
-    note: '|R| 0.137 < 0.96: left out; not steady (state means std 0.333 > runs std 0.241): no expectation',
-    rms_epsilon: 0.2856, expect: null}
-  - {hypothesis: zeta3, mode: pitch, parameter: ratio, form: power, r: 0.9893, n: 30, used: true, note: '',
-    rms_epsilon: 0.0924, expect: null}
+    note: '|R| 0.619 < 0.96: left out; steady: expect 1.003 ± 0.017'
+    rms_epsilon: 0.5083
+    expect: {mode: pitch, parameter: ratio, value: 1.0026, tolerance: 0.017}
+  - {hypothesis: zeta2, mode: bounce, parameter: frequency, form: polynomial, r: 0.9977, n: 30, used: true,
+    note: '', rms_epsilon: 0.119, expect: null}
+  - {hypothesis: zeta2, mode: bounce, parameter: damping, form: exponential, r: 0.837, n: 30, used: false,
+    note: '|R| 0.837 < 0.96: left out; not steady (state means std 0.539 > runs std 0.205): no expectation',
+    rms_epsilon: 0.1988, expect: null}
+  - {hypothesis: zeta2, mode: bounce, parameter: ratio, form: polynomial, r: 0.9958, n: 30, used: true,
+    note: '', rms_epsilon: 0.0332, expect: null}
+  - {hypothesis: zeta2, mode: pitch, parameter: frequency, form: polynomial, r: 0.9936, n: 30, used: true,
+    note: '', rms_epsilon: 0.0835, expect: null}
+  - hypothesis: zeta2
+    mode: pitch
+    parameter: damping
+    form: linear
+    r: 0.0607
+    n: 30
+    used: false
+    note: '|R| 0.061 < 0.96: left out; steady: expect 2.852 ± 1.3'
+    rms_epsilon: 0.2875
+    expect: {mode: pitch, parameter: damping, value: 2.8521, tolerance: 1.3}
+  - {hypothesis: zeta2, mode: pitch, parameter: ratio, form: exponential, r: 0.9954, n: 30, used: true,
+    note: '', rms_epsilon: 0.0468, expect: null}
+  - {hypothesis: zeta3, mode: bounce, parameter: frequency, form: polynomial, r: 0.9975, n: 30, used: true,
+    note: '', rms_epsilon: 0.117, expect: null}
+  - {hypothesis: zeta3, mode: bounce, parameter: damping, form: exponential, r: 0.8329, n: 30, used: false,
+    note: '|R| 0.833 < 0.96: left out; not steady (state means std 0.536 > runs std 0.203): no expectation',
+    rms_epsilon: 0.2001, expect: null}
+  - {hypothesis: zeta3, mode: bounce, parameter: ratio, form: polynomial, r: 0.9973, n: 30, used: true,
+    note: '', rms_epsilon: 0.026, expect: null}
+  - {hypothesis: zeta3, mode: pitch, parameter: frequency, form: polynomial, r: 0.9936, n: 30, used: true,
+    note: '', rms_epsilon: 0.084, expect: null}
+  - hypothesis: zeta3
+    mode: pitch
+    parameter: damping
+    form: linear
+    r: 0.0713
+    n: 30
+    used: false
+    note: '|R| 0.071 < 0.96: left out; steady: expect 2.839 ± 1.3'
+    rms_epsilon: 0.2877
+    expect: {mode: pitch, parameter: damping, value: 2.8394, tolerance: 1.3}
+  - {hypothesis: zeta3, mode: pitch, parameter: ratio, form: exponential, r: 0.9955, n: 30, used: true,
+    note: '', rms_epsilon: 0.0467, expect: null}

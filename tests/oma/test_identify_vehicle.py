@@ -33,18 +33,19 @@ def _identify(rec, columns=None):
 
 
 @pytest.mark.parametrize("hypothesis, epsilon, speed_kmh, seed", [
-    ("zeta1", 1.0, 80.0, 0), ("zeta1", 0.3, 100.0, 1), ("zeta2", 0.5, 60.0, 0),
+    ("zeta1", 1.0, 80.0, 0), ("zeta1", 0.3, 100.0, 1), ("zeta2", 0.5, 90.0, 0),
     ("zeta3", 0.2, 80.0, 1)])
-def test_bounce_and_pitch_of_five_minute_trips(hypothesis, epsilon, speed_kmh, seed):
-    """Five minutes, four sensors: both modes found, frequency within 0.6 % and damping within
-    30 % of the eigen-analysis (one record scatters by ~0.2-0.3 % and ~10 %, 1 std)."""
-    rec, truth = _trip(hypothesis, epsilon, speed_kmh, seed)
+def test_bounce_and_pitch_of_ten_minute_trips(hypothesis, epsilon, speed_kmh, seed):
+    """Ten minutes, four sensors, at speeds where the track excites both modes: both found,
+    frequency within 1 % and damping within 40 % of the eigen-analysis (one 10-minute record
+    on Gaussian track scatters by ~0.3-0.5 % and ~10-15 %, 1 std: benchmarks/README.md)."""
+    rec, truth = _trip(hypothesis, epsilon, speed_kmh, seed, minutes=10.0)
     ident = _identify(rec)
     assert not ident.missing, ident.missing
     for name, mode in truth.items():
         found = ident.mode(name)
-        assert found.frequency_hz == pytest.approx(mode.frequency_hz, rel=0.006), name
-        assert found.damping_ratio == pytest.approx(mode.damping_ratio, rel=0.30), name
+        assert found.frequency_hz == pytest.approx(mode.frequency_hz, rel=0.01), name
+        assert found.damping_ratio == pytest.approx(mode.damping_ratio, rel=0.40), name
 
 
 def test_single_car_body_channel_works_with_defaults_and_says_the_order_was_capped():

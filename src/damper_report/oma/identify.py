@@ -7,12 +7,13 @@ from dataclasses import fields, replace
 import numpy as np
 
 from damper_report.errors import InputError
-from damper_report.oma.correlation import next_irf, random_decrement
+from damper_report.oma.correlation import next_sums, random_decrement_sums
 from damper_report.oma.lsce import physical_poles, regression
 from damper_report.oma.preprocess import preprocess
 from damper_report.oma.spectrum import first_singular_value
 from damper_report.oma.stabilisation import coded_poles, pick_modes
-from damper_report.oma.values import Diagram, Identification, OmaSettings
+from damper_report.oma.uncertainty import with_replicates
+from damper_report.oma.values import Diagram, Identification, Missing, Mode, OmaSettings, Pole
 
 SPECTRUM_LINES = 100
 """Lines of the background spectrum inside the band (sets its Welch segment length)."""
@@ -66,6 +67,11 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings) -> None:
                          f"{list(s.responses)}: a mode shape has entries for responses only")
     if s.irf_method not in ("next", "rd"):
         raise InputError(f"irf_method '{s.irf_method}': expected 'next' or 'rd'")
+    if s.uncertainty_blocks == 1 or s.uncertainty_blocks < 0:
+        raise InputError(f"uncertainty_blocks = {s.uncertainty_blocks}: expected 0 (no "
+                         "uncertainty) or at least 2 blocks")
+    if not 0 < s.min_replicates <= 1:
+        raise InputError(f"min_replicates = {s.min_replicates:g}: expected a fraction in (0, 1]")
 
 
 def supported_order(n_lags: int, n_responses: int) -> int:
@@ -94,11 +100,25 @@ def _supported_orders(s: OmaSettings, n_lags: int, n_channels: int, fs_hz: float
     return replace(s, order_max=capped), (note,)
 
 
+def _fit(irf: np.ndarray, fs: float, s: OmaSettings
+         ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
+    """LSCE of the impulse responses ``irf`` (from the fit start on) over the model orders,
+    the coded poles and the modes picked from their stable columns."""
+    responses = list(s.responses) if s.responses is not None else slice(None)
+    reg = regression(irf[:, responses], 1.0 / fs, s.order_max)
+    orders = range(s.order_min, s.order_max + 1, s.order_step)
+    poles = coded_poles([physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
+                         for n in orders], s)
+    modes, missing = pick_modes(poles, s)
+    return poles, modes, missing
+
+
 def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
              settings: OmaSettings | None = None, **overrides) -> Identification:
     """Modes of ``data`` (n_samples, n_channels), sampled at ``fs_hz`` Hz, inside ``band``
     (Hz; default ``settings.band_hz``), by NExT or random decrement and multi-channel LSCE
-    over the stabilisation diagram. ``overrides`` replace fields of ``settings``."""
+    over the stabilisation diagram; with ``uncertainty_blocks`` the jackknife replicates of
+    every mode. ``overrides`` replace fields of ``settings``."""
     s = _settings(settings, band, overrides)
     x = np.asarray(data, dtype=float)
     _check(x, fs_hz, s)
@@ -108,17 +128,28 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         raise InputError(f"record of {x.shape[0] / fs_hz:.1f} s is too short for "
                          f"irf_start_s + irf_length_s = {s.irf_start_s + s.irf_length_s:g} s: "
                          f"at least {4 * (s.irf_start_s + s.irf_length_s):g} s expected")
+    blocks = s.uncertainty_blocks
+    if blocks and y.shape[0] < blocks * 4 * (start + n_lags):
+        raise InputError(f"record of {x.shape[0] / fs_hz:.1f} s is too short for "
+                         f"{blocks} uncertainty blocks of at least "
+                         f"{4 * (s.irf_start_s + s.irf_length_s):g} s; lower uncertainty_blocks")
     s, notes = _supported_orders(s, n_lags, x.shape[1], fs)
     if s.irf_method == "next":
-        irf = next_irf(y, start + n_lags, s.references)
+        sums = next_sums(y, start + n_lags, s.references, max(blocks, 1))
     else:
-        irf = random_decrement(y, start + n_lags, s.rd_trigger_std, s.references)
-    responses = list(s.responses) if s.responses is not None else slice(None)
-    reg = regression(irf[start:, responses], 1.0 / fs, s.order_max)
+        sums = random_decrement_sums(y, start + n_lags, s.rd_trigger_std, s.references,
+                                     max(blocks, 1))
+    poles, modes, missing = _fit(sums.total()[start:], fs, s)
+    if blocks:
+        orders = range(s.order_min, s.order_max + 1, s.order_step)
+        responses = list(s.responses) if s.responses is not None else slice(None)
+        replicates = []
+        for b in range(blocks):
+            reg = regression(sums.without(b)[start:][:, responses], 1.0 / fs, s.order_max)
+            replicates.append({n: physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
+                               for n in orders})
+        modes = with_replicates(modes, replicates, s)
     orders = tuple(range(s.order_min, s.order_max + 1, s.order_step))
-    poles = coded_poles([physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
-                         for n in orders], s)
-    modes, missing = pick_modes(poles, s)
     resolution_hz = (s.band_hz[1] - s.band_hz[0]) / SPECTRUM_LINES
     spectrum_hz, spectrum = first_singular_value(y, fs, int(round(fs / resolution_hz)))
     return Identification(modes, missing, Diagram(poles, orders, spectrum_hz, spectrum), s, fs,

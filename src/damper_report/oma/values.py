@@ -87,6 +87,13 @@ class OmaSettings:
     shape_channels: tuple[int, int] | None = None
     """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)
     whose relative phase confirms ``ModeTarget.shape``; ``None`` = no shape check."""
+    uncertainty_blocks: int = 0
+    """Delete-one-block jackknife of the estimation uncertainty of every mode: the record in
+    this many contiguous blocks, the identification repeated with each block left out
+    (``oma.uncertainty``); 0 = no uncertainty."""
+    min_replicates: float = 0.8
+    """Least fraction of the jackknife replicates that must find a mode for its uncertainty to
+    be known; below it the mode carries ``Replicates`` with ``sigma`` None."""
 
     def shape_position(self, channel: int) -> int:
         """Where data channel ``channel`` stands in a mode shape, which has one entry per
@@ -117,9 +124,38 @@ class Diagram:
 
 
 @dataclass(frozen=True, eq=False)
+class Replicates:
+    """A mode as the delete-one-block jackknife replicates found it: ``blocks`` replicates
+    were run, ``frequency_hz``, ``damping_ratio`` and ``shapes`` (found, n_responses) hold
+    those that found it. ``enough`` says whether they were at least ``min_replicates`` of
+    them; only then is ``sigma`` a number."""
+
+    blocks: int
+    frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    shapes: np.ndarray
+    enough: bool
+
+    @property
+    def found(self) -> int:
+        return int(self.frequency_hz.size)
+
+    def sigma(self, values: np.ndarray) -> float | None:
+        """Jackknife standard error of a statistic whose replicate values are ``values``:
+        √((n − 1)/n · Σ (θ_i − θ̄)²), n = replicates that found the mode; None when too few
+        (or any value not finite)."""
+        values = np.asarray(values, dtype=float)
+        n = values.size
+        if not self.enough or n < 2 or not np.all(np.isfinite(values)):
+            return None
+        return float(np.sqrt((n - 1) / n * np.sum((values - values.mean()) ** 2)))
+
+
+@dataclass(frozen=True, eq=False)
 class Mode:
-    """A mode picked from a cluster of stable poles; spreads are the cluster's standard
-    deviations and serve as the uncertainty of the estimate."""
+    """A mode picked from a cluster of stable poles. Spreads are the cluster's standard
+    deviations over the model orders (a diagnostic of the column, not an uncertainty: the
+    orders fit the same data); ``replicates`` carry the estimation uncertainty."""
 
     name: str | None
     frequency_hz: float
@@ -128,6 +164,19 @@ class Mode:
     damping_spread: float
     shape: np.ndarray
     poles: tuple[Pole, ...] = field(repr=False)
+    replicates: Replicates | None = field(default=None, repr=False)
+
+    @property
+    def frequency_sigma_hz(self) -> float | None:
+        """Standard uncertainty of the frequency (Hz), None when not estimated."""
+        return None if self.replicates is None else self.replicates.sigma(
+            self.replicates.frequency_hz)
+
+    @property
+    def damping_sigma(self) -> float | None:
+        """Standard uncertainty of the damping ratio (fraction), None when not estimated."""
+        return None if self.replicates is None else self.replicates.sigma(
+            self.replicates.damping_ratio)
 
     @property
     def n_poles(self) -> int:

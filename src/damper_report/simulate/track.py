@@ -81,16 +81,20 @@ class Profile:
 
 def synthesise(spec: Spectrum, length_m: float, rng: np.random.Generator, dx_m: float = 0.05,
                wavelength_m: tuple[float, float] = WAVELENGTH_BAND_M) -> Profile:
-    """A realisation at least ``length_m`` long: Σ a_k cos(Ω_k s + φ_k) over the spectral lines
-    Ω_k = 2πk/L inside the wavelength band, a_k = sqrt(2 S(Ω_k) ΔΩ), φ_k uniform."""
+    """A realisation of the Gaussian process at least ``length_m`` long: Σ A_k cos(Ω_k s + φ_k)
+    over the spectral lines Ω_k = 2πk/L inside the wavelength band, with φ_k uniform and
+    Rayleigh amplitudes A_k of mean square 2 S(Ω_k) ΔΩ (complex Gaussian coefficients). Fixed
+    amplitudes (a random-phase multisine) would make every realisation's spectrum exactly
+    S: records would then differ less from one another than real track does, and the
+    identification scatter measured on them would be too small."""
     n = int(2 ** np.ceil(np.log2(max(length_m, 2 * max(wavelength_m)) / dx_m)))
     omega = 2 * np.pi * np.fft.rfftfreq(n, dx_m)
     low, high = sorted(wavelength_m)
     lines = (omega >= 2 * np.pi / high) & (omega <= 2 * np.pi / low)
     amplitude = np.zeros(omega.size)
     amplitude[lines] = np.sqrt(2 * spec.psd(omega[lines]) * (omega[1] - omega[0]))
-    phase = rng.uniform(0.0, 2 * np.pi, omega.size)
-    coef = 0.5 * n * amplitude * np.exp(1j * phase)
+    gauss = rng.standard_normal((2, omega.size))
+    coef = 0.5 * n * amplitude * (gauss[0] + 1j * gauss[1]) / np.sqrt(2.0)
     return Profile(
         dx_m=dx_m,
         r=np.fft.irfft(coef, n),

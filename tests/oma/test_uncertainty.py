@@ -1,0 +1,65 @@
+"""The jackknife: block sums against direct sums, the standard error by hand, and replicates
+of a known structure."""
+
+import numpy as np
+import pytest
+
+from damper_report.errors import InputError
+from damper_report.oma import identify
+from damper_report.oma.correlation import (block_edges, next_irf, next_sums,
+                                           random_decrement, random_decrement_sums)
+from damper_report.oma.values import Replicates
+
+from conftest import DAMPING, FREQ_HZ
+
+
+def test_block_sums_add_up_to_the_whole_record_and_leave_one_block_out_exactly():
+    x = np.random.default_rng(2).standard_normal((503, 3))
+    sums = next_sums(x, 12, references=(1,), blocks=5)
+    np.testing.assert_allclose(sums.total(), next_irf(x, 12, references=(1,)), atol=1e-12)
+    edges = block_edges(503, 5)
+    t0, t1 = edges[2], edges[3]
+    keep = np.r_[0:t0, t1:503]                        # reference times outside block 2
+    for k in (0, 5, 11):
+        t = keep[keep + k < 503]
+        direct = x[t + k].T @ x[t][:, [1]] / t.size
+        np.testing.assert_allclose(sums.without(2)[k], direct, atol=1e-12)
+
+
+def test_random_decrement_block_sums_give_the_same_signature():
+    x = np.random.default_rng(3).standard_normal((800, 2))
+    whole = random_decrement(x, 10, trigger_std=1.0, references=(0,))
+    np.testing.assert_allclose(
+        random_decrement_sums(x, 10, 1.0, references=(0,), blocks=4).total(), whole, atol=1e-12)
+
+
+def test_jackknife_standard_error_by_hand():
+    values = np.array([1.0, 2.0, 4.0])
+    rep = Replicates(3, values, values, np.ones((3, 2), complex), enough=True)
+    # (n - 1)/n · Σ (θ - θ̄)² = 2/3 · (1/9·(16 + 1 + 25)) ... θ̄ = 7/3
+    expected = np.sqrt(2 / 3 * np.sum((values - 7 / 3) ** 2))
+    assert rep.sigma(values) == pytest.approx(expected)
+    assert Replicates(3, values, values, np.ones((3, 2)), enough=False).sigma(values) is None
+    assert rep.sigma(np.array([1.0, np.nan, 2.0])) is None
+
+
+def test_every_mode_of_a_known_structure_gets_a_plausible_uncertainty(ten_minutes):
+    """Each mode is found by every replicate; its σ is positive and its error against the
+    truth is within a few σ (the calibration over many records is in benchmarks/)."""
+    ident = identify(ten_minutes.data, ten_minutes.fs_hz, band=(0.5, 3.0), uncertainty_blocks=10)
+    assert len(ident.modes) == len(FREQ_HZ)
+    for mode, f, xi in zip(ident.modes, FREQ_HZ, DAMPING):
+        assert mode.replicates.blocks == 10 and mode.replicates.found == 10
+        assert 0 < mode.frequency_sigma_hz < 0.01 * f
+        assert abs(mode.frequency_hz - f) < 4 * mode.frequency_sigma_hz
+        assert 0 < mode.damping_sigma < 0.5 * xi
+        assert abs(mode.damping_ratio - xi) < 4 * mode.damping_sigma
+
+
+def test_without_blocks_there_is_no_uncertainty_and_bad_block_counts_are_refused(ten_minutes):
+    ident = identify(ten_minutes.data, ten_minutes.fs_hz, band=(0.5, 3.0))
+    assert all(m.replicates is None and m.frequency_sigma_hz is None for m in ident.modes)
+    with pytest.raises(InputError, match="uncertainty_blocks = 1"):
+        identify(ten_minutes.data, ten_minutes.fs_hz, uncertainty_blocks=1)
+    with pytest.raises(InputError, match="too short for 200 uncertainty blocks"):
+        identify(ten_minutes.data, ten_minutes.fs_hz, uncertainty_blocks=200)
