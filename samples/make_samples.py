@@ -75,7 +75,7 @@ def make_rules(vehicle_file: Path, workers: int) -> None:
     result = calibrate(table, base, "vehicle", (str(vehicle_file.relative_to(HERE.parent)),),
                        test)
     out = HERE / "calibration" / "sample-vehicle.yaml"
-    write_calibration(result, base, out, "sample-vehicle", vehicle.name)
+    write_calibration(result, base, out, "sample-vehicle", vehicle.name, (vehicle.name, "MAN-A"))
     shutil.copyfile(out, packaged_rules_dir() / "sample-vehicle.yaml")
 
 

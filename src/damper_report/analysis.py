@@ -22,11 +22,13 @@ from .assessment.hypotheses import (
     assessment_to_dict,
     observed_from_identification,
 )
+from .assessment.rulebook import RuleChoice
 from .assessment.ruleset import RuleSet
 from .jsonable import plain
 from .oma import Identification, identify
 from .oma.serialize import identification_to_dict
 from .recording import Recording, TripMeta, load_recording, with_channel_overrides
+from .recording.peek import read_vehicle
 
 JSON_SCHEMA = "damper-report/trip@1"
 
@@ -67,6 +69,8 @@ class TripResult:
     """Geometric-filter factor of each named mode at the trip's speed (0 = not excited)."""
     observed: tuple[tuple[str, ModalValues], ...]
     """The modal values the assessment used (modes refused for poor excitation left out)."""
+    refused: str | None
+    """Why the trip gets no verdict whatever its modes (no rule set made for its vehicle)."""
     rules_name: str
     rules_sha256: str
     tool_version: str
@@ -167,6 +171,21 @@ def _excitation(recording: Recording, ident: Identification, rules: RuleSet
     return tuple(factors), warnings, refused
 
 
+def _level_warnings(recording: Recording, rules: RuleSet) -> list[str]:
+    """A car-body channel too quiet for a car in service: most likely a file in g read as
+    m/s² (the OMA verdict does not depend on the scale, ride comfort does)."""
+    least = rules.recording.min_carbody_rms_m_s2
+    out = []
+    for i in recording.by_role("carbody"):
+        rms = float(np.sqrt(np.mean(recording.data[:, i] ** 2)))
+        if rms < least:
+            out.append(f"{recording.channels[i]}: r.m.s. {rms:.3g} m/s² is implausibly low for a "
+                       f"car in service (recording.min_carbody_rms_m_s2 {least:g}): if the file "
+                       f"is in g, say 'units: g' in its metadata or label the column "
+                       f"'[g]'; read as m/s², ride comfort would be 9.81 times too low")
+    return out
+
+
 def _comfort(recording: Recording, rules: RuleSet) -> ComfortResult | None:
     carbody = recording.by_role("carbody")
     if not rules.comfort.enabled or not carbody:
@@ -174,10 +193,12 @@ def _comfort(recording: Recording, rules: RuleSet) -> ComfortResult | None:
     return comfort_indices(recording.data[:, carbody[0]], recording.fs_hz, rules.comfort)
 
 
-def analyse(recording: Recording, rules: RuleSet) -> TripResult:
-    """Identify, check the excitation, compute comfort and assess one recorded trip."""
+def analyse(recording: Recording, rules: RuleSet, refuse: str | None = None) -> TripResult:
+    """Identify, check the excitation, compute comfort and assess one recorded trip;
+    ``refuse``: a reason to give no verdict (see ``assessment.assess``)."""
     ident = identify_recording(recording, rules)
     factors, warnings, refused = _excitation(recording, ident, rules)
+    warnings += _level_warnings(recording, rules)
     settings = ident.settings
     observed = {name: values for name, values
                 in observed_from_identification(ident, settings.shape_channels).items()
@@ -193,21 +214,25 @@ def analyse(recording: Recording, rules: RuleSet) -> TripResult:
     if comfort is not None:
         extra.update({f"comfort.{k}": v for k, v in comfort.values().items()})
     unused = {name: "not used: the track hardly excited it at this speed" for name in refused}
-    assessment = assess(observed, rules, extra, unavailable=unused)
+    assessment = assess(observed, rules, extra, unavailable=unused, refuse=refuse)
     return TripResult(
         meta=recording.meta, channels=_channel_stats(recording), fs_hz=recording.fs_hz,
         duration_s=recording.duration_s, spectra=_spectra(recording), identification=ident,
         assessment=assessment, comfort=comfort, excitation=factors,
-        observed=tuple(observed.items()), rules_name=rules.name,
+        observed=tuple(observed.items()), refused=refuse, rules_name=rules.name,
         rules_sha256=rules.sha256, tool_version=__version__, warnings=tuple(warnings),
     )
 
 
-def analyse_file(path: str | Path, rules: RuleSet, *, sheet: str | None = None,
+def analyse_file(path: str | Path, rules: RuleSet | RuleChoice, *, sheet: str | None = None,
                  channel_overrides: Sequence[str] | None = None) -> TripResult:
-    """``analyse`` of the recording at ``path``."""
+    """``analyse`` of the recording at ``path`` with ``rules``, or with the rules that
+    ``RuleChoice`` gives for the vehicle the recording names."""
+    refuse = None
+    if isinstance(rules, RuleChoice):
+        rules, refuse = rules.for_vehicle(read_vehicle(path), str(path))
     recording = load_trip(path, rules, sheet=sheet, channel_overrides=channel_overrides)
-    return analyse(recording, rules)
+    return analyse(recording, rules, refuse)
 
 
 def trip_to_dict(result: TripResult) -> dict:
@@ -226,6 +251,8 @@ def trip_to_dict(result: TripResult) -> dict:
         "assessment": assessment_to_dict(result.assessment),
         "comfort": None if result.comfort is None else comfort_to_dict(result.comfort),
         "excitation": {name: plain(f) for name, f in result.excitation},
+        "observed": {name: plain(values) for name, values in result.observed},
+        "refused": result.refused,
         "warnings": list(result.warnings),
         "spectra": {"frequency_hz": plain(result.spectra.frequency_hz),
                     "psd": {n: plain(result.spectra.psd[:, i]) for i, n in enumerate(names)}},

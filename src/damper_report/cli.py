@@ -33,6 +33,20 @@ RulesOpt = Annotated[
     typer.Option("--rules", help="Rule file (YAML), or a packaged rule set by name: default "
                  "(the paper's), example-tuned, sample-vehicle. Default: default."),
 ]
+TripRulesOpt = Annotated[
+    Optional[Path],
+    typer.Option("--rules", help="Rule file (YAML) or packaged rule set for every trip. "
+                 "Default: the rule set made for each recording's vehicle (see --rules-dir)."),
+]
+RulesDirOpt = Annotated[
+    Optional[list[Path]],
+    typer.Option("--rules-dir", help="Folder of rule sets to choose from by the recording's "
+                 "vehicle, before the packaged ones; repeatable. Default: the folders in "
+                 "DAMPER_REPORT_RULES."),
+]
+AnyVehicleOpt = Annotated[
+    bool, typer.Option("--any-vehicle", help="Use --rules even for a recording of another "
+                       "vehicle than the rules were made for.")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable JSON on stdout.")]
 ChannelOpt = Annotated[
     Optional[list[str]],
@@ -306,11 +320,13 @@ def calibrate(
     rules: Annotated[Optional[Path], typer.Option(
         "--rules", help="Base rules: identification, hypotheses, calibration.min_r. Default: "
         "the packaged paper rule set.")] = None,
-    speed: Annotated[float, typer.Option("--speed", help="Speed (km/h).")] = 80.0,
+    speeds: Annotated[str, typer.Option(
+        "--speeds", help="Speeds of the virtual test (km/h), comma-separated; the runs of "
+        "each state take them in turn.")] = "70,80,90",
     track: Annotated[str, typer.Option(
         "--track", help="Track spectrum: erri-low, erri-high, fra1 … fra6.")] = "erri-low",
-    seeds: Annotated[int, typer.Option("--seeds", help="Track realisations per state "
-                                       "(seeds 1…N).", min=1)] = 3,
+    seeds: Annotated[int, typer.Option("--seeds", help="Runs per state (each its own track "
+                                       "realisation).", min=1)] = 3,
     minutes: Annotated[float, typer.Option("--minutes", help="Trip duration (min).")] = 10.0,
     epsilons: Annotated[str, typer.Option(
         "--epsilons", help="Damper states ε of the virtual test, comma-separated.")] =
@@ -324,10 +340,14 @@ def calibrate(
     workers: Annotated[int, typer.Option("--workers", help="Parallel processes.", min=1)] = 1,
     date: Annotated[Optional[str], typer.Option(
         "--date", help="Date written in the provenance (default: today).")] = None,
+    for_vehicle: Annotated[Optional[list[str]], typer.Option(
+        "--for-vehicle", help="Vehicle name (a recording's 'vehicle' metadata) the rules are "
+        "for; repeatable. Default: the vehicles the recordings name, or the vehicle file's "
+        "name.")] = None,
     json_out: JsonOpt = False,
 ) -> None:
     """The paper's virtual test (or recordings, or a table) → regression fits → a rule file."""
-    from .calibrate import (VirtualTest, calibrate as run_calibrate, read_table,
+    from .calibrate import (VirtualTest, calibrate as run_calibrate, check_base, read_table,
                             recordings_table, virtual_table, write_calibration)
     from .calibrate.summary import fits_dict, fits_text
     from .simulate.vehiclefile import DEFAULT_VEHICLE, load_vehicle, packaged_vehicle
@@ -335,10 +355,11 @@ def calibrate(
     if sum(x is not None for x in (vehicle, recordings, table)) > 1:
         raise InputError("calibrate: give one of --vehicle, --recordings, --table")
     base = _rules(rules)
+    check_base(base)
     forms = _forms(form)
     steps = _parse_pairs([f"epsilons={epsilons}"], "--epsilons", len(epsilons.split(",")))
     bar, progress = _progress_bar("calibrate")
-    test = None
+    test, named, speed_kmh = None, (), None
     with bar or contextlib.nullcontext():
         if table is not None:
             modal, source, inputs, label = read_table(table, tuple(base.hypotheses)), "table", (str(table),), table.stem
@@ -346,18 +367,24 @@ def calibrate(
             if not recordings.is_dir():
                 raise InputError(f"--recordings {recordings}: not a folder")
             paths = sorted(p for p in recordings.iterdir() if p.suffix.lower() in (".csv", ".xlsx"))
-            modal = recordings_table(paths, base, workers, progress)
-            source, inputs, label = "recordings", tuple(str(p) for p in paths), recordings.name
+            found = recordings_table(paths, base, workers, progress)
+            modal, named = found.table, found.vehicles
+            speed_kmh = found.speeds_kmh[0] if len(found.speeds_kmh) == 1 else None
+            source, inputs = "recordings", tuple(str(p) for p in paths)
+            label = ", ".join(named) or recordings.name
         else:
             vehicle_path = vehicle or packaged_vehicle(DEFAULT_VEHICLE)
             model = load_vehicle(vehicle_path)
-            test = VirtualTest(speed_kmh=speed, track=track.replace("-", "_"),
+            test = VirtualTest(speeds_kmh=tuple(_parse_pairs([f"speeds={speeds}"], "--speeds",
+                                                             len(speeds.split(",")))["speeds"]),
+                               track=track.replace("-", "_"),
                                seeds=tuple(range(1, seeds + 1)), minutes=minutes,
                                epsilons=tuple(steps["epsilons"]))
             modal = virtual_table(model, base, test, workers, progress)
-            source, inputs, label = "vehicle", (str(vehicle_path),), model.name
-    result = run_calibrate(modal, base, source, inputs, test, date, forms)
-    new_rules, files = write_calibration(result, base, output, name or output.stem, label)
+            source, inputs, label, named = "vehicle", (str(vehicle_path),), model.name, (model.name,)
+    result = run_calibrate(modal, base, source, inputs, test, date, forms, speed_kmh)
+    new_rules, files = write_calibration(result, base, output, name or output.stem, label,
+                                         tuple(for_vehicle or named))
     for path in (files.table_csv, files.table_xlsx, files.report_pdf, files.rules):
         typer.echo(f"wrote {path}", err=True)
     if json_out:
@@ -371,7 +398,9 @@ def calibrate(
 @app.command()
 def analyse(
     trips: Annotated[list[Path], typer.Argument(help="Recordings (.csv or .xlsx).")],
-    rules: RulesOpt = None,
+    rules: TripRulesOpt = None,
+    rules_dir: RulesDirOpt = None,
+    any_vehicle: AnyVehicleOpt = False,
     json_out: JsonOpt = False,
     out: Annotated[
         Optional[Path],
@@ -389,9 +418,10 @@ def analyse(
     """Load, identify, assess and check comfort of each trip: a verdict per trip, and the
     reports with --out. Exit 1 when any trip is inconclusive, 2 when any could not be read."""
     from .analysis import analyse_file, trip_to_dict
+    from .assessment.rulebook import rule_choice
     from .report.text import trip_text
 
-    ruleset = _rules(rules)
+    ruleset = rule_choice(rules, rules_dir or (), any_vehicle)
     if out is not None:
         from .report.template import load_template
 
@@ -440,7 +470,9 @@ def fleet(
     store: Annotated[
         Optional[Path], typer.Option("--store", help="Results store (default: OUT/fleet.db).")
     ] = None,
-    rules: RulesOpt = None,
+    rules: TripRulesOpt = None,
+    rules_dir: RulesDirOpt = None,
+    any_vehicle: AnyVehicleOpt = False,
     scheduler: Annotated[
         Optional[str],
         typer.Option("--scheduler", help="Run the trips on this Dask scheduler, e.g. "
@@ -463,16 +495,20 @@ def fleet(
     from .fleet import check_month, fleet_month, fleet_settings, fleet_to_dict, run_fleet
     from .report.text import fleet_text
 
+    from .assessment.rulebook import rule_choice
+
     check_month(month)
-    ruleset = _rules(rules)
+    choice = rule_choice(rules, rules_dir or (), any_vehicle)
     with Progress(console=Console(stderr=True), transient=True,
                   disable=not sys.stderr.isatty()) as bar:
         task = bar.add_task("analysing trips", total=None)
-        report = run_fleet(folder, ruleset, store or out / "fleet.db", workers=workers,
+        report = run_fleet(folder, choice, store or out / "fleet.db", workers=workers,
                            scheduler=scheduler,
                            progress=lambda done, total: bar.update(task, completed=done,
                                                                    total=total))
-    result = fleet_month(report.store, month, fleet_settings(ruleset))
+    result = fleet_month(report.store, month, fleet_settings(choice.rule_sets[0]),
+                         rules_for=lambda row: choice.by_sha(
+                             json.loads(row.trip_json)["rules"]["sha256"]))
     payload = fleet_to_dict(result)
     json_path = out / f"fleet-{month}.json"
     write_text(json_path, json.dumps(payload, indent=2, ensure_ascii=False) + "\n")

@@ -208,8 +208,8 @@ def test_failed_expectation_refuses_and_the_least_sigma_of_the_rest_wins(tmp_pat
     d = assessment_to_dict(a)["hypotheses"]["zeta1"]
     assert d["refused"] is True
     assert d["expectations"] == [{"mode": "bounce", "parameter": "ratio", "expected": 1.0,
-                                  "tolerance": 0.04, "unit": "", "measured": 1.24,
-                                  "status": "failed"}]
+                                  "tolerance": 0.04, "sigma": None, "unit": "",
+                                  "measured": 1.24, "chi2": None, "status": "failed"}]
     assert assessment_to_dict(a)["hypotheses"]["zeta2"]["expectations"] == []
 
 

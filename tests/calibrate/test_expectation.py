@@ -44,10 +44,11 @@ def test_one_run_per_state_cannot_be_judged():
 
 def _virtual_like_table(seed: int = 5, runs: int = 3) -> ModalTable:
     """Frequencies that fall with wear; under zeta1 a ratio ≈ 1.00 ± 0.01 at every ε, under
-    zeta2 a ratio that rises as the leading pair wears (it gets a model, not an expectation)."""
+    zeta2 a ratio that rises as the leading pair wears (it gets a model, not an expectation),
+    under zeta3 one that falls."""
     rng = np.random.default_rng(seed)
     rows = []
-    for hypothesis, ratio_slope in (("zeta1", 0.0), ("zeta2", -0.3)):
+    for hypothesis, ratio_slope in (("zeta1", 0.0), ("zeta2", -0.3), ("zeta3", 0.3)):
         for eps in STATES:
             for run in range(runs):
                 noise = rng.standard_normal(3)
@@ -60,7 +61,6 @@ def _virtual_like_table(seed: int = 5, runs: int = 3) -> ModalTable:
 
 def test_calibrate_writes_expectations_that_assess_uses(tmp_path):
     base = load_rules()
-    base = base.model_copy(update={"hypotheses": {h: base.hypotheses[h] for h in ("zeta1", "zeta2")}})
     result = calibrate(_virtual_like_table(), base, "table", date="2026-12-14")
     out = tmp_path / "cal.yaml"
     out.write_text(rules_yaml(base, result.fits, result.provenance, "cal", "test car"),
@@ -82,10 +82,11 @@ def test_calibrate_writes_expectations_that_assess_uses(tmp_path):
                                                                "tolerance": expect.tolerance}
     assert summary[("zeta2", "ratio", "bounce")]["expect"] is None
     # a leading-pair trip at ε = 0.3 (ratio 1.21): its frequencies fit zeta1 as well as zeta2
-    # (same laws in this table); the ratio expectation refuses zeta1
-    trip = {"bounce": ModalValues(1.47 + 0.09 * 0.3, 0.03, 1.21),
-            "pitch": ModalValues(2.10 + 0.15 * 0.3, 0.03, 1.0)}
+    # (same laws in this table); the ratio expectation (1.00, its χ² term) rules zeta1 out
+    trip = {"bounce": ModalValues(1.47 + 0.09 * 0.3, 0.03, 1.21, 0.002, 0.001, 0.01),
+            "pitch": ModalValues(2.10 + 0.15 * 0.3, 0.03, 1.0, 0.004, 0.001, 0.01)}
     a = assess(trip, rules)
-    assert a.hypothesis("zeta1").std < 0.02
-    assert a.hypothesis("zeta1").refused and a.selected == "zeta2"
+    zeta1 = a.hypothesis("zeta1")
+    assert zeta1.checks[0].status == "fitted" and zeta1.checks[0].chi2 > 100
+    assert a.selected == "zeta2" and a.hypothesis("zeta2").probability > 0.99
     assert a.epsilon == pytest.approx(0.3, abs=0.05)

@@ -57,7 +57,7 @@ def test_table_round_trip(tmp_path):
     for path in (tmp_path / "t.csv", tmp_path / "t.xlsx"):
         again = read_table(path)
         assert again.keys == table.keys
-        x, eps = again.series("zeta3", ("pitch", "damping"))
+        x, eps, _ = again.series("zeta3", ("pitch", "damping"))
         assert x[6] == pytest.approx(2.308) and eps[6] == pytest.approx(0.7)
 
 

@@ -34,16 +34,19 @@ def test_small_virtual_test_writes_valid_rules_table_and_report(small_calibratio
     out, summary = small_calibration
     rules = load_rules(out)
     prov = rules.provenance
-    assert (prov.source, prov.speed_kmh, prov.track, prov.seeds, prov.minutes) == (
-        "vehicle", 80.0, "erri_low", (1,), 5.0)
+    assert (prov.source, prov.speeds_kmh, prov.track, prov.seeds, prov.minutes) == (
+        "vehicle", (70.0, 80.0, 90.0), "erri_low", (1,), 5.0)
     assert prov.date == "2026-12-01" and len(prov.inputs_sha256[0]) == 64
     assert len(prov.fits) == len(summary["fits"]) and set(rules.hypotheses) == {"zeta1", "zeta2", "zeta3"}
-    kept = {(m.mode, m.parameter) for m in rules.hypotheses["zeta1"].models}
-    assert all(m.r >= 0.96 for h in rules.hypotheses.values() for m in h.models)
-    assert ("bounce", "frequency") in kept
-    # The bounce frequency rises with ε (dampers stiffen the suspension): ε(Ω) must rise too.
-    curve = next(m.curve for m in rules.hypotheses["zeta1"].models if m.mode == "bounce" and m.parameter == "frequency")
-    assert curve.evaluate(1.50) < curve.evaluate(1.55)
+
+    assert all(f.r >= 0.96 for f in prov.fits if f.used)
+    assert rules.decision.method == "likelihood" and all(
+        m.scatter is not None for h in rules.hypotheses.values() for m in h.models)
+    # The frequencies rise with ε (dampers stiffen the suspension): every frequency model of
+    # ζ1 must rise too.
+    frequency = [m for m in rules.hypotheses["zeta1"].models if m.parameter == "frequency"]
+    assert frequency and all(m.curve.slope(1.5 if m.mode == "bounce" else 2.2) > 0
+                             for m in frequency)
     assert out.with_suffix(".report.pdf").read_bytes()[:4] == b"%PDF"
     table = read_table(out.with_suffix(".table.xlsx"))
     assert set(table.hypotheses) == {"zeta1", "zeta2", "zeta3"}
@@ -77,7 +80,7 @@ def test_recordings_with_known_states(tmp_path):
     # the nominal trip (ε = 1) belongs to every hypothesis; only zeta1 has other states
     assert {r.hypothesis for r in table.rows if r.epsilon == 1.0} == {"zeta1", "zeta2", "zeta3"}
     # only zeta1 was recorded at several states: the others cannot be calibrated
-    assert "hypothesis zeta2 has no model" in str(result.exception)
+    assert "zeta2 was identified at 1 damper state" in str(result.exception)
 
 
 def test_known_states_from_metadata():

@@ -29,10 +29,15 @@ CORRUPT = "02/2026-11-10_broken.csv"
 SHORT = "03/2026-11-20_short.csv"
 
 
+SCATTER_HZ = 0.003
+"""Scatter of the identified frequencies about the eigenfrequencies beyond a trip's own σ
+(its identification bias, the order of benchmarks/README.md's tables)."""
+
+
 def simulator_rules(path: Path, k: float = 2.0) -> Path:
     """The default rules with one hypothesis (all four dampers) whose bounce and pitch
-    frequency models are straight lines fitted to the simulator's eigenfrequencies, and
-    stability tolerances loose enough for 3-minute trips."""
+    frequency models are straight lines fitted to the simulator's eigenfrequencies, judged by
+    likelihood, and stability tolerances loose enough for 3-minute trips."""
     vehicle = load_vehicle(None)
     eps = np.linspace(0.3, 1.0, 8)
     models = []
@@ -41,12 +46,12 @@ def simulator_rules(path: Path, k: float = 2.0) -> Path:
              for e in eps]
         a, b = np.polyfit(f, eps, 1)
         models.append({"mode": mode, "parameter": "frequency", "form": "linear",
-                       "a": float(a), "b": float(b)})
+                       "a": float(a), "b": float(b), "scatter": SCATTER_HZ})
     doc = yaml.safe_load((packaged_rules_dir() / "default.yaml").read_text(encoding="utf-8"))
     doc["name"] = "simulator"
     doc["identification"]["min_stable_poles"] = 3
     doc["identification"]["stability"].update(frequency_pct=2, damping_pct=10)
-    doc["decision"]["k"] = k
+    doc["decision"].update(k=k, method="likelihood")
     doc["hypotheses"] = {"zeta1": {"description": "all four dampers", "dampers": [1, 2, 3, 4],
                                    "models": models}}
     path.write_text(yaml.safe_dump(doc, sort_keys=False, allow_unicode=True), encoding="utf-8")

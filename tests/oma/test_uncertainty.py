@@ -10,7 +10,6 @@ from damper_report.oma.correlation import (block_edges, next_irf, next_sums,
                                            random_decrement, random_decrement_sums)
 from damper_report.oma.values import Replicates
 
-from conftest import DAMPING, FREQ_HZ
 
 
 def test_block_sums_add_up_to_the_whole_record_and_leave_one_block_out_exactly():
@@ -47,8 +46,9 @@ def test_every_mode_of_a_known_structure_gets_a_plausible_uncertainty(ten_minute
     """Each mode is found by every replicate; its σ is positive and its error against the
     truth is within a few σ (the calibration over many records is in benchmarks/)."""
     ident = identify(ten_minutes.data, ten_minutes.fs_hz, band=(0.5, 3.0), uncertainty_blocks=10)
-    assert len(ident.modes) == len(FREQ_HZ)
-    for mode, f, xi in zip(ident.modes, FREQ_HZ, DAMPING):
+    truth = ten_minutes.truth
+    assert len(ident.modes) == len(truth.frequency_hz)
+    for mode, f, xi in zip(ident.modes, truth.frequency_hz, truth.damping_ratio):
         assert mode.replicates.blocks == 10 and mode.replicates.found == 10
         assert 0 < mode.frequency_sigma_hz < 0.01 * f
         assert abs(mode.frequency_hz - f) < 4 * mode.frequency_sigma_hz
@@ -61,5 +61,6 @@ def test_without_blocks_there_is_no_uncertainty_and_bad_block_counts_are_refused
     assert all(m.replicates is None and m.frequency_sigma_hz is None for m in ident.modes)
     with pytest.raises(InputError, match="uncertainty_blocks = 1"):
         identify(ten_minutes.data, ten_minutes.fs_hz, uncertainty_blocks=1)
-    with pytest.raises(InputError, match="too short for 200 uncertainty blocks"):
-        identify(ten_minutes.data, ten_minutes.fs_hz, uncertainty_blocks=200)
+    fewer = identify(ten_minutes.data, ten_minutes.fs_hz, band=(0.5, 3.0), uncertainty_blocks=200)
+    assert "uncertainty from 60 jackknife blocks instead of 200" in fewer.notes[-1]
+    assert all(m.replicates.blocks == 60 for m in fewer.modes)

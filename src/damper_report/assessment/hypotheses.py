@@ -1,61 +1,78 @@
-"""From identified modes to a verdict (seed paper §8): ε per regression model, mean and sample σ
-per hypothesis, the hypothesis with the least σ, ε = X̄ ± k·σ, and the maintenance actions.
+"""From identified modes to a verdict (seed paper §8): ε per hypothesis, the hypothesis that
+explains the car, ε ± k·σ, whether dampers are worn, and the maintenance actions.
 
-Documented behaviour:
+Two methods (``decision.method`` of the rule file):
 
-- A model is evaluated only when its mode was identified (and, for ``ratio`` models, when the
-  amplitude ratio is known); the others are listed in ``HypothesisResult.missing`` and in the
-  warnings. A hypothesis with fewer than ``decision.min_estimates`` estimates is not chosen; when
-  none is left the assessment is inconclusive (``inconclusive_reason``, no ε).
-- Ties: hypotheses whose σ is within ``decision.tie_tolerance`` of the least σ tie; with
-  ``tie: first`` the first in file order is chosen (and a warning names the others), with
-  ``tie: inconclusive`` there is no verdict.
-- An estimate outside [0, 1] is kept as computed (never clipped) and flagged ``out_of_range``.
-- Expectations (``expect`` of a hypothesis: value ± tolerance of a parameter it has no model
-  for, e.g. the amplitude ratio ≈ 1 under "all four"): a measured value outside refuses the
-  hypothesis — it keeps its estimates and σ but is not chosen, and a warning names the failed
-  check. A parameter that was not measured (no ``carbody_trail`` → no ratio; mode not
-  identified) cannot be checked: the check is recorded as ``not_checked``, warned about, and
-  does not refuse. The least σ decides among the hypotheses that are not refused; when every
-  hypothesis with enough estimates is refused, there is no verdict.
+- ``paper``: as the seed paper — every model gives an estimate ε(x), a hypothesis' ε is their
+  mean and σ their sample standard deviation (ddof 1), the hypothesis with the least σ wins
+  (``_select_paper``). Table 4 of the paper comes out to the digit. Its σ ignores how well the trip
+  measured each parameter and how far each model scatters: use it for rules that carry no
+  uncertainty, such as the paper's printed coefficients.
+- ``likelihood``: every measured parameter (models and expectations) with its standard
+  uncertainty — the trip's identification σ (jackknife) and the model's calibrated scatter in
+  quadrature — gives the maximum-likelihood ε of each hypothesis, its σ from the fit (Birge-
+  scaled), its χ² and p-value, and the hypotheses' relative probabilities (``likelihood``).
+
+Both then keep the verdict fail-safe: no verdict when ε lies outside ``decision.epsilon_range``
+(the rules were not made for this vehicle), when the interval is wider than
+``decision.max_width``, or (likelihood) when the best hypothesis' χ² p-value is below
+``decision.min_p_value``. A car whose whole interval lies at or above ``thresholds.inspect``
+has no worn dampers, and no pair is named. The actions are decided on ε rounded to
+``decision.digits``, the value the reports print.
 
 ε, X̄, σ are fractions of the nominal ε10; damping is converted to % for the rule's models.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Literal
 
 import numpy as np
 
 from ..jsonable import plain
-from ..oma.values import Identification
+from ..oma.values import Identification, Mode
+from . import likelihood
 from .actions import Action, Value, evaluate_actions
 from .regression import Curve
 from .ruleset import RuleSet
 
 SYMBOLS = {"frequency": "Ω", "damping": "ξ", "ratio": "r"}
+State = Literal["worn", "not_worn", "inconclusive"]
 
 
 @dataclass(frozen=True)
 class ModalValues:
     """An identified mode: frequency (Hz), damping ratio (fraction), leading/trailing car-body
-    amplitude ratio (None when not measured)."""
+    amplitude ratio (None when not measured), and their standard uncertainties (same units;
+    None when not estimated)."""
 
     frequency_hz: float
     damping_ratio: float
     ratio: float | None = None
+    frequency_sigma_hz: float | None = None
+    damping_sigma: float | None = None
+    ratio_sigma: float | None = None
 
     def parameter(self, name: str) -> float | None:
         """The value a rule's ``parameter`` reads, in the rule file's units (Hz, %, ratio)."""
         return {"frequency": self.frequency_hz, "damping": 100.0 * self.damping_ratio,
                 "ratio": self.ratio}[name]
 
+    def sigma(self, name: str) -> float | None:
+        """The standard uncertainty of ``parameter(name)``, in the same units."""
+        return {"frequency": self.frequency_sigma_hz,
+                "damping": None if self.damping_sigma is None else 100.0 * self.damping_sigma,
+                "ratio": self.ratio_sigma}[name]
+
 
 @dataclass(frozen=True)
 class Estimate:
-    """ε from one model: ``value`` of the modal parameter in ``unit`` (Hz, %, '')."""
+    """ε from one model: ``value`` ± ``value_sigma`` (the trip's identification σ) of the
+    modal parameter in ``unit`` (Hz, %, ''), the model's ``scatter`` (same unit), and ``sigma``
+    = √(value_sigma² + scatter²)·|dε/dx| in ε (None when a part is unknown)."""
 
     hypothesis: str
     mode: str
@@ -65,32 +82,51 @@ class Estimate:
     model: Curve
     epsilon: float
     out_of_range: bool
+    value_sigma: float | None = None
+    scatter: float | None = None
+    sigma: float | None = None
 
 
 @dataclass(frozen=True)
 class Check:
     """An expectation of a hypothesis against the measurement, in ``unit`` (Hz, %, '');
-    ``measured`` None when the parameter was not measured."""
+    ``measured`` None when the parameter was not measured. ``tolerance`` refuses (method
+    paper); ``sigma`` (measurement and scatter in quadrature) weighs it in the fit (method
+    likelihood, where ``chi2`` is its share of the hypothesis' χ²)."""
 
     hypothesis: str
     mode: str
     parameter: str
     expected: float
-    tolerance: float
+    tolerance: float | None
     unit: str
     measured: float | None
+    sigma: float | None = None
+    method: str = "paper"
+
+    @property
+    def chi2(self) -> float | None:
+        if self.measured is None or not self.sigma:
+            return None
+        return ((self.measured - self.expected) / self.sigma) ** 2
 
     @property
     def status(self) -> str:
-        """``held`` (|measured − expected| ≤ tolerance), ``failed`` or ``not_checked``."""
+        """``not_checked`` (not measured); paper: ``held`` (|measured − expected| ≤
+        tolerance) or ``failed``; likelihood: ``fitted``."""
         if self.measured is None:
             return "not_checked"
+        if self.method == "likelihood":
+            return "fitted"
         return "held" if abs(self.measured - self.expected) <= self.tolerance else "failed"
 
     def describe(self) -> str:
         """A checked expectation in words, e.g. ``bounce.ratio = 1.24 outside the expected
         1.008 ± 0.035``."""
         unit = f" {self.unit}" if self.unit else ""
+        if self.status == "fitted":
+            return (f"{self.mode}.{self.parameter} = {self.measured:.4g}{unit}, expected "
+                    f"{self.expected:.4g} ± {self.sigma:.2g}{unit} (χ² {self.chi2:.1f})")
         where = "within" if self.status == "held" else "outside"
         return (f"{self.mode}.{self.parameter} = {self.measured:.4g}{unit} {where} the expected "
                 f"{self.expected:.4g} ± {self.tolerance:.2g}{unit}")
@@ -98,8 +134,10 @@ class Check:
 
 @dataclass(frozen=True)
 class HypothesisResult:
-    """Estimates of one hypothesis, their mean and sample σ (None below two estimates), the
-    models that could not be evaluated (``mode.parameter``) and its expectation checks."""
+    """One hypothesis: its estimates and expectation checks, ``mean`` (its ε: the mean of
+    the estimates, or the maximum-likelihood ε) and ``std`` (its σ: the sample σ, or the
+    fit's Birge-scaled σ), the models that could not be evaluated (``mode.parameter``), and
+    for the likelihood method the fit and its relative ``probability``."""
 
     name: str
     description: str
@@ -110,18 +148,23 @@ class HypothesisResult:
     n: int
     missing: tuple[str, ...]
     checks: tuple[Check, ...]
+    fit: likelihood.Fit | None = None
+    probability: float | None = None
 
     @property
     def refused(self) -> bool:
-        """True when a measured value contradicts one of its expectations."""
+        """True when a measured value contradicts one of its expectations (method paper)."""
         return any(c.status == "failed" for c in self.checks)
 
 
 @dataclass(frozen=True)
 class Assessment:
     """The verdict: ε = ``epsilon`` ± k·``sigma`` under hypothesis ``selected`` (all None when
-    inconclusive) with ``confidence`` (fraction), and the actions that apply."""
+    inconclusive) with ``confidence`` (fraction); ``state`` worn, not_worn (the interval lies
+    above the inspection threshold: no pair named) or inconclusive; ``dampers`` the worn
+    dampers named; and the actions that apply."""
 
+    method: str
     hypotheses: tuple[HypothesisResult, ...]
     selected: str | None
     epsilon: float | None
@@ -130,6 +173,8 @@ class Assessment:
     sigma: float | None
     k: float
     confidence: float
+    state: State
+    dampers: tuple[int, ...]
     actions: tuple[Action, ...]
     inconclusive_reason: str | None
     warnings: tuple[str, ...]
@@ -141,59 +186,121 @@ class Assessment:
 def observed_from_identification(
     ident: Identification, shape_channels: tuple[int, int] | None
 ) -> dict[str, ModalValues]:
-    """Named modes of an identification; ``ratio`` = |φ_lead|/|φ_trail| of the two car-body
-    channels ``shape_channels`` (data-channel indices, leading first), None without them."""
+    """Named modes of an identification with their jackknife uncertainties; ``ratio`` =
+    |φ_lead|/|φ_trail| of the two car-body channels ``shape_channels`` (data-channel indices,
+    leading first), None without them."""
     out = {}
     for name, mode in ident.named.items():
-        ratio = None
+        ratio = ratio_sigma = None
         if shape_channels is not None:
-            lead, trail = (abs(mode.shape[ident.settings.shape_position(i)])
-                           for i in shape_channels)
-            ratio = float(lead / trail) if trail > 0 else None
-        out[name] = ModalValues(mode.frequency_hz, mode.damping_ratio, ratio)
+            lead, trail = (ident.settings.shape_position(i) for i in shape_channels)
+            ratio = _ratio(mode.shape, lead, trail)
+            ratio_sigma = _ratio_sigma(mode, lead, trail)
+        out[name] = ModalValues(mode.frequency_hz, mode.damping_ratio, ratio,
+                                mode.frequency_sigma_hz, mode.damping_sigma, ratio_sigma)
     return out
 
 
-def _evaluate(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]) -> HypothesisResult:
+def _ratio(shape: np.ndarray, lead: int, trail: int) -> float | None:
+    trail_amplitude = abs(shape[trail])
+    return float(abs(shape[lead]) / trail_amplitude) if trail_amplitude > 0 else None
+
+
+def _ratio_sigma(mode: Mode, lead: int, trail: int) -> float | None:
+    rep = mode.replicates
+    if rep is None or rep.found == 0:
+        return None
+    values = np.array([_ratio(s, lead, trail) or math.nan for s in rep.shapes])
+    return rep.sigma(values)
+
+
+def _term_sigma(value_sigma: float | None, scatter: float | None) -> float | None:
+    if value_sigma is None or scatter is None:
+        return None
+    return math.hypot(value_sigma, scatter)
+
+
+def _evaluate(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]
+              ) -> tuple[list[Estimate], list[str], list[Check], list[likelihood.Term]]:
+    """Estimates, missing models, expectation checks and likelihood terms of one hypothesis.
+    Under ``likelihood`` a parameter whose uncertainty is unknown counts as missing."""
     hyp = rules.hypotheses[name]
-    estimates, missing = [], []
+    fitted = rules.decision.method == "likelihood"
+    estimates, missing, checks, terms = [], [], [], []
     for model in hyp.models:
         mode = observed.get(model.mode)
+        key = f"{model.mode}.{model.parameter}"
         x = None if mode is None else mode.parameter(model.parameter)
-        if x is None:
-            missing.append(f"{model.mode}.{model.parameter}")
+        value_sigma = None if mode is None else mode.sigma(model.parameter)
+        sigma = _term_sigma(value_sigma, model.scatter)
+        if x is None or (fitted and not sigma):
+            missing.append(key)
             continue
         eps = model.curve.evaluate(x)
+        eps_sigma = None if sigma is None else sigma * abs(model.curve.slope(x))
         estimates.append(Estimate(name, model.mode, model.parameter, x, model.unit, model.curve,
-                                  eps, not 0.0 <= eps <= 1.0))
-    checks = []
+                                  eps, not 0.0 <= eps <= 1.0, value_sigma, model.scatter,
+                                  eps_sigma))
+        terms.append(likelihood.Term(key, x, sigma, curve=model.curve) if fitted else None)
     for rule in hyp.expect:
         mode = observed.get(rule.mode)
+        x = None if mode is None else mode.parameter(rule.parameter)
+        sigma = None if mode is None else _term_sigma(mode.sigma(rule.parameter), rule.scatter)
+        measured = None if (x is None or (fitted and not sigma)) else x
         checks.append(Check(name, rule.mode, rule.parameter, rule.value, rule.tolerance,
-                            rule.unit, None if mode is None else mode.parameter(rule.parameter)))
+                            rule.unit, measured, sigma, rules.decision.method))
+        if fitted and measured is not None:
+            terms.append(likelihood.Term(f"{rule.mode}.{rule.parameter}", x, sigma,
+                                         expected=rule.value))
+    return estimates, missing, checks, [t for t in terms if t is not None]
+
+
+def _paper_result(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]
+                  ) -> HypothesisResult:
+    hyp = rules.hypotheses[name]
+    estimates, missing, checks, _ = _evaluate(name, rules, observed)
     values = np.array([e.epsilon for e in estimates])
     return HypothesisResult(
         name, hyp.description, hyp.dampers, tuple(estimates),
         float(values.mean()) if values.size else None,
         float(values.std(ddof=1)) if values.size >= 2 else None,
-        int(values.size), tuple(missing), tuple(checks),
-    )
+        int(values.size), tuple(missing), tuple(checks))
 
 
-def _select(results: Sequence[HypothesisResult], rules: RuleSet) -> tuple[HypothesisResult | None, str | None, list[str]]:
-    """The chosen hypothesis, or the reason there is none; warnings."""
+def _likelihood_result(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]
+                       ) -> HypothesisResult:
+    hyp = rules.hypotheses[name]
+    estimates, missing, checks, terms = _evaluate(name, rules, observed)
+    low, high = rules.decision.epsilon_range
+    span = high - low
+    fit = likelihood.fit(terms, low - span / 2, high + span / 2) if estimates else None
+    eps = None if fit is None else fit.epsilon
+    sigma = None if fit is None else fit.sigma
+    return HypothesisResult(name, hyp.description, hyp.dampers, tuple(estimates), eps, sigma,
+                            len(estimates), tuple(missing), tuple(checks), fit)
+
+
+def _with_probabilities(results: Sequence[HypothesisResult], eligible: Sequence[str]
+                        ) -> tuple[HypothesisResult, ...]:
+    """Relative probabilities exp(−score/2), normalised over the ``eligible`` hypotheses
+    (equal priors); the others get none."""
+    scores = {h.name: h.fit.score for h in results
+              if h.name in eligible and h.fit is not None and h.fit.epsilon is not None}
+    if not scores:
+        return tuple(results)
+    best = min(scores.values())
+    weights = {n: math.exp(-0.5 * (s - best)) for n, s in scores.items()}
+    total = sum(weights.values())
+    return tuple(replace(h, probability=weights[h.name] / total) if h.name in weights else h
+                 for h in results)
+
+
+def _select_paper(results: Sequence[HypothesisResult], rules: RuleSet
+                  ) -> tuple[HypothesisResult | None, str | None, list[str]]:
+    """The paper's rule: among hypotheses with enough estimates and not refused by an
+    expectation, the least sample σ (ties by ``decision.tie``)."""
     decision = rules.decision
-    enough = [h for h in results if h.n >= decision.min_estimates]
-    if not enough:
-        most = max(h.n for h in results)
-        return None, (f"fewer than {decision.min_estimates} estimates for every hypothesis "
-                      f"(at most {most})"), []
-    usable = [h for h in enough if not h.refused]
-    if not usable:
-        failed = "; ".join(f"{c.hypothesis}: {c.describe()}" for h in enough for c in h.checks
-                           if c.status == "failed")
-        return None, (f"every hypothesis with {decision.min_estimates}+ estimates is refused by "
-                      f"its expectations ({failed})"), []
+    usable = [h for h in results if h.n >= decision.min_estimates and not h.refused]
     least = min(h.std for h in usable)
     tied = [h for h in usable if h.std - least <= decision.tie_tolerance]
     if len(tied) == 1:
@@ -204,17 +311,81 @@ def _select(results: Sequence[HypothesisResult], rules: RuleSet) -> tuple[Hypoth
     return tied[0], None, [f"hypotheses {names} tie on σ = {least:.3f}; chose {tied[0].name} (first)"]
 
 
-def assess(
-    observed: Mapping[str, ModalValues],
-    rules: RuleSet,
-    extra_values: Mapping[str, float] | None = None,
-    unavailable: Mapping[str, str] | None = None,
-) -> Assessment:
-    """The verdict for the modes ``observed`` (name → ModalValues) under ``rules``;
-    ``extra_values`` (dotted name → value, e.g. ``comfort.nmv_z``) feed the action rules;
-    ``unavailable`` says why a mode of the rules is not observed (default: not identified)."""
-    results = tuple(_evaluate(name, rules, observed) for name in rules.hypotheses)
-    why = unavailable or {}
+def _select_likelihood(results: Sequence[HypothesisResult], rules: RuleSet
+                       ) -> tuple[HypothesisResult | None, str | None, list[str]]:
+    """The most probable hypothesis, unless its χ² says the rules do not describe the car."""
+    usable = [h for h in results if h.n >= rules.decision.min_estimates and h.probability]
+    if not usable:
+        return None, ("no hypothesis can explain the measured parameters (a value outside "
+                      "every model's reach)"), []
+    best = max(usable, key=lambda h: h.probability)
+    fit = best.fit
+    if fit.p_value < rules.decision.min_p_value:
+        return None, (f"the rules do not describe this car: the best hypothesis {best.name} "
+                      f"leaves χ² = {fit.chi2:.1f} for {fit.dof} degrees of freedom (p = "
+                      f"{fit.p_value:.1g} < {rules.decision.min_p_value:g}); these rules were not "
+                      f"calibrated for this vehicle or a sensor is wrong: check the sensors and "
+                      f"run calibrate for this vehicle"), []
+    if fit.at_edge:
+        return None, _outside(best.name, fit.epsilon, rules), []
+    return best, None, []
+
+
+def _outside(name: str, eps: float, rules: RuleSet) -> str:
+    low, high = rules.decision.epsilon_range
+    return (f"ε = {eps:.2f} under {name} is outside the range these rules hold for "
+            f"({low:g}–{high:g} ε10): these rules were not calibrated for this vehicle; run "
+            f"calibrate for it")
+
+
+def _eligible(results: Sequence[HypothesisResult], rules: RuleSet) -> str | None:
+    """The reason no hypothesis can be chosen at all, or None."""
+    decision = rules.decision
+    enough = [h for h in results if h.n >= decision.min_estimates]
+    if not enough:
+        most = max(h.n for h in results)
+        return (f"fewer than {decision.min_estimates} estimates for every hypothesis "
+                f"(at most {most})")
+    if decision.method == "paper" and all(h.refused for h in enough):
+        failed = "; ".join(f"{c.hypothesis}: {c.describe()}" for h in enough for c in h.checks
+                           if c.status == "failed")
+        return (f"every hypothesis with {decision.min_estimates}+ estimates is refused by "
+                f"its expectations ({failed})")
+    return None
+
+
+def _verdict_check(chosen: HypothesisResult, rules: RuleSet) -> str | None:
+    """Why a chosen hypothesis still gives no verdict (range, width), or None."""
+    low, high = rules.decision.epsilon_range
+    if not low <= chosen.mean <= high:
+        return _outside(chosen.name, chosen.mean, rules)
+    if chosen.std is None:
+        return f"no σ of ε under {chosen.name}: no model constrains ε"
+    width = 2 * rules.decision.k * chosen.std
+    if width > rules.decision.max_width:
+        return (f"ε = {chosen.mean:.2f} ± {rules.decision.k * chosen.std:.2f} under "
+                f"{chosen.name}: the interval is wider than decision.max_width "
+                f"{rules.decision.max_width:g}; too uncertain to decide — record a longer trip "
+                f"or pool more trips")
+    return None
+
+
+def _named_dampers(chosen: HypothesisResult, results: Sequence[HypothesisResult],
+                   rules: RuleSet) -> tuple[tuple[int, ...], list[str]]:
+    """The dampers to name: the chosen hypothesis', or — when its probability is below
+    ``decision.min_probability`` — those of every hypothesis above the complement."""
+    if chosen.probability is None or chosen.probability >= rules.decision.min_probability:
+        return chosen.dampers, []
+    floor = 1.0 - rules.decision.min_probability
+    plausible = [h for h in results if (h.probability or 0.0) >= floor]
+    dampers = tuple(sorted({d for h in plausible for d in h.dampers}))
+    odds = ", ".join(f"{h.name} {h.probability:.2f}" for h in plausible)
+    return dampers, [f"which dampers are worn is uncertain ({odds}): "
+                     f"{', '.join(f'δ{d}' for d in dampers)} named"]
+
+
+def _warnings(results: Sequence[HypothesisResult], rules: RuleSet,
+              observed: Mapping[str, ModalValues], why: Mapping[str, str]) -> list[str]:
     warnings = [f"mode {m!r} {why.get(m, 'not identified')}"
                 for m in rules.identification.modes if m not in observed]
     warnings += [f"{h.name}: {', '.join(h.missing)} not evaluated" for h in results if h.missing]
@@ -223,34 +394,87 @@ def assess(
                  for h in results if (unchecked := [c for c in h.checks if c.status == "not_checked"])]
     warnings += [f"{c.hypothesis} refused: {c.describe()}"
                  for h in results for c in h.checks if c.status == "failed"]
-    warnings += [f"{e.hypothesis}: ε from {e.mode}.{e.parameter} = {e.value:g} {e.unit} is "
-                 f"{e.epsilon:.3f}, outside [0, 1]"
-                 for h in results for e in h.estimates if e.out_of_range]
-    chosen, reason, tie_warnings = _select(results, rules)
-    warnings += tie_warnings
+    if rules.decision.method == "paper":
+        warnings += [f"{e.hypothesis}: ε from {e.mode}.{e.parameter} = {e.value:.4g}"
+                     f"{' ' + e.unit if e.unit else ''} is {e.epsilon:.2f}, outside [0, 1]"
+                     for h in results for e in h.estimates if e.out_of_range]
+    return warnings
+
+
+def assess(
+    observed: Mapping[str, ModalValues],
+    rules: RuleSet,
+    extra_values: Mapping[str, float] | None = None,
+    unavailable: Mapping[str, str] | None = None,
+    refuse: str | None = None,
+) -> Assessment:
+    """The verdict for the modes ``observed`` (name → ModalValues) under ``rules``;
+    ``extra_values`` (dotted name → value, e.g. ``comfort.nmv_z``) feed the action rules;
+    ``unavailable`` says why a mode of the rules is not observed (default: not identified);
+    ``refuse`` is a reason to give no verdict whatever the rules say (e.g. the rules were not
+    made for this vehicle)."""
+    decision = rules.decision
+    why = unavailable or {}
+    build = _likelihood_result if decision.method == "likelihood" else _paper_result
+    results = tuple(build(name, rules, observed) for name in rules.hypotheses)
+    warnings = _warnings(results, rules, observed, why)
+    reason = refuse or _eligible(results, rules)
+    chosen = None
+    if reason is None:
+        if decision.method == "likelihood":
+            enough = [h.name for h in results if h.n >= decision.min_estimates]
+            results = _with_probabilities(results, enough)
+            chosen, reason, more = _select_likelihood(results, rules)
+        else:
+            chosen, reason, more = _select_paper(results, rules)
+        warnings += more
+    if chosen is not None:
+        reason = _verdict_check(chosen, rules)
+        chosen = None if reason is not None else chosen
     absent = [f"{m} {why.get(m, 'not identified')}" for m in rules.identification.modes
               if m not in observed]
     if reason is not None and absent:
         reason += f"; modes: {', '.join(absent)}"
-    k = rules.decision.k
+    k = decision.k
     eps = sigma = low = high = None
+    state: State = "inconclusive"
+    dampers: tuple[int, ...] = ()
     if chosen is not None:
         eps, sigma = chosen.mean, chosen.std
         low, high = eps - k * sigma, eps + k * sigma
-    values: dict[str, Value] = {
-        "epsilon": eps, "epsilon_low": low, "epsilon_high": high, "sigma": sigma,
-        "hypothesis": None if chosen is None else chosen.name, "inconclusive": chosen is None,
-    }
+        if round(low, decision.digits) >= rules.thresholds.inspect:
+            state = "not_worn"
+        else:
+            state = "worn"
+            dampers, more = _named_dampers(chosen, results, rules)
+            warnings += more
+    actions = evaluate_actions(rules.action_rules, _action_values(
+        observed, rules, extra_values, chosen, eps, low, high, sigma),
+        ", ".join(f"δ{d}" for d in dampers))
+    return Assessment(decision.method, results, None if chosen is None else chosen.name, eps,
+                      low, high, sigma, k, decision.confidence, state, dampers, actions, reason,
+                      tuple(warnings))
+
+
+def _action_values(observed: Mapping[str, ModalValues], rules: RuleSet,
+                   extra: Mapping[str, float] | None, chosen: HypothesisResult | None,
+                   eps: float | None, low: float | None, high: float | None,
+                   sigma: float | None) -> dict[str, Value]:
+    """The named values the action rules read; ε, its bounds and σ rounded to
+    ``decision.digits`` as the reports print them."""
+    digits = rules.decision.digits
+    shown = {name: None if v is None else round(v, digits)
+             for name, v in (("epsilon", eps), ("epsilon_low", low), ("epsilon_high", high),
+                             ("sigma", sigma))}
+    values: dict[str, Value] = {**shown, "hypothesis": None if chosen is None else chosen.name,
+                                "inconclusive": chosen is None}
     for name, mode in observed.items():
         for parameter in SYMBOLS:
             values[f"{name}.{parameter}"] = mode.parameter(parameter)
     values.update({"thresholds.inspect": rules.thresholds.inspect,
                    "thresholds.replace": rules.thresholds.replace})
-    values.update(extra_values or {})
-    dampers = "" if chosen is None else ", ".join(f"δ{d}" for d in chosen.dampers)
-    actions = evaluate_actions(rules.action_rules, values, dampers)
-    return Assessment(results, None if chosen is None else chosen.name, eps, low, high, sigma, k,
-                      rules.decision.confidence, actions, reason, tuple(warnings))
+    values.update(extra or {})
+    return values
 
 
 def _curve_dict(curve: Curve, parameter: str) -> dict:
@@ -258,18 +482,30 @@ def _curve_dict(curve: Curve, parameter: str) -> dict:
     return {"form": type(curve).__name__.lower(), **fields, "formula": curve.formula(SYMBOLS[parameter])}
 
 
+def _fit_dict(h: HypothesisResult) -> dict | None:
+    f = h.fit
+    if f is None:
+        return None
+    return {"chi2": f.chi2 if math.isfinite(f.chi2) else None, "dof": f.dof, "birge": f.birge,
+            "p_value": f.p_value, "fisher_sigma": f.fisher_sigma, "score": f.score
+            if math.isfinite(f.score) else None, "at_edge": f.at_edge,
+            "probability": h.probability}
+
+
 def assessment_to_dict(a: Assessment) -> dict:
     """JSON-ready, deterministic form of an assessment (ε as a fraction of the nominal ε10;
     floats to ``jsonable.DIGITS`` significant digits)."""
     return plain({
+        "method": a.method,
         "hypotheses": {
             h.name: {
                 "description": h.description,
                 "dampers": list(h.dampers),
                 "estimates": [
                     {"mode": e.mode, "parameter": e.parameter, "value": e.value, "unit": e.unit,
+                     "value_sigma": e.value_sigma, "scatter": e.scatter,
                      "model": _curve_dict(e.model, e.parameter), "epsilon": e.epsilon,
-                     "out_of_range": e.out_of_range}
+                     "epsilon_sigma": e.sigma, "out_of_range": e.out_of_range}
                     for e in h.estimates
                 ],
                 "mean": h.mean,
@@ -278,15 +514,18 @@ def assessment_to_dict(a: Assessment) -> dict:
                 "missing": list(h.missing),
                 "expectations": [
                     {"mode": c.mode, "parameter": c.parameter, "expected": c.expected,
-                     "tolerance": c.tolerance, "unit": c.unit, "measured": c.measured,
-                     "status": c.status}
+                     "tolerance": c.tolerance, "sigma": c.sigma, "unit": c.unit,
+                     "measured": c.measured, "chi2": c.chi2, "status": c.status}
                     for c in h.checks
                 ],
                 "refused": h.refused,
+                "fit": _fit_dict(h),
             }
             for h in a.hypotheses
         },
         "selected": a.selected,
+        "state": a.state,
+        "dampers": list(a.dampers),
         "epsilon": a.epsilon,
         "epsilon_low": a.epsilon_low,
         "epsilon_high": a.epsilon_high,

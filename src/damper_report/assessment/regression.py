@@ -30,6 +30,14 @@ class Linear:
     def invert(self, epsilon: float) -> float:
         return (epsilon - self.b) / self.a
 
+    def predict(self, epsilon: np.ndarray) -> np.ndarray:
+        """The parameter x at each ε (the inverse, vectorised)."""
+        return (np.asarray(epsilon, dtype=float) - self.b) / self.a
+
+    def slope(self, x: float) -> float:
+        """dε/dx at ``x``."""
+        return self.a
+
     def formula(self, x: str = "x") -> str:
         return f"ε = {self.a:g}·{x} {'+' if self.b >= 0 else '−'} {abs(self.b):g}"
 
@@ -46,6 +54,15 @@ class Exponential:
 
     def invert(self, epsilon: float) -> float:
         return float(np.log(epsilon / self.a)) / self.b
+
+    def predict(self, epsilon: np.ndarray) -> np.ndarray:
+        """The parameter x at each ε (NaN for ε ≤ 0, which the form never reaches)."""
+        ratio = np.asarray(epsilon, dtype=float) / self.a
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(ratio > 0, np.log(np.where(ratio > 0, ratio, 1.0)) / self.b, np.nan)
+
+    def slope(self, x: float) -> float:
+        return self.a * self.b * float(np.exp(self.b * x))
 
     def formula(self, x: str = "x") -> str:
         return f"ε = {self.a:g}·e^({self.b:g}·{x})"
@@ -64,6 +81,14 @@ class Power:
     def invert(self, epsilon: float) -> float:
         return float((epsilon / self.a) ** (1.0 / self.b))
 
+    def predict(self, epsilon: np.ndarray) -> np.ndarray:
+        """The parameter x at each ε (NaN for ε ≤ 0, which the form never reaches)."""
+        ratio = np.asarray(epsilon, dtype=float) / self.a
+        return np.where(ratio > 0, np.abs(ratio) ** (1.0 / self.b), np.nan)
+
+    def slope(self, x: float) -> float:
+        return self.a * self.b * float(x) ** (self.b - 1.0)
+
     def formula(self, x: str = "x") -> str:
         return f"ε = {self.a:g}·{x}^{self.b:g}"
 
@@ -76,8 +101,34 @@ class Polynomial:
     coefficients: tuple[float, ...]
     domain: tuple[float, float] | None = None
 
+    GRID = 4001
+    """Points of the domain on which ``predict`` interpolates the inverse."""
+
     def evaluate(self, x: float) -> float:
         return float(_NpPolynomial(self.coefficients)(x))
+
+    def slope(self, x: float) -> float:
+        return float(_NpPolynomial(self.coefficients).deriv()(x))
+
+    def monotone(self) -> bool:
+        """Whether ε(x) is monotone on ``domain`` (a zero slope at an end, e.g. a vertex taken
+        as the domain's end, is allowed); False without a domain."""
+        if self.domain is None:
+            return False
+        d = _NpPolynomial(self.coefficients).deriv()(np.linspace(*self.domain, self.GRID))
+        d = d[np.abs(d) > 1e-6 * np.abs(d).max()] if np.any(d) else d
+        return bool(d.size and (np.all(d > 0) or np.all(d < 0)))
+
+    def predict(self, epsilon: np.ndarray) -> np.ndarray:
+        """The parameter x at each ε inside ``domain`` (interpolated on a fine grid of it; the
+        model must be monotone there); NaN where ε is outside the domain's image."""
+        if self.domain is None:
+            raise ValueError(f"{self.formula()} has no domain to invert on")
+        x = np.linspace(*self.domain, self.GRID)
+        eps = _NpPolynomial(self.coefficients)(x)
+        if eps[-1] < eps[0]:
+            x, eps = x[::-1], eps[::-1]
+        return np.interp(np.asarray(epsilon, dtype=float), eps, x, left=np.nan, right=np.nan)
 
     def invert(self, epsilon: float) -> float:
         """The one real x with ε(x) = ``epsilon`` (inside ``domain`` when given); ValueError

@@ -81,6 +81,10 @@ class RecordingRules(_Frozen):
     min_fs_factor: float = Field(4.0, ge=2)
     flat_std: float = Field(1e-6, ge=0)
     clip_fraction: float = Field(0.01, gt=0, lt=1)
+    min_carbody_rms_m_s2: float = Field(0.06, ge=0)
+    """A car-body channel with a smaller r.m.s. (m/s²) is implausible for a car in service:
+    warned (a file in g read as m/s² is 9.81× low; the OMA verdict does not depend on the
+    scale, ride comfort does)."""
 
 
 class IrfRules(_Frozen):
@@ -116,6 +120,21 @@ class ModeRule(_Frozen):
     shape: ShapeRule | None = None
 
 
+class UncertaintyRules(_Frozen):
+    """The delete-one-block jackknife of every mode's estimation uncertainty (oma.uncertainty):
+    ``blocks`` contiguous blocks (0 = none); a mode found by fewer than ``min_found_pct`` %
+    of the replicates has no known uncertainty."""
+
+    blocks: int = Field(0, ge=0)
+    min_found_pct: float = Field(80.0, gt=0, le=100)
+
+    @model_validator(mode="after")
+    def _blocks(self) -> UncertaintyRules:
+        if self.blocks == 1:
+            raise ValueError("blocks must be 0 (no uncertainty) or at least 2")
+        return self
+
+
 class IdentificationRules(_Frozen):
     """OMA settings in the file's units (Hz, %, s)."""
 
@@ -130,6 +149,7 @@ class IdentificationRules(_Frozen):
     min_fully_stable: int = Field(2, ge=0)
     modes: dict[str, ModeRule]
     shape_channels: tuple[str, str] | None = None
+    uncertainty: UncertaintyRules = UncertaintyRules()
 
 
 class ModelRule(_Frozen):
@@ -146,6 +166,10 @@ class ModelRule(_Frozen):
     (e.g. ε = 0 for validation) takes the solution inside it."""
     r: float | None = Field(None, ge=-1, le=1)
     """Fit quality (correlation coefficient √R²), informative."""
+    scatter: float | None = Field(None, ge=0)
+    """Standard deviation (x units: Hz, %, ratio) of the parameter about the model beyond
+    the trip's own identification uncertainty, as calibration measured it; needed by
+    ``decision.method: likelihood``."""
 
     @model_validator(mode="after")
     def _coefficients(self) -> ModelRule:
@@ -165,6 +189,9 @@ class ModelRule(_Frozen):
                 raise ValueError(f"a {self.form} model needs a > 0, got {self.a}")
             if self.a == 0 or (self.b == 0 and self.form != "linear"):
                 raise ValueError(f"a {self.form} model with a zero coefficient cannot be inverted")
+        if self.form == "polynomial" and self.domain is not None and not self.curve.monotone():
+            raise ValueError(f"the polynomial is not monotone on its domain {list(self.domain)}: "
+                             "it cannot be inverted there")
         return self
 
     @property
@@ -180,12 +207,23 @@ class ModelRule(_Frozen):
 
 class ExpectationRule(_Frozen):
     """A value a hypothesis predicts for a parameter it has no model for, in the file's units
-    (Hz, %, ratio): a measurement outside ``value`` ± ``tolerance`` refuses the hypothesis."""
+    (Hz, %, ratio). ``decision.method: paper``: a measurement outside ``value`` ±
+    ``tolerance`` refuses the hypothesis. ``likelihood``: the measurement is one more term of
+    the fit, with ``scatter`` (the std of the parameter about ``value`` beyond the trip's
+    identification uncertainty)."""
 
     mode: str
     parameter: Literal["frequency", "damping", "ratio"]
     value: float
-    tolerance: float = Field(gt=0)
+    tolerance: float | None = Field(None, gt=0)
+    scatter: float | None = Field(None, ge=0)
+
+    @model_validator(mode="after")
+    def _spread(self) -> ExpectationRule:
+        if self.tolerance is None and self.scatter is None:
+            raise ValueError("an expectation needs a 'tolerance' (method paper) or a 'scatter' "
+                             "(method likelihood)")
+        return self
 
     @property
     def unit(self) -> str:
@@ -201,11 +239,31 @@ class HypothesisRule(_Frozen):
 
 
 class DecisionRules(_Frozen):
+    method: Literal["paper", "likelihood"] = "paper"
+    """``paper``: the seed paper's §8 — mean and sample σ of the estimates, least σ wins.
+    ``likelihood``: maximum likelihood per hypothesis from every measured parameter with its
+    uncertainty, the hypothesis by likelihood (needs each model's ``scatter`` and
+    ``identification.uncertainty``)."""
     k: float = Field(2.0, gt=0)
     """Coverage factor: ε = X̄ ± k·σ; the confidence follows from k (normal distribution)."""
     min_estimates: int = Field(2, ge=2)
     tie: Literal["first", "inconclusive"] = "first"
     tie_tolerance: float = Field(0.001, ge=0)
+    epsilon_range: RisingBand = (0.0, 1.5)
+    """ε (fraction of ε10) the rules can give; a verdict outside is no verdict (the rules were
+    not made for this vehicle)."""
+    max_width: float = Field(0.4, gt=0)
+    """Widest ε interval (ε+kσ − (ε−kσ)) that still gives a verdict."""
+    min_p_value: float = Field(0.001, ge=0, lt=1)
+    """``likelihood``: below this p-value of the best hypothesis' χ² the rules do not describe
+    the car: no verdict."""
+    min_probability: float = Field(0.9, gt=0, le=1)
+    """``likelihood``: the worn pair is named only when its hypothesis has at least this
+    relative probability; otherwise the dampers of every hypothesis above 1 − this share
+    are named."""
+    digits: int = Field(2, ge=0, le=6)
+    """Decimals of ε in reports and messages; the actions are decided on ε so rounded, so
+    that equal printed values never lead to different actions."""
 
     @property
     def confidence(self) -> float:
@@ -297,6 +355,10 @@ class FitRecord(_Frozen):
     note: str = ""
     rms_epsilon: float | None = None
     """R.m.s. ε error of the single runs under the fitted model."""
+    scatter: float | None = None
+    """Std of the runs about the model beyond their identification σ (x units)."""
+    id_sigma: float | None = None
+    """R.m.s. of the runs' identification σ (x units)."""
     expect: ExpectationRule | None = None
     """The expectation written for a left-out fit whose values are steady across ε."""
 
@@ -311,6 +373,9 @@ class Provenance(_Frozen):
     """Vehicle file, recording files or table file."""
     inputs_sha256: tuple[str, ...] = ()
     speed_kmh: float | None = None
+    """The recordings' speed (km/h), when they share one."""
+    speeds_kmh: tuple[float, ...] = ()
+    """The speeds of the virtual test's runs (km/h)."""
     track: str | None = None
     seeds: tuple[int, ...] = ()
     minutes: float | None = None
@@ -336,6 +401,10 @@ class RuleSet(_Frozen):
     name: str
     description: str = ""
     vehicle: str = ""
+    vehicles: tuple[str, ...] = ()
+    """The vehicle names (a recording's ``vehicle`` metadata) these rules were made for;
+    ``analyse`` picks the rule set by them. Empty: made for no named vehicle (chosen only
+    explicitly)."""
     channels: dict[str, ChannelRule]
     recording: RecordingRules = RecordingRules()
     identification: IdentificationRules
@@ -424,6 +493,8 @@ class RuleSet(_Frozen):
                           for n, m in ident.modes.items()),
             shape_channels=(index[shape[0]], index[shape[1]])
             if shape is not None and set(shape) <= index.keys() else None,
+            uncertainty_blocks=ident.uncertainty.blocks,
+            min_replicates=ident.uncertainty.min_found_pct / 100.0,
         )
 
 
@@ -461,12 +532,44 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
         found.append((("identification", "shape_channels"),
                       f"{list(ident.shape_channels)} must be among identification.irf.responses "
                       f"{list(ident.irf.responses)}: a mode shape has entries for responses only"))
+    found += _likelihood_problems(rules)
     for i, action in enumerate(rules.actions):
         for n in sorted(action.when.names):
             head, _, param = n.partition(".")
             if param in PARAMETER_UNITS and head not in modes and head not in ("comfort", "excitation"):
                 found.append((("actions", i, "when"), f"unknown mode {head!r} in {action.when.text!r}; "
                               f"expected one of {', '.join(modes)}"))
+    return found
+
+
+def _likelihood_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
+    """What ``decision.method: likelihood`` needs: the trip's uncertainty, every model's and
+    expectation's scatter, a domain for polynomials, and the same measured parameters
+    (models or expectations) in every hypothesis, so that their likelihoods compare."""
+    if rules.decision.method != "likelihood":
+        return []
+    found: list[tuple[tuple, str]] = []
+    if rules.identification.uncertainty.blocks < 2:
+        found.append((("identification", "uncertainty", "blocks"),
+                      "decision.method likelihood needs the trip's uncertainty: blocks ≥ 2"))
+    keys = {}
+    for name, hyp in rules.hypotheses.items():
+        for part, entries in (("models", hyp.models), ("expect", hyp.expect)):
+            for i, entry in enumerate(entries):
+                if entry.scatter is None:
+                    found.append((("hypotheses", name, part, i),
+                                  "decision.method likelihood needs its 'scatter' (run calibrate)"))
+                if getattr(entry, "form", None) == "polynomial" and entry.domain is None:
+                    found.append((("hypotheses", name, part, i),
+                                  "decision.method likelihood needs the polynomial's 'domain'"))
+        keys[name] = sorted({f"{e.mode}.{e.parameter}" for e in (*hyp.models, *hyp.expect)})
+    first, *others = rules.hypotheses
+    for name in others:
+        if keys[name] != keys[first]:
+            found.append((("hypotheses", name),
+                          f"decision.method likelihood compares hypotheses on the same "
+                          f"parameters: {name} has {', '.join(keys[name])}, {first} has "
+                          f"{', '.join(keys[first])}"))
     return found
 
 

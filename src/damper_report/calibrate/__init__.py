@@ -16,14 +16,17 @@ from .. import __version__
 from ..atomic import content_sha256
 from ..assessment.ruleset import Provenance, RuleSet, load_rules
 from ..simulate.vehicle import Vehicle, eigen_modes
-from .cases import EPSILONS, VirtualTest, hypothesis_states, recordings_table, virtual_table
+from ..errors import InputError
+from .cases import (EPSILONS, RecordingsTable, VirtualTest, hypothesis_states, recordings_table,
+                    virtual_table)
 from .figure import write_report
-from .fitting import ModelFit, best_fit, fit_table
+from .fitting import ModelFit, best_fit, complete_parameters, fit_table
 from .rulefile import fit_records, rules_yaml
 from .table import ModalTable, read_table, write_table
 
 __all__ = [
-    "EPSILONS", "Calibration", "CalibrationFiles", "ModalTable", "ModelFit", "VirtualTest",
+    "EPSILONS", "Calibration", "CalibrationFiles", "ModalTable", "ModelFit", "RecordingsTable",
+    "VirtualTest",
     "best_fit", "calibrate", "dampers_removed_frequencies", "hypothesis_states", "read_table",
     "recordings_table", "virtual_table", "write_calibration",
 ]
@@ -46,12 +49,25 @@ class CalibrationFiles:
     report_pdf: Path
 
 
+def check_base(base: RuleSet) -> None:
+    """InputError unless the base rules measure each trip's uncertainty, which calibration
+    needs to tell a model's scatter from the identification's."""
+    if base.identification.uncertainty.blocks < 2:
+        raise InputError(f"calibrate: the base rules {base.source} have "
+                         f"identification.uncertainty.blocks = "
+                         f"{base.identification.uncertainty.blocks}; calibration needs the "
+                         f"trips' uncertainty (blocks ≥ 2, e.g. 10)")
+
+
 def calibrate(table: ModalTable, base: RuleSet, source: str, inputs: tuple[str, ...] = (),
               test: VirtualTest | None = None, date: str | None = None,
-              forms: dict[str, tuple[str, ...]] | None = None) -> Calibration:
+              forms: dict[str, tuple[str, ...]] | None = None,
+              speed_kmh: float | None = None) -> Calibration:
     """Fit every (hypothesis, mode, parameter) of ``table`` with the base rules'
-    ``calibration`` settings (left-out steady ones become expectations); ``forms`` (parameter → forms) narrows the candidate forms, e.g.
-    the paper's {frequency: linear, damping: exponential}. ``date`` defaults to today."""
+    ``calibration`` settings (left-out steady ones become expectations; a parameter that some
+    hypothesis cannot describe is left out of all); ``forms`` (parameter → forms) narrows the
+    candidate forms, e.g. the paper's {frequency: linear, damping: exponential}. ``date``
+    defaults to today; ``speed_kmh`` is the recordings' speed for the provenance."""
     settings = base.calibration
     fits = []
     for parameter in ("frequency", "damping", "ratio"):
@@ -61,11 +77,13 @@ def calibrate(table: ModalTable, base: RuleSet, source: str, inputs: tuple[str, 
     order = {k: i for i, k in enumerate(table.keys)}
     hyps = {h: i for i, h in enumerate(table.hypotheses)}
     fits.sort(key=lambda f: (hyps[f.hypothesis], order[(f.mode, f.parameter)]))
+    fits = list(complete_parameters(fits, settings.expect_k))
     provenance = Provenance(
         tool=f"damper-report {__version__} calibrate", date=date or _dt.date.today().isoformat(),
         source=source, inputs=inputs,
         inputs_sha256=tuple(content_sha256(p) for p in inputs if Path(p).is_file()),
-        speed_kmh=test.speed_kmh if test else None, track=test.track if test else None,
+        speed_kmh=speed_kmh, speeds_kmh=test.speeds_kmh if test else (),
+        track=test.track if test else None,
         seeds=test.seeds if test else (), minutes=test.minutes if test else None,
         epsilons=test.epsilons if test else tuple(sorted({r.epsilon for r in table.rows})),
         min_r=settings.min_r, fits=fit_records(fits))
@@ -73,10 +91,12 @@ def calibrate(table: ModalTable, base: RuleSet, source: str, inputs: tuple[str, 
 
 
 def write_calibration(calibration: Calibration, base: RuleSet, out: Path, name: str,
-                      vehicle: str) -> tuple[RuleSet, CalibrationFiles]:
-    """Write ``out`` (the rules) and beside it ``<stem>.table.csv``, ``<stem>.table.xlsx`` and
-    ``<stem>.report.pdf``, each atomically; the rules are loaded back (so they are valid).
-    The table and report are written even when the rules cannot be (InconclusiveError)."""
+                      vehicle: str, vehicles: tuple[str, ...] = ()
+                      ) -> tuple[RuleSet, CalibrationFiles]:
+    """Write ``out`` (the rules, for the recordings' ``vehicles``; ``vehicle`` describes it)
+    and beside it ``<stem>.table.csv``, ``<stem>.table.xlsx`` and ``<stem>.report.pdf``, each
+    atomically; the rules are loaded back (so they are valid). The table and report are
+    written even when the rules cannot be (InconclusiveError)."""
     from ..atomic import write_text
 
     out = Path(out)
@@ -85,7 +105,8 @@ def write_calibration(calibration: Calibration, base: RuleSet, out: Path, name: 
     write_table(calibration.table, files.table_csv, files.table_xlsx)
     write_report(calibration.table, calibration.fits, files.report_pdf,
                  f"{name}: regression models ε(x) per hypothesis ({calibration.provenance.source})")
-    write_text(out, rules_yaml(base, calibration.fits, calibration.provenance, name, vehicle))
+    write_text(out, rules_yaml(base, calibration.fits, calibration.provenance, name, vehicle,
+                               vehicles))
     return load_rules(out), files
 
 

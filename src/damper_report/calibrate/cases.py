@@ -10,6 +10,8 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..analysis import TripResult, analyse, load_trip
 from ..assessment.ruleset import RuleSet
 from ..errors import InputError
@@ -27,10 +29,12 @@ Progress = Callable[[int, int], None]
 
 @dataclass(frozen=True)
 class VirtualTest:
-    """The virtual test: every hypothesis × ``epsilons`` × ``seeds``, trips of ``minutes``
-    (min) at ``speed_kmh`` (km/h) on the track spectrum ``track`` (e.g. ``erri_low``)."""
+    """The virtual test: every hypothesis × ``epsilons`` × ``seeds`` (runs), trips of
+    ``minutes`` (min) on the track spectrum ``track`` (e.g. ``erri_low``), the runs of each
+    state at the ``speeds_kmh`` (km/h) in turn — so that the models and their scatter hold
+    for service at any of them, not for one speed's identification bias."""
 
-    speed_kmh: float = 80.0
+    speeds_kmh: tuple[float, ...] = (70.0, 80.0, 90.0)
     track: str = "erri_low"
     seeds: tuple[int, ...] = (1, 2, 3)
     minutes: float = 10.0
@@ -43,20 +47,26 @@ def hypothesis_states(rules: RuleSet, hypothesis: str, epsilon: float) -> tuple[
     return check_states(tuple(epsilon if d in dampers else 1.0 for d in (1, 2, 3, 4)))
 
 
-def observed_values(result: TripResult) -> dict[Key, float]:
-    """The modal parameters analyse used for a trip, (mode, parameter) → value in the rule
-    file's units (Hz, %, ratio)."""
-    out = {}
+Observed = tuple[dict[Key, float], dict[Key, float]]
+"""(mode, parameter) → value, and → its standard uncertainty, in Hz, % or ratio."""
+
+
+def observed_values(result: TripResult) -> Observed:
+    """The modal parameters analyse used for a trip and their identification σ, (mode,
+    parameter) → value in the rule file's units (Hz, %, ratio); NaN = not identified."""
+    values, sigmas = {}, {}
     for name, modal in result.observed:
         for parameter in PARAMETERS:
-            value = modal.parameter(parameter)
-            out[(name, parameter)] = math.nan if value is None else float(value)
-    return out
+            value, sigma = modal.parameter(parameter), modal.sigma(parameter)
+            values[(name, parameter)] = math.nan if value is None else float(value)
+            if sigma is not None:
+                sigmas[(name, parameter)] = float(sigma)
+    return values, sigmas
 
 
 def _simulate_and_observe(vehicle: Vehicle, rules: RuleSet, test: VirtualTest,
-                          states: tuple[float, ...], seed: int) -> dict[Key, float]:
-    recording = simulate_trip(vehicle, states, speed_kmh=test.speed_kmh, track=test.track,
+                          states: tuple[float, ...], seed: int, speed_kmh: float) -> Observed:
+    recording = simulate_trip(vehicle, states, speed_kmh=speed_kmh, track=test.track,
                               minutes=test.minutes, seed=seed)
     return observed_values(analyse(recording, rules))
 
@@ -81,18 +91,30 @@ def _run(tasks: list, function: Callable, workers: int, progress: Progress | Non
     return results
 
 
+def case_seed(seed: int, hypothesis: int, epsilon: float) -> int:
+    """The track seed of one case of the virtual test: every (hypothesis, ε, run) its own
+    track realisation, so that no realisation's identification error is shared by all the
+    states of a run (it would shift the fitted curve by an error its residuals cannot show);
+    ε = 1 is the same nominal car for every hypothesis, so it keeps ``seed``."""
+    if epsilon == 1.0:
+        return int(seed)
+    entropy = [int(seed), int(hypothesis), int(round(epsilon * 1_000_000))]
+    return int(np.random.SeedSequence(entropy).generate_state(1)[0])
+
+
 def virtual_table(vehicle: Vehicle, rules: RuleSet, test: VirtualTest, workers: int = 1,
                   progress: Progress | None = None) -> ModalTable:
-    """The modal table of the virtual test (one simulation per distinct damper states and
-    seed; ε = 1 is the same nominal car for every hypothesis)."""
-    cases = [(h, eps, run, seed, hypothesis_states(rules, h, eps))
-             for h in rules.hypotheses for eps in test.epsilons
+    """The modal table of the virtual test (one simulation per case; see ``case_seed``)."""
+    speeds = test.speeds_kmh
+    cases = [(h, eps, run, case_seed(seed, k, eps), speeds[(i + run) % len(speeds)],
+              hypothesis_states(rules, h, eps))
+             for k, h in enumerate(rules.hypotheses) for i, eps in enumerate(test.epsilons)
              for run, seed in enumerate(test.seeds)]
-    unique = list(dict.fromkeys((states, seed) for *_, seed, states in cases))
-    tasks = [(vehicle, rules, test, states, seed) for states, seed in unique]
+    unique = list(dict.fromkeys((states, seed, speed) for *_, seed, speed, states in cases))
+    tasks = [(vehicle, rules, test, *case) for case in unique]
     observed = dict(zip(unique, _run(tasks, _simulate_and_observe, workers, progress)))
-    return make_table(Row(h, eps, run, observed[(states, seed)])
-                      for h, eps, run, seed, states in cases)
+    return make_table(Row(h, eps, run, *observed[(states, seed, speed)])
+                      for h, eps, run, seed, speed, states in cases)
 
 
 def known_states(recording: Recording, rules: RuleSet, where: str) -> list[tuple[str, float]]:
@@ -132,20 +154,32 @@ def _pattern(values: tuple[float, ...], rules: RuleSet, where: str) -> list[tupl
                      f"hypothesis of the rules ({', '.join(rules.hypotheses)})")
 
 
-def _observe_file(path: Path, rules: RuleSet) -> tuple[list[tuple[str, float]], dict[Key, float]]:
+@dataclass(frozen=True, eq=False)
+class RecordingsTable:
+    """The modal table of recordings, and the vehicles and speeds (km/h) they name."""
+
+    table: ModalTable
+    vehicles: tuple[str, ...]
+    speeds_kmh: tuple[float, ...]
+
+
+def _observe_file(path: Path, rules: RuleSet
+                  ) -> tuple[list[tuple[str, float]], Observed, str | None, float | None]:
     recording = load_trip(path, rules)
-    return known_states(recording, rules, str(path)), observed_values(analyse(recording, rules))
+    return (known_states(recording, rules, str(path)), observed_values(analyse(recording, rules)),
+            recording.meta.vehicle, recording.meta.speed_kmh)
 
 
 def recordings_table(paths: Sequence[Path], rules: RuleSet, workers: int = 1,
-                     progress: Progress | None = None) -> ModalTable:
+                     progress: Progress | None = None) -> RecordingsTable:
     """The modal table of recordings with known damper states (see ``known_states``)."""
     if not paths:
         raise InputError("calibrate --recordings: no .csv or .xlsx recordings found")
     found = _run([(Path(p), rules) for p in paths], _observe_file, workers, progress)
     rows, runs = [], {}
-    for states, values in found:
+    for states, values, _, _ in found:
         for hypothesis, eps in states:
             run = runs[(hypothesis, eps)] = runs.get((hypothesis, eps), -1) + 1
-            rows.append(Row(hypothesis, eps, run, values))
-    return make_table(rows)
+            rows.append(Row(hypothesis, eps, run, *values))
+    return RecordingsTable(make_table(rows), tuple(sorted({v for *_, v, _ in found if v})),
+                           tuple(sorted({s for *_, s in found if s is not None})))

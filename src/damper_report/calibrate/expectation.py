@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .scatter import extra_scatter
+
 
 @dataclass(frozen=True)
 class Steadiness:
@@ -29,6 +31,8 @@ class Steadiness:
     between: float
     within: float | None
     tolerance: float | None
+    scatter: float | None = None
+    """Std of the runs about ``mean`` beyond their identification σ (None when not steady)."""
 
     @property
     def steady(self) -> bool:
@@ -44,9 +48,11 @@ class Steadiness:
         return f"steady: expect {self.mean:.4g} ± {self.tolerance:.2g}"
 
 
-def steadiness(x: np.ndarray, eps: np.ndarray, k: float) -> Steadiness:
+def steadiness(x: np.ndarray, eps: np.ndarray, k: float,
+               sigma: np.ndarray | None = None) -> Steadiness:
     """Judge the identified values ``x`` at damper states ``eps``; the expectation (when
-    steady) is mean ± ``k`` × std of all runs. ``x`` must hold at least two values."""
+    steady) is mean ± ``k`` × std of all runs, and its scatter beyond the runs' identification
+    ``sigma`` (NaN = unknown; ``fitting.extra_scatter``). ``x`` must hold at least two values."""
     states = np.unique(eps)
     groups = [x[eps == s] for s in states]
     means = np.array([g.mean() for g in groups])
@@ -56,4 +62,7 @@ def steadiness(x: np.ndarray, eps: np.ndarray, k: float) -> Steadiness:
     between = float(means.std(ddof=1)) if means.size >= 2 else 0.0
     std = float(x.std(ddof=1))
     steady = within is not None and between <= within and std > 0
-    return Steadiness(float(x.mean()), std, between, within, k * std if steady else None)
+    sigma = np.full(x.size, np.nan) if sigma is None else sigma
+    scatter = extra_scatter(x - x.mean(), sigma, 1) if steady else None
+    return Steadiness(float(x.mean()), std, between, within, k * std if steady else None,
+                      scatter)

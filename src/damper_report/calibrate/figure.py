@@ -36,7 +36,7 @@ def write_report(table: ModalTable, fits: Sequence[ModelFit], path: Path, title:
                 colour = colours[f.hypothesis]
                 ax.plot(f.epsilon, f.x, "o", ms=3, color=colour, alpha=0.6)
                 if f.expected is not None:
-                    value, tolerance = f.expected
+                    value, tolerance, _ = f.expected
                     ax.axhspan(value - tolerance, value + tolerance, color=colour, alpha=0.15,
                                label=f"{f.hypothesis} expects {value:.4g} ± {tolerance:.2g}")
                 if f.fit is None or f.x.size == 0:

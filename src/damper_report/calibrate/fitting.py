@@ -3,7 +3,9 @@ best, kept when it is monotone and its |R| reaches the rule file's ``calibration
 
 With several runs (seeds, recordings) per damper state the fit goes through the mean of the
 identified values at each state, as the paper's Table 2 has one value per state; R then judges
-the trend, and ``rms_epsilon`` (the ε error of the single runs) their scatter. A fit left out
+the trend, and ``rms_epsilon`` (the ε error of the single runs) their scatter. The model's
+``scatter`` (x units) is what the single runs scatter about the curve beyond their own
+identification uncertainty (``extra_scatter``). A fit left out
 (no monotone form, or |R| too low) is judged for steadiness (see ``expectation``): steady
 values become the hypothesis' expected value instead of a model.
 
@@ -17,12 +19,13 @@ the rules and the provenance is √R² of ε (for a linear fit, the paper's √R
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..assessment.regression import Curve, Fit, Polynomial, fit
 from .expectation import Steadiness, steadiness
+from .scatter import extra_scatter, rms_sigma
 from .table import Key, ModalTable
 
 PARAMETERS = ("frequency", "damping", "ratio")
@@ -43,16 +46,27 @@ class ModelFit:
     note: str
     x: np.ndarray
     epsilon: np.ndarray
+    sigma: np.ndarray | None = None
+    """The runs' identification σ (x units; NaN = unknown)."""
     rms_epsilon: float | None = None
     """R.m.s. of ε predicted from each single run against its true ε."""
+    scatter: float | None = None
+    """Std of the runs about the fitted curve beyond their identification σ (x units)."""
+    id_sigma: float | None = None
+    """R.m.s. of the runs' identification σ (x units), None when not known."""
     steadiness: Steadiness | None = None
     """For a left-out fit: whether its values are steady across ε (then an expectation)."""
 
     @property
-    def expected(self) -> tuple[float, float] | None:
-        """(value, tolerance) the rules expect for a left-out steady fit, else None."""
+    def expected(self) -> tuple[float, float, float] | None:
+        """(value, tolerance, scatter) the rules expect for a left-out steady fit, else None."""
         s = self.steadiness
-        return None if s is None or not s.steady else (s.mean, s.tolerance)
+        return None if s is None or not s.steady else (s.mean, s.tolerance, s.scatter)
+
+    @property
+    def describes(self) -> bool:
+        """Whether the rules get a term for this fit: a model or an expectation."""
+        return self.used or self.expected is not None
 
     @property
     def form(self) -> str | None:
@@ -108,6 +122,46 @@ def best_fit(x: np.ndarray, eps: np.ndarray, forms: Sequence[str]) -> tuple[Fit,
     return chosen, float(np.sqrt(max(r2, 0.0)))
 
 
+def complete_parameters(fits: Sequence[ModelFit], expect_k: float) -> tuple[ModelFit, ...]:
+    """``fits`` completed so that every hypothesis describes every parameter some hypothesis
+    uses — the likelihood method compares hypotheses on the same measured parameters. A
+    hypothesis lacking one gets a broad expectation (the mean of its runs ± their spread); a
+    parameter some hypothesis has no runs of is left out of every hypothesis."""
+    hypotheses = list(dict.fromkeys(f.hypothesis for f in fits))
+    by_key: dict[Key, dict[str, ModelFit]] = {}
+    for f in fits:
+        by_key.setdefault((f.mode, f.parameter), {})[f.hypothesis] = f
+    out = {}
+    for key, per in by_key.items():
+        used = any(f.describes for f in per.values())
+        complete = used and all(h in per and per[h].x.size >= 2 for h in hypotheses)
+        for h, f in per.items():
+            if used and not complete:
+                lacking = ", ".join(sorted(set(hypotheses) - {g for g, v in per.items()
+                                                             if v.x.size >= 2}))
+                f = replace(f, used=False, steadiness=None,
+                            note=f"left out: {lacking} has no runs of {key[0]} {key[1]} "
+                                 f"(hypotheses compare on the same parameters)")
+            elif complete and not f.describes:
+                f = _fallback(f, expect_k)
+            out[(h, key)] = f
+    return tuple(out[(f.hypothesis, (f.mode, f.parameter))] for f in fits)
+
+
+def _fallback(f: ModelFit, expect_k: float) -> ModelFit:
+    """A term for a parameter another hypothesis uses: a broad expectation, the mean of the
+    runs ± their spread. Not the weak curve: inverted, a curve of ε fitted on a parameter it
+    hardly explains claims that the parameter swings widely with ε (regression dilution)."""
+    sigma = np.full(f.x.size, np.nan) if f.sigma is None else f.sigma
+    std = float(f.x.std(ddof=1))
+    broad = Steadiness(float(f.x.mean()), std, std, None, expect_k * std,
+                       extra_scatter(f.x - f.x.mean(), sigma, 1))
+    return replace(f, used=False, steadiness=broad,
+                   note=f"no usable trend; kept because another hypothesis uses this parameter: "
+                        f"expect its mean {broad.mean:.4g} ± {broad.tolerance:.2g} (the spread "
+                        f"of its runs)")
+
+
 def fit_table(table: ModalTable, forms: Sequence[str], min_r: float,
               expect_k: float) -> tuple[ModelFit, ...]:
     """Every (hypothesis, mode, parameter) of ``table`` fitted (see the module docstring);
@@ -119,27 +173,37 @@ def fit_table(table: ModalTable, forms: Sequence[str], min_r: float,
     return tuple(out)
 
 
+def model_scatter(curve: Curve, x: np.ndarray, eps: np.ndarray, sigma: np.ndarray
+                  ) -> float | None:
+    """The scatter of the runs ``x`` about ``curve`` beyond their identification ``sigma``
+    (``extra_scatter`` of x − g(ε), g the model's inverse)."""
+    terms = len(curve.coefficients) if isinstance(curve, Polynomial) else 2
+    return extra_scatter(x - curve.predict(eps), sigma, terms)
+
+
 def _fit_one(table: ModalTable, hypothesis: str, key: Key, forms: Sequence[str],
              min_r: float, expect_k: float) -> ModelFit:
-    x, eps = table.series(hypothesis, key)
+    x, eps, sigma = table.series(hypothesis, key)
     mode, parameter = key
     if np.unique(eps).size < 3:
         return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
                         f"identified at {np.unique(eps).size} damper states; at least 3 needed",
-                        x, eps)
+                        x, eps, sigma)
     states = np.unique(eps)
     means = np.array([x[eps == e].mean() for e in states])
     found = best_fit(means, states, forms)
+    id_sigma = rms_sigma(sigma)
     if found is None:
-        steady = steadiness(x, eps, expect_k)
+        steady = steadiness(x, eps, expect_k, sigma)
         return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
                         f"no monotone fit among {', '.join(forms)}; {steady.note()}", x, eps,
-                        steadiness=steady)
+                        sigma, id_sigma=id_sigma, steadiness=steady)
     result, r = found
     used = r >= min_r
-    steady = None if used else steadiness(x, eps, expect_k)
+    steady = None if used else steadiness(x, eps, expect_k, sigma)
     note = "" if steady is None else f"|R| {r:.3f} < {min_r:g}: left out; {steady.note()}"
     single = np.array([result.curve.evaluate(v) for v in x])
     rms = float(np.sqrt(np.mean((single - eps) ** 2)))
-    return ModelFit(hypothesis, mode, parameter, result, r, int(x.size), used, note, x, eps, rms,
-                    steady)
+    scatter = model_scatter(result.curve, x, eps, sigma)
+    return ModelFit(hypothesis, mode, parameter, result, r, int(x.size), used, note, x, eps,
+                    sigma, rms, scatter, id_sigma, steady)

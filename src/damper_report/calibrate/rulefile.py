@@ -7,6 +7,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from ..assessment.regression import Polynomial
@@ -30,16 +31,24 @@ def model_entry(model: ModelFit) -> dict:
     else:
         entry["a"], entry["b"] = _number(curve.a), _number(curve.b)
     entry["r"] = round(model.r, 4)
+    if model.scatter is not None:
+        entry["scatter"] = _significant(model.scatter)
     return entry
+
+
+def _significant(value: float) -> float:
+    """``value`` with 3 significant digits (a scatter is known to a few per cent)."""
+    return float(f"{value:.3g}")
 
 
 def expectation_entry(model: ModelFit) -> ExpectationRule | None:
     """The rule file's ``expect`` entry of a left-out steady fit (value in Hz, % or ratio)."""
     if model.expected is None:
         return None
-    value, tolerance = model.expected
+    value, tolerance, scatter = model.expected
     return ExpectationRule(mode=model.mode, parameter=model.parameter, value=round(value, 4),
-                           tolerance=float(f"{tolerance:.2g}"))
+                           tolerance=float(f"{tolerance:.2g}"),
+                           scatter=None if scatter is None else _significant(scatter))
 
 
 def fit_records(fits: Sequence[ModelFit]) -> tuple[FitRecord, ...]:
@@ -47,6 +56,8 @@ def fit_records(fits: Sequence[ModelFit]) -> tuple[FitRecord, ...]:
                            form=f.form, r=None if f.r is None else round(f.r, 4), n=f.n,
                            used=f.used, note=f.note,
                            rms_epsilon=None if f.rms_epsilon is None else round(f.rms_epsilon, 4),
+                           scatter=None if f.scatter is None else _significant(f.scatter),
+                           id_sigma=None if f.id_sigma is None else _significant(f.id_sigma),
                            expect=expectation_entry(f))
                  for f in fits)
 
@@ -57,9 +68,16 @@ def _extends(base: RuleSet) -> str:
 
 
 def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, name: str,
-               vehicle: str) -> str:
+               vehicle: str, vehicles: Sequence[str] = ()) -> str:
     """The calibrated rule file as YAML text. InconclusiveError when a hypothesis of ``base``
     is left without any usable model (the parent's models would otherwise show through)."""
+    for hyp_name in base.hypotheses:
+        states = max((np.unique(f.epsilon).size for f in fits if f.hypothesis == hyp_name),
+                     default=0)
+        if states < 3:
+            raise InconclusiveError(
+                f"calibration: hypothesis {hyp_name} was identified at {states} damper "
+                f"state(s); at least 3 are needed (record or simulate it at more states)")
     hypotheses = {}
     for hyp_name, hyp in base.hypotheses.items():
         models = [model_entry(f) for f in fits if f.hypothesis == hyp_name and f.used]
@@ -80,17 +98,20 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
         f"# ({', '.join(provenance.inputs) or 'no file'}). Units: frequency Hz, damping %,",
         "# ratio = leading/trailing car-body amplitude; ε is a fraction of the nominal ε10.",
         f"# Every model's r is √R² of ε; models with |r| < {provenance.min_r:g} are left out;",
-        "# those steady across ε become `expect` entries (value ± tolerance; outside → refused):",
+        "# those steady across ε become `expect` entries (value, its scatter and the paper",
+        "# method's tolerance). Each model's `scatter` is the std of the runs about it beyond",
+        "# their identification σ; decision.method likelihood combines them (see the README):",
         *[f"#   {f.hypothesis} {f.mode} {f.parameter}: {f.note}" for f in left_out],
         "",
     ]
     top = {"extends": _extends(base), "schema": 1, "name": name,
            "description": f"Calibrated for {vehicle} by the virtual test of the seed paper "
                           f"(regenerate with damper-report calibrate).",
-           "vehicle": vehicle}
+           "vehicle": vehicle, "vehicles": list(vehicles)}
     body = [yaml.safe_dump(top, sort_keys=False, allow_unicode=True, width=100),
             yaml.safe_dump({"hypotheses": hypotheses}, sort_keys=False, allow_unicode=True,
                            width=100, default_flow_style=None),
+            yaml.safe_dump({"decision": {"method": "likelihood"}}, sort_keys=False),
             yaml.safe_dump({"provenance": provenance.model_dump(mode="json")}, sort_keys=False,
                            allow_unicode=True, width=100, default_flow_style=None)]
     return "\n".join(header) + "\n".join(body)

@@ -3,7 +3,9 @@ hypothesis, damper state ε and run, read from and written to CSV and Excel.
 
 File layout (one row per ε and run, as Table 2): columns ``epsilon``, ``run`` (optional) and
 ``<hypothesis>.<mode>.<quantity>`` with quantity ``frequency_hz`` (Hz), ``damping_pct`` (%)
-or ``ratio`` (leading/trailing car-body amplitude); an empty cell = not identified.
+or ``ratio`` (leading/trailing car-body amplitude); an empty cell = not identified. Optional
+columns ``<hypothesis>.<mode>.<quantity>.sigma`` hold each value's standard uncertainty from
+the trip's identification (same unit; empty = unknown).
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ from __future__ import annotations
 import io
 import math
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -29,12 +31,14 @@ Key = tuple[str, str]
 @dataclass(frozen=True)
 class Row:
     """One identified case: ``values`` (mode, parameter) → value in Hz, % or ratio; NaN or
-    absent = not identified."""
+    absent = not identified; ``sigmas`` the same keys → the value's standard uncertainty from
+    the trip's identification (absent = unknown)."""
 
     hypothesis: str
     epsilon: float
     run: int
     values: Mapping[Key, float]
+    sigmas: Mapping[Key, float] = field(default_factory=dict)
 
 
 @dataclass(frozen=True, eq=False)
@@ -48,14 +52,15 @@ class ModalTable:
     def hypotheses(self) -> tuple[str, ...]:
         return tuple(dict.fromkeys(r.hypothesis for r in self.rows))
 
-    def series(self, hypothesis: str, key: Key) -> tuple[np.ndarray, np.ndarray]:
-        """Identified values x and their ε for one hypothesis and column (NaN rows dropped)."""
-        pairs = [(r.values.get(key, math.nan), r.epsilon) for r in self.rows
-                 if r.hypothesis == hypothesis]
-        x = np.array([p[0] for p in pairs], dtype=float)
-        eps = np.array([p[1] for p in pairs], dtype=float)
+    def series(self, hypothesis: str, key: Key) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Identified values x, their ε and their σ (NaN = unknown) for one hypothesis and
+        column (rows not identified dropped)."""
+        rows = [r for r in self.rows if r.hypothesis == hypothesis]
+        x = np.array([r.values.get(key, math.nan) for r in rows], dtype=float)
+        eps = np.array([r.epsilon for r in rows], dtype=float)
+        sigma = np.array([r.sigmas.get(key, math.nan) for r in rows], dtype=float)
         keep = np.isfinite(x)
-        return x[keep], eps[keep]
+        return x[keep], eps[keep], sigma[keep]
 
 
 def make_table(rows: Iterable[Row]) -> ModalTable:
@@ -69,14 +74,22 @@ def _column(hypothesis: str, key: Key) -> str:
     return f"{hypothesis}.{key[0]}.{QUANTITIES[key[1]]}"
 
 
+SIGMA = ".sigma"
+"""Suffix of a column of standard uncertainties."""
+
+
 def table_frame(table: ModalTable) -> pd.DataFrame:
     """The table in file layout: one row per (ε, run), a column per hypothesis × mode ×
     parameter."""
     records: dict[tuple[float, int], dict[str, float]] = {}
+    with_sigma = [k for k in table.keys if any(k in r.sigmas for r in table.rows)]
     for row in table.rows:
         record = records.setdefault((row.epsilon, row.run), {})
         record.update({_column(row.hypothesis, k): row.values.get(k, math.nan) for k in table.keys})
-    columns = [_column(h, k) for h in table.hypotheses for k in table.keys]
+        record.update({_column(row.hypothesis, k) + SIGMA: row.sigmas.get(k, math.nan)
+                       for k in with_sigma})
+    columns = [c for h in table.hypotheses for k in table.keys
+               for c in (_column(h, k), *([_column(h, k) + SIGMA] if k in with_sigma else []))]
     return pd.DataFrame([{"epsilon": e, "run": r, **rec} for (e, r), rec in sorted(records.items())],
                         columns=["epsilon", "run", *columns])
 
@@ -91,17 +104,20 @@ def write_table(table: ModalTable, csv_path: Path, xlsx_path: Path) -> None:
     write_bytes(xlsx_path, buffer.getvalue())
 
 
-def _parse_column(path: Path, name: str, hypotheses: Sequence[str] | None) -> tuple[str, Key]:
-    parts = name.split(".")
+def _parse_column(path: Path, name: str, hypotheses: Sequence[str] | None
+                  ) -> tuple[str, Key, bool]:
+    """(hypothesis, key, whether the column holds standard uncertainties)."""
+    sigma = name.endswith(SIGMA)
+    parts = name.removesuffix(SIGMA).split(".")
     suffixes = {v: k for k, v in QUANTITIES.items()}
     if len(parts) != 3 or parts[2] not in suffixes or not parts[0] or not parts[1]:
         raise InputError(f"{path}: column {name!r}: expected 'epsilon', 'run' or "
-                         f"HYPOTHESIS.MODE.QUANTITY with QUANTITY one of "
+                         f"HYPOTHESIS.MODE.QUANTITY[.sigma] with QUANTITY one of "
                          f"{', '.join(QUANTITIES.values())} (e.g. zeta1.bounce.frequency_hz)")
     if hypotheses is not None and parts[0] not in hypotheses:
         raise InputError(f"{path}: column {name!r}: unknown hypothesis {parts[0]!r}; expected "
                          f"one of {', '.join(hypotheses)}")
-    return parts[0], (parts[1], suffixes[parts[2]])
+    return parts[0], (parts[1], suffixes[parts[2]]), sigma
 
 
 def _numbers(path: Path, frame: pd.DataFrame, name: str) -> np.ndarray:
@@ -147,11 +163,12 @@ def read_table(path: str | Path, hypotheses: Sequence[str] | None = None) -> Mod
     values = {c: _numbers(path, frame, c) for c in columns}
     rows = []
     for i in range(len(frame)):
-        per_hyp: dict[str, dict[Key, float]] = {}
-        for c, (hyp, key) in parsed.items():
+        per_hyp: dict[str, tuple[dict[Key, float], dict[Key, float]]] = {}
+        for c, (hyp, key, is_sigma) in parsed.items():
             if math.isfinite(values[c][i]):
-                per_hyp.setdefault(hyp, {})[key] = float(values[c][i])
-        rows += [Row(hyp, float(eps[i]), int(runs[i]), vals) for hyp, vals in per_hyp.items()]
+                per_hyp.setdefault(hyp, ({}, {}))[is_sigma][key] = float(values[c][i])
+        rows += [Row(hyp, float(eps[i]), int(runs[i]), vals, sigmas)
+                 for hyp, (vals, sigmas) in per_hyp.items() if vals]
     if not rows:
         raise InputError(f"{path}: the table has no identified values")
     return make_table(rows)

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from ..analysis import TripResult, analyse_file, trip_to_dict
 from ..assessment.actions import most_severe
+from ..assessment.rulebook import RuleChoice
 from ..assessment.ruleset import RuleSet
 from ..errors import DamperReportError, InputError
 from ..atomic import content_sha256
@@ -77,13 +78,13 @@ def _top_action(result: TripResult) -> tuple[str | None, str | None]:
     return (None, None) if top is None else (top.action, top.severity)
 
 
-def _result_row(job: Job, result: TripResult) -> TripRow:
+def _result_row(job: Job, result: TripResult, rules_key: str) -> TripRow:
     meta, a = result.meta, result.assessment
     vehicle, car, notes = _identity(meta.vehicle, meta.car, Path(job.path))
     month, date_notes = _month(meta.datetime)
     action, severity = _top_action(result)
     return TripRow(
-        path=job.path, content_sha256=job.content_sha256, rules_sha256=result.rules_sha256,
+        path=job.path, content_sha256=job.content_sha256, rules_sha256=rules_key,
         vehicle=vehicle, car=car, notes="; ".join(notes + date_notes) or None,
         datetime=meta.datetime, month=month,
         status="ok" if result.conclusive else "inconclusive",
@@ -94,7 +95,7 @@ def _result_row(job: Job, result: TripResult) -> TripRow:
     )
 
 
-def _error_row(job: Job, rules: RuleSet, exc: DamperReportError) -> TripRow:
+def _error_row(job: Job, rules: RuleChoice, exc: DamperReportError) -> TripRow:
     vehicle, car, notes = _identity(None, None, Path(job.path))
     return TripRow(
         path=job.path, content_sha256=job.content_sha256, rules_sha256=rules.sha256,
@@ -105,20 +106,20 @@ def _error_row(job: Job, rules: RuleSet, exc: DamperReportError) -> TripRow:
     )
 
 
-def analyse_trip(job: Job, rules: RuleSet) -> TripRow:
-    """The stored row of one trip; an error the user can cause becomes a row with its
-    one-line reason instead of stopping the run."""
+def analyse_trip(job: Job, rules: RuleChoice) -> TripRow:
+    """The stored row of one trip (keyed on the fingerprint of the rule choice); an error the
+    user can cause becomes a row with its one-line reason instead of stopping the run."""
     try:
-        return _result_row(job, analyse_file(job.path, rules))
+        return _result_row(job, analyse_file(job.path, rules), rules.sha256)
     except DamperReportError as exc:
         return _error_row(job, rules, exc)
 
 
-def _inline(jobs: list[Job], rules: RuleSet) -> Iterator[TripRow]:
+def _inline(jobs: list[Job], rules: RuleChoice) -> Iterator[TripRow]:
     return (analyse_trip(job, rules) for job in jobs)
 
 
-def _process_pool(jobs: list[Job], rules: RuleSet, workers: int) -> Iterator[TripRow]:
+def _process_pool(jobs: list[Job], rules: RuleChoice, workers: int) -> Iterator[TripRow]:
     with ProcessPoolExecutor(max_workers=workers) as pool:
         futures = [pool.submit(analyse_trip, job, rules) for job in jobs]
         try:
@@ -129,7 +130,7 @@ def _process_pool(jobs: list[Job], rules: RuleSet, workers: int) -> Iterator[Tri
                 future.cancel()
 
 
-def _dask_cluster(jobs: list[Job], rules: RuleSet, address: str) -> Iterator[TripRow]:
+def _dask_cluster(jobs: list[Job], rules: RuleChoice, address: str) -> Iterator[TripRow]:
     """Connect to the scheduler now (so a wrong address or a missing Dask is reported even
     when nothing is left to analyse) and yield the rows as the cluster finishes them."""
     try:
@@ -155,7 +156,7 @@ def _dask_cluster(jobs: list[Job], rules: RuleSet, address: str) -> Iterator[Tri
     return rows()
 
 
-def _results(jobs: list[Job], rules: RuleSet, workers: int | None,
+def _results(jobs: list[Job], rules: RuleChoice, workers: int | None,
              scheduler: str | None) -> Iterable[TripRow]:
     if scheduler:
         return _dask_cluster(jobs, rules, scheduler)
@@ -168,14 +169,22 @@ def _results(jobs: list[Job], rules: RuleSet, workers: int | None,
     return _process_pool(jobs, rules, min(workers, len(jobs)))
 
 
-def run_fleet(root: str | Path, rules: RuleSet, store: str | Path, *,
+def _choice(rules: RuleSet | RuleChoice) -> RuleChoice:
+    """Rules for every trip as a choice (explicit rules, no vehicle check)."""
+    if isinstance(rules, RuleChoice):
+        return rules
+    return RuleChoice(rules, (), (), rules, any_vehicle=True)
+
+
+def run_fleet(root: str | Path, rules: RuleSet | RuleChoice, store: str | Path, *,
               workers: int | None = None, scheduler: str | None = None,
               progress: Progress | None = None) -> RunReport:
     """Analyse every trip under ``root`` whose content or rule set changed since the store
     last saw it, on ``workers`` local processes (default: every core; 1 = in this process)
     or on the Dask scheduler at ``scheduler`` (its workers must see the same paths). Each
     result is stored as it arrives; failed rows of files no longer under ``root`` are
-    dropped."""
+    dropped. ``rules``: the rules of every trip, or the choice by each trip's vehicle."""
+    rules = _choice(rules)
     trips = find_trips(root)
     with contextlib.closing(open_store(store)) as conn:
         known = stored_keys(conn)

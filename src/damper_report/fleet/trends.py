@@ -1,21 +1,31 @@
 """The month of a fleet from store rows: summary, ranking, trends, prognosis, failures.
 
+A car's verdict of a month is the joint estimate over all its trips of the month: their
+modal parameters pooled (``assessment.pooling``: the trips' likelihoods multiply, the models'
+scatter stays whole) and assessed once with the car's rules; ranking, chart, summary and
+workbook all show that one verdict, and its actions are decided on the value printed. The
+trend keeps the trips' own ε; the prognosis never dates a crossing in the past (already
+crossed: now).
+
 Pure functions over ``TripRow`` values; ε is a fraction of the nominal ε10. Trip times are
 days since 1970-01-01 (UTC; a date-time without zone is taken as UTC).
 """
 
 from __future__ import annotations
 
+import json
 import re
 from collections import Counter
-from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, replace
 from datetime import datetime, timedelta, timezone
 from typing import Literal
 
 import numpy as np
 
-from ..assessment.actions import SEVERITIES
+from ..assessment.actions import SEVERITIES, most_severe
+from ..assessment.hypotheses import Assessment, ModalValues, assess
+from ..assessment.pooling import pool_observed
 from ..assessment.ruleset import RuleSet
 from ..errors import InputError
 from ..jsonable import plain
@@ -37,6 +47,8 @@ class FleetSettings:
     min_months: int = 3
     k: float = 2.0
     sigma_floor: float = 0.05
+    digits: int = 2
+    """Decimals of ε as printed; the band is decided on ε so rounded."""
 
 
 def fleet_settings(rules: RuleSet) -> FleetSettings:
@@ -44,12 +56,12 @@ def fleet_settings(rules: RuleSet) -> FleetSettings:
     return FleetSettings(replace_below=rules.thresholds.replace,
                          inspect_below=rules.thresholds.inspect,
                          min_months=rules.prognosis.min_months, k=rules.decision.k,
-                         sigma_floor=rules.prognosis.sigma_floor)
+                         sigma_floor=rules.prognosis.sigma_floor, digits=rules.decision.digits)
 
 
 @dataclass(frozen=True)
 class Summary:
-    """Counts of the month. A car's state is the most severe action of its latest trip."""
+    """Counts of the month. A car's state is the most severe action of its month verdict."""
 
     trips: int
     """Trips of the month analysed (conclusive or not)."""
@@ -65,7 +77,8 @@ class Summary:
 
 @dataclass(frozen=True)
 class CarRank:
-    """A car's place in the month: its latest verdict (ε, ε ± kσ with the rule file's k)."""
+    """A car's place in the month: its verdict pooled over the month's trips (ε, ε ± kσ with
+    the rule file's k), the most severe of its actions, and how many trips it pooled."""
 
     vehicle: str
     car: str
@@ -85,23 +98,32 @@ class CarRank:
     ``previous_month``) or has no verdict this month."""
     previous_month: str | None
     """The latest earlier month with a verdict for this car."""
+    state: str = "inconclusive"
+    """worn, not_worn or inconclusive (see ``assessment.hypotheses``)."""
+    trips: int = 0
+    """Trips of the month pooled into the verdict."""
+    reason: str | None = None
+    """Why there is no verdict, or None."""
+    warnings: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
 class MonthPoint:
-    """Weighted mean ε of a car's conclusive trips of one month and its σ."""
+    """A car's pooled verdict of one month: ε and its σ, from ``trips`` trips whose mean date
+    is ``day`` (days since 1970-01-01)."""
 
     month: str
     trips: int
     epsilon: float
     sigma: float
+    day: float
 
 
 @dataclass(frozen=True)
 class Prognosis:
     """When ε will cross ``threshold``: weighted least squares of the trip ε over time."""
 
-    status: Literal["crossing", "not_enough_history", "no_falling_trend"]
+    status: Literal["crossing", "crossed", "not_enough_history", "no_falling_trend"]
     threshold: float
     months: int
     trips: int
@@ -197,64 +219,173 @@ def _band(epsilon: float | None, s: FleetSettings) -> str:
         "inspect" if epsilon < s.inspect_below else "ok")
 
 
-def _rank(car_rows: Sequence[TripRow], earlier: Sequence[TripRow], s: FleetSettings) -> CarRank:
+RulesFor = Callable[[TripRow], RuleSet | None]
+"""The rules a stored trip was analysed with (None when they are not at hand)."""
+
+
+def _document(row: TripRow) -> dict | None:
+    return None if row.trip_json is None else json.loads(row.trip_json)
+
+
+def _observed(doc: dict) -> dict[str, ModalValues]:
+    return {name: ModalValues(**values) for name, values in (doc.get("observed") or {}).items()}
+
+
+def _worst_comfort(docs: Sequence[dict]) -> dict[str, float]:
+    """The worst (largest) of every comfort index over the trips, for the action rules."""
+    out: dict[str, float] = {}
+    for doc in docs:
+        comfort = doc.get("comfort") or {}
+        for key in ("cc_max", "cc_p95", "nmv_z", "wz", "aw", "crest_factor", "mtvv", "vdv",
+                    "bending_share"):
+            value = comfort.get(key)
+            if isinstance(value, int | float):
+                out[f"comfort.{key}"] = max(value, out.get(f"comfort.{key}", value))
+    return out
+
+
+@dataclass(frozen=True)
+class MonthVerdict:
+    """A car's verdict of one month, pooled over ``trips`` trips."""
+
+    assessment: Assessment
+    trips: int
+    warnings: tuple[str, ...]
+    latest: TripRow
+
+
+def month_verdict(rows: Sequence[TripRow], rules_for: RulesFor | None) -> MonthVerdict | None:
+    """The pooled verdict of one car's analysed trips of a month under the rules of its
+    latest trip (trips analysed with other rules left out); None without stored trips or
+    rules at hand."""
+    analysed = [(r, d) for r in rows if r.status != "failed" and (d := _document(r))]
+    if not analysed or rules_for is None:
+        return None
+    latest, doc = max(analysed, key=lambda pair: (trip_days(pair[0].datetime), pair[0].path))
+    rules = rules_for(latest)
+    if rules is None:
+        return None
+    same = [(r, d) for r, d in analysed if d["rules"]["sha256"] == doc["rules"]["sha256"]]
+    pooled = pool_observed([_observed(d) for _, d in same])
+    a = assess(pooled.values, rules, _worst_comfort([d for _, d in same]),
+               refuse=doc.get("refused"))
+    return MonthVerdict(a, len(same), pooled.warnings, latest)
+
+
+def _from_verdict(v: MonthVerdict, s: FleetSettings) -> CarRank:
+    a, top = v.assessment, most_severe(v.assessment.actions)
+    eps = None if a.epsilon is None else round(a.epsilon, s.digits)
+    return CarRank(v.latest.vehicle, v.latest.car, v.latest.path, v.latest.datetime, a.epsilon,
+                   a.epsilon_low, a.epsilon_high, a.sigma,
+                   None if a.state != "worn" else a.selected,
+                   None if top is None else top.action, None if top is None else top.severity,
+                   _band(eps, s), None, None, a.state, v.trips, a.inconclusive_reason,
+                   (*a.warnings, *v.warnings))
+
+
+def _from_latest(car_rows: Sequence[TripRow], s: FleetSettings) -> CarRank:
+    """Without the rules at hand: the latest conclusive trip's own verdict."""
     shown = _latest(_conclusive(car_rows)) or _latest(car_rows)
-    before = _conclusive(earlier)
-    previous_month = max((r.month for r in before), default=None)
-    delta = None
-    if previous_month is not None and shown.epsilon is not None:
-        last = _latest(r for r in before if r.month == previous_month)
-        delta = shown.epsilon - last.epsilon
+    state = "inconclusive" if shown.epsilon is None else "worn"
     return CarRank(shown.vehicle, shown.car, shown.path, shown.datetime, shown.epsilon,
                    shown.epsilon_low, shown.epsilon_high, shown.sigma, shown.hypothesis,
-                   shown.action, shown.severity, _band(shown.epsilon, s), delta, previous_month)
+                   shown.action, shown.severity, _band(shown.epsilon, s), None, None, state, 1,
+                   shown.reason)
+
+
+def _rank(car_rows: Sequence[TripRow], earlier: Sequence[TripRow], s: FleetSettings,
+          rules_for: RulesFor | None) -> CarRank:
+    verdict = month_verdict(car_rows, rules_for)
+    rank = _from_latest(car_rows, s) if verdict is None else _from_verdict(verdict, s)
+    months = sorted({r.month for r in earlier}, reverse=True)
+    for month in months:
+        before = [r for r in earlier if r.month == month]
+        previous = month_verdict(before, rules_for)
+        eps = (previous.assessment.epsilon if previous is not None
+               else getattr(_latest(_conclusive(before)), "epsilon", None))
+        if eps is not None:
+            delta = None if rank.epsilon is None else rank.epsilon - eps
+            return replace(rank, delta_epsilon=delta, previous_month=month)
+    return rank
 
 
 def _sigmas(rows: Sequence[TripRow], s: FleetSettings) -> np.ndarray:
     return np.maximum([r.sigma or 0.0 for r in rows], s.sigma_floor)
 
 
-def _points(rows: Sequence[TripRow], s: FleetSettings) -> tuple[MonthPoint, ...]:
+def _points(rows: Sequence[TripRow], s: FleetSettings, rules_for: RulesFor | None
+            ) -> tuple[MonthPoint, ...]:
+    """Each month's pooled verdict (or, without the rules, the weighted mean of its trips)."""
     points = []
     for month in sorted({r.month for r in rows}):
         of_month = [r for r in rows if r.month == month]
-        eps = np.array([r.epsilon for r in of_month])
-        coef, cov = _wls(np.zeros(len(eps)), eps, _sigmas(of_month, s), 0)
-        points.append(MonthPoint(month, len(of_month), float(coef[0]), float(np.sqrt(cov[0, 0]))))
+        verdict = month_verdict(of_month, rules_for)
+        if verdict is not None:
+            a = verdict.assessment
+            if a.epsilon is not None:
+                day = float(np.mean([trip_days(r.datetime) for r in of_month
+                                     if r.status != "failed"]))
+                points.append(MonthPoint(month, verdict.trips, a.epsilon, a.sigma, day))
+            continue
+        done = _conclusive(of_month)
+        if done:
+            eps = np.array([r.epsilon for r in done])
+            coef, cov = _wls(np.zeros(len(eps)), eps, _sigmas(done, s), 0)
+            day = float(np.mean([trip_days(r.datetime) for r in done]))
+            points.append(MonthPoint(month, len(done), float(coef[0]),
+                                     float(np.sqrt(cov[0, 0])), day))
     return tuple(points)
 
 
-def prognosis(rows: Sequence[TripRow], s: FleetSettings) -> Prognosis:
-    """Crossing of ``s.replace_below`` by the linear trend of the conclusive trips ``rows``
-    of one car; "not enough history" below ``s.min_months`` months, and no date unless the
-    trend falls by more than ``s.k`` σ of its slope."""
-    rows = _conclusive(rows)
-    months = len({r.month for r in rows})
+def trip_points(rows: Sequence[TripRow]) -> tuple[MonthPoint, ...]:
+    """The conclusive trips of ``rows`` as points of a trend (one trip each)."""
+    return tuple(MonthPoint(r.month, 1, r.epsilon, r.sigma or 0.0, trip_days(r.datetime))
+                 for r in _conclusive(rows))
+
+
+def prognosis(points: Sequence[MonthPoint], s: FleetSettings) -> Prognosis:
+    """Crossing of ``s.replace_below`` by the weighted linear trend of one car's ``points``
+    (its pooled months, or its trips); "not enough history" below ``s.min_months`` months, no
+    date unless the trend falls by more than ``s.k`` σ of its slope, and "now" when the trend
+    crossed already."""
+    rows = points
+    months = len({p.month for p in points})
     threshold = s.replace_below
     if months < s.min_months:
-        return Prognosis("not_enough_history", threshold, months, len(rows), None, None, None,
-                         None, None, f"not enough history: {months} month(s) with a verdict, "
+        return Prognosis("not_enough_history", threshold, months,
+                         sum(p.trips for p in points), None, None, None, None, None,
+                         f"not enough history: {months} month(s) with a verdict, "
                          f"{s.min_months} needed")
-    days = np.array([trip_days(r.datetime) for r in rows])
+    days = np.array([p.day for p in points])
     t0 = float(days.mean())
-    (a, b), cov = _wls(days - t0, np.array([r.epsilon for r in rows]), _sigmas(rows, s), 1)
+    sigma = np.maximum([p.sigma for p in points], s.sigma_floor / np.sqrt([p.trips for p in points]))
+    (a, b), cov = _wls(days - t0, np.array([p.epsilon for p in points]), sigma, 1)
     sb = float(np.sqrt(cov[1, 1]))
     per_year = dict(slope_per_year=float(b) * 365.25, slope_sigma_per_year=sb * 365.25)
     if b + s.k * sb >= 0:
-        return Prognosis("no_falling_trend", threshold, months, len(rows), **per_year,
+        return Prognosis("no_falling_trend", threshold, months, sum(p.trips for p in rows),
+                         **per_year,
                          date=None, date_low=None, date_high=None,
                          message=f"no falling trend: ε changes {b * 365.25:+.3f} ± "
                          f"{s.k * sb * 365.25:.3f} per year")
     g = (threshold - a) / b
+    last = float(days.max())
+    if t0 + g <= last:
+        return Prognosis("crossed", threshold, months, sum(p.trips for p in rows), **per_year,
+                         date=None,
+                         date_low=None, date_high=None,
+                         message=f"ε is already below {threshold:g} by its trend: now")
     sigma_t = float(np.sqrt(cov[0, 0] + g * g * cov[1, 1] + 2 * g * cov[0, 1]) / abs(b))
     date, low, high = (_iso_date(t0 + g + d) for d in (0.0, -s.k * sigma_t, s.k * sigma_t))
-    return Prognosis("crossing", threshold, months, len(rows), **per_year, date=date,
+    low = max(low, _iso_date(last)) if low is not None else None
+    return Prognosis("crossing", threshold, months, sum(p.trips for p in rows), **per_year,
+                     date=date,
                      date_low=low, date_high=high,
                      message=f"ε reaches {threshold:g} about {date or 'after 9999'} "
                      f"({low or '?'} to {high or 'after 9999'}, ±{s.k:g}σ)")
 
 
-def _summary(states: Sequence[TripRow], month_rows: Sequence[TripRow], failed: int) -> Summary:
+def _summary(states: Sequence[CarRank], month_rows: Sequence[TripRow], failed: int) -> Summary:
     by_severity = Counter(r.severity for r in states if r.severity)
     by_action = Counter(r.action for r in states if r.action)
     return Summary(
@@ -271,8 +402,11 @@ def _worst_first(rank: CarRank) -> tuple:
 
 
 def fleet_month(rows: Iterable[TripRow], month: str,
-                settings: FleetSettings = FleetSettings()) -> FleetMonth:
-    """The fleet report of ``month`` (``YYYY-MM``) from the store ``rows``."""
+                settings: FleetSettings = FleetSettings(),
+                rules_for: RulesFor | None = None) -> FleetMonth:
+    """The fleet report of ``month`` (``YYYY-MM``) from the store ``rows``; ``rules_for``
+    gives the rules a trip was analysed with, for the pooled verdicts (without it, each car's
+    latest trip stands for its month)."""
     month = check_month(month)
     rows = tuple(rows)
     dated = [r for r in rows if r.status != "failed" and r.month is not None]
@@ -287,9 +421,11 @@ def fleet_month(rows: Iterable[TripRow], month: str,
         of_month = [r for r in history if r.month == month]
         if not of_month:
             continue
-        ranking.append(_rank(of_month, [r for r in history if r.month < month], settings))
-        states.append(_latest(of_month))
-        trends[key] = CarTrend(*key, _points(_conclusive(history), settings), prognosis(history, settings))
+        rank = _rank(of_month, [r for r in history if r.month < month], settings, rules_for)
+        ranking.append(rank)
+        states.append(rank)
+        points = _points(history, settings, rules_for)
+        trends[key] = CarTrend(*key, points, prognosis(points, settings))
     ranking.sort(key=_worst_first)
     month_rows = [r for r in dated if r.month == month]
     return FleetMonth(

@@ -113,6 +113,28 @@ def _fit(irf: np.ndarray, fs: float, s: OmaSettings
     return poles, modes, missing
 
 
+BLOCK_LAGS = 2
+"""A jackknife block spans at least this many times the fitted lags (fit start + length), so
+that blocks are nearly independent."""
+
+
+def _blocks(s: OmaSettings, n_samples: int, n_lags: int, fs: float) -> tuple[int, tuple[str, ...]]:
+    """The jackknife blocks the record allows: ``uncertainty_blocks``, fewer (with a note)
+    when blocks would be shorter than ``BLOCK_LAGS`` × the fitted lags, 0 below 2."""
+    wanted = s.uncertainty_blocks
+    if not wanted:
+        return 0, ()
+    most = n_samples // (BLOCK_LAGS * n_lags)
+    if most >= wanted:
+        return wanted, ()
+    shortest = BLOCK_LAGS * n_lags / fs
+    if most < 2:
+        return 0, (f"no uncertainty: the record is too short for 2 jackknife blocks of at least "
+                   f"{shortest:g} s",)
+    return most, (f"uncertainty from {most} jackknife blocks instead of {wanted}: blocks are at "
+                  f"least {shortest:g} s long",)
+
+
 def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
              settings: OmaSettings | None = None, **overrides) -> Identification:
     """Modes of ``data`` (n_samples, n_channels), sampled at ``fs_hz`` Hz, inside ``band``
@@ -128,12 +150,9 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         raise InputError(f"record of {x.shape[0] / fs_hz:.1f} s is too short for "
                          f"irf_start_s + irf_length_s = {s.irf_start_s + s.irf_length_s:g} s: "
                          f"at least {4 * (s.irf_start_s + s.irf_length_s):g} s expected")
-    blocks = s.uncertainty_blocks
-    if blocks and y.shape[0] < blocks * 4 * (start + n_lags):
-        raise InputError(f"record of {x.shape[0] / fs_hz:.1f} s is too short for "
-                         f"{blocks} uncertainty blocks of at least "
-                         f"{4 * (s.irf_start_s + s.irf_length_s):g} s; lower uncertainty_blocks")
     s, notes = _supported_orders(s, n_lags, x.shape[1], fs)
+    blocks, note = _blocks(s, y.shape[0], start + n_lags, fs)
+    notes += note
     if s.irf_method == "next":
         sums = next_sums(y, start + n_lags, s.references, max(blocks, 1))
     else:

@@ -22,7 +22,7 @@ from .sheets import F2, F3, F4, argb, fill, sheet, title_row
 from .template import Template
 from .words import (
     action_text, expectation_text, hypothesis_words, inconclusive_reasons, meta_rows,
-    parameter_label, verdict_text,
+    parameter_label, verdict_text, worn_text,
 )
 
 PERCENT = 100.0
@@ -40,7 +40,7 @@ def _summary(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
     rows: list[list[Any]] = [[label, value] for label, value in meta_rows(r, t)]
     rows += [
         [tx.verdict, verdict_text(r.assessment, t)],
-        [tx.hypothesis, hypothesis_words(r.assessment, t=t) if a["selected"] else "—"],
+        [tx.hypothesis, worn_text(r.assessment, t)],
         ["ε (ε10)", a["epsilon"]], ["ε − kσ (ε10)", a["epsilon_low"]],
         ["ε + kσ (ε10)", a["epsilon_high"]], ["σ (ε10)", a["sigma"]], ["k", a["k"]],
         ["confidence (%)", _pct(a["confidence"])],
@@ -117,30 +117,56 @@ def _poles(wb: Workbook, d: dict, t: Template) -> None:
 
 
 def _hypotheses(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
-    """Table 4 of the seed paper: a row per (mode, parameter), ε per hypothesis in columns,
-    then the mean and σ rows; the selected hypothesis' column highlighted."""
-    tx, hyps = t.texts, d["assessment"]["hypotheses"]
+    """Table 4 of the seed paper: a row per measured (mode, parameter) with its value and
+    the trip's σ, then per hypothesis the estimate ε and its σ (or the expected value, ≈),
+    then the hypotheses' summary rows; the selected hypothesis' columns highlighted."""
+    tx, a = t.texts, d["assessment"]
+    hyps = a["hypotheses"]
     names = list(hyps)
-    keys = list(dict.fromkeys((e["mode"], e["parameter"]) for h in hyps.values() for e in h["estimates"]))
-    value = {(e["mode"], e["parameter"]): e["value"] for h in hyps.values() for e in h["estimates"]}
-    eps = {(n, e["mode"], e["parameter"]): e["epsilon"] for n, h in hyps.items() for e in h["estimates"]}
-    header = [tx.modal_shape, tx.parameter, tx.value] + [
-        f"{t.hypothesis_symbol(n)}: ε (ε10)" for n in names]
-    rows = [[t.mode_name(mode), parameter_label(parameter, t), value[(mode, parameter)]]
-            + [eps.get((n, mode, parameter)) for n in names] for mode, parameter in keys]
-    rows += [[tx.mean, "", ""] + [hyps[n]["mean"] for n in names],
-             [tx.std, "", ""] + [hyps[n]["std"] for n in names],
-             [tx.estimates, "", ""] + [hyps[n]["n"] for n in names],
-             [tx.expectation, "", ""] + [expectation_text(h, t) for h in r.assessment.hypotheses],
-             [tx.hypothesis, "", ""] + [hypothesis_words(r.assessment, n, t) for n in names]]
-    formats = {2: F3, **{3 + i: F3 for i in range(len(names))}}
+    found: dict[tuple[str, str], tuple] = {}
+    for h in hyps.values():
+        for e in h["estimates"]:
+            found.setdefault((e["mode"], e["parameter"]), (e["value"], e["value_sigma"]))
+        for c in h["expectations"]:
+            if c["measured"] is not None:
+                found.setdefault((c["mode"], c["parameter"]), (c["measured"], None))
+    header = [tx.modal_shape, tx.parameter, tx.value, "σ"] + [
+        head for n in names for head in (f"{t.hypothesis_symbol(n)}: ε (ε10)", "σ (ε10)")]
+    rows = []
+    for (mode, parameter), (value, sigma) in found.items():
+        cells: list[Any] = []
+        for n in names:
+            est = next((e for e in hyps[n]["estimates"]
+                        if (e["mode"], e["parameter"]) == (mode, parameter)), None)
+            exp = next((c for c in hyps[n]["expectations"]
+                        if (c["mode"], c["parameter"]) == (mode, parameter)), None)
+            cells += ([est["epsilon"], est["epsilon_sigma"]] if est else
+                      [f"≈ {exp['expected']:.4g}", exp["sigma"]] if exp else [None, None])
+        rows.append([t.mode_name(mode), parameter_label(parameter, t), value, sigma, *cells])
+    fits = [hyps[n]["fit"] or {} for n in names]
+    if a["method"] == "likelihood":
+        summary = [(tx.likelihood_epsilon, [hyps[n]["mean"] for n in names],
+                    [hyps[n]["std"] for n in names]),
+                   (tx.chi2, [f.get("chi2") for f in fits], [f.get("dof") for f in fits]),
+                   (tx.probability, [f.get("probability") for f in fits], [None] * len(names))]
+    else:
+        summary = [(tx.mean, [hyps[n]["mean"] for n in names], [hyps[n]["std"] for n in names]),
+                   (tx.estimates, [hyps[n]["n"] for n in names], [None] * len(names)),
+                   (tx.expectation, [expectation_text(h, t) for h in r.assessment.hypotheses],
+                    [None] * len(names))]
+    rows += [[label, "", "", ""] + [x for pair in zip(first, second) for x in pair]
+             for label, first, second in summary]
+    rows.append([tx.hypothesis, "", "", ""] + [x for n in names
+                                               for x in (hypothesis_words(r.assessment, n, t), "")])
+    formats = {2: F4, 3: F4, **{4 + i: F3 for i in range(2 * len(names))}}
     ws = sheet(wb, tx.sheets.hypotheses, header, rows, t, formats=formats,
-                widths=[16, 28, 10] + [24] * len(names))
-    selected = d["assessment"]["selected"]
+               widths=[16, 28, 10, 9] + [20, 9] * len(names))
+    selected = a["selected"]
     if selected is not None:
-        col = 4 + names.index(selected)
-        for (cell,) in ws.iter_rows(min_row=1, min_col=col, max_col=col):
-            cell.fill = fill(t.colours.highlight)
+        col = 5 + 2 * names.index(selected)
+        for column in (col, col + 1):
+            for (cell,) in ws.iter_rows(min_row=1, min_col=column, max_col=column):
+                cell.fill = fill(t.colours.highlight)
         ws.cell(1, col).value = f"{ws.cell(1, col).value} ({tx.selected})"
     for row in ws.iter_rows(min_row=ws.max_row - 1):
         for cell in row:

@@ -22,8 +22,9 @@ from . import plots
 from .layout import Styles, build, coloured, figure, header, labelled, para, table, text_width
 from .template import Template
 from .words import (
-    action_text, comfort_summary, expectation_text, hypothesis_words,
-    inconclusive_reasons, meta_rows, parameter_label, verdict_severity, verdict_text,
+    action_text, cell_text, comfort_summary, expectation_text, hypothesis_words,
+    inconclusive_reasons, meta_rows, parameter_label, parameter_rows, summary_rows, value_text,
+    verdict_severity, verdict_text, worn_text,
 )
 
 
@@ -50,8 +51,9 @@ def _verdict_box(r: TripResult, t: Template, st: Styles, width: float) -> Table:
     inner: list[Flowable] = [para(texts.verdict.upper(), ParagraphStyle("k", st.small, alignment=TA_CENTER))]
     inner.append(para(verdict_text(a, t), st.verdict(colour)))
     if r.conclusive:
-        inner.append(para(texts.degradation.format(percent=100.0 * (1.0 - a.epsilon)), st.body))
-        inner.append(labelled(texts.hypothesis, hypothesis_words(a, t=t), st.body))
+        if a.state == "worn" and a.epsilon < 1.0:
+            inner.append(para(texts.degradation.format(percent=100.0 * (1.0 - a.epsilon)), st.body))
+        inner.append(labelled(texts.hypothesis, worn_text(a, t), st.body))
     else:
         inner += [labelled(label, text, st.body) for label, text in inconclusive_reasons(r, t)]
     for action in sorted(a.actions, key=lambda x: -SEVERITIES.index(x.severity)):
@@ -97,42 +99,40 @@ def _modes(r: TripResult, t: Template, st: Styles) -> list[Flowable]:
 
 
 def _hypotheses(r: TripResult, t: Template, st: Styles, width: float) -> list[Flowable]:
-    """Table 4 of the seed paper: a row per (mode, parameter), a column per hypothesis, then the
-    mean X̄ and σ rows; the selected column highlighted."""
+    """Table 4 of the seed paper: a row per measured (mode, parameter) with its value (± the
+    trip's σ), a column per hypothesis with each estimate or expectation, then the
+    hypotheses' summary rows (mean and σ, or the likelihood fit); the selected column
+    highlighted."""
     a, tx = r.assessment, t.texts
     names = [h.name for h in a.hypotheses]
-    keys = list(dict.fromkeys((e.mode, e.parameter) for h in a.hypotheses for e in h.estimates))
-    modes = list(dict.fromkeys(m for m, _ in keys))
-    keys.sort(key=lambda key: modes.index(key[0]))  # the rows of one mode together, for its span
-    value = {(e.mode, e.parameter): e.value for h in a.hypotheses for e in h.estimates}
-    eps = {(h.name, e.mode, e.parameter): e.epsilon for h in a.hypotheses for e in h.estimates}
+    params = parameter_rows(a)
     head = [[tx.modal_shape, tx.parameter, "", tx.epsilon_head] + [""] * (len(names) - 1),
             ["", "", tx.value] + [t.hypothesis_symbol(n) for n in names]]
-    body = [[t.mode_name(mode), parameter_label(parameter, t), f"{value[(mode, parameter)]:.3f}"]
-            + [_num(eps.get((n, mode, parameter))) for n in names] for mode, parameter in keys]
-    foot = [[tx.mean, "", ""] + [_num(h.mean) for h in a.hypotheses],
-            [tx.std, "", ""] + [_num(h.std) for h in a.hypotheses]]
-    if any(h.checks for h in a.hypotheses):
-        foot.append([tx.expectation, "", ""] + [_check_cell(h, t, st) for h in a.hypotheses])
+    body = [[t.mode_name(p.mode), parameter_label(p.parameter, t), value_text(p)]
+            + [cell_text(c) for c in p.cells] for p in params]
+    foot = [[label, "", ""] + cells for label, cells in summary_rows(a, t)]
+    if a.method == "paper" and any(h.checks for h in a.hypotheses):
+        foot[-1] = foot[-1][:3] + [_check_cell(h, t, st) for h in a.hypotheses]
     rows = head + body + foot
     first_foot = len(rows) - len(foot)
     extra = [("SPAN", (0, 0), (0, 1)), ("SPAN", (1, 0), (2, 0)), ("SPAN", (3, 0), (-1, 0)),
              *(("SPAN", (0, i), (2, i)) for i in range(first_foot, len(rows))),
              ("BACKGROUND", (0, first_foot), (-1, -1), colors.HexColor(t.colours.header_fill))]
     start = 2
-    for mode in dict.fromkeys(m for m, _ in keys):
-        n = sum(1 for m, _ in keys if m == mode)
+    for mode in dict.fromkeys(p.mode for p in params):
+        n = sum(1 for p in params if p.mode == mode)
         extra.append(("SPAN", (0, start), (0, start + n - 1)))
         start += n
     if a.selected is not None:
         col = 3 + names.index(a.selected)
         extra += [("BACKGROUND", (col, 1), (col, -1), colors.HexColor(t.colours.highlight)),
                   ("BOX", (col, 1), (col, -1), 1.5, colors.HexColor(t.colours.primary))]
-    fixed = [0.2 * width, 0.24 * width, 0.14 * width]
+    fixed = [0.16 * width, 0.2 * width, 0.16 * width]
     widths = fixed + [(width - sum(fixed)) / len(names)] * len(names)
     described = [para(hypothesis_words(a, n, t) + (f" — {expectation_text(h, t)}" if h.refused else ""),
                       st.small) for n, h in zip(names, a.hypotheses)]
-    return [para(tx.section_hypotheses, st.h2), para(tx.text_hypotheses, st.small),
+    intro = tx.text_hypotheses_likelihood if a.method == "likelihood" else tx.text_hypotheses
+    return [para(tx.section_hypotheses, st.h2), para(intro, st.small),
             table(rows, t, st, widths=widths, header_rows=2, extra=extra), Spacer(1, 4), *described]
 
 
@@ -142,10 +142,6 @@ def _check_cell(h: HypothesisResult, t: Template, st: Styles) -> Paragraph:
     if h.refused:
         return coloured(t.texts.check_refused, t.colours.severity.alarm, st.cell)
     return para(expectation_text(h, t), st.cell)
-
-
-def _num(x: float | None) -> str:
-    return "—" if x is None else f"{x:.2f}"
 
 
 def _comfort(r: TripResult, t: Template, st: Styles, width: float) -> list[Flowable]:

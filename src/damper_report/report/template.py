@@ -220,6 +220,16 @@ class Texts(_Model):
     check_refused: str
     check_held: str
     check_not_checked: str
+    no_worn: str
+    """The verdict when the whole interval lies above the inspection threshold."""
+    dampers_named: str
+    """Label of the dampers named when the worn pair is uncertain."""
+    text_hypotheses_likelihood: str
+    """Introduction of the hypothesis table under ``decision.method: likelihood``."""
+    likelihood_epsilon: str
+    likelihood_sigma: str
+    chi2: str
+    probability: str
     codes: CodeTexts
     severity: SeverityTexts
     sheets: SheetNames

@@ -4,11 +4,13 @@
 from __future__ import annotations
 
 from ..analysis import TripResult
-from ..assessment.hypotheses import Assessment, HypothesisResult
+from ..assessment.hypotheses import Assessment
 from ..assessment.validation import EmaRow
 from ..fleet.trends import FleetMonth
 from ..oma.values import Identification
 from ..recording import Recording
+from .template import Template, load_template
+from .words import cell_text, dampers_text, parameter_rows, summary_rows, value_text
 
 
 def _table(header: list[str], rows: list[list[str]]) -> str:
@@ -46,39 +48,16 @@ def _fmt(value: float | None, spec: str = ".2f") -> str:
     return "n/a" if value is None else format(value, spec)
 
 
-def _expectation(h: HypothesisResult) -> str:
-    """``REFUSED`` when a measured value contradicts an expectation (the warnings say which),
-    else ``held``, ``not checked`` or ``-`` without expectations."""
-    if h.refused:
-        return "REFUSED"
-    if any(c.status == "not_checked" for c in h.checks):
-        return "not checked"
-    return "held" if h.checks else "-"
-
-
-def assessment_text(a: Assessment) -> str:
-    """The hypothesis table laid out like the paper's Table 4 (with the expectation checks:
-    a refused hypothesis is not chosen), the verdict and the actions."""
+def assessment_text(a: Assessment, t: Template | None = None) -> str:
+    """The hypothesis table laid out like the paper's Table 4 (values ± the trip's σ; under
+    the likelihood method the fit's ε, σ, χ²/ν and probabilities, under the paper's the mean,
+    σ and expectation checks), the verdict and the actions."""
+    t = t or load_template(None)
     names = [h.name for h in a.hypotheses]
-    keys: list[tuple[str, str, float, str]] = []
-    for h in a.hypotheses:
-        for e in h.estimates:
-            key = (e.mode, e.parameter, e.value, e.unit)
-            if key not in keys:
-                keys.append(key)
-    rows = []
-    for mode, parameter, value, unit in keys:
-        cells = []
-        for h in a.hypotheses:
-            est = next((e for e in h.estimates if (e.mode, e.parameter) == (mode, parameter)),
-                       None)
-            cells.append("-" if est is None else
-                         f"{est.epsilon:.2f}{'*' if est.out_of_range else ''}")
-        rows.append([f"{mode} {parameter} ({unit or '-'})", f"{value:g}", *cells])
-    rows.append(["mean X̄", "", *[_fmt(h.mean) for h in a.hypotheses]])
-    rows.append(["std σ", "", *[_fmt(h.std) for h in a.hypotheses]])
-    if any(h.checks for h in a.hypotheses):
-        rows.append(["expectations", "", *[_expectation(h) for h in a.hypotheses]])
+    params = parameter_rows(a)
+    rows = [[f"{p.mode} {p.parameter} ({p.unit or '-'})", value_text(p),
+             *[cell_text(c) for c in p.cells]] for p in params]
+    rows += [[label, "", *cells] for label, cells in summary_rows(a, t)]
     lines = [_table(["mode parameter", "value", *names], rows)]
     if any(e.out_of_range for h in a.hypotheses for e in h.estimates):
         lines.append("* outside [0, 1]")
@@ -87,9 +66,13 @@ def assessment_text(a: Assessment) -> str:
         lines.append(f"INCONCLUSIVE: {a.inconclusive_reason}")
     else:
         chosen = a.hypothesis(a.selected)
-        lines.append(f"hypothesis {a.selected} ({chosen.description}): ε = {a.epsilon:.2f} ε10 "
-                     f"± {a.k * a.sigma:.2f} ({a.epsilon_low:.2f}-{a.epsilon_high:.2f}, "
-                     f"{100 * a.confidence:.2f} % confidence)")
+        what = ("no worn dampers" if a.state == "not_worn" else
+                f"hypothesis {a.selected} ({chosen.description})")
+        if a.state == "worn" and a.dampers != chosen.dampers:
+            what += f", dampers named {dampers_text(a.dampers)}"
+        lines.append(f"{what}: ε = {a.epsilon:.2f} ε10 ± {a.k * a.sigma:.2f} "
+                     f"({a.epsilon_low:.2f}-{a.epsilon_high:.2f}, "
+                     f"{100 * a.confidence:.2f} % confidence; method {a.method})")
     lines += [f"[{act.severity}] {act.action}: {act.message}" for act in a.actions]
     lines += [f"warning: {w}" for w in a.warnings]
     return "\n".join(lines)

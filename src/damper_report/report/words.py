@@ -3,10 +3,12 @@ workbook so that both say the same. Formatting only; every number comes from the
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from ..analysis import TripResult
 from ..assessment.actions import SEVERITIES, Action
 from ..assessment.comfort import ComfortResult
-from ..assessment.hypotheses import Assessment, Check, HypothesisResult
+from ..assessment.hypotheses import Assessment, Check, Estimate, HypothesisResult
 from .template import Template
 
 def worst(severities) -> str:
@@ -27,6 +29,114 @@ def verdict_text(a: Assessment, t: Template) -> str:
         eps=a.epsilon, half_width=a.k * a.sigma, low=a.epsilon_low, high=a.epsilon_high,
         confidence=100.0 * a.confidence, k=a.k, hypothesis=t.hypothesis_symbol(a.selected),
     )
+
+
+def dampers_text(dampers: tuple[int, ...]) -> str:
+    """``δ1, δ2``."""
+    return ", ".join(f"δ{d}" for d in dampers)
+
+
+def worn_text(a: Assessment, t: Template) -> str:
+    """What the verdict says of the dampers: no worn dampers, or the hypothesis (and the
+    dampers named when the pair is uncertain); ``—`` without a verdict."""
+    if a.state == "not_worn":
+        return t.texts.no_worn
+    if a.selected is None:
+        return "—"
+    words = hypothesis_words(a, t=t)
+    if a.dampers != a.hypothesis(a.selected).dampers:
+        words += f" — {t.texts.dampers_named}: {dampers_text(a.dampers)}"
+    return words
+
+
+@dataclass(frozen=True)
+class ParameterRow:
+    """One measured parameter of the hypothesis table: its value ± identification σ (None
+    when not estimated), and per hypothesis its estimate or its expectation (None if
+    neither)."""
+
+    mode: str
+    parameter: str
+    value: float
+    sigma: float | None
+    unit: str
+    cells: tuple[Estimate | Check | None, ...]
+
+
+def parameter_rows(a: Assessment) -> list[ParameterRow]:
+    """The rows of the hypothesis table (the seed paper's Table 4), the rows of one mode
+    together, in the order the hypotheses name them."""
+    keys: list[tuple[str, str]] = []
+    found: dict[tuple[str, str], tuple[float, float | None, str]] = {}
+    for h in a.hypotheses:
+        for e in h.estimates:
+            found.setdefault((e.mode, e.parameter), (e.value, e.value_sigma, e.unit))
+        for c in h.checks:
+            if c.measured is not None:
+                found.setdefault((c.mode, c.parameter), (c.measured, None, c.unit))
+        for key in [(e.mode, e.parameter) for e in h.estimates] + \
+                [(c.mode, c.parameter) for c in h.checks if c.measured is not None]:
+            if key not in keys:
+                keys.append(key)
+    modes = list(dict.fromkeys(m for m, _ in keys))
+    keys.sort(key=lambda key: modes.index(key[0]))
+    rows = []
+    for mode, parameter in keys:
+        cells = tuple(
+            next((e for e in h.estimates if (e.mode, e.parameter) == (mode, parameter)), None)
+            or next((c for c in h.checks if (c.mode, c.parameter) == (mode, parameter)
+                     and c.measured is not None), None)
+            for h in a.hypotheses)
+        value, sigma, unit = found[(mode, parameter)]
+        sigma = sigma if sigma is not None else next(
+            (e.value_sigma for h in a.hypotheses for e in h.estimates
+             if (e.mode, e.parameter) == (mode, parameter) and e.value_sigma is not None), None)
+        rows.append(ParameterRow(mode, parameter, value, sigma, unit, cells))
+    return rows
+
+
+def cell_text(cell: Estimate | Check | None) -> str:
+    """An estimate as ``0.54`` (``0.54 ± 0.07`` with its σ; ``*`` outside [0, 1]); an
+    expectation as ``≈ 0.989`` (with its χ² share under the likelihood method)."""
+    if cell is None:
+        return "—"
+    if isinstance(cell, Check):
+        chi2 = cell.chi2
+        return f"≈ {cell.expected:.3g}" + ("" if chi2 is None else f" (χ² {chi2:.1f})")
+    text = f"{cell.epsilon:.2f}" + ("*" if cell.out_of_range else "")
+    return text if cell.sigma is None else f"{text} ± {cell.sigma:.2f}"
+
+
+def value_text(row: ParameterRow) -> str:
+    """The measured value, with its identification σ when known."""
+    digits = {"frequency": 3, "damping": 2, "ratio": 3}[row.parameter]
+    text = f"{row.value:.{digits}f}"
+    return text if row.sigma is None else f"{text} ± {row.sigma:.{digits}f}"
+
+
+def summary_rows(a: Assessment, t: Template) -> list[tuple[str, list[str]]]:
+    """The rows under the hypothesis table: the paper's mean X̄ and σ (and the expectation
+    checks), or the likelihood fit's ε, σ, χ²/ν and relative probability."""
+    tx = t.texts
+    if a.method != "likelihood":
+        rows = [(tx.mean, [_num(h.mean) for h in a.hypotheses]),
+                (tx.std, [_num(h.std) for h in a.hypotheses])]
+        if any(h.checks for h in a.hypotheses):
+            rows.append((tx.expectation, [expectation_text(h, t) for h in a.hypotheses]))
+        return rows
+    fits = [h.fit for h in a.hypotheses]
+    return [
+        (tx.likelihood_epsilon, [_num(h.mean) for h in a.hypotheses]),
+        (tx.likelihood_sigma, [_num(h.std) for h in a.hypotheses]),
+        (tx.chi2, ["—" if f is None or f.epsilon is None else f"{f.chi2:.1f} / {f.dof}"
+                   for f in fits]),
+        (tx.probability, ["—" if h.probability is None else f"{h.probability:.2f}"
+                          for h in a.hypotheses]),
+    ]
+
+
+def _num(x: float | None) -> str:
+    return "—" if x is None else f"{x:.2f}"
 
 
 def hypothesis_label(name: str, description: str | None, t: Template | None = None) -> str:
@@ -78,8 +188,7 @@ def action_text(action: Action, a: Assessment, t: Template) -> str:
     selected hypothesis), else the rule file's message."""
     if action.action not in t.actions:
         return action.message
-    dampers = "" if a.selected is None else ", ".join(f"δ{d}" for d in a.hypothesis(a.selected).dampers)
-    return t.actions[action.action].format(dampers=dampers)
+    return t.actions[action.action].format(dampers=dampers_text(a.dampers))
 
 
 def comfort_summary(c: ComfortResult | None, t: Template) -> str:

@@ -71,6 +71,9 @@ identification:
     bounce: {band_hz: [1.3, 1.8], shape: in_phase}      # φ2, both ends move together
     pitch:  {band_hz: [1.9, 2.5], shape: out_of_phase}  # φ4, the ends move in opposition
   shape_channels: [carbody_lead, carbody_trail]  # confirm the shape (skipped when one is absent)
+  uncertainty:           # estimation uncertainty of every mode (delete-one-block jackknife): the record
+    blocks: 10           #   in this many blocks, the identification repeated with each left out (0 = none);
+    min_found_pct: 80    #   a mode found by fewer of the replicates has no known uncertainty
 
 # Hypotheses ζ and their regression models ε(x), paper §7-§8 (coefficients as printed).
 # parameter: frequency (x = Ω in Hz) | damping (x = ξ in %) | ratio (x = leading/trailing
@@ -114,14 +117,27 @@ hypotheses:
       - {mode: pitch,  parameter: frequency, form: linear,      a: 25.4316,   b: -54.825}
       - {mode: pitch,  parameter: damping,   form: exponential, a: 5.334e-4,  b: 3.279}
 
-# Choosing the hypothesis (paper §8): the one whose estimates agree best (least sample σ)
-# wins, and ε = X̄ ± k·σ. The confidence is computed from k (normal: k = 2 → 95.45 %).
+# Choosing the hypothesis and ε ± k·σ. The confidence is computed from k (normal: k = 2 → 95.45 %).
+# method paper (paper §8): the hypothesis whose estimates agree best (least sample σ) wins and
+#   ε = X̄ ± k·σ. Right for these printed coefficients, which carry no uncertainty; its σ of 2-4
+#   numbers is no statistical uncertainty.
+# method likelihood (rules made by calibrate): every measured parameter with its uncertainty (the
+#   trip's jackknife σ and each model's calibrated `scatter`) gives the maximum-likelihood ε of each
+#   hypothesis, the hypothesis by likelihood; needs `scatter` on every model and expectation.
 decision:
+  method: paper
   k: 2
   min_estimates: 2       # a hypothesis with fewer estimates (modes not identified) is not chosen;
                          # none left → inconclusive
-  tie: first             # σ within tie_tolerance: first (file order) or inconclusive
+  tie: first             # paper: σ within tie_tolerance: first (file order) or inconclusive
   tie_tolerance: 0.001
+  epsilon_range: [0.0, 1.5]  # an ε outside: the rules were not made for this vehicle → inconclusive
+  max_width: 0.4         # an interval ε ± kσ wider than this → inconclusive (too uncertain to decide)
+  min_p_value: 0.001     # likelihood: the best hypothesis' χ² p-value below this → inconclusive
+                         #   (the rules do not describe this car)
+  min_probability: 0.9   # likelihood: name the worn pair only at this relative probability; below it
+                         #   name the dampers of every hypothesis with at least 1 − this
+  digits: 2              # decimals of ε in reports; actions are decided on ε so rounded
 
 # ε thresholds (fractions of ε10) that the actions below and the fleet prognosis use:
 # ε ≥ inspect: in service; replace ≤ ε < inspect: plan an inspection; ε < replace: replace.
@@ -152,7 +168,7 @@ actions:
   - when: epsilon >= thresholds.inspect
     action: keep_in_service
     severity: ok
-    message: "Dampers in service: ε = {epsilon:.2f} (hypothesis {hypothesis})."
+    message: "Dampers in service: ε = {epsilon:.2f} ({epsilon_low:.2f}-{epsilon_high:.2f})."
   - when: thresholds.replace <= epsilon < thresholds.inspect
     action: plan_inspection
     severity: warning

@@ -125,6 +125,13 @@ texts:
   check_refused: "refused"
   check_held: "held"
   check_not_checked: "not checked (not measured)"
+  no_worn: "No worn dampers: the whole interval lies above the inspection threshold"
+  dampers_named: "which pair is uncertain, dampers named"
+  text_hypotheses_likelihood: "Each measured parameter (value ± its standard uncertainty from this trip) and each regression rule give an estimate of ε (fraction of ε10) ± σ; ≈ marks a value the hypothesis expects whatever ε. Per hypothesis, ε is the maximum-likelihood value over all its parameters, with the σ of the fit (scaled up when they disagree), χ² and its degrees of freedom; the hypothesis with the highest relative probability is selected (highlighted); ε ± kσ."
+  likelihood_epsilon: "ε (maximum likelihood)"
+  likelihood_sigma: "σ of ε"
+  chi2: "χ² / degrees of freedom"
+  probability: "Relative probability"
   codes:
     s: "stable"
     v: "frequency and shape stable"

@@ -148,6 +148,13 @@ texts:
   check_refused: "rechazada"
   check_held: "cumplida"
   check_not_checked: "no comprobada (no medido)"
+  no_worn: "Ningún amortiguador desgastado: todo el intervalo está por encima del umbral de inspección"
+  dampers_named: "par incierto, amortiguadores señalados"
+  text_hypotheses_likelihood: "Cada parámetro medido (valor ± su incertidumbre típica en este viaje) y cada regla de regresión dan una estimación de ε (fracción de ε10) ± σ; ≈ indica un valor que la hipótesis espera sea cual sea ε. Para cada hipótesis, ε es el valor de máxima verosimilitud con todos sus parámetros, con la σ del ajuste (ampliada cuando discrepan), χ² y sus grados de libertad; se elige la hipótesis de mayor probabilidad relativa (resaltada); ε ± kσ."
+  likelihood_epsilon: "ε (máxima verosimilitud)"
+  likelihood_sigma: "σ de ε"
+  chi2: "χ² / grados de libertad"
+  probability: "Probabilidad relativa"
   codes:
     s: "estable"
     v: "frecuencia y forma estables"
