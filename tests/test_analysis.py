@@ -64,7 +64,7 @@ def test_well_excited_modes_are_used_at_80_kmh(vehicle, rules):
 
 
 def test_trip_json_is_deterministic_and_complete(vehicle, rules):
-    recording = _trip(vehicle, 80.0, seed=5)
+    recording = _trip(vehicle, 80.0, seed=5, states=states_for("zeta1", 0.5))
     first = json.dumps(trip_to_dict(analyse(recording, rules)))
     second = json.dumps(trip_to_dict(analyse(recording, rules)))
     assert first == second
@@ -72,6 +72,9 @@ def test_trip_json_is_deterministic_and_complete(vehicle, rules):
     assert d["schema"] == "damper-report/trip@1" and d["status"] == "ok"
     assert {m["name"] for m in d["identification"]["modes"]} >= {"bounce", "pitch"}
     assert d["assessment"]["selected"] in ("zeta1", "zeta2", "zeta3")
+    assert d["assessment"]["method"] == "likelihood" and d["assessment"]["state"] == "worn"
+    assert set(d["observed"]) == {"bounce", "pitch"} and d["refused"] is None
+    assert all(d["observed"][m]["frequency_sigma_hz"] > 0 for m in ("bounce", "pitch"))
     assert d["comfort"]["nmv_z"] > 0
     assert set(d["spectra"]["psd"]) == {"carbody_lead", "carbody_trail", "bogie_lead",
                                         "axlebox_lead"}

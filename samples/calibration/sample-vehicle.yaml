@@ -5,15 +5,13 @@
 # those steady across ε become `expect` entries (value, its scatter and the paper
 # method's tolerance). Each model's `scatter` is the std of the runs about it beyond
 # their identification σ; decision.method likelihood combines them (see the README):
-#   zeta1 bounce damping: |R| 0.684 < 0.96: left out; not steady (state means std 0.891 > runs std 0.347): no expectation
-#   zeta1 bounce ratio: |R| 0.178 < 0.96: left out; steady: expect 0.9933 ± 0.071
-#   zeta1 pitch damping: |R| 0.087 < 0.96: left out; not steady (state means std 0.739 > runs std 0.327): no expectation
-#   zeta1 pitch ratio: |R| 0.108 < 0.96: left out; steady: expect 1.001 ± 0.025
-#   zeta2 bounce damping: |R| 0.485 < 0.96: left out; not steady (state means std 0.54 > runs std 0.323): no expectation
-#   zeta2 pitch damping: |R| 0.266 < 0.96: left out; not steady (state means std 0.508 > runs std 0.318): no expectation
-#   zeta3 bounce damping: |R| 0.515 < 0.96: left out; not steady (state means std 0.516 > runs std 0.331): no expectation
-#   zeta3 bounce ratio: no usable trend; kept because another hypothesis uses this parameter: expect its mean 0.9175 ± 0.22 (the spread of its runs)
-#   zeta3 pitch damping: |R| 0.270 < 0.96: left out; not steady (state means std 0.43 > runs std 0.379): no expectation
+#   zeta1 bounce ratio: no significant trend (p = 0.57 ≥ 0.001): expect 0.9933 ± 0.071
+#   zeta1 pitch damping: no significant trend (p = 0.92 ≥ 0.001): expect 3.181 ± 2.3
+#   zeta1 pitch ratio: no significant trend (p = 0.7 ≥ 0.001): expect 1.001 ± 0.025
+#   zeta2 bounce damping: no significant trend (p = 0.017 ≥ 0.001): expect 3.364 ± 1.8
+#   zeta2 pitch damping: no significant trend (p = 0.31 ≥ 0.001): expect 3.045 ± 1.6
+#   zeta3 bounce damping: no significant trend (p = 0.012 ≥ 0.001): expect 3.531 ± 1.7
+#   zeta3 pitch damping: no significant trend (p = 0.34 ≥ 0.001): expect 2.951 ± 1.5
 extends: default.yaml
 schema: 1
 name: sample-vehicle
@@ -29,63 +27,105 @@ hypotheses:
     description: all four secondary vertical dampers
     dampers: [1, 2, 3, 4]
     models:
-    - {mode: bounce, parameter: frequency, form: linear, a: 9.574465442, b: -13.98442543, r: 0.9888, scatter: 0.00188}
+    - mode: bounce
+      parameter: frequency
+      form: forward
+      coefficients: [1.457060014, 0.1261894528, -0.02188001219]
+      domain: [0.1, 1.0]
+      r: 0.9672
+      scatter: 0.00235
+    - mode: bounce
+      parameter: damping
+      form: forward
+      coefficients: [2.245507675, 2.012420461]
+      domain: [0.1, 1.0]
+      r: 0.6485
+      scatter: 0.538
     - mode: pitch
       parameter: frequency
-      form: polynomial
-      coefficients: [158.6266508, -151.0719856, 35.99899832]
-      domain: [2.098280406, 2.386253504]
-      r: 0.9899
-      scatter: 0.00544
+      form: forward
+      coefficients: [2.07739352, 0.3183890198, -0.1478340548]
+      domain: [0.1, 1.0]
+      r: 0.9916
+      scatter: 0.00301
     expect:
     - {mode: bounce, parameter: ratio, value: 0.9933, tolerance: 0.071, scatter: 0.00718}
+    - {mode: pitch, parameter: damping, value: 3.1806, tolerance: 2.3, scatter: 0.61}
     - {mode: pitch, parameter: ratio, value: 1.0014, tolerance: 0.025, scatter: 0.00302}
   zeta2:
     description: the two leading dampers δ1, δ2
     dampers: [1, 2]
     models:
-    - {mode: bounce, parameter: frequency, form: linear, a: 18.0064611, b: -27.14331431, r: 0.9695, scatter: 0.00398}
+    - mode: bounce
+      parameter: frequency
+      form: forward
+      coefficients: [1.509255422, 0.05219997543]
+      domain: [0.1, 1.0]
+      r: 0.8895
+      scatter: 0.00407
     - mode: bounce
       parameter: ratio
-      form: polynomial
-      coefficients: [10.36072345, -14.8137761, 5.316070776]
-      domain: [0.6918789288, 1.393301248]
-      r: 0.9634
-      scatter: 0.0209
+      form: forward
+      coefficients: [1.319285776, -0.5608146328, 0.2270778012]
+      domain: [0.1, 1.0]
+      r: 0.9507
+      scatter: 0.0159
     - mode: pitch
       parameter: frequency
-      form: polynomial
-      coefficients: [356.3912831, -333.2851738, 77.90670361]
-      domain: [2.139001898, 2.317062988]
-      r: 0.9789
+      form: forward
+      coefficients: [2.172308845, 0.1307617693, -0.0511596114]
+      domain: [0.1, 1.0]
+      r: 0.9681
       scatter: 0.00354
-    - {mode: pitch, parameter: ratio, form: exponential, a: 1.43538415e-08, b: 18.05199493, r: 0.9913,
-      scatter: 0.00619}
-    expect: []
+    - mode: pitch
+      parameter: ratio
+      form: forward
+      coefficients: [0.8577152867, 0.2721263394, -0.1321148258]
+      domain: [0.1, 1.0]
+      r: 0.9894
+      scatter: 0.00389
+    expect:
+    - {mode: bounce, parameter: damping, value: 3.3639, tolerance: 1.8, scatter: 0.29}
+    - {mode: pitch, parameter: damping, value: 3.045, tolerance: 1.6, scatter: 0.455}
   zeta3:
     description: the two trailing dampers δ3, δ4
     dampers: [3, 4]
     models:
     - mode: bounce
       parameter: frequency
-      form: polynomial
-      coefficients: [488.2316403, -653.3370196, 218.6052185]
-      domain: [1.494330794, 1.603069369]
-      r: 0.9828
-      scatter: 0.0053
+      form: forward
+      coefficients: [1.502687912, 0.08415991533, -0.0285665299]
+      domain: [0.1, 1.0]
+      r: 0.9124
+      scatter: 0.00429
+    - mode: bounce
+      parameter: ratio
+      form: forward
+      coefficients: [0.7726763792, 0.3247540949, -0.08765926436]
+      domain: [0.1, 1.0]
+      r: 0.9088
+      scatter: 0.0156
     - mode: pitch
       parameter: frequency
-      form: polynomial
-      coefficients: [464.7339451, -430.6377744, 99.77489359]
-      domain: [2.158046774, 2.311584353]
-      r: 0.964
-      scatter: 0.00516
-    - {mode: pitch, parameter: ratio, form: exponential, a: 21601410.15, b: -16.9062335, r: 0.9955, scatter: 0.00332}
+      form: forward
+      coefficients: [2.164329563, 0.1639525684, -0.07968443005]
+      domain: [0.1, 1.0]
+      r: 0.9562
+      scatter: 0.00351
+    - mode: pitch
+      parameter: ratio
+      form: forward
+      coefficients: [1.151993553, -0.2897258218, 0.1380472617]
+      domain: [0.1, 1.0]
+      r: 0.994
+      scatter: 0.00406
     expect:
-    - {mode: bounce, parameter: ratio, value: 0.9175, tolerance: 0.22, scatter: 0.0658}
+    - {mode: bounce, parameter: damping, value: 3.5309, tolerance: 1.7, scatter: 0.398}
+    - {mode: pitch, parameter: damping, value: 2.9509, tolerance: 1.5, scatter: 0.291}
 
 decision:
   method: likelihood
+  epsilon_range: [0.0, 1.2]
 
 provenance:
   tool: damper-report 0.1.0 calibrate
@@ -101,76 +141,109 @@ provenance:
   epsilons: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
   min_r: 0.96
   fits:
-  - {hypothesis: zeta1, mode: bounce, parameter: frequency, form: linear, r: 0.9888, n: 30, used: true,
-    note: '', rms_epsilon: 0.0757, scatter: 0.00188, id_sigma: 0.00729, expect: null}
-  - {hypothesis: zeta1, mode: bounce, parameter: damping, form: linear, r: 0.6839, n: 30, used: false,
-    note: '|R| 0.684 < 0.96: left out; not steady (state means std 0.891 > runs std 0.347): no expectation',
-    rms_epsilon: 0.2196, scatter: 0.764, id_sigma: 0.782, expect: null}
+  - {hypothesis: zeta1, mode: bounce, parameter: frequency, form: forward, r: 0.9672, n: 30, used: true,
+    note: trend p = 6e-18, rms_epsilon: 0.0779, scatter: 0.00235, id_sigma: 0.00729, expect: null}
+  - {hypothesis: zeta1, mode: bounce, parameter: damping, form: forward, r: 0.6485, n: 30, used: true,
+    note: trend p = 0.0001, rms_epsilon: 0.3371, scatter: 0.538, id_sigma: 0.782, expect: null}
   - hypothesis: zeta1
     mode: bounce
     parameter: ratio
-    form: linear
-    r: 0.1784
+    form: forward
+    r: 0.1088
     n: 30
     used: false
-    note: '|R| 0.178 < 0.96: left out; steady: expect 0.9933 ± 0.071'
-    rms_epsilon: 0.2904
-    scatter: 0.0819
+    note: 'no significant trend (p = 0.57 ≥ 0.001): expect 0.9933 ± 0.071'
+    rms_epsilon: 2.6245
+    scatter: 0.0102
     id_sigma: 0.0393
     expect: {mode: bounce, parameter: ratio, value: 0.9933, tolerance: 0.071, scatter: 0.00718}
-  - {hypothesis: zeta1, mode: pitch, parameter: frequency, form: polynomial, r: 0.9899, n: 23, used: true,
-    note: '', rms_epsilon: 0.0526, scatter: 0.00544, id_sigma: 0.00834, expect: null}
-  - {hypothesis: zeta1, mode: pitch, parameter: damping, form: linear, r: 0.0874, n: 23, used: false,
-    note: '|R| 0.087 < 0.96: left out; not steady (state means std 0.739 > runs std 0.327): no expectation',
-    rms_epsilon: 0.2997, scatter: 9.12, id_sigma: 0.574, expect: null}
+  - {hypothesis: zeta1, mode: pitch, parameter: frequency, form: forward, r: 0.9916, n: 23, used: true,
+    note: trend p = 6e-14, rms_epsilon: 0.0466, scatter: 0.00301, id_sigma: 0.00834, expect: null}
+  - hypothesis: zeta1
+    mode: pitch
+    parameter: damping
+    form: forward
+    r: 0.0221
+    n: 23
+    used: false
+    note: 'no significant trend (p = 0.92 ≥ 0.001): expect 3.181 ± 2.3'
+    rms_epsilon: 13.2771
+    scatter: 0.656
+    id_sigma: 0.574
+    expect: {mode: pitch, parameter: damping, value: 3.1806, tolerance: 2.3, scatter: 0.61}
   - hypothesis: zeta1
     mode: pitch
     parameter: ratio
-    form: linear
-    r: 0.1075
+    form: forward
+    r: 0.0858
     n: 23
     used: false
-    note: '|R| 0.108 < 0.96: left out; steady: expect 1.001 ± 0.025'
-    rms_epsilon: 0.2984
-    scatter: 0.044
+    note: 'no significant trend (p = 0.7 ≥ 0.001): expect 1.001 ± 0.025'
+    rms_epsilon: 3.4171
+    scatter: 0.00427
     id_sigma: 0.0145
     expect: {mode: pitch, parameter: ratio, value: 1.0014, tolerance: 0.025, scatter: 0.00302}
-  - {hypothesis: zeta2, mode: bounce, parameter: frequency, form: linear, r: 0.9695, n: 30, used: true,
-    note: '', rms_epsilon: 0.1397, scatter: 0.00398, id_sigma: 0.00921, expect: null}
-  - {hypothesis: zeta2, mode: bounce, parameter: damping, form: linear, r: 0.4853, n: 30, used: false,
-    note: '|R| 0.485 < 0.96: left out; not steady (state means std 0.54 > runs std 0.323): no expectation',
-    rms_epsilon: 0.2612, scatter: 0.859, id_sigma: 0.577, expect: null}
-  - {hypothesis: zeta2, mode: bounce, parameter: ratio, form: polynomial, r: 0.9634, n: 30, used: true,
-    note: '', rms_epsilon: 0.106, scatter: 0.0209, id_sigma: 0.0361, expect: null}
-  - {hypothesis: zeta2, mode: pitch, parameter: frequency, form: polynomial, r: 0.9789, n: 20, used: true,
-    note: '', rms_epsilon: 0.0853, scatter: 0.00354, id_sigma: 0.00915, expect: null}
-  - {hypothesis: zeta2, mode: pitch, parameter: damping, form: linear, r: 0.2658, n: 20, used: false,
-    note: '|R| 0.266 < 0.96: left out; not steady (state means std 0.508 > runs std 0.318): no expectation',
-    rms_epsilon: 0.2792, scatter: 1.91, id_sigma: 0.399, expect: null}
-  - {hypothesis: zeta2, mode: pitch, parameter: ratio, form: exponential, r: 0.9913, n: 20, used: true,
-    note: '', rms_epsilon: 0.0542, scatter: 0.00619, id_sigma: 0.00967, expect: null}
-  - {hypothesis: zeta3, mode: bounce, parameter: frequency, form: polynomial, r: 0.9828, n: 30, used: true,
-    note: '', rms_epsilon: 0.1497, scatter: 0.0053, id_sigma: 0.00728, expect: null}
-  - {hypothesis: zeta3, mode: bounce, parameter: damping, form: linear, r: 0.5153, n: 30, used: false,
-    note: '|R| 0.515 < 0.96: left out; not steady (state means std 0.516 > runs std 0.331): no expectation',
-    rms_epsilon: 0.2594, scatter: 0.718, id_sigma: 0.57, expect: null}
-  - hypothesis: zeta3
+  - {hypothesis: zeta2, mode: bounce, parameter: frequency, form: forward, r: 0.8895, n: 30, used: true,
+    note: trend p = 5e-11, rms_epsilon: 0.1475, scatter: 0.00407, id_sigma: 0.00921, expect: null}
+  - hypothesis: zeta2
     mode: bounce
-    parameter: ratio
-    form: linear
-    r: 0.9598
+    parameter: damping
+    form: forward
+    r: 0.4313
     n: 30
     used: false
-    note: 'no usable trend; kept because another hypothesis uses this parameter: expect its mean 0.9175
-      ± 0.22 (the spread of its runs)'
-    rms_epsilon: 0.1268
-    scatter: 0.0138
-    id_sigma: 0.0397
-    expect: {mode: bounce, parameter: ratio, value: 0.9175, tolerance: 0.22, scatter: 0.0658}
-  - {hypothesis: zeta3, mode: pitch, parameter: frequency, form: polynomial, r: 0.964, n: 20, used: true,
-    note: '', rms_epsilon: 0.1175, scatter: 0.00516, id_sigma: 0.00853, expect: null}
-  - {hypothesis: zeta3, mode: pitch, parameter: damping, form: linear, r: 0.2703, n: 20, used: false,
-    note: '|R| 0.270 < 0.96: left out; not steady (state means std 0.43 > runs std 0.379): no expectation',
-    rms_epsilon: 0.2812, scatter: 1.58, id_sigma: 0.57, expect: null}
-  - {hypothesis: zeta3, mode: pitch, parameter: ratio, form: exponential, r: 0.9955, n: 20, used: true,
-    note: '', rms_epsilon: 0.0472, scatter: 0.00332, id_sigma: 0.0105, expect: null}
+    note: 'no significant trend (p = 0.017 ≥ 0.001): expect 3.364 ± 1.8'
+    rms_epsilon: 0.6008
+    scatter: 0.27
+    id_sigma: 0.577
+    expect: {mode: bounce, parameter: damping, value: 3.3639, tolerance: 1.8, scatter: 0.29}
+  - {hypothesis: zeta2, mode: bounce, parameter: ratio, form: forward, r: 0.9507, n: 30, used: true, note: trend
+      p = 4e-14, rms_epsilon: 0.0964, scatter: 0.0159, id_sigma: 0.0361, expect: null}
+  - {hypothesis: zeta2, mode: pitch, parameter: frequency, form: forward, r: 0.9681, n: 20, used: true,
+    note: trend p = 8e-11, rms_epsilon: 0.1015, scatter: 0.00354, id_sigma: 0.00915, expect: null}
+  - hypothesis: zeta2
+    mode: pitch
+    parameter: damping
+    form: forward
+    r: 0.2409
+    n: 20
+    used: false
+    note: 'no significant trend (p = 0.31 ≥ 0.001): expect 3.045 ± 1.6'
+    rms_epsilon: 1.1573
+    scatter: 0.463
+    id_sigma: 0.399
+    expect: {mode: pitch, parameter: damping, value: 3.045, tolerance: 1.6, scatter: 0.455}
+  - {hypothesis: zeta2, mode: pitch, parameter: ratio, form: forward, r: 0.9894, n: 20, used: true, note: trend
+      p = 4e-11, rms_epsilon: 0.0502, scatter: 0.00389, id_sigma: 0.00967, expect: null}
+  - {hypothesis: zeta3, mode: bounce, parameter: frequency, form: forward, r: 0.9124, n: 30, used: true,
+    note: trend p = 8e-12, rms_epsilon: 0.1512, scatter: 0.00429, id_sigma: 0.00728, expect: null}
+  - hypothesis: zeta3
+    mode: bounce
+    parameter: damping
+    form: forward
+    r: 0.4512
+    n: 30
+    used: false
+    note: 'no significant trend (p = 0.012 ≥ 0.001): expect 3.531 ± 1.7'
+    rms_epsilon: 0.5682
+    scatter: 0.311
+    id_sigma: 0.57
+    expect: {mode: bounce, parameter: damping, value: 3.5309, tolerance: 1.7, scatter: 0.398}
+  - {hypothesis: zeta3, mode: bounce, parameter: ratio, form: forward, r: 0.9088, n: 30, used: true, note: trend
+      p = 7e-12, rms_epsilon: 0.115, scatter: 0.0156, id_sigma: 0.0397, expect: null}
+  - {hypothesis: zeta3, mode: pitch, parameter: frequency, form: forward, r: 0.9562, n: 20, used: true,
+    note: trend p = 6e-09, rms_epsilon: 0.1191, scatter: 0.00351, id_sigma: 0.00853, expect: null}
+  - hypothesis: zeta3
+    mode: pitch
+    parameter: damping
+    form: forward
+    r: 0.226
+    n: 20
+    used: false
+    note: 'no significant trend (p = 0.34 ≥ 0.001): expect 2.951 ± 1.5'
+    rms_epsilon: 1.2381
+    scatter: 0.302
+    id_sigma: 0.57
+    expect: {mode: pitch, parameter: damping, value: 2.9509, tolerance: 1.5, scatter: 0.291}
+  - {hypothesis: zeta3, mode: pitch, parameter: ratio, form: forward, r: 0.994, n: 20, used: true, note: trend
+      p = 9e-12, rms_epsilon: 0.0371, scatter: 0.00406, id_sigma: 0.0105, expect: null}

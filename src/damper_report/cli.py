@@ -129,7 +129,9 @@ def assess(
     mode: Annotated[
         list[str],
         typer.Option("--mode", help="Identified mode NAME=FREQUENCY_HZ,DAMPING_PCT, e.g. "
-                     "bounce=1.53,2.90. Repeatable."),
+                     "bounce=1.53,2.90, or with their standard uncertainties "
+                     "NAME=HZ,PCT,SIGMA_HZ,SIGMA_PCT (rules with the likelihood method). "
+                     "Repeatable."),
     ],
     rules: RulesOpt = None,
     json_out: JsonOpt = False,
@@ -139,8 +141,12 @@ def assess(
     from .report.text import assessment_text
 
     ruleset = _rules(rules)
+    with_sigma = [m for m in mode if m.count(",") == 3]
     observed = {name: ModalValues(frequency_hz=f, damping_ratio=d / 100.0)
-                for name, (f, d) in _parse_pairs(mode, "--mode", 2).items()}
+                for name, (f, d) in _parse_pairs([m for m in mode if m not in with_sigma],
+                                                 "--mode", 2).items()}
+    observed |= {name: ModalValues(f, d / 100.0, None, sf, sd / 100.0)
+                 for name, (f, d, sf, sd) in _parse_pairs(with_sigma, "--mode", 4).items()}
     unknown = sorted(set(observed) - set(ruleset.identification.modes))
     if unknown:
         raise InputError(f"--mode {unknown[0]}: the rules {ruleset.name!r} have no mode of that "

@@ -75,7 +75,8 @@ def test_calibrate_writes_expectations_that_assess_uses(tmp_path):
     # provenance and the summaries say where it came from
     record = next(r for r in rules.provenance.fits
                   if (r.hypothesis, r.mode, r.parameter) == ("zeta1", "bounce", "ratio"))
-    assert record.used is False and record.expect == expect and "steady: expect" in record.note
+    assert record.used is False and record.expect == expect
+    assert record.note.startswith("no significant trend")
     assert "1 left-out steady ones expected" in fits_text(result.fits, 0.96)
     summary = {(d["hypothesis"], d["parameter"], d["mode"]): d for d in fits_dict(result.fits)}
     assert summary[("zeta1", "ratio", "bounce")]["expect"] == {"value": expect.value,

@@ -21,11 +21,12 @@ import numpy as np
 
 @pytest.fixture(scope="module")
 def small_calibration(tmp_path_factory):
-    """4 states × 3 hypotheses × 1 seed × 5 min (10 distinct simulations)."""
+    """4 states × 3 hypotheses × 2 runs × 5 min (20 distinct simulations): the fewest runs
+    that establish the frequency trends at the default significance (p < 0.001)."""
     out = tmp_path_factory.mktemp("cal") / "small.yaml"
     result = CliRunner().invoke(app, ["calibrate", "--epsilons", "0.1,0.4,0.7,1.0", "--seeds",
-                                      "1", "--minutes", "5", "--date", "2026-12-01", "--json",
-                                      "-o", str(out)])
+                                      "2", "--minutes", "5", "--date", "2026-12-01", "--json",
+                                      "-o", str(out), "--workers", "2"])
     assert result.exit_code == 0, result.output
     return out, json.loads(result.stdout)
 
@@ -35,11 +36,11 @@ def test_small_virtual_test_writes_valid_rules_table_and_report(small_calibratio
     rules = load_rules(out)
     prov = rules.provenance
     assert (prov.source, prov.speeds_kmh, prov.track, prov.seeds, prov.minutes) == (
-        "vehicle", (70.0, 80.0, 90.0), "erri_low", (1,), 5.0)
+        "vehicle", (70.0, 80.0, 90.0), "erri_low", (1, 2), 5.0)
     assert prov.date == "2026-12-01" and len(prov.inputs_sha256[0]) == 64
     assert len(prov.fits) == len(summary["fits"]) and set(rules.hypotheses) == {"zeta1", "zeta2", "zeta3"}
 
-    assert all(f.r >= 0.96 for f in prov.fits if f.used)
+    assert all(f.note.startswith("trend p = ") for f in prov.fits if f.used)
     assert rules.decision.method == "likelihood" and all(
         m.scatter is not None for h in rules.hypotheses.values() for m in h.models)
     # The frequencies rise with ε (dampers stiffen the suspension): every frequency model of

@@ -74,8 +74,9 @@ def test_store_holds_every_trip_found_and_nothing_else(first_run, fleet_dir, rul
         assert row.rules_sha256 == rules.sha256
         if row.status != "failed":
             assert (row.vehicle, row.month) == ("T-9", row.datetime[:7])
-            assert json.loads(row.trip_json)["assessment"]["epsilon"] == pytest.approx(
-                row.epsilon, rel=1e-5)
+            stored = json.loads(row.trip_json)["assessment"]["epsilon"]
+            assert stored is None if row.epsilon is None else \
+                stored == pytest.approx(row.epsilon, rel=1e-5)
 
 
 def test_ranking_is_worst_first_and_prognosis_points_the_right_way(first_run):
@@ -86,10 +87,10 @@ def test_ranking_is_worst_first_and_prognosis_points_the_right_way(first_run):
     assert eps == sorted(eps)
     trends = {t["car"]: t["prognosis"] for t in payload["trends"]}
     degrading = trends["02"]
-    # the simulated truth crosses 0.6 on 2026-11-07
-    assert degrading["status"] == "crossing" and degrading["slope_per_year"] < 0
-    assert degrading["date_low"] <= "2026-11-07" <= degrading["date_high"]
-    assert "2026-10-01" < degrading["date"] < "2027-01-01"
+    # the simulated truth crosses 0.6 on 2026-11-07, between the car's November trips: the
+    # trend of its pooled months has crossed by the month's trips — now, not a past date
+    assert degrading["status"] == "crossed" and degrading["slope_per_year"] < 0
+    assert degrading["date"] is None and degrading["message"].endswith("now")
     assert trends["03"]["status"] == "not_enough_history"
     assert trends["01"]["status"] == "no_falling_trend"
     new = next(r for r in ranking if r["car"] == "03")

@@ -11,11 +11,12 @@ from fleet_fixtures import START, row
 
 from damper_report.errors import InputError
 from damper_report.fleet import FleetSettings, fleet_month, fleet_to_dict, prognosis
+from damper_report.fleet.trends import trip_points
 
 def test_exact_linear_wear_crosses_on_the_true_date():
     # ε = 1 − 0.005/day: 0.6 is reached 80 days after START
     rows = [row("07", d, 1 - 0.005 * d) for d in range(0, 75, 5)]
-    p = prognosis(rows, FleetSettings())
+    p = prognosis(trip_points(rows), FleetSettings())
     assert p.status == "crossing" and p.months == 3
     assert p.date == str(START + timedelta(days=80))
     assert p.slope_per_year == pytest.approx(-0.005 * 365.25)
@@ -24,27 +25,35 @@ def test_exact_linear_wear_crosses_on_the_true_date():
 
 def test_crossing_interval_covers_the_truth_about_as_often_as_k_says():
     rng = np.random.default_rng(3)
-    days = np.arange(0, 95, 3)
+    days = np.arange(0, 73, 3)                   # the last trip before the crossing (day 80)
     truth = str(START + timedelta(days=80))
     covered = 0
     for _ in range(300):
         eps = 1 - 0.005 * days + rng.normal(0, 0.05, days.size)
-        p = prognosis([row("07", int(d), float(e)) for d, e in zip(days, eps)], FleetSettings())
+        p = prognosis(trip_points([row("07", int(d), float(e)) for d, e in zip(days, eps)]),
+                      FleetSettings())
         covered += p.status == "crossing" and p.date_low <= truth <= p.date_high
     assert 0.90 <= covered / 300 <= 0.99   # k = 2: 95 %
 
 
 def test_no_date_without_three_months_or_with_a_flat_or_rising_trend():
-    short = prognosis([row("07", d, 1 - 0.005 * d) for d in (0, 10, 40)], FleetSettings())
+    short = prognosis(trip_points([row("07", d, 1 - 0.005 * d) for d in (0, 10, 40)]),
+                      FleetSettings())
     assert short.status == "not_enough_history" and short.date is None
-    rising = prognosis([row("07", d, 0.7 + 0.001 * d) for d in range(0, 90, 10)],
+    rising = prognosis(trip_points([row("07", d, 0.7 + 0.001 * d) for d in range(0, 90, 10)]),
                        FleetSettings())
     assert rising.status == "no_falling_trend" and rising.date is None
-    flat = prognosis([row("07", d, 0.8 + (0.02 if d % 20 else -0.02)) for d in range(0, 90, 10)],
-                     FleetSettings())
+    flat = prognosis(trip_points([row("07", d, 0.8 + (0.02 if d % 20 else -0.02))
+                                  for d in range(0, 90, 10)]), FleetSettings())
     assert flat.status == "no_falling_trend"
-    assert prognosis([row("07", d, 1 - 0.005 * d) for d in (0, 10, 40)],
+    assert prognosis(trip_points([row("07", d, 1 - 0.005 * d) for d in (0, 10, 40)]),
                      FleetSettings(min_months=2)).status == "crossing"
+
+
+def test_a_crossing_already_behind_the_last_trip_is_now_never_a_past_date():
+    rows = [row("07", d, 0.9 - 0.005 * d) for d in range(0, 75, 5)]      # 0.6 on day 60
+    p = prognosis(trip_points(rows), FleetSettings())
+    assert p.status == "crossed" and p.date is None and p.message.endswith("now")
 
 
 def _fleet() -> list[TripRow]:
@@ -74,12 +83,16 @@ def test_month_ranks_worst_first_with_change_since_the_previous_month():
     assert month.trends[2].points[1].epsilon == pytest.approx(0.915)
 
 
-def test_summary_takes_each_car_state_from_its_latest_trip():
-    s = fleet_month(_fleet(), "2026-02").summary
+def test_summary_counts_each_car_by_the_verdict_its_ranking_shows():
+    month = fleet_month(_fleet(), "2026-02")
+    s = month.summary
     assert (s.trips, s.inconclusive, s.failed, s.cars) == (6, 1, 1, 3)
-    # A's latest February trip is inconclusive (warning), B's is an alarm, C's a warning
-    assert s.cars_by_severity == (("alarm", 1), ("warning", 2))
-    assert s.cars_by_action == (("plan_inspection", 1), ("repeat_measurement", 1),
+    # without the rules at hand a car's month is its latest conclusive trip: A's (0.90, ok),
+    # B's (an alarm), C's (a warning) — the same verdicts the ranking shows
+    assert s.cars_by_severity == (("alarm", 1), ("warning", 1), ("ok", 1))
+    assert [(r.car, r.severity) for r in month.ranking] == [("B", "alarm"), ("C", "warning"),
+                                                             ("A", "ok")]
+    assert s.cars_by_action == (("keep_in_service", 1), ("plan_inspection", 1),
                                 ("replace_dampers", 1))
 
 
@@ -92,7 +105,7 @@ def test_failures_of_unknown_date_are_listed_and_json_is_deterministic():
     assert first == again
     payload = json.loads(first)
     assert payload["schema"] == "damper-report/fleet@1"
-    assert payload["summary"]["cars_by_severity"] == {"alarm": 1, "warning": 2}
+    assert payload["summary"]["cars_by_severity"] == {"alarm": 1, "warning": 1, "ok": 1}
 
 
 @pytest.mark.parametrize("text", ["2026-13", "2026-1", "11-2026", "2026-11-03"])

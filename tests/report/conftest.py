@@ -20,10 +20,18 @@ META = TripMeta(vehicle="MAN-07", car="M1", datetime="2024-03-05T08:12:00", spee
                 load="AW0", section="Niquía–Itagüí", direction="south", source="trip_0305.xlsx")
 
 
+def _rules():
+    """The paper's rules with a verdict whatever the width of its interval: these tests are
+    about the reports' layout (the paper method's σ of 2-4 estimates is often wide)."""
+    rules = load_rules()
+    return rules.model_copy(update={"decision": rules.decision.model_copy(
+        update={"max_width": 5.0})})
+
+
 def _trip(frequency_hz, damping_ratio, seed: int) -> TripResult:
     rec = simulate_modes(frequency_hz, damping_ratio, SHAPES, duration_s=600.0, fs_hz=100.0, seed=seed)
     recording = Recording(CHANNELS, ROLES, 0.05 * rec.data, rec.fs_hz, META)
-    return analyse(recording, load_rules())
+    return analyse(recording, _rules())
 
 
 @pytest.fixture(scope="session")

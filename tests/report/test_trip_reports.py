@@ -127,8 +127,9 @@ def test_workbook_values_equal_json(written):
                             pct(m["damping_ratio"]), pct(m["damping_spread"]))
     hyps = d["assessment"]["hypotheses"]
     rows = {r[0]: r for r in wb["Hypotheses"].iter_rows(min_row=2, values_only=True)}
-    assert excel_equal(rows["Mean X̄"][3:], [h["mean"] for h in hyps.values()])
-    assert excel_equal(rows["Standard deviation σ"][3:], [h["std"] for h in hyps.values()])
+    # after mode, parameter, value and its σ: per hypothesis the ε column and its σ column
+    assert excel_equal(rows["Mean X̄"][4::2], [h["mean"] for h in hyps.values()])
+    assert excel_equal(rows["Mean X̄"][5::2], [h["std"] for h in hyps.values()])
     channels = [r for r in wb["Channels"].iter_rows(min_row=2, values_only=True)]
     assert [r[4] for r in channels] == [c["rms"] for c in d["recording"]["channels"]]
     summary = {r[0]: r[1] for r in wb["Summary"].iter_rows(min_row=3, values_only=True)}
@@ -187,7 +188,9 @@ def test_table4_groups_each_modes_rows_under_its_name(worn_trip_csv, tmp_path):
     rules = load_rules("sample-vehicle")
     rows = list(dict.fromkeys((m.mode, m.parameter) for h in rules.hypotheses.values()
                               for m in h.models))
-    assert rows[0][0] != rows[1][0] and rows[0][0] == rows[2][0]  # the premise: interleaved
+    modes = [mode for mode, _ in rows]                     # the premise: interleaved
+    assert any(modes[i] == modes[k] != modes[j] for i in range(len(modes))
+               for j in range(i + 1, len(modes)) for k in range(j + 1, len(modes)))
     (path,) = write_trip_reports(analyse_file(worn_trip_csv, rules), tmp_path, "t", excel=False)
     first_page = _texts(path)[0]
     table = first_page[first_page.index("Modal shape"):]

@@ -39,17 +39,17 @@ def test_refused_hypothesis_is_marked_in_pdf_workbook_and_text(trip, tmp_path):
     assert "bounce φ2 amplitude ratio lead/trail = 1.24 outside the expected 1.008 ± 0.035" in text
     rows = {r[0]: r for r in load_workbook(tmp_path / "r.xlsx")["Hypotheses"].iter_rows(values_only=True)}
     names = [h.name for h in result.assessment.hypotheses]
-    cells = rows[t.expectation][3:3 + len(names)]
+    cells = rows[t.expectation][4::2]                 # the ε column of each hypothesis
     assert cells[names.index("zeta1")].startswith("refused: bounce φ2 amplitude ratio lead/trail = 1.24")
     assert all(c == "—" for n, c in zip(names, cells) if n != "zeta1")
     lines = assessment_text(result.assessment).splitlines()
-    row = next(line for line in lines if line.startswith("expectations"))
-    assert row.split()[1 + names.index("zeta1")] == "REFUSED"
+    row = next(line for line in lines if line.startswith(t.expectation))
+    assert "refused: bounce φ2 amplitude ratio lead/trail = 1.24" in row
 
 
 def test_no_expectations_no_expectation_row(trip, tmp_path):
     assert not any(h.checks for h in trip.assessment.hypotheses)
-    assert "expectations" not in assessment_text(trip.assessment)
+    assert load_template().texts.expectation not in assessment_text(trip.assessment)
 
 
 def test_comfort_grades_are_not_broken_mid_word(trip, tmp_path):

@@ -272,8 +272,7 @@ def _likelihood_result(name: str, rules: RuleSet, observed: Mapping[str, ModalVa
     hyp = rules.hypotheses[name]
     estimates, missing, checks, terms = _evaluate(name, rules, observed)
     low, high = rules.decision.epsilon_range
-    span = high - low
-    fit = likelihood.fit(terms, low - span / 2, high + span / 2) if estimates else None
+    fit = likelihood.fit(terms, low, high) if estimates else None
     eps = None if fit is None else fit.epsilon
     sigma = None if fit is None else fit.sigma
     return HypothesisResult(name, hyp.description, hyp.dampers, tuple(estimates), eps, sigma,
@@ -354,19 +353,32 @@ def _eligible(results: Sequence[HypothesisResult], rules: RuleSet) -> str | None
     return None
 
 
-def _verdict_check(chosen: HypothesisResult, rules: RuleSet) -> str | None:
+def _averaged(chosen: HypothesisResult, results: Sequence[HypothesisResult]
+              ) -> tuple[float, float | None]:
+    """ε and σ averaged over the hypotheses by their probabilities (law of total variance:
+    σ² = Σ P (σ_h² + (ε_h − ε̄)²)), so that an uncertain choice widens σ; the chosen
+    hypothesis' own ε and σ under the paper method (no probabilities)."""
+    weighted = [h for h in results if h.probability and h.mean is not None and h.std is not None]
+    if chosen.probability is None or not weighted:
+        return chosen.mean, chosen.std
+    total = sum(h.probability for h in weighted)
+    mean = sum(h.probability * h.mean for h in weighted) / total
+    variance = sum(h.probability * (h.std ** 2 + (h.mean - mean) ** 2) for h in weighted) / total
+    return mean, math.sqrt(variance)
+
+
+def _verdict_check(name: str, eps: float, sigma: float | None, rules: RuleSet) -> str | None:
     """Why a chosen hypothesis still gives no verdict (range, width), or None."""
     low, high = rules.decision.epsilon_range
-    if not low <= chosen.mean <= high:
-        return _outside(chosen.name, chosen.mean, rules)
-    if chosen.std is None:
-        return f"no σ of ε under {chosen.name}: no model constrains ε"
-    width = 2 * rules.decision.k * chosen.std
+    if not low <= eps <= high:
+        return _outside(name, eps, rules)
+    if sigma is None:
+        return f"no σ of ε under {name}: no model constrains ε"
+    width = 2 * rules.decision.k * sigma
     if width > rules.decision.max_width:
-        return (f"ε = {chosen.mean:.2f} ± {rules.decision.k * chosen.std:.2f} under "
-                f"{chosen.name}: the interval is wider than decision.max_width "
-                f"{rules.decision.max_width:g}; too uncertain to decide — record a longer trip "
-                f"or pool more trips")
+        return (f"ε = {eps:.2f} ± {rules.decision.k * sigma:.2f} under {name}: the interval is "
+                f"wider than decision.max_width {rules.decision.max_width:g}; too uncertain to "
+                f"decide — record a longer trip or pool more trips")
     return None
 
 
@@ -428,19 +440,22 @@ def assess(
         else:
             chosen, reason, more = _select_paper(results, rules)
         warnings += more
+    eps = sigma = None
     if chosen is not None:
-        reason = _verdict_check(chosen, rules)
+        eps, sigma = _averaged(chosen, results)
+        reason = _verdict_check(chosen.name, eps, sigma, rules)
         chosen = None if reason is not None else chosen
     absent = [f"{m} {why.get(m, 'not identified')}" for m in rules.identification.modes
               if m not in observed]
     if reason is not None and absent:
         reason += f"; modes: {', '.join(absent)}"
     k = decision.k
-    eps = sigma = low = high = None
+    low = high = None
     state: State = "inconclusive"
     dampers: tuple[int, ...] = ()
-    if chosen is not None:
-        eps, sigma = chosen.mean, chosen.std
+    if chosen is None:
+        eps = sigma = None
+    else:
         low, high = eps - k * sigma, eps + k * sigma
         if round(low, decision.digits) >= rules.thresholds.inspect:
             state = "not_worn"

@@ -1,4 +1,4 @@
-"""Regression model forms ε(x): evaluate, invert and fit from data.
+"""Regression model forms ε(x) — and ``forward``, x(ε) — : evaluate, invert and fit from data.
 
 ``x`` is a modal parameter in the rule file's units (frequency in Hz, damping in %, amplitude
 ratio without unit); ε is the damper state as a fraction of the nominal ε10.
@@ -148,8 +148,53 @@ class Polynomial:
         return "ε = " + " + ".join(terms)
 
 
-Curve = Linear | Exponential | Power | Polynomial
-FORMS = {"linear": Linear, "exponential": Exponential, "power": Power, "polynomial": Polynomial}
+@dataclass(frozen=True)
+class Forward:
+    """x = c0 + c1·ε + c2·ε² + … (``coefficients`` in rising powers of ε): the parameter as a
+    function of the damper state, as calibration measures it (ε is the exactly known variable,
+    so the fit has no regression dilution). Monotone on ``domain`` (the calibrated ε range),
+    where ε(x) is its inverse; beyond it the polynomial is extrapolated."""
+
+    coefficients: tuple[float, ...]
+    domain: tuple[float, float]
+
+    def predict(self, epsilon: np.ndarray) -> np.ndarray:
+        """The parameter x at each ε."""
+        return _NpPolynomial(self.coefficients)(np.asarray(epsilon, dtype=float))
+
+    def invert(self, epsilon: float) -> float:
+        """x at ``epsilon``."""
+        return float(self.predict(epsilon))
+
+    def evaluate(self, x: float) -> float:
+        """The ε with x(ε) = ``x``: the real solution nearest the domain (NaN when none)."""
+        shifted = _NpPolynomial(self.coefficients) - x
+        roots = [float(r.real) for r in shifted.roots()
+                 if abs(r.imag) <= 1e-9 * max(1.0, abs(r))]
+        if not roots:
+            return float("nan")
+        lo, hi = self.domain
+        return min(roots, key=lambda r: (max(lo - r, 0.0, r - hi), abs(r - (lo + hi) / 2)))
+
+    def slope(self, x: float) -> float:
+        """dε/dx at ``x``."""
+        dx = float(_NpPolynomial(self.coefficients).deriv()(self.evaluate(x)))
+        return 1.0 / dx if dx else float("inf")
+
+    def monotone(self) -> bool:
+        """Whether x(ε) is monotone on ``domain``."""
+        d = _NpPolynomial(self.coefficients).deriv()(np.linspace(*self.domain, 401))
+        return bool(np.all(d > 0) or np.all(d < 0))
+
+    def formula(self, x: str = "x") -> str:
+        terms = [f"{c:g}" if p == 0 else f"{c:g}·ε" + (f"^{p}" if p > 1 else "")
+                 for p, c in enumerate(self.coefficients)]
+        return f"{x} = " + " + ".join(terms)
+
+
+Curve = Linear | Exponential | Power | Polynomial | Forward
+FORMS = {"linear": Linear, "exponential": Exponential, "power": Power, "polynomial": Polynomial,
+         "forward": Forward}
 
 
 @dataclass(frozen=True)

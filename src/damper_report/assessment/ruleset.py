@@ -157,13 +157,14 @@ class ModelRule(_Frozen):
 
     mode: str
     parameter: Literal["frequency", "damping", "ratio"]
-    form: Literal["linear", "exponential", "power", "polynomial"]
+    form: Literal["linear", "exponential", "power", "polynomial", "forward"]
     a: float | None = None
     b: float | None = None
     coefficients: tuple[float, ...] | None = None
     domain: RisingBand | None = None
-    """Polynomial only: the x range (file units) on which the model is monotone; inverting
-    (e.g. ε = 0 for validation) takes the solution inside it."""
+    """Polynomial: the x range (file units) on which the model is monotone; inverting
+    (e.g. ε = 0 for validation) takes the solution inside it. Forward: the ε range it was
+    calibrated on (monotone there)."""
     r: float | None = Field(None, ge=-1, le=1)
     """Fit quality (correlation coefficient √R²), informative."""
     scatter: float | None = Field(None, ge=0)
@@ -173,11 +174,13 @@ class ModelRule(_Frozen):
 
     @model_validator(mode="after")
     def _coefficients(self) -> ModelRule:
-        if self.form == "polynomial":
+        if self.form in ("polynomial", "forward"):
             if self.coefficients is None or len(self.coefficients) < 2:
-                raise ValueError("a polynomial model needs 'coefficients' (at least two, rising powers)")
+                raise ValueError(f"a {self.form} model needs 'coefficients' (at least two, rising powers)")
             if self.a is not None or self.b is not None:
-                raise ValueError("a polynomial model takes 'coefficients', not 'a'/'b'")
+                raise ValueError(f"a {self.form} model takes 'coefficients', not 'a'/'b'")
+            if self.form == "forward" and self.domain is None:
+                raise ValueError("a forward model needs its 'domain' (the calibrated ε range)")
         else:
             if self.a is None or self.b is None:
                 raise ValueError(f"a {self.form} model needs both 'a' and 'b'")
@@ -189,15 +192,16 @@ class ModelRule(_Frozen):
                 raise ValueError(f"a {self.form} model needs a > 0, got {self.a}")
             if self.a == 0 or (self.b == 0 and self.form != "linear"):
                 raise ValueError(f"a {self.form} model with a zero coefficient cannot be inverted")
-        if self.form == "polynomial" and self.domain is not None and not self.curve.monotone():
-            raise ValueError(f"the polynomial is not monotone on its domain {list(self.domain)}: "
-                             "it cannot be inverted there")
+        if self.form in ("polynomial", "forward") and self.domain is not None \
+                and not self.curve.monotone():
+            raise ValueError(f"the {self.form} model is not monotone on its domain "
+                             f"{list(self.domain)}: it cannot be inverted there")
         return self
 
     @property
     def curve(self) -> Curve:
-        if self.form == "polynomial":
-            return Polynomial(self.coefficients, self.domain)
+        if self.form in ("polynomial", "forward"):
+            return FORMS[self.form](self.coefficients, self.domain)
         return FORMS[self.form](self.a, self.b)
 
     @property
@@ -319,25 +323,31 @@ class ThresholdRules(_Frozen):
         return self
 
 
-FormName = Literal["linear", "exponential", "power", "polynomial"]
-
-
-_ALL_FORMS: tuple[FormName, ...] = ("linear", "exponential", "power", "polynomial")
+FormName = Literal["linear", "exponential", "power", "polynomial", "forward"]
 
 
 class CalibrationRules(_Frozen):
-    """How ``calibrate`` turns a modal table into models: the candidate forms per parameter
-    (polynomial = degree 2) and the least |R| (ε predicted against ε simulated) of a model it
-    keeps. Frequency models default to forms that reach ε = 0 (linear, polynomial), so that
-    they can be validated against the dampers-removed frequencies (paper §7). A left-out
-    (hypothesis, mode, parameter) whose values are steady across ε becomes an ``expect`` entry
-    of mean ± ``expect_k`` × the standard deviation of its runs."""
+    """How ``calibrate`` turns a modal table into models. ``forward`` (the default): the
+    parameter x as a polynomial of ε (degree 1 or 2) fitted to every run with ε exact, kept as
+    a model when its trend is significant (p < ``trend_p``), else an ``expect`` entry (mean ±
+    ``expect_k`` × the std of the runs). The paper's forms (linear, exponential, power,
+    polynomial ε(x), fitted through the state means as the paper did) are kept when |R| ≥
+    ``min_r``; a left-out steady one becomes an expectation."""
 
     min_r: float = Field(0.96, ge=0, le=1)
+    trend_p: float = Field(0.001, gt=0, lt=1)
     expect_k: float = Field(3.0, gt=0)
     forms: dict[Literal["frequency", "damping", "ratio"],
                 Annotated[tuple[FormName, ...], Field(min_length=1)]] = {
-        "frequency": ("linear", "polynomial"), "damping": _ALL_FORMS, "ratio": _ALL_FORMS}
+        "frequency": ("forward",), "damping": ("forward",), "ratio": ("forward",)}
+
+    @model_validator(mode="after")
+    def _forward_alone(self) -> CalibrationRules:
+        for parameter, forms in self.forms.items():
+            if "forward" in forms and len(forms) > 1:
+                raise ValueError(f"forms.{parameter}: 'forward' is fitted on its own (x of ε), "
+                                 f"not among the paper's forms ε(x)")
+        return self
 
 
 class FitRecord(_Frozen):

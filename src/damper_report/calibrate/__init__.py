@@ -73,7 +73,7 @@ def calibrate(table: ModalTable, base: RuleSet, source: str, inputs: tuple[str, 
     for parameter in ("frequency", "damping", "ratio"):
         allowed = (forms or {}).get(parameter) or settings.forms.get(parameter, ("linear",))
         sub = ModalTable(table.rows, tuple(k for k in table.keys if k[1] == parameter))
-        fits += fit_table(sub, allowed, settings.min_r, settings.expect_k)
+        fits += fit_table(sub, allowed, settings.min_r, settings.expect_k, settings.trend_p)
     order = {k: i for i, k in enumerate(table.keys)}
     hyps = {h: i for i, h in enumerate(table.hypotheses)}
     fits.sort(key=lambda f: (hyps[f.hypothesis], order[(f.mode, f.parameter)]))

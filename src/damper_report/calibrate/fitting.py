@@ -23,7 +23,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..assessment.regression import Curve, Fit, Polynomial, fit
+from numpy.polynomial import Polynomial as _NpPolynomial
+from scipy import special
+
+from ..assessment.regression import Curve, Fit, Forward, Polynomial, fit
 from .expectation import Steadiness, steadiness
 from .scatter import extra_scatter, rms_sigma
 from .table import Key, ModalTable
@@ -163,13 +166,13 @@ def _fallback(f: ModelFit, expect_k: float) -> ModelFit:
 
 
 def fit_table(table: ModalTable, forms: Sequence[str], min_r: float,
-              expect_k: float) -> tuple[ModelFit, ...]:
+              expect_k: float, trend_p: float = 0.001) -> tuple[ModelFit, ...]:
     """Every (hypothesis, mode, parameter) of ``table`` fitted (see the module docstring);
     a left-out steady one expects mean ± ``expect_k`` × the std of its runs."""
     out = []
     for hypothesis in table.hypotheses:
         for key in table.keys:
-            out.append(_fit_one(table, hypothesis, key, forms, min_r, expect_k))
+            out.append(_fit_one(table, hypothesis, key, forms, min_r, expect_k, trend_p))
     return tuple(out)
 
 
@@ -181,14 +184,68 @@ def model_scatter(curve: Curve, x: np.ndarray, eps: np.ndarray, sigma: np.ndarra
     return extra_scatter(x - curve.predict(eps), sigma, terms)
 
 
+def fit_forward(eps: np.ndarray, x: np.ndarray) -> tuple[Fit, float]:
+    """x as a polynomial of ε by least squares over the runs: degree 2 when it is monotone
+    over the calibrated ε and earns its term (higher adjusted R² of x), else degree 1; the
+    fit, and the p-value of the degree-1 slope (is there a trend at all?)."""
+    domain = (float(eps.min()), float(eps.max()))
+    candidates = []
+    for degree in (1, 2):
+        if x.size <= degree + 1:
+            continue
+        coef = _NpPolynomial.fit(eps, x, degree).convert().coef
+        coef = tuple(float(c) for c in coef) + (0.0,) * (degree + 1 - len(coef))
+        curve = Forward(coef, domain)
+        if degree == 2 and not curve.monotone():
+            continue
+        residual = x - curve.predict(eps)
+        total = float(np.sum((x - x.mean()) ** 2))
+        r2 = 1.0 - float(np.sum(residual ** 2)) / total if total > 0 else 0.0
+        adjusted = 1.0 - (1.0 - r2) * (x.size - 1) / (x.size - degree - 1)
+        candidates.append((adjusted, Fit(curve, float(np.sqrt(max(r2, 0.0))), r2, int(x.size))))
+    best = max(candidates, key=lambda c: c[0])[1]
+    line = candidates[0][1].curve.coefficients
+    residual = x - (line[0] + line[1] * eps)
+    dof = x.size - 2
+    spread = float(np.sum((eps - eps.mean()) ** 2))
+    se = float(np.sqrt(np.sum(residual ** 2) / dof / spread)) if dof > 0 and spread > 0 else 0.0
+    p = float(2 * special.stdtr(dof, -abs(line[1]) / se)) if se > 0 else 0.0
+    return best, p
+
+
+def _fit_forward_one(hypothesis: str, key: Key, x: np.ndarray, eps: np.ndarray,
+                     sigma: np.ndarray, trend_p: float, expect_k: float) -> ModelFit:
+    """A forward model when the trend is significant, else a steady expectation."""
+    mode, parameter = key
+    result, p = fit_forward(eps, x)
+    id_sigma = rms_sigma(sigma)
+    single = np.array([result.curve.evaluate(v) for v in x])
+    rms = float(np.sqrt(np.nanmean((single - eps) ** 2)))
+    terms = len(result.curve.coefficients)
+    scatter = extra_scatter(x - result.curve.predict(eps), sigma, terms)
+    if p < trend_p:
+        return ModelFit(hypothesis, mode, parameter, result, result.r, int(x.size), True,
+                        f"trend p = {p:.1g}", x, eps, sigma, rms, scatter, id_sigma)
+    steady = steadiness(x, eps, expect_k, sigma)
+    if not steady.steady:
+        steady = replace(steady, tolerance=expect_k * steady.std,
+                         scatter=extra_scatter(x - x.mean(), sigma, 1))
+    return ModelFit(hypothesis, mode, parameter, result, result.r, int(x.size), False,
+                    f"no significant trend (p = {p:.2g} ≥ {trend_p:g}): expect "
+                    f"{steady.mean:.4g} ± {steady.tolerance:.2g}", x, eps, sigma, rms, scatter,
+                    id_sigma, steady)
+
+
 def _fit_one(table: ModalTable, hypothesis: str, key: Key, forms: Sequence[str],
-             min_r: float, expect_k: float) -> ModelFit:
+             min_r: float, expect_k: float, trend_p: float = 0.001) -> ModelFit:
     x, eps, sigma = table.series(hypothesis, key)
     mode, parameter = key
     if np.unique(eps).size < 3:
         return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
                         f"identified at {np.unique(eps).size} damper states; at least 3 needed",
                         x, eps, sigma)
+    if tuple(forms) == ("forward",):
+        return _fit_forward_one(hypothesis, key, x, eps, sigma, trend_p, expect_k)
     states = np.unique(eps)
     means = np.array([x[eps == e].mean() for e in states])
     found = best_fit(means, states, forms)

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..assessment.regression import Polynomial
+from ..assessment.regression import Forward, Polynomial
 from ..assessment.ruleset import ExpectationRule, FitRecord, Provenance, RuleSet, packaged_rules_dir
 from ..errors import InconclusiveError
 from .fitting import ModelFit
@@ -25,7 +25,7 @@ def model_entry(model: ModelFit) -> dict:
     """The rule file's entry of a fitted model (x in Hz, % or ratio)."""
     curve = model.fit.curve
     entry: dict = {"mode": model.mode, "parameter": model.parameter, "form": model.form}
-    if isinstance(curve, Polynomial):
+    if isinstance(curve, Polynomial | Forward):
         entry["coefficients"] = [_number(c) for c in curve.coefficients]
         entry["domain"] = [_number(v) for v in curve.domain]
     else:
@@ -62,6 +62,17 @@ def fit_records(fits: Sequence[ModelFit]) -> tuple[FitRecord, ...]:
                  for f in fits)
 
 
+EXTRAPOLATION = 0.2
+"""How far above the highest calibrated state (fraction of ε10) the rules still judge a car."""
+
+
+def epsilon_range(provenance: Provenance) -> list[float]:
+    """The ε range calibrated rules judge: from 0 (dampers removed, the paper's validation
+    point) to ``EXTRAPOLATION`` above the highest state calibrated."""
+    top = max(provenance.epsilons, default=1.0)
+    return [0.0, round(top + EXTRAPOLATION, 6)]
+
+
 def _extends(base: RuleSet) -> str:
     source = Path(base.source)
     return source.name if source.parent == packaged_rules_dir() else str(source.resolve())
@@ -83,11 +94,10 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
         models = [model_entry(f) for f in fits if f.hypothesis == hyp_name and f.used]
         if not models:
             tried = [f for f in fits if f.hypothesis == hyp_name]
-            best = max((f.r for f in tried if f.r is not None), default=None)
             raise InconclusiveError(
-                f"calibration: hypothesis {hyp_name} has no model with |R| ≥ "
-                f"{provenance.min_r:g} (best {'none' if best is None else f'{best:.3f}'} over "
-                f"{len(tried)} fits); add damper states or seeds, or lower calibration.min_r")
+                f"calibration: hypothesis {hyp_name} has no model: none of its {len(tried)} "
+                f"parameters has a significant trend with ε (forward) or |R| ≥ "
+                f"{provenance.min_r:g} (the paper's forms); add damper states or runs")
         expect = [entry.model_dump() for f in fits
                   if f.hypothesis == hyp_name and (entry := expectation_entry(f)) is not None]
         hypotheses[hyp_name] = {"description": hyp.description, "dampers": list(hyp.dampers),
@@ -97,10 +107,11 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
         f"# Rules calibrated by {provenance.tool} on {provenance.date} from {provenance.source}",
         f"# ({', '.join(provenance.inputs) or 'no file'}). Units: frequency Hz, damping %,",
         "# ratio = leading/trailing car-body amplitude; ε is a fraction of the nominal ε10.",
-        f"# Every model's r is √R² of ε; models with |r| < {provenance.min_r:g} are left out;",
-        "# those steady across ε become `expect` entries (value, its scatter and the paper",
-        "# method's tolerance). Each model's `scatter` is the std of the runs about it beyond",
-        "# their identification σ; decision.method likelihood combines them (see the README):",
+        "# A `forward` model gives the parameter as a polynomial of ε (fitted with ε exact); it",
+        "# is kept when its trend is significant, otherwise the parameter becomes an `expect`",
+        "# entry (its mean). Each `scatter` is the std of the runs about the model beyond their",
+        "# own identification σ; decision.method likelihood combines them (see the README).",
+        "# Parameters left out as models:",
         *[f"#   {f.hypothesis} {f.mode} {f.parameter}: {f.note}" for f in left_out],
         "",
     ]
@@ -111,7 +122,9 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
     body = [yaml.safe_dump(top, sort_keys=False, allow_unicode=True, width=100),
             yaml.safe_dump({"hypotheses": hypotheses}, sort_keys=False, allow_unicode=True,
                            width=100, default_flow_style=None),
-            yaml.safe_dump({"decision": {"method": "likelihood"}}, sort_keys=False),
+            yaml.safe_dump({"decision": {"method": "likelihood",
+                                         "epsilon_range": epsilon_range(provenance)}},
+                           sort_keys=False, default_flow_style=None),
             yaml.safe_dump({"provenance": provenance.model_dump(mode="json")}, sort_keys=False,
                            allow_unicode=True, width=100, default_flow_style=None)]
     return "\n".join(header) + "\n".join(body)

@@ -3,6 +3,7 @@ workbook so that both say the same. Formatting only; every number comes from the
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from ..analysis import TripResult
@@ -103,8 +104,10 @@ def cell_text(cell: Estimate | Check | None) -> str:
     if isinstance(cell, Check):
         chi2 = cell.chi2
         return f"≈ {cell.expected:.3g}" + ("" if chi2 is None else f" (χ² {chi2:.1f})")
+    if not math.isfinite(cell.epsilon):
+        return "—*"
     text = f"{cell.epsilon:.2f}" + ("*" if cell.out_of_range else "")
-    return text if cell.sigma is None else f"{text} ± {cell.sigma:.2f}"
+    return text if cell.sigma is None or not math.isfinite(cell.sigma) else f"{text} ± {cell.sigma:.2f}"
 
 
 def value_text(row: ParameterRow) -> str:
