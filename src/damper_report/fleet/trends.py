@@ -275,9 +275,9 @@ def month_verdict(rows: Sequence[TripRow], rules_for: RulesFor | None) -> MonthV
 def _from_verdict(v: MonthVerdict, s: FleetSettings) -> CarRank:
     a, top = v.assessment, most_severe(v.assessment.actions)
     eps = None if a.epsilon is None else round(a.epsilon, s.digits)
+    named = a.state == "worn" and a.dampers == a.hypothesis(a.selected).dampers
     return CarRank(v.latest.vehicle, v.latest.car, v.latest.path, v.latest.datetime, a.epsilon,
-                   a.epsilon_low, a.epsilon_high, a.sigma,
-                   None if a.state != "worn" else a.selected,
+                   a.epsilon_low, a.epsilon_high, a.sigma, a.selected if named else None,
                    None if top is None else top.action, None if top is None else top.severity,
                    _band(eps, s), None, None, a.state, v.trips, a.inconclusive_reason,
                    (*a.warnings, *v.warnings))

@@ -77,6 +77,8 @@ def prognosis_text(p: Prognosis, month: FleetMonth, t: Template) -> str:
     f = t.fleet
     if p.status == "not_enough_history":
         return f.not_enough_history.format(months=p.months, needed=month.settings.min_months)
+    if p.status == "crossed":
+        return f.crossed.format(threshold=p.threshold)
     if p.status == "no_falling_trend":
         return f.no_falling_trend.format(slope=p.slope_per_year,
                                          spread=month.settings.k * p.slope_sigma_per_year)

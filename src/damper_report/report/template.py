@@ -304,6 +304,8 @@ class FleetTexts(_Model):
     crossing: Annotated[str, placeholders("threshold", "date", "low", "high", "k")]
     not_enough_history: Annotated[str, placeholders("months", "needed")]
     no_falling_trend: Annotated[str, placeholders("slope", "spread")]
+    crossed: Annotated[str, placeholders("threshold")]
+    """The trend has crossed the replace threshold already (never a date in the past)."""
     no_date: str
     """Shown for a crossing date beyond the calendar (year 9999)."""
     status: str
