@@ -77,7 +77,7 @@ def test_calibrate_writes_expectations_that_assess_uses(tmp_path):
                   if (r.hypothesis, r.mode, r.parameter) == ("zeta1", "bounce", "ratio"))
     assert record.used is False and record.expect == expect
     assert record.note.startswith("no significant trend")
-    assert "1 left-out steady ones expected" in fits_text(result.fits, 0.96)
+    assert "(a significant trend with ε), 1 left-out ones expected" in fits_text(result.fits, 0.96)
     summary = {(d["hypothesis"], d["parameter"], d["mode"]): d for d in fits_dict(result.fits)}
     assert summary[("zeta1", "ratio", "bounce")]["expect"] == {"value": expect.value,
                                                                "tolerance": expect.tolerance}

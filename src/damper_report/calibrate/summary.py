@@ -8,19 +8,23 @@ from .rulefile import expectation_entry
 
 def fits_text(fits: tuple[ModelFit, ...], min_r: float) -> str:
     """One line per fit: hypothesis, mode, parameter, form, R, runs, r.m.s. ε error of the
-    single runs, used or why not (and the expectation written instead)."""
-    rows = [("hypothesis", "mode", "parameter", "form", "R", "n", "rms ε", "")]
+    single runs, the scatter beyond the runs' σ (x units), used or why not (and the
+    expectation written instead)."""
+    rows = [("hypothesis", "mode", "parameter", "form", "R", "n", "rms ε", "scatter", "")]
     rows += [(f.hypothesis, f.mode, f.parameter, f.form or "-",
               "-" if f.r is None else f"{f.r:.4f}", str(f.n),
               "-" if f.rms_epsilon is None else f"{f.rms_epsilon:.3f}",
+              "-" if f.scatter is None else f"{f.scatter:.3g}",
               "used" if f.used else f.note)
              for f in fits]
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip() for row in rows]
     used = sum(f.used for f in fits)
     expected = sum(f.expected is not None for f in fits)
-    return "\n".join([*lines, f"{used} of {len(fits)} models kept (|R| ≥ {min_r:g}), "
-                              f"{expected} left-out steady ones expected"])
+    forward = any(f.form == "forward" for f in fits)
+    rule = "a significant trend with ε" if forward else f"|R| ≥ {min_r:g}"
+    return "\n".join([*lines, f"{used} of {len(fits)} models kept ({rule}), "
+                              f"{expected} left-out ones expected"])
 
 
 def fits_dict(fits: tuple[ModelFit, ...]) -> list[dict]:
@@ -28,7 +32,8 @@ def fits_dict(fits: tuple[ModelFit, ...]) -> list[dict]:
     left-out steady fit."""
     return [{"hypothesis": f.hypothesis, "mode": f.mode, "parameter": f.parameter,
              "form": f.form, "r": f.r, "n": f.n,
-             "rms_epsilon": f.rms_epsilon, "used": f.used, "note": f.note,
+             "rms_epsilon": f.rms_epsilon, "scatter": f.scatter, "id_sigma": f.id_sigma,
+             "used": f.used, "note": f.note,
              "expect": _expect(f)} for f in fits]
 
 
