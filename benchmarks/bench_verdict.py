@@ -152,9 +152,10 @@ def _test_cases(n: int) -> list[tuple]:
     return cases
 
 
-def _trips(vehicle_file: Path, cache: Path, workers: int, n: int) -> list[Trip]:
-    path = cache / f"{vehicle_file.stem}.trips.json"
-    cases = _test_cases(n)
+def _cached_trips(path: Path, vehicle_file: Path, cases: list[tuple], workers: int
+                  ) -> list[Trip]:
+    """The trips of ``cases`` (hypothesis, ε, speed, track, minutes, seed) simulated and
+    analysed once, then read from ``path``."""
     stored = json.loads(path.read_text()) if path.exists() else []
     if len(stored) != len(cases):
         base = load_rules()
@@ -168,9 +169,13 @@ def _trips(vehicle_file: Path, cache: Path, workers: int, n: int) -> list[Trip]:
     return [Trip(**t) for t in stored]
 
 
+def _trips(vehicle_file: Path, cache: Path, workers: int, n: int) -> list[Trip]:
+    return _cached_trips(cache / f"{vehicle_file.stem}.trips.json", vehicle_file,
+                         _test_cases(n), workers)
+
+
 def _fleet(vehicle_file: Path, cache: Path, workers: int, cars: int) -> list[list[Trip]]:
     """``cars`` cars in one random state, four 10-minute trips each at random speeds."""
-    path = cache / f"{vehicle_file.stem}.fleet.json"
     rng = np.random.default_rng(7)
     cases = []
     for c in range(cars):
@@ -178,17 +183,8 @@ def _fleet(vehicle_file: Path, cache: Path, workers: int, cars: int) -> list[lis
         for k in range(4):
             cases.append((h, eps, round(float(rng.uniform(65.0, 100.0)), 1),
                           TRACKS[k % 2], 10.0, FLEET_SEED + len(cases)))
-    stored = json.loads(path.read_text()) if path.exists() else []
-    if len(stored) != len(cases):
-        base = load_rules()
-        tasks = [(str(vehicle_file), hypothesis_states(base, h, e), v, t, m, s)
-                 for h, e, v, t, m, s in cases]
-        with ProcessPoolExecutor(workers) as pool:
-            observed = list(pool.map(_observe, *zip(*tasks)))
-        stored = [dict(zip(("hypothesis", "epsilon", "speed_kmh", "track", "minutes", "seed"),
-                           case), observed=obs) for case, obs in zip(cases, observed)]
-        write_text(path, json.dumps(stored))
-    trips = [Trip(**t) for t in stored]
+    trips = _cached_trips(cache / f"{vehicle_file.stem}.fleet.json", vehicle_file, cases,
+                          workers)
     return [trips[4 * c:4 * c + 4] for c in range(cars)]
 
 

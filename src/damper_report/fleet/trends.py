@@ -23,7 +23,7 @@ from typing import Literal
 
 import numpy as np
 
-from ..assessment.actions import SEVERITIES, most_severe
+from ..assessment.actions import EXTRA_NAMES, SEVERITIES, most_severe
 from ..assessment.hypotheses import Assessment, ModalValues, assess
 from ..assessment.pooling import pool_observed
 from ..assessment.ruleset import RuleSet
@@ -236,11 +236,10 @@ def _worst_comfort(docs: Sequence[dict]) -> dict[str, float]:
     out: dict[str, float] = {}
     for doc in docs:
         comfort = doc.get("comfort") or {}
-        for key in ("cc_max", "cc_p95", "nmv_z", "wz", "aw", "crest_factor", "mtvv", "vdv",
-                    "bending_share"):
-            value = comfort.get(key)
+        for name in (n for n in EXTRA_NAMES if n.startswith("comfort.")):
+            value = comfort.get(name.removeprefix("comfort."))
             if isinstance(value, int | float):
-                out[f"comfort.{key}"] = max(value, out.get(f"comfort.{key}", value))
+                out[name] = max(value, out.get(name, value))
     return out
 
 
