@@ -106,7 +106,7 @@ def write_calibration(calibration: Calibration, base: RuleSet, out: Path, name: 
     write_report(calibration.table, calibration.fits, files.report_pdf,
                  f"{name}: regression models ε(x) per hypothesis ({calibration.provenance.source})")
     write_text(out, rules_yaml(base, calibration.fits, calibration.provenance, name, vehicle,
-                               vehicles))
+                               vehicles, out.parent))
     return load_rules(out), files
 
 

@@ -4,6 +4,7 @@ and records where they came from (``provenance``)."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -73,13 +74,19 @@ def epsilon_range(provenance: Provenance) -> list[float]:
     return [0.0, round(top + EXTRAPOLATION, 6)]
 
 
-def _extends(base: RuleSet) -> str:
-    source = Path(base.source)
-    return source.name if source.parent == packaged_rules_dir() else str(source.resolve())
+def _extends(base: RuleSet, folder: Path | None) -> str:
+    """How the new rules name their base: a packaged one by its name, another by its path
+    relative to the new file's ``folder`` (so that both can move together), else absolute."""
+    source = Path(base.source).resolve()
+    if source.parent == packaged_rules_dir().resolve():
+        return source.name
+    if folder is None:
+        return str(source)
+    return Path(os.path.relpath(source, Path(folder).resolve())).as_posix()
 
 
 def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, name: str,
-               vehicle: str, vehicles: Sequence[str] = ()) -> str:
+               vehicle: str, vehicles: Sequence[str] = (), folder: Path | None = None) -> str:
     """The calibrated rule file as YAML text. InconclusiveError when a hypothesis of ``base``
     is left without any usable model (the parent's models would otherwise show through)."""
     for hyp_name in base.hypotheses:
@@ -115,7 +122,7 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
         *[f"#   {f.hypothesis} {f.mode} {f.parameter}: {f.note}" for f in left_out],
         "",
     ]
-    top = {"extends": _extends(base), "schema": 1, "name": name,
+    top = {"extends": _extends(base, folder), "schema": 1, "name": name,
            "description": f"Calibrated for {vehicle} by the virtual test of the seed paper "
                           f"(regenerate with damper-report calibrate).",
            "vehicle": vehicle, "vehicles": list(vehicles)}
