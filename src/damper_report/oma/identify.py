@@ -2,18 +2,20 @@
 
 from __future__ import annotations
 
-from dataclasses import fields, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
 from damper_report.errors import InputError
-from damper_report.oma.correlation import next_sums, random_decrement_sums
+from damper_report.oma import derive
+from damper_report.oma.correlation import CorrelationSums, next_sums, random_decrement_sums
 from damper_report.oma.lsce import physical_poles, regression
 from damper_report.oma.preprocess import preprocess
 from damper_report.oma.spectrum import first_singular_value
 from damper_report.oma.stabilisation import coded_poles, pick_modes
 from damper_report.oma.uncertainty import with_replicates
-from damper_report.oma.values import Diagram, Identification, Missing, Mode, OmaSettings, Pole
+from damper_report.oma.values import (Diagram, Identification, Missing, Mode, OmaSettings, Pole,
+                                      SubBand)
 
 SPECTRUM_LINES = 100
 """Lines of the background spectrum inside the band (sets its Welch segment length)."""
@@ -46,13 +48,21 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings) -> None:
     if not 0 < low < high < fs_hz / 2:
         raise InputError(f"band {low}–{high} Hz must satisfy 0 < low < high < fs/2 = "
                          f"{fs_hz / 2:g} Hz")
-    if not 2 <= s.order_min <= s.order_max or s.order_step < 1:
+    if not 2 <= s.order_min <= (s.order_max or s.order_min) or s.order_step < 1:
         raise InputError(f"model orders {s.order_min}–{s.order_max} step {s.order_step}: "
                          "expected 2 <= order_min <= order_max and order_step >= 1")
     n_ch = x.shape[1]
-    if not (s.irf_length_s > 0 and s.irf_start_s >= 0):
-        raise InputError(f"irf_length_s = {s.irf_length_s:g} s and irf_start_s = "
-                         f"{s.irf_start_s:g} s: expected a length > 0 and a start >= 0")
+    if not ((s.irf_length_s is None or s.irf_length_s > 0) and s.irf_start_s >= 0
+            and s.irf_cycles > 0):
+        raise InputError(f"irf_length_s = {s.irf_length_s} s, irf_cycles = {s.irf_cycles:g} and "
+                         f"irf_start_s = {s.irf_start_s:g} s: expected a length and cycles > 0 "
+                         "and a start >= 0")
+    if not s.sub_band_ratio > 1:
+        raise InputError(f"sub_band_ratio = {s.sub_band_ratio:g}: expected a ratio above 1")
+    for sub in s.sub_bands or ():
+        if not low <= sub.band_hz[0] <= sub.core_hz[0] < sub.core_hz[1] <= sub.band_hz[1] <= high:
+            raise InputError(f"sub-band {list(sub.band_hz)} Hz with core {list(sub.core_hz)} Hz: "
+                             f"expected the core inside the fit, both inside {low:g}–{high:g} Hz")
     if not s.column_codes or not set(s.column_codes) <= set("svdfo"):
         raise InputError(f"column_codes {list(s.column_codes)}: expected some of s, v, d, f, o")
     for key, idx in (("references", s.references or ()), ("responses", s.responses or ()),
@@ -80,30 +90,42 @@ def supported_order(n_lags: int, n_responses: int) -> int:
     return n_lags * n_responses // (n_responses + 2)
 
 
-def _supported_orders(s: OmaSettings, n_lags: int, n_channels: int, fs_hz: float
-                      ) -> tuple[OmaSettings, tuple[str, ...]]:
-    """``s`` with ``order_max`` lowered (on the order grid) to what ``n_lags`` lags of the
-    impulse responses support, and a note saying so; an InputError below ``order_min``."""
+def _on_grid(s: OmaSettings, order: int) -> int:
+    """The highest order of ``s``'s order grid not above ``order``."""
+    return s.order_min + (order - s.order_min) // s.order_step * s.order_step
+
+
+def _most_order(s: OmaSettings, n_lags: int, n_channels: int, fs_hz: float
+                ) -> tuple[int, int]:
+    """(highest supported order on the grid, number of impulse responses); an InputError
+    when ``n_lags`` lags support no order from ``order_min`` on."""
     n_responses = (len(s.responses) if s.responses is not None else n_channels) * \
         len(s.references if s.references is not None else range(n_channels))
     most = supported_order(n_lags, n_responses)
-    if most >= s.order_max:
-        return s, ()
     if most < s.order_min:
         raise InputError(f"irf_length_s = {s.irf_length_s:g} s gives {n_lags} lags at "
                          f"{fs_hz:g} Hz: with {n_responses} impulse response(s) they support "
                          f"model orders up to {most}, below order_min = {s.order_min}; "
                          "lengthen irf_length_s or record more channels")
-    capped = s.order_min + (most - s.order_min) // s.order_step * s.order_step
-    note = (f"order_max lowered from {s.order_max} to {capped}: {n_lags} lags of "
-            f"{n_responses} impulse response(s) support no higher model order")
-    return replace(s, order_max=capped), (note,)
+    return _on_grid(s, most), n_responses
 
 
-def _fit(irf: np.ndarray, fs: float, s: OmaSettings
-         ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
-    """LSCE of the impulse responses ``irf`` (from the fit start on) over the model orders,
-    the coded poles and the modes picked from their stable columns."""
+@dataclass(frozen=True, eq=False)
+class _Fit:
+    """One band's LSCE diagram and modes, at ``settings`` (resolved) and ``fs_hz``."""
+
+    poles: tuple[Pole, ...]
+    modes: tuple[Mode, ...]
+    missing: tuple[Missing, ...]
+    settings: OmaSettings
+    fs_hz: float
+    notes: tuple[str, ...]
+
+
+def _diagram(irf: np.ndarray, fs: float, s: OmaSettings
+             ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
+    """LSCE of the impulse responses ``irf`` (from the fit start on) over the model orders of
+    ``s`` (``order_max`` resolved), the coded poles and the modes of their stable columns."""
     responses = list(s.responses) if s.responses is not None else slice(None)
     reg = regression(irf[:, responses], 1.0 / fs, s.order_max)
     orders = range(s.order_min, s.order_max + 1, s.order_step)
@@ -113,43 +135,148 @@ def _fit(irf: np.ndarray, fs: float, s: OmaSettings
     return poles, modes, missing
 
 
+def _grown(irf: np.ndarray, fs: float, s: OmaSettings, most: int
+           ) -> tuple[OmaSettings, tuple, str]:
+    """The diagram with ``order_max`` grown (``derive.order_steps``) until its modes equal
+    those of the step before, or the support ``most`` is reached; and a note."""
+    steps = [_on_grid(s, m) for m in derive.order_steps(s.order_min, most)]
+    previous = None
+    for top in dict.fromkeys(steps):
+        grown = replace(s, order_max=top)
+        fit = _diagram(irf, fs, grown)
+        found = [m.frequency_hz for m in fit[1]]
+        if previous is not None and derive.same_modes(previous, found, s.freq_tol):
+            return grown, fit, (f"order_max {top} (derived): the {len(found)} mode(s) did not "
+                                f"change from order {previous_top}")
+        previous, previous_top = found, top
+    return grown, fit, (f"order_max {top} (derived): the modes still changed, the impulse "
+                        f"responses support no higher order (limit {derive.ORDER_LIMIT})")
+
+
+def _sums(y: np.ndarray, n_lags: int, s: OmaSettings, blocks: int) -> CorrelationSums:
+    if s.irf_method == "next":
+        return next_sums(y, n_lags, s.references, blocks)
+    return random_decrement_sums(y, n_lags, s.rd_trigger_std, s.references, blocks)
+
+
+def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings) -> tuple[_Fit, np.ndarray]:
+    """Identification of one band of ``x`` (detrended, decimated to it): the window, the
+    orders and the replicates resolved; and the decimated data."""
+    y, fs = preprocess(x, fs_hz, s.band_hz[1], s.oversampling, s.decimate)
+    notes: list[str] = []
+    duration = x.shape[0] / fs_hz
+    if s.irf_length_s is None:
+        length = derive.irf_length_s(s.band_hz[0], s.irf_cycles)
+        cap = float(f"{duration / 10:.3g}") - s.irf_start_s
+        note = f"{s.irf_cycles:g} periods of {s.band_hz[0]:g} Hz"
+        if length > cap > 0:
+            length, note = cap, f"a tenth of the {duration:.0f} s record"
+        s = replace(s, irf_length_s=length)
+        notes.append(f"irf_length_s {length:g} s (derived): {note}")
+    start, n_lags = int(round(s.irf_start_s * fs)), int(round(s.irf_length_s * fs))
+    if y.shape[0] < 4 * (start + n_lags):
+        raise InputError(f"record of {duration:.1f} s is too short for "
+                         f"irf_start_s + irf_length_s = {s.irf_start_s + s.irf_length_s:g} s: "
+                         f"at least {4 * (s.irf_start_s + s.irf_length_s):g} s expected")
+    blocks = s.uncertainty_blocks
+    if blocks and y.shape[0] < blocks * 4 * (start + n_lags):
+        raise InputError(f"record of {duration:.1f} s is too short for "
+                         f"{blocks} uncertainty blocks of at least "
+                         f"{4 * (s.irf_start_s + s.irf_length_s):g} s; lower uncertainty_blocks")
+    most, n_responses = _most_order(s, n_lags, x.shape[1], fs)
+    sums = _sums(y, start + n_lags, s, max(blocks, 1))
+    irf = sums.total()[start:]
+    if s.order_max is None:
+        s, (poles, modes, missing), note = _grown(irf, fs, s, most)
+        notes.append(note)
+    else:
+        if most < s.order_max:
+            notes.append(f"order_max lowered from {s.order_max} to {most}: {n_lags} lags of "
+                         f"{n_responses} impulse response(s) support no higher model order")
+            s = replace(s, order_max=most)
+        poles, modes, missing = _diagram(irf, fs, s)
+    if blocks:
+        modes = _with_replicates(modes, sums, start, fs, s)
+    return _Fit(poles, modes, missing, s, fs, tuple(notes)), y
+
+
+def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, fs: float,
+                     s: OmaSettings) -> tuple[Mode, ...]:
+    """``modes`` with their delete-one-block jackknife replicates (``oma.uncertainty``)."""
+    orders = range(s.order_min, s.order_max + 1, s.order_step)
+    responses = list(s.responses) if s.responses is not None else slice(None)
+    replicates = []
+    for b in range(sums.blocks):
+        reg = regression(sums.without(b)[start:][:, responses], 1.0 / fs, s.order_max)
+        replicates.append({n: physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
+                           for n in orders})
+    return with_replicates(modes, replicates, s)
+
+
+def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, ...]
+              ) -> tuple[list[_Fit], np.ndarray, tuple[SubBand, ...]]:
+    """Each sub-band fitted with its own window, orders and decimation; the targets go to
+    the sub-band whose core holds their band's centre. Returns the fits, the decimated data
+    of the highest sub-band and the sub-bands resolved."""
+    fits, resolved, y_top = [], [], None
+    for sub in subs:
+        targets = tuple(t for t in s.targets
+                        if sub.core_hz[0] <= (t.low_hz + t.high_hz) / 2 <= sub.core_hz[1])
+        fit, y = _fit(x, fs_hz, replace(s, band_hz=sub.band_hz, irf_length_s=sub.irf_length_s,
+                                        order_max=sub.order_max, targets=targets,
+                                        sub_bands=None))
+        fits.append(fit)
+        resolved.append(replace(sub, irf_length_s=fit.settings.irf_length_s,
+                                order_max=fit.settings.order_max))
+        y_top = y
+    return fits, y_top, tuple(resolved)
+
+
+def _merged(fits: list[_Fit], subs: tuple[SubBand, ...], tol: float
+            ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
+    """The poles and modes of each sub-band's core, every named mode (wherever it lies), and
+    no unnamed mode within ``tol`` of a named one."""
+    named = [m for f in fits for m in f.modes if m.name is not None]
+    modes = list(named)
+    for fit, sub in zip(fits, subs):
+        lo, hi = sub.core_hz
+        modes += [m for m in fit.modes if m.name is None and lo <= m.frequency_hz <= hi
+                  and all(abs(m.frequency_hz / n.frequency_hz - 1) > tol for n in named)]
+    poles = tuple(p for fit, sub in zip(fits, subs) for p in fit.poles
+                  if sub.core_hz[0] <= p.frequency_hz <= sub.core_hz[1])
+    missing = tuple(m for f in fits for m in f.missing)
+    return poles, tuple(sorted(modes, key=lambda m: m.frequency_hz)), missing
+
+
 def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
              settings: OmaSettings | None = None, **overrides) -> Identification:
     """Modes of ``data`` (n_samples, n_channels), sampled at ``fs_hz`` Hz, inside ``band``
     (Hz; default ``settings.band_hz``), by NExT or random decrement and multi-channel LSCE
     over the stabilisation diagram; with ``uncertainty_blocks`` the jackknife replicates of
-    every mode. ``overrides`` replace fields of ``settings``."""
+    every mode. ``overrides`` replace fields of ``settings``. Settings left ``None`` follow
+    the data (``oma.derive``); a band wider than ``sub_band_ratio`` with a derived window is
+    fitted in overlapping sub-bands and merged. ``Identification.settings`` holds every value
+    used, ``notes`` how each derived one was found."""
     s = _settings(settings, band, overrides)
     x = np.asarray(data, dtype=float)
     _check(x, fs_hz, s)
-    y, fs = preprocess(x, fs_hz, s.band_hz[1], s.oversampling, s.decimate)
-    start, n_lags = int(round(s.irf_start_s * fs)), int(round(s.irf_length_s * fs))
-    if y.shape[0] < 4 * (start + n_lags):
-        raise InputError(f"record of {x.shape[0] / fs_hz:.1f} s is too short for "
-                         f"irf_start_s + irf_length_s = {s.irf_start_s + s.irf_length_s:g} s: "
-                         f"at least {4 * (s.irf_start_s + s.irf_length_s):g} s expected")
-    blocks = s.uncertainty_blocks
-    if blocks and y.shape[0] < blocks * 4 * (start + n_lags):
-        raise InputError(f"record of {x.shape[0] / fs_hz:.1f} s is too short for "
-                         f"{blocks} uncertainty blocks of at least "
-                         f"{4 * (s.irf_start_s + s.irf_length_s):g} s; lower uncertainty_blocks")
-    s, notes = _supported_orders(s, n_lags, x.shape[1], fs)
-    if s.irf_method == "next":
-        sums = next_sums(y, start + n_lags, s.references, max(blocks, 1))
+    subs = s.sub_bands
+    if subs is None and s.irf_length_s is None:
+        subs = derive.split_band(s.band_hz, s.sub_band_ratio)
+    if subs is None:
+        fit, y = _fit(x, fs_hz, s)
+        poles, modes, missing, s, fs, notes = (fit.poles, fit.modes, fit.missing, fit.settings,
+                                               fit.fs_hz, fit.notes)
+        orders = tuple(range(s.order_min, s.order_max + 1, s.order_step))
     else:
-        sums = random_decrement_sums(y, start + n_lags, s.rd_trigger_std, s.references,
-                                     max(blocks, 1))
-    poles, modes, missing = _fit(sums.total()[start:], fs, s)
-    if blocks:
-        orders = range(s.order_min, s.order_max + 1, s.order_step)
-        responses = list(s.responses) if s.responses is not None else slice(None)
-        replicates = []
-        for b in range(blocks):
-            reg = regression(sums.without(b)[start:][:, responses], 1.0 / fs, s.order_max)
-            replicates.append({n: physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
-                               for n in orders})
-        modes = with_replicates(modes, replicates, s)
-    orders = tuple(range(s.order_min, s.order_max + 1, s.order_step))
+        fits, y, subs = _sub_fits(x, fs_hz, s, subs)
+        poles, modes, missing = _merged(fits, subs, s.freq_tol)
+        s, fs = replace(s, sub_bands=subs), fits[-1].fs_hz
+        notes = tuple(f"sub-band {sub.band_hz[0]:.3g}–{sub.band_hz[1]:.3g} Hz (modes kept in "
+                      f"{sub.core_hz[0]:.3g}–{sub.core_hz[1]:.3g} Hz) at {f.fs_hz:.4g} Hz: "
+                      + "; ".join(f.notes) for sub, f in zip(subs, fits))
+        orders = tuple(sorted({n for f in fits for n in range(
+            f.settings.order_min, f.settings.order_max + 1, f.settings.order_step)}))
     resolution_hz = (s.band_hz[1] - s.band_hz[0]) / SPECTRUM_LINES
     spectrum_hz, spectrum = first_singular_value(y, fs, int(round(fs / resolution_hz)))
     return Identification(modes, missing, Diagram(poles, orders, spectrum_hz, spectrum), s, fs,

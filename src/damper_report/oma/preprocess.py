@@ -20,7 +20,10 @@ def detrend(x: np.ndarray) -> np.ndarray:
     t = np.arange(x.shape[0], dtype=float)
     t -= t.mean()
     x = x - x.mean(axis=0)
-    return x - np.outer(t, (t @ x) / (t @ t))
+    slope = (t @ x) / (t @ t)
+    for j in range(x.shape[1]):             # in place, one column at a time: one copy of x
+        x[:, j] -= t * slope[j]
+    return x
 
 
 def anti_alias_fir(q: int, fs_hz: float, high_hz: float) -> np.ndarray:

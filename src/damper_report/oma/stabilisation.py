@@ -101,18 +101,38 @@ def _band(target: ModeTarget) -> str:
 
 
 def is_mode(group: list[Pole], settings: OmaSettings) -> bool:
-    """Whether a column is a physical mode: at least ``min_stable_poles`` poles, of which at
-    least ``min_fully_stable`` are ``s`` (noise columns can keep frequency and shape over a
-    few orders, but their damping jumps at every order)."""
+    """Whether a column can be a physical mode: at least ``min_stable_poles`` poles, of which
+    at least ``min_fully_stable`` are ``s`` (noise columns can keep frequency and shape over a
+    few orders, but their damping jumps at every order), reaching the top ``column_reach`` of
+    the orders (``settings.order_max`` resolved)."""
+    top = settings.order_max - settings.column_reach * (settings.order_max - settings.order_min)
     return (len(group) >= settings.min_stable_poles
-            and sum(p.code == "s" for p in group) >= settings.min_fully_stable)
+            and sum(p.code == "s" for p in group) >= settings.min_fully_stable
+            and max(p.order for p in group) >= top)
+
+
+def column_energy(group: list[Pole]) -> float:
+    """Median energy of a column's poles in the impulse responses, |residue|²/(2ξω) with
+    the residue norm of the pole's shape ((unit)² s)."""
+    return float(np.median([np.vdot(p.shape, p.shape).real
+                            / (4 * np.pi * p.damping_ratio * p.frequency_hz) for p in group]))
+
+
+def _modes_among(groups: list[list[Pole]], settings: OmaSettings) -> list[bool]:
+    """Which columns are modes: ``is_mode`` and at least ``min_energy`` of the strongest
+    such column's energy."""
+    ok = [is_mode(g, settings) for g in groups]
+    energy = [column_energy(g) if k else 0.0 for g, k in zip(groups, ok)]
+    floor = settings.min_energy * max(energy, default=0.0)
+    return [k and e >= floor for k, e in zip(ok, energy)]
 
 
 def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[list[Pole]],
-                    taken: dict[int, str], modes: list[Mode], settings: OmaSettings) -> str:
+                    taken: dict[int, str], modes: list[Mode], ok: list[bool],
+                    settings: OmaSettings) -> str:
     """Why no cluster could be taken for ``target``, in words for an engineer."""
     inside = [k for k, m in enumerate(modes) if target.low_hz <= m.frequency_hz <= target.high_hz]
-    big = [k for k in inside if is_mode(groups[k], settings)]
+    big = [k for k in inside if ok[k]]
     if big and all(k in taken for k in big):
         m = modes[big[0]]
         return (f"the only stable column in {_band(target)} ({m.frequency_hz:.2f} Hz) was already "
@@ -128,8 +148,11 @@ def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[li
         best = max(inside, key=lambda k: len(groups[k]))
         n_s = sum(p.code == "s" for p in groups[best])
         return (f"no stable column in {_band(target)}: best had {len(groups[best])} stable poles "
-                f"({n_s} of code s), {settings.min_stable_poles} ({settings.min_fully_stable}) "
-                "needed")
+                f"({n_s} of code s) up to order {max(p.order for p in groups[best])}; "
+                f"{settings.min_stable_poles} ({settings.min_fully_stable}) needed, reaching the "
+                f"top {settings.column_reach:.0%} of orders {settings.order_min}–"
+                f"{settings.order_max}, with at least {settings.min_energy:g} of the strongest "
+                "column's energy")
     if any(target.low_hz <= p.frequency_hz <= target.high_hz for p in poles):
         return (f"no stable pole (codes {', '.join(settings.column_codes)}) in {_band(target)} "
                 f"at orders {settings.order_min}–{settings.order_max} (tolerances "
@@ -148,16 +171,17 @@ def _shape_positions(settings: OmaSettings) -> tuple[int, int] | None:
 
 def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
                ) -> tuple[tuple[Mode, ...], tuple[Missing, ...]]:
-    """Every cluster that ``is_mode`` becomes a mode; each target takes,
+    """Every cluster that ``is_mode`` and has enough energy becomes a mode; each target takes,
     in the given order, the free cluster inside its band whose shape agrees, with the most
     poles and then the least relative frequency spread. Modes sorted by frequency."""
     groups = clusters(poles, settings)
     modes = [mode_of(g) for g in groups]
+    ok = _modes_among(groups, settings)
     taken: dict[int, str] = {}
     missing: list[Missing] = []
     for target in settings.targets:
         candidates = [k for k, m in enumerate(modes)
-                      if k not in taken and is_mode(groups[k], settings)
+                      if k not in taken and ok[k]
                       and target.low_hz <= m.frequency_hz <= target.high_hz
                       and _shape_ok(m, target, _shape_positions(settings))]
         if candidates:
@@ -167,8 +191,7 @@ def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
             taken[best] = target.name
         else:
             missing.append(Missing(target.name, target.low_hz, target.high_hz,
-                                   _missing_reason(target, poles, groups, taken, modes,
+                                   _missing_reason(target, poles, groups, taken, modes, ok,
                                                    settings)))
-    named = [replace(m, name=taken.get(k)) for k, m in enumerate(modes)
-             if is_mode(groups[k], settings)]
+    named = [replace(m, name=taken.get(k)) for k, m in enumerate(modes) if ok[k]]
     return tuple(sorted(named, key=lambda m: m.frequency_hz)), tuple(missing)

@@ -35,8 +35,22 @@ class ModeTarget:
 
 
 @dataclass(frozen=True)
+class SubBand:
+    """One fit of a split band: LSCE fitted in ``band_hz``, its modes kept in ``core_hz``
+    (Hz; the cores tile the whole band), with an IRF window of ``irf_length_s`` (s) and model
+    orders up to ``order_max`` (``None`` = derived, as for the whole band)."""
+
+    band_hz: tuple[float, float]
+    core_hz: tuple[float, float]
+    irf_length_s: float | None = None
+    order_max: int | None = None
+
+
+@dataclass(frozen=True)
 class OmaSettings:
-    """Every setting of one identification. Defaults suit car-body modes in 0.5-3 Hz."""
+    """Every setting of one identification. ``None`` marks a setting that follows the data
+    (``oma.derive``); ``Identification.settings`` holds the values used, so that they can be
+    given back to reproduce it. Explicit values always win."""
 
     band_hz: tuple[float, float] = (0.5, 3.0)
     decimate: bool = True
@@ -44,10 +58,14 @@ class OmaSettings:
     oversampling: float = 4.0
     irf_method: Literal["next", "rd"] = "next"
     """``next``: correlation functions (natural excitation technique); ``rd``: random decrement."""
-    irf_length_s: float = 4.0
-    """Length of the impulse-response window fitted by LSCE (s), from ``irf_start_s``. Short on
-    purpose: the estimation noise of a correlation function does not decay with lag while the
-    modes do, so a long tail adds noise and biases damping low (benchmarks/README.md)."""
+    irf_length_s: float | None = None
+    """Length of the impulse-response window fitted by LSCE (s), from ``irf_start_s``;
+    ``None`` = ``irf_cycles`` periods of the lower edge of the (sub-)band. Not longer than the
+    modes need: the estimation noise of a correlation function does not decay with lag while
+    the modes do, so a long tail adds noise and biases damping low (benchmarks/README.md;
+    the car-body rules set 4 s, about 1.5 decay times of their modes)."""
+    irf_cycles: float = 10.0
+    """Periods of the lower band edge in a derived IRF window."""
     irf_start_s: float = 0.0
     """First lag fitted by LSCE (s). A correlation function is a free decay only at lags beyond
     the memory of the excitation: 0 for independent white forces, at least the largest delay
@@ -61,11 +79,19 @@ class OmaSettings:
     rd_trigger_std: float = 1.0
     """Random decrement: level-crossing trigger at this many standard deviations."""
     order_min: int = 4
-    order_max: int = 40
+    order_max: int | None = None
     order_step: int = 2
-    """Model orders (number of poles of the AR model) from ``order_min`` to ``order_max``;
-    ``order_max`` is lowered to what the impulse responses support (see
-    ``Identification.notes``)."""
+    """Model orders (number of poles of the AR model) from ``order_min`` to ``order_max``.
+    ``None``: grown from 40 in steps of 20 until the modes (stable columns) stop changing,
+    within what the impulse responses support; an explicit ``order_max`` is lowered to that
+    support. Both are said in ``Identification.notes``."""
+    sub_band_ratio: float = 2.5
+    """With a derived IRF window, a band whose edges are further apart than this ratio is
+    split into overlapping sub-bands of about this ratio, each fitted with its own window and
+    decimation (``sub_bands``); an explicit ``irf_length_s`` fits the whole band at once."""
+    sub_bands: tuple[SubBand, ...] | None = None
+    """The fits of a split band; ``None`` = derived from ``band_hz`` and ``sub_band_ratio``
+    (and left ``None`` when the band is fitted whole)."""
     max_damping_ratio: float = 0.20
     """Poles with damping above this (fraction) are not physical for this purpose."""
     freq_tol: float = 0.01
@@ -83,6 +109,14 @@ class OmaSettings:
     physical mode."""
     min_fully_stable: int = 2
     """Least number of those that must be ``s`` (damping stable too)."""
+    column_reach: float = 0.2
+    """A column must reach the top ``column_reach`` fraction of the model orders: a physical
+    pole, once fitted, stays at every higher order, while a pole that stands for two close
+    modes at low orders splits and ends."""
+    min_energy: float = 1e-3
+    """Least energy of a column's poles in the impulse responses (|residues|²/(2ξω), median
+    over the column), as a fraction of the strongest column of the same fit: high orders fit
+    the estimation noise with stable but weak poles."""
     targets: tuple[ModeTarget, ...] = ()
     shape_channels: tuple[int, int] | None = None
     """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)

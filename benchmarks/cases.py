@@ -1,0 +1,90 @@
+"""Known-truth cases of the general OMA benchmarks (not tests): the two shared reference data
+sets and synthetic wide-band systems of ``simulate.mdof``. Each case is a list of records
+``Case(name, data, fs_hz, band_hz, truth, scored)``; ``truth`` is (f Hz, ξ) per true mode, and
+``scored`` says which of them enter the error means (all but the shear frame's lowest mode,
+on which the reference tools disagree by 0.4 %)."""
+
+from __future__ import annotations
+
+import gzip
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from damper_report.simulate.mdof import simulate_modes
+
+SHARED = Path(__file__).resolve().parents[2] / "shared" / "data"
+"""The shared reference data (``../shared/data`` beside the work tree)."""
+
+
+@dataclass(frozen=True, eq=False)
+class Case:
+    name: str
+    data: np.ndarray
+    fs_hz: float
+    band_hz: tuple[float, float]
+    truth: tuple[tuple[float, float], ...]
+    scored: tuple[bool, ...]
+
+
+@dataclass(frozen=True)
+class System:
+    """A synthetic structure: modes (Hz, fraction) inside ``band_hz`` and above it."""
+
+    name: str
+    frequency_hz: tuple[float, ...]
+    damping_ratio: tuple[float, ...]
+    band_hz: tuple[float, float]
+    fs_hz: float
+    shape_seed: int
+
+    def shapes(self, channels: int = 6) -> np.ndarray:
+        return np.random.default_rng(self.shape_seed).uniform(
+            -1.0, 1.0, (channels, len(self.frequency_hz)))
+
+
+WIDE = System("wide 0.5–12 Hz", (0.62, 1.48, 1.55, 3.2, 5.1, 5.3, 8.4, 11.0, 17.0),
+              (0.02, 0.01, 0.015, 0.03, 0.012, 0.02, 0.04, 0.05, 0.03), (0.5, 12.0), 100.0, 7)
+"""8 modes in a band 24× its lower edge, two close pairs (4.7 % and 3.9 % apart), 1–5 %, one
+mode above the band."""
+LOW = System("low 0.2–6 Hz", (0.26, 0.61, 0.64, 1.3, 2.2, 3.45, 3.58, 5.1, 9.0),
+             (0.015, 0.02, 0.01, 0.03, 0.05, 0.012, 0.018, 0.025, 0.02), (0.2, 6.0), 50.0, 11)
+"""8 modes in a band 30× its lower edge, close pairs 4.9 % and 3.8 % apart, 1–5 %."""
+SNR_NOISE = 0.1
+"""Sensor noise at 10 % of each channel's rms: SNR 20 dB."""
+
+
+def synthetic(system: System, seeds, minutes: float = 20.0, channels: int = 6) -> list[Case]:
+    """Records of ``system``: 6 channels, white forces at every sensor, SNR 20 dB."""
+    lo, hi = system.band_hz
+    truth = tuple((f, z) for f, z in zip(system.frequency_hz, system.damping_ratio)
+                  if lo <= f <= hi)
+    out = []
+    for seed in seeds:
+        rec = simulate_modes(system.frequency_hz, system.damping_ratio, system.shapes(channels),
+                             minutes * 60.0, system.fs_hz, noise=SNR_NOISE, seed=seed)
+        out.append(Case(f"{system.name} seed {seed}", rec.data, system.fs_hz, system.band_hz,
+                        truth, (True,) * len(truth)))
+    return out
+
+
+def _csv(path: Path) -> tuple[np.ndarray, float]:
+    with gzip.open(path, "rt") as f:
+        table = np.loadtxt(f, delimiter=",", skiprows=1)
+    return table[:, 1:], float(1.0 / np.median(np.diff(table[:, 0])))
+
+
+def shared(name: str) -> Case:
+    """``koma_shearframe`` or ``cheynet_bridge``: the consensus modes, plus the shear frame's
+    lowest shipped mode (must be found, not scored)."""
+    ref = json.loads((SHARED / f"{name}.reference.json").read_text())
+    data, fs = _csv(next(SHARED.glob(f"{name}_*Hz.csv.gz")))
+    truth = list(zip(ref["consensus_frequency_hz"], ref["consensus_damping_ratio"]))
+    scored = [True] * len(truth)
+    low = ref["shipped_frequency_hz"][0]
+    if min(f for f, _ in truth) > 1.5 * low:
+        truth.insert(0, (low, ref["shipped_damping_ratio"][0]))
+        scored.insert(0, False)
+    return Case(name, data, fs, tuple(ref["band_hz"]), tuple(truth), tuple(scored))

@@ -1,0 +1,56 @@
+"""Settings that follow the band and the data: sub-bands, the IRF window and the growth of the
+model orders. Pure functions of frequencies (Hz), times (s) and orders."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from damper_report.oma.values import SubBand
+
+SUB_BAND_OVERLAP = 1.3
+"""Each sub-band is fitted this factor beyond its core on both sides, so that no mode kept
+lies near the edge of its fit."""
+ORDER_START = 40
+"""First highest model order of a grown diagram."""
+ORDER_GROWTH = 20
+"""Step of a grown highest model order."""
+ORDER_LIMIT = 160
+"""Largest highest model order a diagram is grown to."""
+
+
+def split_band(band_hz: tuple[float, float], ratio: float) -> tuple[SubBand, ...] | None:
+    """Sub-bands of ``band_hz`` whose cores tile it in equal ratios of at most ``ratio``,
+    each fitted ``SUB_BAND_OVERLAP`` beyond its core (within the band); None when the band
+    itself is within ``ratio``."""
+    low, high = band_hz
+    n = math.ceil(math.log(high / low) / math.log(ratio) - 1e-9)
+    if n <= 1:
+        return None
+    edges = low * (high / low) ** (np.arange(n + 1) / n)
+    edges[0], edges[-1] = low, high
+    return tuple(SubBand((max(low, a / SUB_BAND_OVERLAP), min(high, b * SUB_BAND_OVERLAP)),
+                         (float(a), float(b)))
+                 for a, b in zip(edges[:-1].tolist(), edges[1:].tolist()))
+
+
+def irf_length_s(low_hz: float, cycles: float) -> float:
+    """IRF window of ``cycles`` periods of ``low_hz`` (s), rounded to 3 significant digits."""
+    return float(f"{cycles / low_hz:.3g}")
+
+
+def order_steps(order_min: int, most: int) -> list[int]:
+    """Highest orders to try when growing a diagram: ``ORDER_START``, then every
+    ``ORDER_GROWTH`` up to ``min(most, ORDER_LIMIT)`` (at least ``order_min``)."""
+    top = max(order_min, min(most, ORDER_LIMIT))
+    steps = list(range(min(ORDER_START, top), top + 1, ORDER_GROWTH))
+    return steps if steps[-1] == top else [*steps, top]
+
+
+def same_modes(a: Sequence[float], b: Sequence[float], tol: float) -> bool:
+    """Whether two lists of mode frequencies (Hz) pair one to one within relative ``tol``."""
+    if len(a) != len(b):
+        return False
+    return all(abs(x / y - 1) <= tol for x, y in zip(sorted(a), sorted(b)))
