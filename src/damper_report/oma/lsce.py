@@ -16,6 +16,11 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
 
+RESIDUE_LAGS = 256
+"""Residues are fitted on the first lags only, where the modes stand above the estimation
+noise (and the cost of the fit stays bounded for long windows)."""
+
+
 @dataclass(frozen=True, eq=False)
 class Regression:
     """The impulse responses (n_lags, n_responses), their shape (n_channels, n_references),
@@ -64,13 +69,14 @@ def all_poles(reg: Regression, order: int) -> np.ndarray:
 
 
 def _shapes(reg: Regression, s: np.ndarray, keep: np.ndarray) -> np.ndarray:
-    """Residues of all decaying poles fitted together (growing ones would only blow up the
-    Vandermonde matrix); for the kept poles the shape is the dominant left singular vector of
-    the (channel × reference) residue matrix, scaled by its singular value."""
+    """Residues of all decaying poles fitted together on the first ``RESIDUE_LAGS`` lags
+    (growing poles would only blow up the Vandermonde matrix); for the kept poles the shape is
+    the dominant left singular vector of the (channel × reference) residue matrix, scaled by
+    its singular value."""
     basis = s.real <= 0
-    k = np.arange(reg.irf.shape[0])[:, None]
-    vandermonde = np.exp(s[basis][None, :] * k * reg.dt_s)
-    residues, *_ = np.linalg.lstsq(vandermonde, reg.irf.astype(complex), rcond=None)
+    n = min(reg.irf.shape[0], RESIDUE_LAGS)
+    vandermonde = np.exp(s[basis][None, :] * np.arange(n)[:, None] * reg.dt_s)
+    residues, *_ = np.linalg.lstsq(vandermonde, reg.irf[:n].astype(complex), rcond=None)
     matrices = residues[keep[basis]].reshape(-1, *reg.layout)
     u, sv, _ = np.linalg.svd(matrices)
     return u[:, :, 0] * sv[:, :1]

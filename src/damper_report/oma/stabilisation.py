@@ -119,12 +119,18 @@ def column_energy(group: list[Pole]) -> float:
 
 
 def _modes_among(groups: list[list[Pole]], settings: OmaSettings) -> list[bool]:
-    """Which columns are modes: ``is_mode`` and at least ``min_energy`` of the strongest
-    such column's energy."""
+    """Which columns are modes: ``is_mode``, at least ``min_energy`` of the strongest such
+    column's energy, and no larger such column within ``freq_tol``."""
     ok = [is_mode(g, settings) for g in groups]
     energy = [column_energy(g) if k else 0.0 for g, k in zip(groups, ok)]
     floor = settings.min_energy * max(energy, default=0.0)
-    return [k and e >= floor for k, e in zip(ok, energy)]
+    ok = [k and e >= floor for k, e in zip(ok, energy)]
+    # one mode per frequency tolerance: a column split in two keeps its larger part
+    freq = [float(np.median([p.frequency_hz for p in g])) for g in groups]
+    for k in range(len(groups)):           # groups come largest first
+        ok[k] = ok[k] and not any(ok[j] and abs(freq[k] / freq[j] - 1) <= settings.freq_tol
+                                  for j in range(k))
+    return ok
 
 
 def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[list[Pole]],

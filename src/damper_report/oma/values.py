@@ -64,7 +64,7 @@ class OmaSettings:
     modes need: the estimation noise of a correlation function does not decay with lag while
     the modes do, so a long tail adds noise and biases damping low (benchmarks/README.md;
     the car-body rules set 4 s, about 1.5 decay times of their modes)."""
-    irf_cycles: float = 10.0
+    irf_cycles: float = 7.0
     """Periods of the lower band edge in a derived IRF window."""
     irf_start_s: float = 0.0
     """First lag fitted by LSCE (s). A correlation function is a free decay only at lags beyond
