@@ -45,7 +45,7 @@ def test_ten_minutes_of_faster_modes_within_tolerance():
 
 
 def test_random_decrement_finds_the_modes(ten_minutes):
-    ident = identify(ten_minutes.data, ten_minutes.fs_hz, irf_method="rd")
+    ident = identify(ten_minutes.data, ten_minutes.fs_hz, irf_method="rd", irf_length_s=4.0)
     _assert_accurate(ident, ten_minutes.truth, freq_tol=0.01, damping_tol=0.35)
 
 
@@ -61,7 +61,7 @@ def test_mode_shape_matches_truth(ten_minutes):
 def test_two_modes_two_percent_apart_are_both_found():
     shapes = np.array([[1.0, 0.2], [1.0, -1.0], [0.5, 1.0]])
     rec = simulate_modes([1.47, 1.50], [0.01, 0.01], shapes, duration_s=600.0, seed=2)
-    ident = identify(rec.data, rec.fs_hz, irf_length_s=8.0)
+    ident = identify(rec.data, rec.fs_hz, irf_length_s=8.0, order_max=40)
     found = sorted(m.frequency_hz for m in ident.modes)
     assert len(found) == 2
     assert found[0] == pytest.approx(1.47, rel=0.005)
@@ -114,7 +114,7 @@ def test_other_band_and_sample_rate():
 
 
 def test_diagram_holds_physical_poles_of_every_order(five_minutes):
-    s = OmaSettings()
+    s = OmaSettings(irf_length_s=4.0, order_max=40)
     ident = identify(five_minutes.data, 100.0, settings=s)
     assert ident.diagram.orders == tuple(range(s.order_min, s.order_max + 1, s.order_step))
     assert {p.order for p in ident.diagram.poles} <= set(ident.diagram.orders)

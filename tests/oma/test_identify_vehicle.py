@@ -79,8 +79,9 @@ def _column(codes):
 
 
 def test_a_column_needs_fully_stable_poles_to_be_a_mode():
-    s = OmaSettings(min_stable_poles=4, min_fully_stable=2)
+    s = OmaSettings(min_stable_poles=4, min_fully_stable=2, order_min=8, order_max=14)
     assert not is_mode(_column("vvvvvv"), s)              # damping never stable: noise
     assert not is_mode(_column("svvvvv"), s)
     assert is_mode(_column("svsv"), s)
     assert not is_mode(_column("sss"), s)                 # too few poles
+    assert not is_mode(_column("svsv"), OmaSettings(order_min=8, order_max=40))  # ends early

@@ -8,11 +8,16 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from damper_report.oma.values import SubBand
+from damper_report.oma.values import Mode, SubBand
 
 SUB_BAND_OVERLAP = 1.3
 """Each sub-band is fitted this factor beyond its core on both sides, so that no mode kept
 lies near the edge of its fit."""
+DECAY_TIMES = 1.5
+"""A derived IRF window need not be longer than this many decay times 1/(ξω) of the slowest
+mode: beyond, the correlation functions are mostly estimation noise."""
+REFIT = 1.2
+"""The band is fitted again with the decay window only when that is this much shorter."""
 ORDER_START = 40
 """First highest model order of a grown diagram."""
 ORDER_GROWTH = 20
@@ -36,9 +41,27 @@ def split_band(band_hz: tuple[float, float], ratio: float) -> tuple[SubBand, ...
                  for a, b in zip(edges[:-1].tolist(), edges[1:].tolist()))
 
 
+def rounded(value: float) -> float:
+    """``value`` to 3 significant digits (derived settings stay readable)."""
+    return float(f"{value:.3g}")
+
+
 def irf_length_s(low_hz: float, cycles: float) -> float:
-    """IRF window of ``cycles`` periods of ``low_hz`` (s), rounded to 3 significant digits."""
-    return float(f"{cycles / low_hz:.3g}")
+    """IRF window of ``cycles`` periods of ``low_hz`` (s)."""
+    return rounded(cycles / low_hz)
+
+
+def slowest(modes: Sequence[Mode]) -> tuple[float, float] | None:
+    """(frequency Hz, damping ratio) of the mode with the longest decay time, or None."""
+    if not modes:
+        return None
+    m = max(modes, key=lambda m: 1.0 / (m.damping_ratio * m.frequency_hz))
+    return m.frequency_hz, m.damping_ratio
+
+
+def decay_window_s(frequency_hz: float, damping_ratio: float) -> float:
+    """``DECAY_TIMES`` decay times 1/(ξω) of a mode (s)."""
+    return rounded(DECAY_TIMES / (damping_ratio * 2 * np.pi * frequency_hz))
 
 
 def order_steps(order_min: int, most: int) -> list[int]:

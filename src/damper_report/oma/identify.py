@@ -159,33 +159,14 @@ def _sums(y: np.ndarray, n_lags: int, s: OmaSettings, blocks: int) -> Correlatio
     return random_decrement_sums(y, n_lags, s.rd_trigger_std, s.references, blocks)
 
 
-def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings) -> tuple[_Fit, np.ndarray]:
-    """Identification of one band of ``x`` (detrended, decimated to it): the window, the
-    orders and the replicates resolved; and the decimated data."""
-    y, fs = preprocess(x, fs_hz, s.band_hz[1], s.oversampling, s.decimate)
-    notes: list[str] = []
-    duration = x.shape[0] / fs_hz
-    if s.irf_length_s is None:
-        length = derive.irf_length_s(s.band_hz[0], s.irf_cycles)
-        cap = float(f"{duration / 10:.3g}") - s.irf_start_s
-        note = f"{s.irf_cycles:g} periods of {s.band_hz[0]:g} Hz"
-        if length > cap > 0:
-            length, note = cap, f"a tenth of the {duration:.0f} s record"
-        s = replace(s, irf_length_s=length)
-        notes.append(f"irf_length_s {length:g} s (derived): {note}")
-    start, n_lags = int(round(s.irf_start_s * fs)), int(round(s.irf_length_s * fs))
-    if y.shape[0] < 4 * (start + n_lags):
-        raise InputError(f"record of {duration:.1f} s is too short for "
-                         f"irf_start_s + irf_length_s = {s.irf_start_s + s.irf_length_s:g} s: "
-                         f"at least {4 * (s.irf_start_s + s.irf_length_s):g} s expected")
-    blocks = s.uncertainty_blocks
-    if blocks and y.shape[0] < blocks * 4 * (start + n_lags):
-        raise InputError(f"record of {duration:.1f} s is too short for "
-                         f"{blocks} uncertainty blocks of at least "
-                         f"{4 * (s.irf_start_s + s.irf_length_s):g} s; lower uncertainty_blocks")
-    most, n_responses = _most_order(s, n_lags, x.shape[1], fs)
-    sums = _sums(y, start + n_lags, s, max(blocks, 1))
-    irf = sums.total()[start:]
+def _fit_sums(sums: CorrelationSums, start: int, fs: float, s: OmaSettings, n_channels: int
+              ) -> _Fit:
+    """The diagram and modes of the impulse responses in ``sums`` over ``s.irf_length_s``
+    from lag ``start``: orders grown or lowered to the support, replicates when asked."""
+    notes = []
+    n_lags = int(round(s.irf_length_s * fs))
+    most, n_responses = _most_order(s, n_lags, n_channels, fs)
+    irf = sums.total()[start:start + n_lags]
     if s.order_max is None:
         s, (poles, modes, missing), note = _grown(irf, fs, s, most)
         notes.append(note)
@@ -195,19 +176,64 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings) -> tuple[_Fit, np.ndarray]
                          f"{n_responses} impulse response(s) support no higher model order")
             s = replace(s, order_max=most)
         poles, modes, missing = _diagram(irf, fs, s)
-    if blocks:
-        modes = _with_replicates(modes, sums, start, fs, s)
-    return _Fit(poles, modes, missing, s, fs, tuple(notes)), y
+    if s.uncertainty_blocks:
+        modes = _with_replicates(modes, sums, start, n_lags, fs, s)
+    return _Fit(poles, modes, missing, s, fs, tuple(notes))
 
 
-def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, fs: float,
-                     s: OmaSettings) -> tuple[Mode, ...]:
+def _check_length(duration: float, n_samples: int, n_lags: int, s: OmaSettings) -> None:
+    window = s.irf_start_s + s.irf_length_s
+    if n_samples < 4 * n_lags:
+        raise InputError(f"record of {duration:.1f} s is too short for irf_start_s + "
+                         f"irf_length_s = {window:g} s: at least {4 * window:g} s expected")
+    blocks = s.uncertainty_blocks
+    if blocks and n_samples < blocks * 4 * n_lags:
+        raise InputError(f"record of {duration:.1f} s is too short for {blocks} uncertainty "
+                         f"blocks of at least {4 * window:g} s; lower uncertainty_blocks")
+
+
+def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings) -> tuple[_Fit, np.ndarray]:
+    """Identification of one band of ``x``, decimated to it; returns the fit (settings
+    resolved) and the decimated data. A derived window is ``irf_cycles`` periods of the
+    band's lower edge (at most a tenth of the record); when every mode found then decays
+    within ``derive.DECAY_TIMES`` decay times of a shorter window, the band is fitted again
+    with that one (the tail beyond it is estimation noise)."""
+    y, fs = preprocess(x, fs_hz, s.band_hz[1], s.oversampling, s.decimate)
+    duration = x.shape[0] / fs_hz
+    derived = s.irf_length_s is None
+    if derived:
+        length = derive.irf_length_s(s.band_hz[0], s.irf_cycles)
+        cap = derive.rounded(duration / 10 - s.irf_start_s)
+        note = f"{s.irf_cycles:g} periods of {s.band_hz[0]:.4g} Hz"
+        if length > cap > 0:
+            length, note = cap, f"a tenth of the {duration:.0f} s record"
+        s = replace(s, irf_length_s=length)
+    start, n_lags = int(round(s.irf_start_s * fs)), int(round(s.irf_length_s * fs))
+    _check_length(duration, y.shape[0], start + n_lags, s)
+    sums = _sums(y, start + n_lags, s, max(s.uncertainty_blocks, 1))
+    fit = _fit_sums(sums, start, fs, s, x.shape[1])
+    if not derived:
+        return fit, y
+    slowest = derive.slowest(fit.modes)
+    if slowest is not None:
+        shorter = derive.decay_window_s(*slowest)
+        if shorter * derive.REFIT < length:
+            fit = _fit_sums(sums, start, fs, replace(s, irf_length_s=shorter), x.shape[1])
+            note = (f"{derive.DECAY_TIMES:g} decay times of the slowest mode found with "
+                    f"{length:g} s ({slowest[0]:.4g} Hz, {100 * slowest[1]:.3g} %)")
+    return replace(fit, notes=(f"irf_length_s {fit.settings.irf_length_s:g} s (derived): "
+                               f"{note}", *fit.notes)), y
+
+
+def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, n_lags: int,
+                     fs: float, s: OmaSettings) -> tuple[Mode, ...]:
     """``modes`` with their delete-one-block jackknife replicates (``oma.uncertainty``)."""
     orders = range(s.order_min, s.order_max + 1, s.order_step)
     responses = list(s.responses) if s.responses is not None else slice(None)
     replicates = []
     for b in range(sums.blocks):
-        reg = regression(sums.without(b)[start:][:, responses], 1.0 / fs, s.order_max)
+        reg = regression(sums.without(b)[start:start + n_lags][:, responses], 1.0 / fs,
+                         s.order_max)
         replicates.append({n: physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
                            for n in orders})
     return with_replicates(modes, replicates, s)
