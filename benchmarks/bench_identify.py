@@ -132,6 +132,9 @@ def vehicle_accuracy(trips, **overrides):
     for name, e in errs.items():
         e = np.array(e) * 100
         ok = e[~np.isnan(e[:, 0])]
+        if not len(ok):
+            out[name] = (len(e), len(e), *[np.nan] * 4)
+            continue
         out[name] = (len(e) - len(ok), len(e), np.sqrt(np.mean(ok[:, 0] ** 2)),
                      np.abs(ok[:, 0]).max(), ok[:, 1].mean(), np.sqrt(np.mean(ok[:, 1] ** 2)))
     return out

@@ -111,8 +111,17 @@ def test_identify_as_a_general_oma_tool(tmp_path):
                              TripMeta()), path)
     proc = run("identify", path, "--channels", "all", "--band", "4", "14", "--json")
     assert proc.returncode == 0, proc.stderr
-    found = sorted(m["frequency_hz"] for m in json.loads(proc.stdout)["modes"])
+    d = json.loads(proc.stdout)
+    found = sorted(m["frequency_hz"] for m in d["modes"])
     assert found == [pytest.approx(6.0, rel=0.005), pytest.approx(11.0, rel=0.005)]
+    assert d["settings"]["targets"] == [] and d["settings"]["sub_bands"]   # derived, no names
+    text = run("identify", path, "--channels", "all", "--band", "4", "14")
+    assert text.returncode == 0 and "(derived)" in text.stdout
+    assert not any(word in text.stdout for word in ("bounce", "pitch", "not identified"))
+    # a band without a mode is a result: the reason on stdout, exit code 1
+    empty = run("identify", path, "--channels", "all", "--band", "15", "25")
+    assert empty.returncode == 1, empty.stderr
+    assert "no stable mode in the band: " in empty.stdout and not empty.stderr
 
 
 def test_analyse_writes_three_files_and_a_batch_goes_on(tmp_path, worn_trip_csv):

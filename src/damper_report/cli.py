@@ -93,8 +93,11 @@ def identify(
     channel: ChannelOpt = None,
     sheet: SheetOpt = None,
 ) -> None:
-    """Identify the modes of a recording (OMA-LSCE) and print them; writes no file."""
+    """Identify the modes of a recording (OMA-LSCE) and print them; writes no file. With
+    --channels all and no --rules, general OMA: settings follow the band and the data, no
+    named modes. Exit 1 when no mode was found (the output says why)."""
     from .analysis import identify_recording, load_trip
+    from .oma import identify as identify_modes
     from .oma.serialize import identification_to_dict
     from .report.text import identification_text
 
@@ -103,11 +106,16 @@ def identify(
     ruleset = _rules(rules)
     recording = load_trip(trip, ruleset, sheet=sheet, channel_overrides=channel,
                           all_channels=channels == "all", band_hz=band)
-    ident = identify_recording(recording, ruleset, band_hz=band)
+    if channels == "all" and rules is None:
+        ident = identify_modes(recording.data, recording.fs_hz, band=band)
+    else:
+        ident = identify_recording(recording, ruleset, band_hz=band)
     if json_out:
         _emit_json(identification_to_dict(ident, recording.channels))
     else:
         typer.echo(identification_text(ident, recording))
+    if not ident.modes:
+        raise typer.Exit(1)
 
 
 @app.command()

@@ -12,7 +12,7 @@ from damper_report.oma.correlation import CorrelationSums, next_sums, random_dec
 from damper_report.oma.lsce import physical_poles, regression
 from damper_report.oma.preprocess import preprocess
 from damper_report.oma.spectrum import first_singular_value
-from damper_report.oma.stabilisation import coded_poles, pick_modes
+from damper_report.oma.stabilisation import coded_poles, no_mode_reason, pick_modes
 from damper_report.oma.uncertainty import with_replicates
 from damper_report.oma.values import (Diagram, Identification, Missing, Mode, OmaSettings, Pole,
                                       SubBand)
@@ -306,4 +306,4 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     resolution_hz = (s.band_hz[1] - s.band_hz[0]) / SPECTRUM_LINES
     spectrum_hz, spectrum = first_singular_value(y, fs, int(round(fs / resolution_hz)))
     return Identification(modes, missing, Diagram(poles, orders, spectrum_hz, spectrum), s, fs,
-                          notes)
+                          notes, None if modes else no_mode_reason(poles, s))

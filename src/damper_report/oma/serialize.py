@@ -49,8 +49,9 @@ def _mode(m: Mode, names: list[str]) -> dict:
 def identification_to_dict(ident: Identification, channel_names: list[str] | None = None
                            ) -> dict:
     """Modes (shapes normalised to max |φ| = 1, largest component at phase 0), missing modes,
-    every pole of the diagram, the background spectrum, every setting, the sample rate the
-    identification ran at (Hz) and its notes. Floats carry 6 significant digits, so output is
+    every pole of the diagram, the background spectrum, every setting (the derived ones
+    resolved, sub-bands included), the sample rate the identification ran at (Hz; the highest
+    sub-band's), its notes and, when no mode was found, why. Floats carry 6 significant digits, so output is
     stable."""
     n_ch = ident.diagram.poles[0].shape.size if ident.diagram.poles else 0
     names = list(channel_names) if channel_names is not None else [str(i) for i in range(n_ch)]
@@ -68,4 +69,5 @@ def identification_to_dict(ident: Identification, channel_names: list[str] | Non
         "settings": _plain(asdict(ident.settings)),
         "fs_hz": _r(ident.fs_hz),
         "notes": list(ident.notes),
+        "no_mode_reason": ident.no_mode_reason,
     }

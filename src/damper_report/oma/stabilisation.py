@@ -168,6 +168,21 @@ def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[li
             f"{settings.order_max}")
 
 
+def no_mode_reason(poles: tuple[Pole, ...], settings: OmaSettings) -> str:
+    """Why a diagram gave no mode at all, in words for an engineer."""
+    band = f"{settings.band_hz[0]:g}–{settings.band_hz[1]:g} Hz"
+    if not poles:
+        return f"no physical pole (0 < ξ < {settings.max_damping_ratio:.0%}) in {band} at any order"
+    stable = [p for p in poles if p.code in settings.column_codes]
+    if not stable:
+        return (f"{len(poles)} physical poles in {band}, none stable (codes "
+                f"{', '.join(settings.column_codes)}; tolerances {settings.freq_tol:.0%} "
+                f"frequency, {settings.damping_tol:.0%} damping, MAC {settings.mac_min})")
+    return (f"{len(stable)} of {len(poles)} poles in {band} are stable, but no column has "
+            f"{settings.min_stable_poles} of them ({settings.min_fully_stable} of code s) reaching "
+            f"the top {settings.column_reach:.0%} of the orders")
+
+
 def _shape_positions(settings: OmaSettings) -> tuple[int, int] | None:
     """Positions of ``settings.shape_channels`` in a mode shape, or None."""
     if settings.shape_channels is None:

@@ -243,7 +243,10 @@ class Identification:
     fs_hz: float
     """Sample rate the identification ran at (after decimation), Hz."""
     notes: tuple[str, ...] = ()
-    """What the identification changed of the settings, and why (for the engineer)."""
+    """What the identification derived or changed of the settings, and why (for the
+    engineer)."""
+    no_mode_reason: str | None = None
+    """When no mode at all was found: why, in words for an engineer; else None."""
 
     def mode(self, name: str) -> Mode | None:
         """The mode named ``name``, or ``None`` when it was not identified."""

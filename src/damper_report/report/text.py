@@ -21,22 +21,36 @@ def _table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
-def identification_text(ident: Identification, recording: Recording | None = None) -> str:
-    """Every mode found in the band, the named ones first, and the named ones not found."""
+def _oma_settings_lines(ident: Identification) -> list[str]:
+    """The band, the fits (one line per sub-band of a split band) and the notes."""
     s = ident.settings
+    head = f"OMA-LSCE ({s.irf_method}) in {s.band_hz[0]:g}-{s.band_hz[1]:g} Hz"
+    if s.sub_bands is None:
+        lines = [f"{head} at {ident.fs_hz:.4g} Hz, IRF {s.irf_length_s:g} s from "
+                 f"{s.irf_start_s:g} s, orders {s.order_min}-{s.order_max}"]
+    else:
+        lines = [f"{head} in {len(s.sub_bands)} overlapping sub-bands:"]
+        lines += [f"  fit {b.band_hz[0]:.3g}-{b.band_hz[1]:.3g} Hz, modes kept in "
+                  f"{b.core_hz[0]:.3g}-{b.core_hz[1]:.3g} Hz: IRF {b.irf_length_s:g} s, orders "
+                  f"{s.order_min}-{b.order_max}" for b in s.sub_bands]
+    return lines + [f"note: {n}" for n in ident.notes]
+
+
+def identification_text(ident: Identification, recording: Recording | None = None) -> str:
+    """The settings used, every mode found in the band (the named ones first) and the named
+    ones not found; when no mode was found, why."""
     head = []
     if recording is not None:
         head.append(f"{recording.meta.source or 'recording'}: {len(recording.channels)} channels "
                     f"({', '.join(recording.channels)}), {recording.duration_s:.0f} s at "
                     f"{recording.fs_hz:g} Hz")
-    head.append(f"OMA-LSCE in {s.band_hz[0]:g}-{s.band_hz[1]:g} Hz at {ident.fs_hz:g} Hz, "
-                f"IRF {s.irf_method} {s.irf_length_s:g} s, orders {s.order_min}-{s.order_max}")
+    head += _oma_settings_lines(ident)
     rows = [[m.name or "-", f"{m.frequency_hz:.4f}", f"±{m.frequency_spread_hz:.4f}",
              f"{100 * m.damping_ratio:.2f}", f"±{100 * m.damping_spread:.2f}", str(m.n_poles),
              f"{min(m.orders)}-{max(m.orders)}"]
             for m in sorted(ident.modes, key=lambda m: (m.name is None, m.frequency_hz))]
     body = _table(["mode", "frequency Hz", "spread", "damping %", "spread", "poles", "orders"],
-                  rows) if rows else "no stable mode in the band"
+                  rows) if rows else f"no stable mode in the band: {ident.no_mode_reason}"
     missing = [f"not identified: {m.name} ({m.low_hz:g}-{m.high_hz:g} Hz): {m.reason}"
                for m in ident.missing]
     return "\n".join([*head, "", body, *missing])

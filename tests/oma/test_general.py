@@ -1,0 +1,129 @@
+"""General OMA on any band: settings that follow the data, against known truths (the shared
+reference data sets and a wide-band synthetic structure)."""
+
+import gzip
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from damper_report.oma import OmaSettings, identification_to_dict, identify
+from damper_report.oma.derive import order_steps, split_band
+from damper_report.oma.stabilisation import _modes_among
+from damper_report.oma.values import Pole
+from damper_report.simulate.mdof import simulate_modes
+
+SHARED = Path(__file__).resolve().parents[3] / "shared" / "data"
+
+# 8 modes in 0.5–12 Hz (24× its lower edge), two close pairs, 1–5 %, one mode above the band
+WIDE_HZ = [0.62, 1.48, 1.55, 3.2, 5.1, 5.3, 8.4, 11.0, 17.0]
+WIDE_XI = [0.02, 0.01, 0.015, 0.03, 0.012, 0.02, 0.04, 0.05, 0.03]
+
+
+def test_split_band_tiles_the_band_in_overlapping_fits():
+    subs = split_band((0.5, 12.0), 2.5)
+    assert subs[0].core_hz[0] == 0.5 and subs[-1].core_hz[1] == 12.0
+    for a, b in zip(subs[:-1], subs[1:]):
+        assert a.core_hz[1] == pytest.approx(b.core_hz[0])
+        assert a.band_hz[1] > b.core_hz[0] and b.band_hz[0] < a.core_hz[1]   # overlap
+    for sub in subs:
+        assert sub.core_hz[1] / sub.core_hz[0] <= 2.5
+        assert 0.5 <= sub.band_hz[0] <= sub.core_hz[0] < sub.core_hz[1] <= sub.band_hz[1] <= 12
+    assert split_band((0.5, 1.2), 2.5) is None
+
+
+def test_order_steps_grow_to_the_support():
+    assert order_steps(4, 200) == [40, 60, 80, 100, 120, 140, 160]
+    assert order_steps(4, 70) == [40, 60, 70]
+    assert order_steps(4, 30) == [30]
+
+
+@pytest.fixture(scope="module")
+def wide():
+    shapes = np.random.default_rng(7).uniform(-1.0, 1.0, (6, len(WIDE_HZ)))
+    return simulate_modes(WIDE_HZ, WIDE_XI, shapes, duration_s=1200.0, fs_hz=100.0, noise=0.1,
+                          seed=50)
+
+
+@pytest.fixture(scope="module")
+def wide_ident(wide):
+    return identify(wide.data, wide.fs_hz, band=(0.5, 12.0))
+
+
+def test_wide_band_finds_every_mode_and_nothing_else(wide_ident):
+    """20 min, 6 channels, SNR 20 dB, no hint: each true mode once, frequency within 1 % and
+    damping within 40 % (one record: the 0.62 Hz mode holds only ~90 decay times, so it
+    scatters by ~0.2 % and ~10 %; the benchmark has the means over seeds)."""
+    found = sorted(wide_ident.modes, key=lambda m: m.frequency_hz)
+    assert len(found) == 8, [m.frequency_hz for m in found]
+    for m, f, xi in zip(found, WIDE_HZ, WIDE_XI):
+        assert m.frequency_hz == pytest.approx(f, rel=0.01)
+        assert m.damping_ratio == pytest.approx(xi, rel=0.4)
+
+
+def test_derived_settings_are_resolved_noted_and_reproduce_the_result(wide, wide_ident):
+    s = wide_ident.settings
+    assert s.irf_length_s is None and s.order_max is None        # per sub-band
+    assert len(s.sub_bands) == 4
+    assert all(b.irf_length_s > 0 and b.order_max >= s.order_min for b in s.sub_bands)
+    assert len(wide_ident.notes) == 4 and all("(derived)" in n for n in wide_ident.notes)
+    again = identify(wide.data, wide.fs_hz, settings=s)
+    assert [m.frequency_hz for m in again.modes] == [m.frequency_hz for m in wide_ident.modes]
+    d = identification_to_dict(wide_ident)
+    assert d["settings"]["sub_bands"][0].keys() == {"band_hz", "core_hz", "irf_length_s",
+                                                    "order_max"}
+    assert d["no_mode_reason"] is None
+
+
+def test_explicit_settings_win(five_minutes):
+    ident = identify(five_minutes.data, 100.0, irf_length_s=4.0, order_max=40)
+    assert ident.settings.sub_bands is None and ident.notes == ()
+    assert ident.diagram.orders == tuple(range(4, 41, 2))
+    derived = identify(five_minutes.data, 100.0, irf_length_s=4.0)
+    assert derived.settings.order_max in range(40, 161, 2)
+    assert derived.notes[0].startswith(f"order_max {derived.settings.order_max} (derived)")
+
+
+def test_no_mode_is_a_result_with_a_reason(five_minutes):
+    ident = identify(five_minutes.data, 100.0, band=(4.0, 5.0))     # modes at 1, 1.6, 2.4 Hz
+    assert ident.modes == ()
+    assert "4–5 Hz" in ident.no_mode_reason
+
+
+def _column(freq, damping, scale, orders=range(4, 42, 2)):
+    return [Pole(n, freq, damping, scale * np.ones(2, complex), "s") for n in orders]
+
+
+def test_weak_columns_and_split_halves_are_no_modes():
+    s = OmaSettings(order_max=40)
+    strong, weak = _column(1.0, 0.02, 1.0), _column(2.0, 0.02, 0.01)  # energy ratio 1/20000
+    half = _column(1.005, 0.02, 1.0, range(4, 22, 2))                 # ends at order 20
+    twin = _column(1.005, 0.02, 0.9, range(30, 42, 2))
+    assert _modes_among([strong, weak], s) == [True, False]
+    assert _modes_among([strong, half], s) == [True, False]
+    assert _modes_among([strong, twin], s) == [True, False]           # within freq_tol
+
+
+def _shared(name):
+    ref = json.loads((SHARED / f"{name}.reference.json").read_text())
+    with gzip.open(next(SHARED.glob(f"{name}_*Hz.csv.gz")), "rt") as f:
+        table = np.loadtxt(f, delimiter=",", skiprows=1)
+    return table[:, 1:], 1.0 / np.median(np.diff(table[:, 0])), ref
+
+
+@pytest.mark.skipif(not SHARED.is_dir(), reason="shared reference data not beside the tree")
+@pytest.mark.parametrize("name", ["koma_shearframe", "cheynet_bridge"])
+def test_shared_reference_sets(name):
+    """Every consensus mode of koma and pyOMA-2 within 0.3 % and 30 %, and no other mode
+    (but the shear frame's lowest, on which those tools differ by 0.4 %)."""
+    data, fs, ref = _shared(name)
+    ident = identify(data, fs, band=tuple(ref["band_hz"]))
+    found = [m for m in ident.modes]
+    for f, xi in zip(ref["consensus_frequency_hz"], ref["consensus_damping_ratio"]):
+        m = min(found, key=lambda m: abs(m.frequency_hz - f))
+        assert m.frequency_hz == pytest.approx(f, rel=0.003)
+        assert m.damping_ratio == pytest.approx(xi, rel=0.3)
+        found.remove(m)
+    assert [round(m.frequency_hz, 2) for m in found] == ([0.18] if name == "koma_shearframe"
+                                                         else [])
