@@ -103,3 +103,17 @@ def test_serialised_identification_is_json_and_stable(five_minutes):
     assert len(out["poles"]) == len(ident.diagram.poles)
     assert out["fs_hz"] == 12.5
     assert len(out["spectrum"]["frequency_hz"]) == len(out["spectrum"]["value"])
+
+
+def test_cross_spectra_are_scipy_welch_a_few_segments_at_a_time():
+    from scipy import signal
+
+    from damper_report.oma.spectrum import cross_spectra
+
+    x = np.random.default_rng(4).standard_normal((5003, 3))
+    for nperseg in (256, 255):                               # even and odd: Nyquist line
+        freq, csd = cross_spectra(x, 12.5, nperseg)
+        ref_freq, ref = signal.csd(x[:, :, None], x[:, None, :], 12.5, nperseg=nperseg,
+                                   detrend=False, axis=0)
+        np.testing.assert_allclose(freq, ref_freq)
+        np.testing.assert_allclose(csd, ref, atol=1e-14)

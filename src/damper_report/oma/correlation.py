@@ -51,16 +51,20 @@ def block_edges(n_samples: int, blocks: int) -> np.ndarray:
 
 def _block_sums(x: np.ndarray, w: np.ndarray, n_lags: int, edges: np.ndarray) -> np.ndarray:
     """``Σ_{t in block} x_i(t + k) w_j(t)`` for k = 0 … n_lags−1 and every block, each by one
-    zero-padded FFT (exact; x is zero beyond the record). One reference at a time, so that
-    memory holds the spectra of the block, never the whole channel × reference product."""
+    zero-padded FFT (exact; x is zero beyond the record). One channel and reference pair at
+    a time, so that memory holds the spectra of the block's channels and one product, never
+    the whole channel × reference cross-spectrum."""
     n = x.shape[0]
     out = np.empty((edges.size - 1, n_lags, x.shape[1], w.shape[1]))
     for b, (t0, t1) in enumerate(zip(edges[:-1], edges[1:])):
         nfft = fft.next_fast_len(int(t1 - t0) + n_lags, real=True)
-        xf = fft.rfft(x[t0:min(n, t1 + n_lags)], nfft, axis=0)
+        xf = np.empty((nfft // 2 + 1, x.shape[1]), complex, order="F")
+        for i in range(x.shape[1]):
+            xf[:, i] = fft.rfft(x[t0:min(n, t1 + n_lags), i], nfft)
         for j in range(w.shape[1]):
-            wf = fft.rfft(w[t0:t1, j], nfft)
-            out[b, :, :, j] = fft.irfft(xf * np.conj(wf)[:, None], nfft, axis=0)[:n_lags]
+            wf = np.conj(fft.rfft(w[t0:t1, j], nfft))
+            for i in range(x.shape[1]):
+                out[b, :, i, j] = fft.irfft(xf[:, i] * wf, nfft)[:n_lags]
     return out
 
 

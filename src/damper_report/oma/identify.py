@@ -10,7 +10,7 @@ from damper_report.errors import InputError
 from damper_report.oma import derive
 from damper_report.oma.correlation import CorrelationSums, next_sums, random_decrement_sums
 from damper_report.oma.lsce import physical_poles, regression
-from damper_report.oma.preprocess import preprocess
+from damper_report.oma.preprocess import decimated, detrend
 from damper_report.oma.spectrum import first_singular_value
 from damper_report.oma.stabilisation import coded_poles, no_mode_reason, pick_modes
 from damper_report.oma.uncertainty import with_replicates
@@ -137,18 +137,22 @@ def _diagram(irf: np.ndarray, fs: float, s: OmaSettings
 
 def _grown(irf: np.ndarray, fs: float, s: OmaSettings, most: int
            ) -> tuple[OmaSettings, tuple, str]:
-    """The diagram with ``order_max`` grown (``derive.order_steps``) until its modes equal
-    those of the step before, or the support ``most`` is reached; and a note."""
-    steps = [_on_grid(s, m) for m in derive.order_steps(s.order_min, most)]
-    previous = None
-    for top in dict.fromkeys(steps):
+    """The diagram with ``order_max`` grown over ``derive.order_steps`` until its modes equal
+    those of its own orders up to the step before, or the support ``most`` is reached; and a
+    note."""
+    steps = list(dict.fromkeys(_on_grid(s, m) for m in derive.order_steps(s.order_min, most)))
+    for lower, top in zip(steps[:-1] or [None], steps[1:] or steps):
         grown = replace(s, order_max=top)
         fit = _diagram(irf, fs, grown)
+        if lower is None:
+            return grown, fit, (f"order_max {top} (derived): the most that the impulse "
+                                "responses support")
         found = [m.frequency_hz for m in fit[1]]
-        if previous is not None and derive.same_modes(previous, found, s.freq_tol):
+        before = pick_modes(tuple(p for p in fit[0] if p.order <= lower),
+                            replace(s, order_max=lower))[0]
+        if derive.same_modes([m.frequency_hz for m in before], found, s.freq_tol):
             return grown, fit, (f"order_max {top} (derived): the {len(found)} mode(s) did not "
-                                f"change from order {previous_top}")
-        previous, previous_top = found, top
+                                f"change from order {lower}")
     return grown, fit, (f"order_max {top} (derived): the modes still changed, the impulse "
                         f"responses support no higher order (limit {derive.ORDER_LIMIT})")
 
@@ -193,12 +197,12 @@ def _check_length(duration: float, n_samples: int, n_lags: int, s: OmaSettings) 
 
 
 def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings) -> tuple[_Fit, np.ndarray]:
-    """Identification of one band of ``x``, decimated to it; returns the fit (settings
+    """Identification of one band of ``x`` (detrended), decimated to it; returns the fit (settings
     resolved) and the decimated data. A derived window is ``irf_cycles`` periods of the
     band's lower edge (at most a tenth of the record); when every mode found then decays
     within ``derive.DECAY_TIMES`` decay times of a shorter window, the band is fitted again
     with that one (the tail beyond it is estimation noise)."""
-    y, fs = preprocess(x, fs_hz, s.band_hz[1], s.oversampling, s.decimate)
+    y, fs = decimated(x, fs_hz, s.band_hz[1], s.oversampling, s.decimate)
     duration = x.shape[0] / fs_hz
     derived = s.irf_length_s is None
     if derived:
@@ -239,23 +243,33 @@ def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int,
     return with_replicates(modes, replicates, s)
 
 
+def _spectrum(y: np.ndarray, fs: float, band_hz: tuple[float, float]
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """The diagram's background spectrum, ``SPECTRUM_LINES`` lines across ``band_hz``."""
+    resolution_hz = (band_hz[1] - band_hz[0]) / SPECTRUM_LINES
+    return first_singular_value(y, fs, int(round(fs / resolution_hz)))
+
+
 def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, ...]
-              ) -> tuple[list[_Fit], np.ndarray, tuple[SubBand, ...]]:
-    """Each sub-band fitted with its own window, orders and decimation; the targets go to
-    the sub-band whose core holds their band's centre. Returns the fits, the decimated data
-    of the highest sub-band and the sub-bands resolved."""
-    fits, resolved, y_top = [], [], None
+              ) -> tuple[list[_Fit], tuple[np.ndarray, np.ndarray], tuple[SubBand, ...]]:
+    """Each sub-band fitted with its own window, orders and decimation, one after the other
+    (one decimated record in memory at a time); the targets go to the sub-band whose core
+    holds their band's centre. Returns the fits, the background spectrum of the whole band
+    (from the highest sub-band's data) and the sub-bands resolved."""
+    fits, resolved = [], []
     for sub in subs:
         targets = tuple(t for t in s.targets
                         if sub.core_hz[0] <= (t.low_hz + t.high_hz) / 2 <= sub.core_hz[1])
         fit, y = _fit(x, fs_hz, replace(s, band_hz=sub.band_hz, irf_length_s=sub.irf_length_s,
                                         order_max=sub.order_max, targets=targets,
                                         sub_bands=None))
+        if sub is subs[-1]:
+            spectrum = _spectrum(y, fit.fs_hz, s.band_hz)
+        del y
         fits.append(fit)
         resolved.append(replace(sub, irf_length_s=fit.settings.irf_length_s,
                                 order_max=fit.settings.order_max))
-        y_top = y
-    return fits, y_top, tuple(resolved)
+    return fits, spectrum, tuple(resolved)
 
 
 def _merged(fits: list[_Fit], subs: tuple[SubBand, ...], tol: float
@@ -286,6 +300,7 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     s = _settings(settings, band, overrides)
     x = np.asarray(data, dtype=float)
     _check(x, fs_hz, s)
+    x = detrend(x)
     subs = s.sub_bands
     if subs is None and s.irf_length_s is None:
         subs = derive.split_band(s.band_hz, s.sub_band_ratio)
@@ -293,9 +308,10 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         fit, y = _fit(x, fs_hz, s)
         poles, modes, missing, s, fs, notes = (fit.poles, fit.modes, fit.missing, fit.settings,
                                                fit.fs_hz, fit.notes)
+        spectrum = _spectrum(y, fs, s.band_hz)
         orders = tuple(range(s.order_min, s.order_max + 1, s.order_step))
     else:
-        fits, y, subs = _sub_fits(x, fs_hz, s, subs)
+        fits, spectrum, subs = _sub_fits(x, fs_hz, s, subs)
         poles, modes, missing = _merged(fits, subs, s.freq_tol)
         s, fs = replace(s, sub_bands=subs), fits[-1].fs_hz
         notes = tuple(f"sub-band {sub.band_hz[0]:.3g}–{sub.band_hz[1]:.3g} Hz (modes kept in "
@@ -303,7 +319,5 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
                       + "; ".join(f.notes) for sub, f in zip(subs, fits))
         orders = tuple(sorted({n for f in fits for n in range(
             f.settings.order_min, f.settings.order_max + 1, f.settings.order_step)}))
-    resolution_hz = (s.band_hz[1] - s.band_hz[0]) / SPECTRUM_LINES
-    spectrum_hz, spectrum = first_singular_value(y, fs, int(round(fs / resolution_hz)))
-    return Identification(modes, missing, Diagram(poles, orders, spectrum_hz, spectrum), s, fs,
+    return Identification(modes, missing, Diagram(poles, orders, *spectrum), s, fs,
                           notes, None if modes else no_mode_reason(poles, s))

@@ -16,13 +16,14 @@ def decimation_factor(fs_hz: float, high_hz: float, oversampling: float) -> int:
 
 
 def detrend(x: np.ndarray) -> np.ndarray:
-    """Each column minus its least-squares straight line."""
+    """Each column minus its least-squares straight line: one copy, column-major (so that
+    the channels are contiguous for the filter)."""
+    x = np.array(x, dtype=float, order="F")
     t = np.arange(x.shape[0], dtype=float)
     t -= t.mean()
-    x = x - x.mean(axis=0)
-    slope = (t @ x) / (t @ t)
-    for j in range(x.shape[1]):             # in place, one column at a time: one copy of x
-        x[:, j] -= t * slope[j]
+    for j in range(x.shape[1]):
+        x[:, j] -= x[:, j].mean()
+        x[:, j] -= t * ((t @ x[:, j]) / (t @ t))
     return x
 
 
@@ -37,17 +38,23 @@ def anti_alias_fir(q: int, fs_hz: float, high_hz: float) -> np.ndarray:
                          fs=fs_hz)
 
 
-def preprocess(data: np.ndarray, fs_hz: float, high_hz: float,
-               oversampling: float, decimate: bool = True) -> tuple[np.ndarray, float]:
-    """Remove each channel's linear trend, then low-pass with a zero-phase FIR and keep every
-    q-th sample (polyphase). Returns the data (n_samples, n_channels) and its rate (Hz).
+def decimated(x: np.ndarray, fs_hz: float, high_hz: float, oversampling: float,
+              decimate: bool = True) -> tuple[np.ndarray, float]:
+    """``x`` (n_samples, n_channels) low-passed with a zero-phase FIR and every q-th sample
+    kept (polyphase), q from ``decimation_factor``; and its rate (Hz). ``x`` itself when q = 1.
 
     No band-pass: an IIR filter would put its own poles into the impulse responses, while the
     content left below the band is rejected later as poles outside the band."""
-    x = detrend(np.asarray(data, dtype=float))
     q = decimation_factor(fs_hz, high_hz, oversampling) if decimate else 1
     if q == 1:
         return x, fs_hz
     fir = anti_alias_fir(q, fs_hz, high_hz)
     y = signal.resample_poly(np.ascontiguousarray(x.T), 1, q, axis=-1, window=fir)
-    return np.ascontiguousarray(y.T), fs_hz / q
+    return y.T, fs_hz / q                   # column-major: each channel contiguous
+
+
+def preprocess(data: np.ndarray, fs_hz: float, high_hz: float,
+               oversampling: float, decimate: bool = True) -> tuple[np.ndarray, float]:
+    """Each channel's linear trend removed, then ``decimated``."""
+    return decimated(detrend(np.asarray(data, dtype=float)), fs_hz, high_hz, oversampling,
+                     decimate)

@@ -3,14 +3,37 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy import signal
+from scipy import fft, signal
+
+SEGMENTS_AT_ONCE = 32
+"""Welch segments transformed together: bounds the memory to a few segments' spectra."""
+
+
+def cross_spectra(x: np.ndarray, fs_hz: float, nperseg: int) -> tuple[np.ndarray, np.ndarray]:
+    """Welch cross-spectral matrix of the channels of ``x`` (n_samples, n_channels): Hann
+    segments of ``nperseg`` samples, half overlap, no detrending (done once before), one-sided
+    density as ``scipy.signal.csd``. Returns frequencies (Hz) and (n_freq, n_ch, n_ch)
+    in (unit)²/Hz, accumulated a few segments at a time."""
+    n = x.shape[0]
+    nperseg = min(nperseg, n)
+    step = nperseg - nperseg // 2
+    starts = np.arange(0, n - nperseg + 1, step)
+    window = signal.get_window("hann", nperseg)
+    out = np.zeros((nperseg // 2 + 1, x.shape[1], x.shape[1]), complex)
+    for k in range(0, starts.size, SEGMENTS_AT_ONCE):
+        idx = starts[k:k + SEGMENTS_AT_ONCE, None] + np.arange(nperseg)[None, :]
+        spec = fft.rfft(x[idx] * window[None, :, None], axis=1)       # (segments, f, ch)
+        out += np.einsum("sfi,sfj->fij", spec.conj(), spec)
+    out *= 2.0 / (fs_hz * (window**2).sum() * starts.size)
+    out[0] /= 2.0
+    if nperseg % 2 == 0:
+        out[-1] /= 2.0
+    return fft.rfftfreq(nperseg, 1.0 / fs_hz), out
 
 
 def first_singular_value(x: np.ndarray, fs_hz: float, nperseg: int
                          ) -> tuple[np.ndarray, np.ndarray]:
-    """Welch cross-spectral matrix of the channels of ``x`` (n_samples, n_channels): Hann
-    segments of ``nperseg`` samples, half overlap, no detrending (done once before). Returns
-    frequencies (Hz) and the largest singular value per frequency ((unit)²/Hz)."""
-    freq, csd = signal.csd(x[:, :, None], x[:, None, :], fs_hz, nperseg=min(nperseg, x.shape[0]),
-                           detrend=False, axis=0)
+    """Frequencies (Hz) and the largest singular value of the cross-spectral matrix
+    (``cross_spectra``) per frequency ((unit)²/Hz)."""
+    freq, csd = cross_spectra(x, fs_hz, nperseg)
     return freq, np.linalg.svd(csd, compute_uv=False)[:, 0]

@@ -109,7 +109,7 @@ class OmaSettings:
     physical mode."""
     min_fully_stable: int = 2
     """Least number of those that must be ``s`` (damping stable too)."""
-    column_reach: float = 0.2
+    column_reach: float = 0.5
     """A column must reach the top ``column_reach`` fraction of the model orders: a physical
     pole, once fitted, stays at every higher order, while a pole that stands for two close
     modes at low orders splits and ends."""

@@ -1,0 +1,167 @@
+"""General OMA side by side with koma and pyOMA-2 on known truths, automatic selection
+everywhere, no hints (not a test). The peers are optional, benchmark-only dependencies:
+
+    python -m venv /work/venv-bench
+    /work/venv-bench/bin/pip install -e ".[bench]"
+    OPENBLAS_NUM_THREADS=1 PYTHONPATH=benchmarks /work/venv-bench/bin/python -W ignore \\
+        benchmarks/bench_peers.py [accuracy|speed|all]
+
+Cases (``cases.py``): the shared koma shear frame and Cheynet bridge records, and 5 held-out
+records (seeds 100–104; the settings were chosen on seeds 0–2) of each synthetic wide-band
+system, 20 min × 6 channels at SNR 20 dB. ``identify`` gets the raw record and the band only;
+the peers get the record already decimated by ``oma.preprocess`` (not timed) and block rows
+from the band's lower edge, ``ceil(fs / (2 f_low))`` (at most 100; the usual rule: the
+Hankel matrix spans half a period of the slowest mode), orders 4–80 step 2. Scoring
+(``scoring.py``): true and found modes paired one to one within 3 %; a second mode near a true
+one is spurious. Timing: the WIDE system at 10/20/40/60 min, best of 3 in one process;
+memory: tracemalloc peak of one call over the input's size."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import logging
+import math
+import sys
+import time
+import tracemalloc
+
+import numpy as np
+from koma import clustering, oma
+from pyoma2.algorithms.data.run_params import Clustering
+from pyoma2.algorithms.ssi import SSI
+from pyoma2.setup.single import SingleSetup
+
+from cases import LOW, WIDE, shared, synthetic
+from damper_report.oma import identify
+from damper_report.oma.preprocess import preprocess
+from scoring import score
+
+ORDERS = range(4, 82, 2)
+MAX_BLOCK_ROWS = 100
+HOLD_OUT = range(100, 105)
+
+
+def quiet(call, *args, **kwargs):
+    """``call`` with stdout/stderr (progress bars) and library logging swallowed."""
+    logging.disable(logging.WARNING)
+    with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            return call(*args, **kwargs)
+        finally:
+            logging.disable(logging.NOTSET)
+
+
+def block_rows(fs: float, band) -> int:
+    return min(MAX_BLOCK_ROWS, math.ceil(fs / (2 * band[0])))
+
+
+def lsce(data, fs_hz, band):
+    ident = identify(data, fs_hz, band=band)
+    return [(m.frequency_hz, m.damping_ratio) for m in ident.modes]
+
+
+def _koma(y, fs, band):
+    lambd, phi, order_of = oma.covssi(y, fs, block_rows(fs, band), list(ORDERS),
+                                      showinfo=False)
+    stab = oma.find_stable_poles(lambd, phi, order_of, 2,
+                                 valid_range={"freq": [2 * np.pi * f for f in band],
+                                              "damping": [0, 0.2]}, indicator="freq")
+    if len(stab[0]) < 5:
+        return []
+    pc = clustering.PoleClusterer(stab[0], stab[1], stab[2], min_samples=5, min_cluster_size=5)
+    xi, omega = clustering.group_clusters(*pc.postprocess(prob_threshold=0.5))[:2]
+    modes = [(float(np.median(w)) / (2 * np.pi), float(np.median(z))) for z, w in zip(xi, omega)]
+    return [m for m in modes if band[0] <= m[0] <= band[1]]
+
+
+def koma_covssi(y, fs, band):
+    """koma 1.3.6 covssi, stable poles (its default criteria, level 2), HDBSCAN clusters,
+    cluster medians."""
+    return quiet(_koma, y, fs, band)
+
+
+def pyoma_ssi(y, fs, band, preset):
+    """pyOMA-2 1.4.3 SSI-cov with its default criteria, then ``Clustering(quick=preset)``."""
+    setup = SingleSetup(y, fs=fs)
+    ssi = SSI(name="ssi", br=block_rows(fs, band), ordmin=ORDERS.start, ordmax=ORDERS[-1],
+              step=ORDERS.step, method="cov")
+    ssi.add_clustering(Clustering(name=preset, quick=preset, freqlim=band))
+    setup.add_algorithms(ssi)
+    quiet(setup.run_by_name, "ssi")
+    quiet(ssi.run_clustering, preset)
+    res = ssi.result.clustering_results[preset]
+    modes = zip(np.atleast_1d(res.Fn).tolist(), np.atleast_1d(res.Xi).tolist())
+    return [m for m in modes if band[0] <= m[0] <= band[1]]
+
+
+PEERS = [("koma covssi + HDBSCAN", koma_covssi),
+         ("pyOMA-2 SSI-cov + Kvaale", lambda y, fs, b: pyoma_ssi(y, fs, b, "Kvaale")),
+         ("pyOMA-2 SSI-cov + hier_avg", lambda y, fs, b: pyoma_ssi(y, fs, b, "hier_avg"))]
+
+
+def run(method, case, raw: bool):
+    """(found modes, seconds) of one method on one case."""
+    if raw:
+        t0 = time.perf_counter()
+        return method(case.data, case.fs_hz, case.band_hz), time.perf_counter() - t0
+    y, fs = preprocess(case.data, case.fs_hz, case.band_hz[1], 4.0)
+    t0 = time.perf_counter()
+    return method(y, fs, case.band_hz), time.perf_counter() - t0
+
+
+def accuracy() -> None:
+    groups = [("koma shear frame 0.1–2 Hz, 20 min × 5 ch", [shared("koma_shearframe")]),
+              ("Cheynet bridge 0.1–1.6 Hz, 60 min × 5 ch", [shared("cheynet_bridge")]),
+              (f"{WIDE.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(WIDE, HOLD_OUT)),
+              (f"{LOW.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(LOW, HOLD_OUT))]
+    methods = [("identify (NExT-LSCE, derived)", lsce, True)] + [(n, m, False) for n, m in PEERS]
+    print("| case | method | true modes | missed | spurious | mean abs Δf % | mean abs Δξ % | "
+          "median time (s) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for label, cases in groups:
+        for name, method, raw in methods:
+            errs, missed, spurious, times, n_true = [], 0, 0, [], 0
+            for case in cases:
+                found, seconds = run(method, case, raw)
+                e, m, s = score(found, case.truth, case.scored, case.band_hz)
+                errs.append(e)
+                missed, spurious, n_true = missed + m, spurious + s, n_true + len(case.truth)
+                times.append(seconds)
+            e = np.abs(np.concatenate(errs)) * 100
+            with np.errstate(invalid="ignore"):
+                df, dz = np.nanmean(e[:, 0]), np.nanmean(e[:, 1])
+            print(f"| {label} | {name} | {n_true} | {missed} | {spurious} | {df:.3f} | {dz:.1f} | "
+                  f"{np.median(times):.2f} |", flush=True)
+
+
+def _peak_mib(call) -> float:
+    tracemalloc.start()
+    call()
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return peak / 2**20
+
+
+def speed() -> None:
+    print("| minutes | identify best (s) | koma best (s) | koma / identify | identify peak "
+          "(MiB) | koma peak (MiB) | input (MiB) | identify peak / input |")
+    print("|---|---|---|---|---|---|---|---|")
+    for minutes in (10, 20, 40, 60):
+        (case,) = synthetic(WIDE, [7], minutes=minutes)
+        y, fs = preprocess(case.data, case.fs_hz, case.band_hz[1], 4.0)
+        t_lsce = min(run(lsce, case, True)[1] for _ in range(3))
+        t_koma = min(run(koma_covssi, case, False)[1] for _ in range(3))
+        m_lsce = _peak_mib(lambda: lsce(case.data, case.fs_hz, case.band_hz))
+        m_koma = _peak_mib(lambda: koma_covssi(y, fs, case.band_hz))
+        size = case.data.nbytes / 2**20
+        print(f"| {minutes} | {t_lsce:.2f} | {t_koma:.2f} | {t_koma / t_lsce:.1f} | {m_lsce:.0f} | "
+              f"{m_koma:.0f} | {size:.0f} | {m_lsce / size:.1f} |", flush=True)
+
+
+if __name__ == "__main__":
+    what = sys.argv[1] if len(sys.argv) > 1 else "all"
+    if what in ("accuracy", "all"):
+        accuracy()
+    if what in ("speed", "all"):
+        speed()
