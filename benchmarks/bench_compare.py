@@ -29,7 +29,7 @@ from pyoma2.algorithms.ssi import SSI
 from pyoma2.setup.single import SingleSetup
 from sdypy import EMA
 
-from bench_identify import DAMPING, FREQ_HZ, IN_BAND, shapes, vehicle_trips
+from bench_identify import CAR_BODY, DAMPING, FREQ_HZ, IN_BAND, shapes, vehicle_trips
 from damper_report.assessment.ruleset import load_rules
 from damper_report.oma import identify
 from damper_report.oma.preprocess import preprocess
@@ -189,7 +189,7 @@ METHODS = [("identify (NExT-LSCE)", lsce_modes),
 
 def main() -> None:
     truth = list(zip(FREQ_HZ[:IN_BAND], DAMPING[:IN_BAND]))
-    mdof = [(r.data, r.fs_hz, truth, None) for r in
+    mdof = [(r.data, r.fs_hz, truth, CAR_BODY) for r in
             (simulate_modes(FREQ_HZ, DAMPING, shapes(), 600.0, seed=100 + s) for s in range(8))]
     rules = load_rules(None)
     vehicle = [(rec.data, rec.fs_hz, [t["bounce"], t["pitch"]], rules.oma_settings(rec.channels))

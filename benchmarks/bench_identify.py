@@ -31,6 +31,9 @@ ROUND_1 = {"irf_start_s": 0.0, "responses": None, "column_codes": ("s",), "min_f
 FREQ_HZ = [0.8, 1.47, 2.10, 5.0, 7.5, 9.0, 18.0]
 DAMPING = [0.05, 0.03, 0.035, 0.08, 0.06, 0.07, 0.05]
 IN_BAND = 3
+CAR_BODY = OmaSettings(irf_length_s=4.0, order_max=40)
+"""The narrow-band settings these tables were measured with (the defaults before issue 10;
+the defaults now follow the band, see bench_peers.py)."""
 
 
 def shapes() -> np.ndarray:
@@ -50,14 +53,14 @@ def errors(ident, f_true, z_true):
 
 def timing(minutes: float, repeat: int = 7):
     rec = simulate_modes(FREQ_HZ, DAMPING, shapes(), minutes * 60.0, seed=0)
-    identify(rec.data, rec.fs_hz)
+    identify(rec.data, rec.fs_hz, settings=CAR_BODY)
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        ident = identify(rec.data, rec.fs_hz)
+        identify(rec.data, rec.fs_hz, settings=CAR_BODY)
         times.append(time.perf_counter() - t0)
     tracemalloc.start()
-    identify(rec.data, rec.fs_hz)
+    identify(rec.data, rec.fs_hz, settings=CAR_BODY)
     peak = tracemalloc.get_traced_memory()[1] / 2**20
     tracemalloc.stop()
     return min(times), float(np.median(times)), peak, rec.data.nbytes / 2**20
@@ -67,7 +70,7 @@ def accuracy(minutes: float, seeds=range(8), **overrides):
     errs = []
     for seed in seeds:
         rec = simulate_modes(FREQ_HZ, DAMPING, shapes(), minutes * 60.0, seed=100 + seed)
-        errs.append(errors(identify(rec.data, rec.fs_hz, **overrides),
+        errs.append(errors(identify(rec.data, rec.fs_hz, settings=CAR_BODY, **overrides),
                            FREQ_HZ[:IN_BAND], DAMPING[:IN_BAND]))
     e = np.array(errs)                                       # seeds × modes × (f, ξ)
     rms = np.sqrt(np.nanmean(e**2, axis=0)) * 100
@@ -78,7 +81,7 @@ def accuracy(minutes: float, seeds=range(8), **overrides):
 def identify_welch(data, fs_hz, nperseg_s: float) -> Identification:
     """The identify chain with Welch-averaged (Hann) cross-spectra turned into correlations,
     instead of the exact zero-padded FFT correlation: the estimator comparison only."""
-    s = OmaSettings()
+    s = CAR_BODY
     y, fs = preprocess(data, fs_hz, s.band_hz[1], s.oversampling)
     n_lags = int(round(s.irf_length_s * fs))
     _, csd = signal.csd(y[:, :, None], y[:, None, :], fs, nperseg=int(nperseg_s * fs),
