@@ -76,6 +76,18 @@ def test_derived_settings_are_resolved_noted_and_reproduce_the_result(wide, wide
     assert d["no_mode_reason"] is None
 
 
+def test_peak_memory_stays_within_three_times_the_input(wide):
+    """Correlations one channel-reference pair at a time, one decimated sub-band at a time
+    (the whole cross-spectrum at once took 9.5× the input)."""
+    import tracemalloc
+
+    tracemalloc.start()
+    identify(wide.data, wide.fs_hz, band=(0.5, 12.0))
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak <= 3 * wide.data.nbytes
+
+
 def test_explicit_settings_win(five_minutes):
     ident = identify(five_minutes.data, 100.0, irf_length_s=4.0, order_max=40)
     assert ident.settings.sub_bands is None and ident.notes == ()
