@@ -197,11 +197,11 @@ def _check_length(duration: float, n_samples: int, n_lags: int, s: OmaSettings) 
 
 
 def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings) -> tuple[_Fit, np.ndarray]:
-    """Identification of one band of ``x`` (detrended), decimated to it; returns the fit (settings
-    resolved) and the decimated data. A derived window is ``irf_cycles`` periods of the
-    band's lower edge (at most a tenth of the record); when every mode found then decays
-    within ``derive.DECAY_TIMES`` decay times of a shorter window, the band is fitted again
-    with that one (the tail beyond it is estimation noise)."""
+    """Identification of one band of ``x`` (detrended), decimated to it; returns the fit
+    (settings resolved) and the decimated data. A derived window is ``irf_cycles`` periods
+    of the band's lower edge (at most a tenth of the record); when every mode found then
+    decays within ``derive.DECAY_TIMES`` decay times of a shorter window, the band is fitted
+    again with that one (the tail beyond it is estimation noise)."""
     y, fs = decimated(x, fs_hz, s.band_hz[1], s.oversampling, s.decimate)
     duration = x.shape[0] / fs_hz
     derived = s.irf_length_s is None

@@ -172,7 +172,8 @@ def no_mode_reason(poles: tuple[Pole, ...], settings: OmaSettings) -> str:
     """Why a diagram gave no mode at all, in words for an engineer."""
     band = f"{settings.band_hz[0]:g}–{settings.band_hz[1]:g} Hz"
     if not poles:
-        return f"no physical pole (0 < ξ < {settings.max_damping_ratio:.0%}) in {band} at any order"
+        return (f"no physical pole (0 < ξ < {settings.max_damping_ratio:.0%}) in {band} at any "
+                "order")
     stable = [p for p in poles if p.code in settings.column_codes]
     if not stable:
         return (f"{len(poles)} physical poles in {band}, none stable (codes "
