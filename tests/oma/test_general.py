@@ -34,8 +34,8 @@ def test_split_band_tiles_the_band_in_overlapping_fits():
 
 
 def test_order_steps_grow_to_the_support():
-    assert order_steps(4, 200) == [40, 60, 80, 100, 120, 140, 160]
-    assert order_steps(4, 70) == [40, 60, 70]
+    assert order_steps(4, 200) == list(range(40, 161, 10))
+    assert order_steps(4, 75) == [40, 50, 60, 70, 75]
     assert order_steps(4, 30) == [30]
 
 

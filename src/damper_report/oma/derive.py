@@ -20,7 +20,7 @@ REFIT = 1.2
 """The band is fitted again with the decay window only when that is this much shorter."""
 ORDER_START = 40
 """First highest model order of a grown diagram."""
-ORDER_GROWTH = 20
+ORDER_GROWTH = 10
 """Step of a grown highest model order."""
 ORDER_LIMIT = 160
 """Largest highest model order a diagram is grown to."""

@@ -82,7 +82,7 @@ class OmaSettings:
     order_max: int | None = None
     order_step: int = 2
     """Model orders (number of poles of the AR model) from ``order_min`` to ``order_max``.
-    ``None``: grown from 40 in steps of 20 until the modes (stable columns) stop changing,
+    ``None``: grown from 40 in steps of 10 until the modes (stable columns) stop changing,
     within what the impulse responses support; an explicit ``order_max`` is lowered to that
     support. Both are said in ``Identification.notes``."""
     sub_band_ratio: float = 2.5
