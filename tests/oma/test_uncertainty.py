@@ -64,6 +64,7 @@ def test_without_blocks_there_is_no_uncertainty_and_bad_block_counts_are_refused
     with pytest.raises(InputError, match="uncertainty_blocks = 1"):
         identify(ten_minutes.data, ten_minutes.fs_hz, uncertainty_blocks=1)
     fewer = identify(ten_minutes.data, ten_minutes.fs_hz, band=(0.5, 3.0), uncertainty_blocks=200)
-    used = int(re.match(r"uncertainty from (\d+) jackknife blocks instead of 200",
-                        fewer.notes[-1]).group(1))
-    assert 2 <= used < 200 and all(m.replicates.blocks == used for m in fewer.modes)
+    used = [int(n) for note in fewer.notes
+            for n in re.findall(r"uncertainty from (\d+) jackknife blocks instead of 200", note)]
+    assert used and all(2 <= n < 200 for n in used)
+    assert all(m.replicates.blocks in used for m in fewer.modes)

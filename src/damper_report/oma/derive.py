@@ -1,0 +1,79 @@
+"""Settings that follow the band and the data: sub-bands, the IRF window and the growth of the
+model orders. Pure functions of frequencies (Hz), times (s) and orders."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from damper_report.oma.values import Mode, SubBand
+
+SUB_BAND_OVERLAP = 1.3
+"""Each sub-band is fitted this factor beyond its core on both sides, so that no mode kept
+lies near the edge of its fit."""
+DECAY_TIMES = 1.5
+"""A derived IRF window need not be longer than this many decay times 1/(ξω) of the slowest
+mode: beyond, the correlation functions are mostly estimation noise."""
+REFIT = 1.2
+"""The band is fitted again with the decay window only when that is this much shorter."""
+ORDER_START = 40
+"""First highest model order of a grown diagram."""
+ORDER_GROWTH = 10
+"""Step of a grown highest model order."""
+ORDER_LIMIT = 160
+"""Largest highest model order a diagram is grown to."""
+
+
+def split_band(band_hz: tuple[float, float], ratio: float) -> tuple[SubBand, ...] | None:
+    """Sub-bands of ``band_hz`` whose cores tile it in equal ratios of at most ``ratio``,
+    each fitted ``SUB_BAND_OVERLAP`` beyond its core (within the band); None when the band
+    itself is within ``ratio``."""
+    low, high = band_hz
+    n = math.ceil(math.log(high / low) / math.log(ratio) - 1e-9)
+    if n <= 1:
+        return None
+    edges = low * (high / low) ** (np.arange(n + 1) / n)
+    edges[0], edges[-1] = low, high
+    return tuple(SubBand((max(low, a / SUB_BAND_OVERLAP), min(high, b * SUB_BAND_OVERLAP)),
+                         (float(a), float(b)))
+                 for a, b in zip(edges[:-1].tolist(), edges[1:].tolist()))
+
+
+def rounded(value: float) -> float:
+    """``value`` to 3 significant digits (derived settings stay readable)."""
+    return float(f"{value:.3g}")
+
+
+def irf_length_s(low_hz: float, cycles: float) -> float:
+    """IRF window of ``cycles`` periods of ``low_hz`` (s)."""
+    return rounded(cycles / low_hz)
+
+
+def slowest(modes: Sequence[Mode]) -> tuple[float, float] | None:
+    """(frequency Hz, damping ratio) of the mode with the longest decay time, or None."""
+    if not modes:
+        return None
+    m = max(modes, key=lambda m: 1.0 / (m.damping_ratio * m.frequency_hz))
+    return m.frequency_hz, m.damping_ratio
+
+
+def decay_window_s(frequency_hz: float, damping_ratio: float) -> float:
+    """``DECAY_TIMES`` decay times 1/(ξω) of a mode (s)."""
+    return rounded(DECAY_TIMES / (damping_ratio * 2 * np.pi * frequency_hz))
+
+
+def order_steps(order_min: int, most: int) -> list[int]:
+    """Highest orders to try when growing a diagram: ``ORDER_START``, then every
+    ``ORDER_GROWTH`` up to ``min(most, ORDER_LIMIT)`` (at least ``order_min``)."""
+    top = max(order_min, min(most, ORDER_LIMIT))
+    steps = list(range(min(ORDER_START, top), top + 1, ORDER_GROWTH))
+    return steps if steps[-1] == top else [*steps, top]
+
+
+def same_modes(a: Sequence[float], b: Sequence[float], tol: float) -> bool:
+    """Whether two lists of mode frequencies (Hz) pair one to one within relative ``tol``."""
+    if len(a) != len(b):
+        return False
+    return all(abs(x / y - 1) <= tol for x, y in zip(sorted(a), sorted(b)))
