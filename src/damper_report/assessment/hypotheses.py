@@ -103,6 +103,8 @@ class Check:
     measured: float | None
     sigma: float | None = None
     method: str = "paper"
+    measured_sigma: float | None = None
+    """The trip's identification σ of ``measured`` (same unit)."""
 
     @property
     def chi2(self) -> float | None:
@@ -248,7 +250,8 @@ def _evaluate(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]
         sigma = None if mode is None else _term_sigma(mode.sigma(rule.parameter), rule.scatter)
         measured = None if (x is None or (fitted and not sigma)) else x
         checks.append(Check(name, rule.mode, rule.parameter, rule.value, rule.tolerance,
-                            rule.unit, measured, sigma, rules.decision.method))
+                            rule.unit, measured, sigma, rules.decision.method,
+                            None if mode is None else mode.sigma(rule.parameter)))
         if fitted and measured is not None:
             terms.append(likelihood.Term(f"{rule.mode}.{rule.parameter}", x, sigma,
                                          expected=rule.value))

@@ -74,7 +74,7 @@ def parameter_rows(a: Assessment) -> list[ParameterRow]:
             found.setdefault((e.mode, e.parameter), (e.value, e.value_sigma, e.unit))
         for c in h.checks:
             if c.measured is not None:
-                found.setdefault((c.mode, c.parameter), (c.measured, None, c.unit))
+                found.setdefault((c.mode, c.parameter), (c.measured, c.measured_sigma, c.unit))
         for key in [(e.mode, e.parameter) for e in h.estimates] + \
                 [(c.mode, c.parameter) for c in h.checks if c.measured is not None]:
             if key not in keys:
