@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import re
+import reprlib
 import types
 import typing
 from collections.abc import Iterable, Mapping, Sequence
@@ -52,33 +54,169 @@ def format_path(path: Iterable[str | int]) -> str:
     return out or "(top level)"
 
 
+MAX_BYTES = 1_000_000
+"""Largest YAML file read (bytes); the packaged rule files are about 13 kB."""
+MAX_DEPTH = 40
+"""Deepest nesting of mappings and lists."""
+MAX_NODES = 100_000
+"""Most values a document may hold once every alias is expanded (a bounded "billion laughs")."""
+MAX_EXTENDS = 16
+"""Longest chain of ``extends``."""
+EXCERPT_CHARS = 40
+"""Longest quotation of a file's value in a message (characters)."""
+
+
+_EXCERPT = reprlib.Repr()
+_EXCERPT.maxstring = _EXCERPT.maxother = EXCERPT_CHARS
+_EXCERPT.maxlevel, _EXCERPT.maxlist, _EXCERPT.maxtuple, _EXCERPT.maxdict = 2, 4, 4, 4
+
+
+def excerpt(value: Any) -> str:
+    """``repr(value)`` cut to about ``EXCERPT_CHARS`` characters (``...`` marks the cut); the
+    work is bounded however large the value is."""
+    text = _EXCERPT.repr(value)
+    return text if len(text) <= 2 * EXCERPT_CHARS else text[: 2 * EXCERPT_CHARS - 3] + "..."
+
+
 def load_yaml(path: str | Path, error_cls: type[DamperReportError] = RuleError) -> tuple[Any, LineMap]:
     """Read a YAML file as ``yaml.safe_load`` would, with the line of every key path.
 
-    Raises ``error_cls`` on a missing or unreadable file, a syntax error or a duplicate key."""
+    Bounded whatever the file claims: at most ``MAX_BYTES`` bytes, ``MAX_DEPTH`` levels and
+    ``MAX_NODES`` values after alias expansion. Raises ``error_cls`` (one line) on a missing
+    or unreadable file, a syntax error, a bad tagged value, a duplicate key or a limit."""
     name = str(path)
+    text = _read_text(Path(path), name, error_cls)
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise error_cls(f"{name}: file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise error_cls(f"{name}: cannot read the file ({exc})") from None
-    loader = yaml.SafeLoader(text)
-    try:
-        node = loader.get_single_node()
-        data = loader.construct_document(node) if node is not None else None
+        _check_events(text, name, error_cls)
+        loader = yaml.SafeLoader(text)
+        try:
+            node = loader.get_single_node()
+            if node is not None:
+                _check_expansion(node, name, error_cls)
+            data = _construct(loader, node, name, error_cls)
+        finally:
+            loader.dispose()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else 1
         raise error_cls(f"{name}:{line} YAML syntax error: {exc.problem or exc.context}") from None
     except yaml.YAMLError as exc:
-        raise error_cls(f"{name}: YAML syntax error: {exc}") from None
-    finally:
-        loader.dispose()
+        raise error_cls(f"{name}: YAML syntax error: {' '.join(str(exc).split())}") from None
+    _check_strings(data, name, error_cls)
     entries: dict[KeyPath, tuple[str, int]] = {(): (name, 1)}
     if node is not None:
         _walk(node, (), name, entries, error_cls)
     return data, LineMap(entries)
+
+
+def _construct(loader: yaml.SafeLoader, node: yaml.Node | None, name: str, error_cls: type) -> Any:
+    """The document's values; a tagged value that cannot be built (``!!timestamp 2026-13-45``,
+    ``!!int zz``, an integer of 5000 digits) is a one-line error."""
+    if node is None:
+        return None
+    try:
+        return loader.construct_document(node)
+    except (ValueError, TypeError, OverflowError) as exc:
+        raise error_cls(f"{name}: YAML value that cannot be read: {_one_line(exc)}") from None
+
+
+def _one_line(exc: Exception) -> str:
+    text = " ".join(str(exc).split())
+    return text if len(text) <= 120 else text[:119] + "…"
+
+
+def _read_text(path: Path, name: str, error_cls: type) -> str:
+    """The file's text (UTF-8), refused beyond ``MAX_BYTES`` or with control characters."""
+    try:
+        with path.open("rb") as handle:
+            raw = handle.read(MAX_BYTES + 1)
+    except FileNotFoundError:
+        raise error_cls(f"{name}: file not found") from None
+    except OSError as exc:
+        raise error_cls(f"{name}: cannot read the file ({exc.strerror or exc})") from None
+    if len(raw) > MAX_BYTES:
+        raise error_cls(f"{name}: file larger than {MAX_BYTES // 1000} kB; expected a YAML file")
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise error_cls(f"{name}: not UTF-8 text (byte {exc.start + 1}); save the file as "
+                        "UTF-8") from None
+    bad = re.search(r"[^\t\n\r\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]", text)
+    if bad:
+        line = text.count("\n", 0, bad.start()) + 1
+        raise error_cls(f"{name}:{line} character U+{ord(bad.group()):04X} is not allowed in "
+                        "YAML (a control character or a form feed)")
+    return text
+
+
+def _check_events(text: str, name: str, error_cls: type) -> None:
+    """Nesting at most ``MAX_DEPTH`` deep, checked on the parser's event stream (which does
+    not recurse) before any node is built."""
+    depth = 0
+    for event in yaml.parse(text, Loader=yaml.SafeLoader):
+        if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            depth += 1
+            if depth > MAX_DEPTH:
+                line = event.start_mark.line + 1
+                raise error_cls(f"{name}:{line} nested more than {MAX_DEPTH} levels deep")
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            depth -= 1
+
+
+def _check_expansion(root: yaml.Node, name: str, error_cls: type) -> None:
+    """At most ``MAX_NODES`` values once aliases are expanded, and no alias inside itself.
+
+    Sizes are computed once per node (aliases share nodes), so this costs the size of the
+    file, not of the expansion."""
+    size: dict[int, int] = {}
+    stack: list[tuple[yaml.Node, bool]] = [(root, False)]
+    open_nodes: set[int] = set()
+    while stack:
+        node, children_done = stack.pop()
+        key = id(node)
+        if children_done:
+            open_nodes.discard(key)
+            size[key] = 1 + sum(size[id(c)] for c in _subnodes(node))
+            if size[key] > MAX_NODES:
+                raise error_cls(f"{name}:{node.start_mark.line + 1} more than {MAX_NODES} "
+                                "values once its aliases are expanded")
+            continue
+        if key in size:
+            continue
+        if key in open_nodes:
+            raise error_cls(f"{name}:{node.start_mark.line + 1} an alias refers to the value "
+                            "that contains it")
+        open_nodes.add(key)
+        stack.append((node, True))
+        stack.extend((c, False) for c in _subnodes(node) if id(c) not in size)
+
+
+def _subnodes(node: yaml.Node) -> list[yaml.Node]:
+    if isinstance(node, yaml.MappingNode):
+        return [n for pair in node.value for n in pair]
+    if isinstance(node, yaml.SequenceNode):
+        return list(node.value)
+    return []
+
+
+def _check_strings(data: Any, name: str, error_cls: type) -> None:
+    """No lone surrogate (``"\\ud800"``) in any text: it could not be written out again."""
+    stack = [data]
+    seen: set[int] = set()
+    while stack:
+        item = stack.pop()
+        if id(item) in seen:
+            continue
+        seen.add(id(item))
+        if isinstance(item, str):
+            if re.search(r"[\ud800-\udfff]", item):
+                raise error_cls(f"{name}: text {excerpt(item)} holds an invalid character (a "
+                                "lone UTF-16 surrogate)")
+        elif isinstance(item, dict):
+            stack.extend(item.keys())
+            stack.extend(item.values())
+        elif isinstance(item, (list, tuple, set, frozenset)):
+            stack.extend(item)
 
 
 def _walk(node: yaml.Node, path: KeyPath, name: str, entries: dict, error_cls: type) -> None:
@@ -105,16 +243,29 @@ def load_yaml_extending(
     path: str | Path,
     search: Sequence[Path] = (),
     error_cls: type[DamperReportError] = RuleError,
+    confine: bool = False,
 ) -> tuple[Any, LineMap]:
     """``load_yaml`` plus ``extends: parent.yaml``: the parent (found relative to the child's
     folder, then in each folder of ``search``) is loaded first and the child merged over it —
-    mappings merge recursively, lists and scalars replace. Chains are followed; a cycle is an
-    error. The ``extends`` key does not appear in the result."""
-    return _load_chain(Path(path), str(path), search, error_cls, ())
+    mappings merge recursively, lists and scalars replace. Chains are followed (at most
+    ``MAX_EXTENDS``); a cycle is an error. The ``extends`` key does not appear in the result.
+
+    With ``confine`` a parent must lie inside the folder of ``path`` or of one of ``search``
+    (after resolving links): a file cannot make the tool read files elsewhere."""
+    path = Path(path)
+    roots = (path.resolve().parent, *(Path(f).resolve() for f in search)) if confine else None
+    return _load_chain(path, str(path), search, error_cls, (), roots)
+
+
+def inside(path: Path, roots: Sequence[Path]) -> bool:
+    """Whether ``path`` (links resolved) lies in one of the folders ``roots``."""
+    real = path.resolve()
+    return any(real.is_relative_to(root) for root in roots)
 
 
 def _load_chain(
-    path: Path, name: str, search: Sequence[Path], error_cls: type, chain: tuple[Path, ...]
+    path: Path, name: str, search: Sequence[Path], error_cls: type, chain: tuple[Path, ...],
+    roots: Sequence[Path] | None,
 ) -> tuple[Any, LineMap]:
     data, lines = load_yaml(name, error_cls)
     if not isinstance(data, dict) or "extends" not in data:
@@ -122,18 +273,26 @@ def _load_chain(
     parent_ref = data["extends"]
     where = f"{name}:{lines.where(('extends',))[1]} extends"
     if not isinstance(parent_ref, str) or not parent_ref:
-        raise error_cls(f"{where}: expected a file name, got {parent_ref!r}")
+        raise error_cls(f"{where}: expected a file name, got {excerpt(parent_ref)}")
     folders = (path.parent, *search)
-    parent = next((f / parent_ref for f in folders if (f / parent_ref).is_file()), None)
+    try:
+        parent = next((f / parent_ref for f in folders if (f / parent_ref).is_file()), None)
+    except (OSError, ValueError):  # a name with a NUL byte, or too long for the system
+        parent = None
     if parent is None:
         looked = ", ".join(str(f) for f in folders)
-        raise error_cls(f"{where}: cannot find {parent_ref!r} (looked in {looked})")
+        raise error_cls(f"{where}: cannot find {excerpt(parent_ref)} (looked in {looked})")
+    if roots is not None and not inside(parent, roots):
+        raise error_cls(f"{where}: {excerpt(parent_ref)} is outside the folders a template may "
+                        f"read ({', '.join(str(r) for r in roots)})")
     chain = chain + (path.resolve(),)
     if parent.resolve() in chain:
         cycle = " → ".join(p.name for p in (*chain, parent.resolve()))
         raise error_cls(f"{where}: cycle of extends ({cycle})")
+    if len(chain) >= MAX_EXTENDS:
+        raise error_cls(f"{where}: more than {MAX_EXTENDS} files in the chain of extends")
     parent_name = str(parent)
-    base, base_lines = _load_chain(parent, parent_name, search, error_cls, chain)
+    base, base_lines = _load_chain(parent, parent_name, search, error_cls, chain, roots)
     if not isinstance(base, dict):
         raise error_cls(f"{where}: {parent_name} is not a mapping of keys")
     child = {k: v for k, v in data.items() if k != "extends"}
@@ -242,15 +401,15 @@ def _describe(model_cls: type, keys: KeyPath, err: Mapping) -> str:
         tail = f"did you mean {hint[0]!r}?" if hint else f"expected one of {', '.join(allowed)}"
         return f"unknown key {key!r}; {tail}"
     if kind == "literal_error":
-        return f"expected {err['ctx']['expected']}, got {got!r}"
+        return f"expected {err['ctx']['expected']}, got {excerpt(got)}"
     if kind == "too_short":
         return f"expected at least {err['ctx']['min_length']} entries, got {err['ctx']['actual_length']}"
     if kind in ("value_error", "assertion_error"):
-        return str(err["ctx"]["error"])
+        return _one_line(err["ctx"]["error"])
     base = kind.split("_")[0]
     if base in _EXPECTED:
-        return f"{_EXPECTED[base]}, got {got!r}"
-    return f"{err['msg'][0].lower()}{err['msg'][1:]}, got {got!r}"
+        return f"{_EXPECTED[base]}, got {excerpt(got)}"
+    return f"{err['msg'][0].lower()}{err['msg'][1:]}, got {excerpt(got)}"
 
 
 def _allowed_keys(model_cls: type, keys: KeyPath) -> set[str]:
