@@ -8,9 +8,9 @@ import time
 
 import pytest
 
-from damper_report.errors import InputError, RuleError
+from damper_report.errors import InputError, RuleError, excerpt
 from damper_report.yamlfile import (
-    MAX_BYTES, MAX_DEPTH, MAX_NODES, excerpt, load_yaml, load_yaml_extending, validate,
+    MAX_BYTES, MAX_DEPTH, MAX_NODES, load_yaml, load_yaml_extending, validate,
 )
 
 

@@ -4,6 +4,24 @@ Every message is written for a maintenance engineer: it names the file, sheet, c
 rule-file line at fault and says what was expected.
 """
 
+import reprlib
+
+EXCERPT_CHARS = 40
+"""Longest quotation of a file's value (a cell, a YAML value) in a message, in characters."""
+
+_REPR = reprlib.Repr()
+_REPR.maxstring = _REPR.maxother = EXCERPT_CHARS
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict = 2, 4, 4, 4
+
+
+def excerpt(value: object, limit: int = EXCERPT_CHARS) -> str:
+    """``repr(value)``, a text cut after ``limit`` characters (``…`` marks the cut); the work
+    is bounded however large the value is."""
+    if isinstance(value, str):
+        return repr(value) if len(value) <= limit else repr(value[:limit]) + "…"
+    text = _REPR.repr(value)
+    return text if len(text) <= 2 * limit else text[: 2 * limit - 1] + "…"
+
 
 class DamperReportError(Exception):
     """Base of every error the tool reports without a traceback."""

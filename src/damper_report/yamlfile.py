@@ -12,7 +12,6 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import re
-import reprlib
 import types
 import typing
 from collections.abc import Iterable, Mapping, Sequence
@@ -23,7 +22,7 @@ from typing import Any, TypeVar
 import pydantic
 import yaml
 
-from .errors import DamperReportError, RuleError
+from .errors import DamperReportError, RuleError, excerpt
 
 KeyPath = tuple[str | int, ...]
 M = TypeVar("M")
@@ -62,22 +61,6 @@ MAX_NODES = 100_000
 """Most values a document may hold once every alias is expanded (a bounded "billion laughs")."""
 MAX_EXTENDS = 16
 """Longest chain of ``extends``."""
-EXCERPT_CHARS = 40
-"""Longest quotation of a file's value in a message (characters)."""
-
-
-_EXCERPT = reprlib.Repr()
-_EXCERPT.maxstring = _EXCERPT.maxother = EXCERPT_CHARS
-_EXCERPT.maxlevel, _EXCERPT.maxlist, _EXCERPT.maxtuple, _EXCERPT.maxdict = 2, 4, 4, 4
-
-
-def excerpt(value: Any) -> str:
-    """``repr(value)`` cut to about ``EXCERPT_CHARS`` characters (``...`` marks the cut); the
-    work is bounded however large the value is."""
-    text = _EXCERPT.repr(value)
-    return text if len(text) <= 2 * EXCERPT_CHARS else text[: 2 * EXCERPT_CHARS - 3] + "..."
-
-
 def load_yaml(path: str | Path, error_cls: type[DamperReportError] = RuleError) -> tuple[Any, LineMap]:
     """Read a YAML file as ``yaml.safe_load`` would, with the line of every key path.
 

@@ -1,5 +1,7 @@
 """Action rules: safe conditions, every matching rule in order, missing values, messages."""
 
+import time
+
 import pytest
 
 from damper_report.assessment.actions import (
@@ -90,6 +92,49 @@ def test_bad_messages(text, match):
     assert check_message("ε {epsilon:.2f}, {dampers}, {comfort.wz:.1f}") == "ε {epsilon:.2f}, {dampers}, {comfort.wz:.1f}"
 
 
-def test_runtime_type_error_is_a_rule_error():
-    with pytest.raises(RuleError, match="cannot evaluate 'when: hypothesis > 0.5'"):
-        evaluate_actions([_rule("hypothesis > 0.5")], {"hypothesis": "zeta1"})
+def test_type_error_is_found_when_compiled_and_division_by_zero_at_run_time():
+    with pytest.raises(ValueError, match="'hypothesis > 0.5' cannot be evaluated: '>' not "
+                       "supported between instances of 'str' and 'float'"):
+        compile_condition("hypothesis > 0.5")
+    with pytest.raises(RuleError, match="cannot evaluate 'when: 1 / .epsilon - sigma. > 2': "
+                       "float division by zero"):
+        evaluate_actions([_rule("1 / (epsilon - sigma) > 2")], {"epsilon": 0.3, "sigma": 0.3})
+
+
+@pytest.mark.parametrize("text, match", [
+    (" or ".join(["epsilon < 0.5"] * 3000), "condition of 50996 characters, at most 500"),
+    (" or ".join(["sigma<1"] * 45), "more than 200 parts"),
+    ("(" * 30 + "epsilon" + ")" * 30 + " > 0", None),
+    ("-" * 60 + "epsilon < 1", "nested more than 50 levels deep"),
+    ("epsilon < 1; sigma", "syntax error"),
+    ("min(epsilon, key=sigma) < 1", "only the functions"),
+])
+def test_conditions_are_bounded_when_compiled(text, match):
+    start = time.perf_counter()
+    if match is None:  # brackets alone do not nest the tree
+        assert compile_condition(text).names == {"epsilon"}
+    else:
+        with pytest.raises(ValueError, match=match):
+            compile_condition(text)
+    assert time.perf_counter() - start < 0.5
+
+
+def test_the_largest_allowed_condition_evaluates_without_recursion_trouble():
+    text = " + ".join(["sigma"] * 40) + " > 1"
+    assert len(text) <= 500
+    rule = _rule(text, "wide")
+    assert [a.action for a in evaluate_actions([rule], {"sigma": 0.1})] == ["wide"]
+
+
+@pytest.mark.parametrize("text, match", [
+    ("{epsilon:{epsilon.__class__}}", "no field inside a format spec"),
+    ("{epsilon.__class__}", "unknown placeholder"),
+    ("{epsilon!r}", "no '!r' conversion"),
+    ("{epsilon:999999999}", "width at most 80"),
+    ("{epsilon:.99f}", "precision at most 15"),
+    ("{hypothesis:.2f}", "bad placeholder format"),
+    ("{}", "unknown placeholder"),
+])
+def test_messages_use_only_plain_named_fields(text, match):
+    with pytest.raises(ValueError, match=match):
+        check_message(text)

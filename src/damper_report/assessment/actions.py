@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import ast
 import re
-import string
 import typing
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -31,7 +30,8 @@ from typing import Any
 
 from simpleeval import InvalidExpression, SimpleEval
 
-from ..errors import RuleError
+from .. import textformat
+from ..errors import RuleError, excerpt
 from .comfort import Severity
 
 Value = float | str | bool | None
@@ -70,71 +70,109 @@ class Condition:
         return self.text
 
 
+MAX_CONDITION_CHARS = 500
+"""Longest ``when:`` text (characters)."""
+MAX_CONDITION_NODES = 200
+"""Most parts (names, numbers, operators) of one condition."""
+MAX_CONDITION_DEPTH = 50
+"""Deepest nesting of one condition (brackets, operators inside operators)."""
+_SAMPLE_NUMBER = 0.5
+"""Stands for every number when a condition or message is checked."""
+
+
 def compile_condition(text: str) -> Condition:
     """Parse and check ``text``; ValueError (one line) on a syntax error, an unsupported
-    construct or an unknown name."""
+    construct, an unknown name, a condition larger than the limits above, or one that cannot
+    be evaluated on sample values (text compared with a number)."""
     if not isinstance(text, str) or not text.strip():
-        raise ValueError(f"expected a condition such as 'epsilon < 0.6', got {text!r}")
+        raise ValueError(f"expected a condition such as 'epsilon < 0.6', got {excerpt(text)}")
+    quoted = excerpt(text, 80)
+    if len(text) > MAX_CONDITION_CHARS:
+        raise ValueError(f"{quoted}: condition of {len(text)} characters, at most "
+                         f"{MAX_CONDITION_CHARS}; split it into several rules")
     try:
-        tree = SimpleEval.parse(text)
+        tree = ast.parse(text.strip(), mode="eval").body
     except SyntaxError as exc:
-        raise ValueError(f"syntax error in {text!r} at column {exc.offset}: {exc.msg}") from None
-    except InvalidExpression as exc:
-        raise ValueError(f"{text!r}: {exc}") from None
-    names = frozenset(_names(tree, text))
+        raise ValueError(f"syntax error in {quoted} at column {exc.offset}: {exc.msg}") from None
+    except (RecursionError, MemoryError):
+        raise ValueError(f"{quoted}: nested too deeply") from None
+    _check_size(tree, quoted)
+    names = frozenset(_names(tree, quoted))
     unknown = sorted(n for n in names if not known_name(n))
     if unknown:
         raise ValueError(
-            f"unknown name {unknown[0]!r} in {text!r}; known: {', '.join(VERDICT_NAMES)}, "
+            f"unknown name {unknown[0]!r} in {quoted}; known: {', '.join(VERDICT_NAMES)}, "
             f"<mode>.frequency|damping|ratio, {', '.join(EXTRA_NAMES)}"
         )
-    return Condition(text, names, tree)
+    condition = Condition(text, names, tree)
+    try:
+        _evaluate(condition, SimpleEval(names=_nested({n: _sample(n) for n in names}),
+                                        functions=_FUNCTIONS))
+    except ArithmeticError:
+        pass  # e.g. a division by a difference that the sample values make zero
+    except (TypeError, ValueError, InvalidExpression) as exc:
+        raise ValueError(f"{quoted} cannot be evaluated: {_one_line(exc)}") from None
+    return condition
 
 
-def _names(tree: ast.AST, text: str) -> Iterable[str]:
+def _check_size(tree: ast.AST, quoted: str) -> None:
+    """At most ``MAX_CONDITION_NODES`` nodes and ``MAX_CONDITION_DEPTH`` levels (walked
+    without recursion)."""
+    count, stack = 0, [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        count += 1
+        if count > MAX_CONDITION_NODES:
+            raise ValueError(f"{quoted}: more than {MAX_CONDITION_NODES} parts; split it into "
+                             "several rules")
+        if depth > MAX_CONDITION_DEPTH:
+            raise ValueError(f"{quoted}: nested more than {MAX_CONDITION_DEPTH} levels deep")
+        stack.extend((child, depth + 1) for child in ast.iter_child_nodes(node))
+
+
+def _names(tree: ast.AST, quoted: str) -> Iterable[str]:
+    bases = {id(n.value) for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
     for node in ast.walk(tree):
+        if not isinstance(node, _ALLOWED_NODES):
+            raise ValueError(f"{quoted}: {type(node).__name__} is not allowed in a condition")
         if isinstance(node, ast.Attribute):
             if not isinstance(node.value, ast.Name):
-                raise ValueError(f"{text!r}: only names like 'bounce.frequency' are allowed")
+                raise ValueError(f"{quoted}: only names like 'bounce.frequency' are allowed")
             yield f"{node.value.id}.{node.attr}"
         elif isinstance(node, ast.Call):
-            if not (isinstance(node.func, ast.Name) and node.func.id in _FUNCTIONS):
-                raise ValueError(f"{text!r}: only the functions {', '.join(_FUNCTIONS)} are allowed")
-        elif isinstance(node, ast.Name) and not _is_attribute_base(tree, node):
-            if node.id not in _FUNCTIONS:
-                yield node.id
-        if not isinstance(node, _ALLOWED_NODES):
-            raise ValueError(f"{text!r}: {type(node).__name__} is not allowed in a condition")
+            if not (isinstance(node.func, ast.Name) and node.func.id in _FUNCTIONS) or node.keywords:
+                raise ValueError(f"{quoted}: only the functions {', '.join(_FUNCTIONS)} are allowed")
+        elif isinstance(node, ast.Name) and id(node) not in bases and node.id not in _FUNCTIONS:
+            yield node.id
 
 
-def _is_attribute_base(tree: ast.AST, name: ast.Name) -> bool:
-    return any(isinstance(n, ast.Attribute) and n.value is name for n in ast.walk(tree))
+def _sample(name: str) -> Value:
+    return _SAMPLE.get(name, _SAMPLE_NUMBER)
 
 
-class _Formatter(string.Formatter):
-    """``{bounce.frequency:.2f}`` reads the flat key ``bounce.frequency``; None prints n/a."""
+def _one_line(exc: Exception) -> str:
+    return excerpt(" ".join(str(exc).split()), 120)[1:-1]
 
-    def get_field(self, field_name: str, args: Sequence, kwargs: Mapping[str, Any]) -> tuple:
-        return kwargs.get(field_name), field_name
 
-    def format_field(self, value: Any, format_spec: str) -> str:
-        return "n/a" if value is None else super().format_field(value, format_spec)
+def _nested(present: Mapping[str, Value]) -> dict[str, Any]:
+    """Flat dotted names → the nested mappings simpleeval reads (``bounce.frequency``)."""
+    nested: dict[str, Any] = {}
+    for key, value in present.items():
+        head, _, tail = key.partition(".")
+        if tail:
+            nested.setdefault(head, {})[tail] = value
+        else:
+            nested[key] = value
+    return nested
+
+
+def _evaluate(condition: Condition, evaluator: SimpleEval) -> Any:
+    return evaluator.eval(condition.text, previously_parsed=condition.tree)
 
 
 def check_message(text: str) -> str:
     """``text`` if every placeholder is a known name with a valid format; else ValueError."""
-    try:
-        fields = [f for _, f, _, _ in string.Formatter().parse(text) if f is not None]
-    except ValueError as exc:
-        raise ValueError(f"bad placeholder in {text!r}: {exc}") from None
-    unknown = [f for f in fields if f != "dampers" and not known_name(f)]
-    if unknown:
-        raise ValueError(f"unknown placeholder {{{unknown[0]}}} in {text!r}")
-    try:
-        _Formatter().format(text, **{f: _SAMPLE.get(f, 0.5) for f in fields})
-    except (ValueError, TypeError) as exc:
-        raise ValueError(f"bad placeholder format in {text!r}: {exc}") from None
-    return text
+    return textformat.check(text, lambda f: _sample(f) if f == "dampers" or known_name(f) else None)
 
 
 @dataclass(frozen=True)
@@ -169,25 +207,19 @@ def evaluate_actions(
     rules: Sequence[ActionRule], values: Mapping[str, Value], dampers: str = ""
 ) -> tuple[Action, ...]:
     """Every rule whose condition holds for ``values`` (flat dotted names; None = missing), in
-    rule order. RuleError when a condition cannot be evaluated (e.g. text compared to a number)."""
+    rule order. RuleError when a condition cannot be evaluated (e.g. a division by zero)."""
     present = {k: v for k, v in values.items() if v is not None}
-    nested: dict[str, Any] = {}
-    for key, value in present.items():
-        head, _, tail = key.partition(".")
-        if tail:
-            nested.setdefault(head, {})[tail] = value
-        else:
-            nested[key] = value
-    evaluator = SimpleEval(names=nested, functions=_FUNCTIONS)
+    evaluator = SimpleEval(names=_nested(present), functions=_FUNCTIONS)
     out = []
     for rule in rules:
         if not rule.when.names <= present.keys():
             continue
         try:
-            holds = evaluator.eval(rule.when.text, previously_parsed=rule.when.tree)
+            holds = _evaluate(rule.when, evaluator)
         except (TypeError, ValueError, ArithmeticError, InvalidExpression) as exc:
-            raise RuleError(f"actions: cannot evaluate 'when: {rule.when.text}': {exc}") from None
+            raise RuleError(f"actions: cannot evaluate 'when: {excerpt(rule.when.text, 80)[1:-1]}'"
+                            f": {_one_line(exc)}") from None
         if holds:
-            text = _Formatter().format(rule.message, dampers=dampers, **dict(values))
+            text = textformat.render(rule.message, {**values, "dampers": dampers})
             out.append(Action(rule.action, rule.severity, text))
     return tuple(out)
