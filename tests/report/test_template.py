@@ -49,6 +49,18 @@ def test_extends_changes_only_what_it_gives(tmp_path):
         ("texts:\n  verdict_line: 'ε = {epsilon}'\n", "mine.yaml:4 texts.verdict_line: unknown placeholder {epsilon}"),
         ("logo: missing.png\n", "mine.yaml:3 logo: image file not found"),
         ("texts: [\n", "mine.yaml:4 YAML syntax error"),
+        ("texts:\n  degradation: '{percent.__class__.__mro__}'\n",
+         "mine.yaml:4 texts.degradation: unknown placeholder {percent.__class__.__mro__}"),
+        ("texts:\n  verdict_line: '{eps:{eps.__class__}}'\n",
+         "mine.yaml:4 texts.verdict_line: bad placeholder {eps} in '{eps:{eps.__class__}}': no "
+         "field inside a format spec"),
+        ("texts:\n  verdict_line: '{hypothesis:.2f}'\n", "bad placeholder format {hypothesis:.2f}"),
+        ("texts:\n  degradation: '{percent[0]}'\n", "unknown placeholder {percent[0]}"),
+        ("actions:\n  replace_dampers: '{x}'\n",
+         "mine.yaml:4 actions.replace_dampers: unknown placeholder {x} in '{x}'; expected some "
+         "of {dampers}"),
+        ("fleet:\n  not_enough_history: '{months:s}'\n", "bad placeholder format {months:s}"),
+        ("logo: mine.yaml\n", "mine.yaml is not a readable PNG or JPEG image"),
     ],
 )
 def test_broken_template_gives_one_line(tmp_path, body, expected):
@@ -81,3 +93,32 @@ def test_logo_is_found_beside_the_template(tmp_path, trip):
     assert load_template(path).logo == tmp_path / "logo.png"
     write_trip_reports(trip, tmp_path, "t", excel=False, template=path)
     assert len(PdfReader(tmp_path / "t.pdf").pages[0].images) == 1
+
+
+def test_logo_must_be_an_image_inside_the_template_folder(tmp_path):
+    secret = tmp_path / "secret.png"
+    secret.write_bytes(png(Figure(figsize=(1, 0.5)), dpi=100))
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    (folder / "notes.png").write_text("password: hunter2\n", encoding="utf-8")
+    for logo, expected in (("../secret.png", "is outside the folders a template may read"),
+                           (str(secret), "is outside the folders a template may read"),
+                           ("notes.png", "is not a readable PNG or JPEG image")):
+        path = folder / "t.yaml"
+        path.write_text(f"extends: default.yaml\nlogo: {logo}\n", encoding="utf-8")
+        with pytest.raises(InputError) as err:
+            load_template(path)
+        assert expected in str(err.value) and "hunter2" not in str(err.value)
+
+
+def test_extends_cannot_read_a_file_outside_the_template_folder(tmp_path):
+    (tmp_path / "other.yaml").write_text("organisation: {nested: 'private words'}\n",
+                                         encoding="utf-8")
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    path = folder / "t.yaml"
+    path.write_text("extends: ../other.yaml\n", encoding="utf-8")
+    with pytest.raises(InputError) as err:
+        load_template(path)
+    assert "extends: '../other.yaml' is outside the folders" in str(err.value)
+    assert "private" not in str(err.value)

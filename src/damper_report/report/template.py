@@ -8,14 +8,15 @@ reported as one line naming the file, its line and the key (``InputError``).
 from __future__ import annotations
 
 import re
-import string
 from pathlib import Path
 from typing import Annotated, Literal
 
+from PIL import Image
 from pydantic import AfterValidator, BaseModel, ConfigDict
 
+from .. import textformat
 from ..errors import InputError
-from ..yamlfile import load_yaml_extending, validate
+from ..yamlfile import inside, load_yaml_extending, validate
 
 TEMPLATES_DIR = Path(__file__).resolve().parent.parent / "templates"
 DEFAULT_TEMPLATE = "default"
@@ -111,18 +112,13 @@ class SheetNames(_Model):
     settings: SheetName
 
 
-def placeholders(*allowed: str):
-    """A validator of a format text that may use only the placeholders ``allowed``."""
+def placeholders(**samples: object):
+    """A validator of a format text whose placeholders are some of the names ``samples`` (a
+    sample value of each, of its type): no attribute or index access, no nested spec, a spec
+    that formats the sample (see ``textformat``)."""
 
     def check(value: str) -> str:
-        names = {name for _, name, _, _ in string.Formatter().parse(value) if name is not None}
-        unknown = names - set(allowed)
-        if unknown:
-            raise ValueError(
-                f"unknown placeholder {{{sorted(unknown)[0]}}}; expected some of "
-                + ", ".join("{" + n + "}" for n in sorted(allowed))
-            )
-        return value
+        return textformat.check(value, samples)
 
     return AfterValidator(check)
 
@@ -146,10 +142,10 @@ class Texts(_Model):
     tool_version: str
     not_given: str
     verdict: str
-    verdict_line: Annotated[str, placeholders("eps", "half_width", "low", "high", "confidence", "k",
-                                              "hypothesis")]
+    verdict_line: Annotated[str, placeholders(eps=0.5, half_width=0.5, low=0.5, high=0.5,
+                                              confidence=95.45, k=2.0, hypothesis="ζ1")]
     """Placeholders: {eps} {half_width} {low} {high} {confidence} {k} {hypothesis}."""
-    degradation: str
+    degradation: Annotated[str, placeholders(percent=29.0)]
     """Placeholder {percent}: degradation relative to the nominal damper, %."""
     hypothesis: str
     action: str
@@ -213,8 +209,8 @@ class Texts(_Model):
     estimates: str
     expectation: str
     """Row head of the hypotheses' expectation checks."""
-    check_line: Annotated[str, placeholders("mode", "parameter", "measured", "expected",
-                                            "tolerance", "unit")]
+    check_line: Annotated[str, placeholders(mode="bounce", parameter="Ω", measured=1.5,
+                                            expected=1.5, tolerance=0.1, unit=" Hz")]
     """A failed expectation, e.g. ``{mode} {parameter} {measured:.3g}{unit} outside
     {expected:.3g} ± {tolerance:.2g}{unit}``."""
     check_refused: str
@@ -279,21 +275,22 @@ class FleetTexts(_Model):
     severity: str
     band: str
     change: str
-    change_line: Annotated[str, placeholders("delta", "month")]
+    change_line: Annotated[str, placeholders(delta=-0.1, month="2026-10")]
     """Placeholders: {delta} (ε this month minus the earlier month's), {month}."""
     new: str
     previous_month: str
     section_chart: str
     text_chart: str
-    inspect_line: Annotated[str, placeholders("threshold")]
-    replace_line: Annotated[str, placeholders("threshold")]
+    inspect_line: Annotated[str, placeholders(threshold=0.8)]
+    replace_line: Annotated[str, placeholders(threshold=0.6)]
     section_trends: str
     text_trends: str
     date_axis: str
     prognosis: str
-    crossing: Annotated[str, placeholders("threshold", "date", "low", "high", "k")]
-    not_enough_history: Annotated[str, placeholders("months", "needed")]
-    no_falling_trend: Annotated[str, placeholders("slope", "spread")]
+    crossing: Annotated[str, placeholders(threshold=0.6, date="2027-03-01", low="2027-01-01",
+                                          high="2027-06-01", k=2.0)]
+    not_enough_history: Annotated[str, placeholders(months=1, needed=3)]
+    no_falling_trend: Annotated[str, placeholders(slope=-0.1, spread=0.05)]
     no_date: str
     """Shown for a crossing date beyond the calendar (year 9999)."""
     status: str
@@ -337,7 +334,7 @@ class Template(_Model):
     """Short column heads for hypotheses by rule-file name (``zeta1`` → ``ζ1``)."""
     hypotheses: dict[str, str] = {}
     """Words for hypotheses by rule-file name; else the rule file's description is shown."""
-    actions: dict[str, str] = {}
+    actions: dict[str, Annotated[str, placeholders(dampers="δ1, δ2")]] = {}
     """Texts for actions by rule-file action name (``{dampers}`` allowed); else the rule's
     message is shown."""
     words: dict[str, str] = {}
@@ -377,15 +374,51 @@ def template_path(name_or_file: str | Path | None) -> Path:
     return shipped
 
 
+MAX_LOGO_BYTES = 5_000_000
+"""Largest logo file (bytes)."""
+MAX_LOGO_PIXELS = 4096
+"""Largest logo width or height (pixels)."""
+
+
 def load_template(name_or_file: str | Path | None = None) -> Template:
-    """Read and validate a template (see ``template_path``); raises ``InputError``."""
+    """Read and validate a template (see ``template_path``); raises ``InputError``.
+
+    ``extends`` and ``logo`` may name files only inside the template's folder or among the
+    shipped templates; a logo must be a PNG or JPEG image (its content is never quoted)."""
     path = template_path(name_or_file)
-    data, lines = load_yaml_extending(path, search=(TEMPLATES_DIR,), error_cls=InputError)
+    data, lines = load_yaml_extending(path, search=(TEMPLATES_DIR,), error_cls=InputError,
+                                      confine=True)
     template = validate(Template, data, path, lines, error_cls=InputError)
     if template.logo is None:
         return template
     logo_file, line = lines.where(("logo",))
     logo = template.logo if template.logo.is_absolute() else Path(logo_file).parent / template.logo
-    if not logo.is_file():
-        raise InputError(f"{logo_file}:{line} logo: image file not found: {logo}")
+    _check_logo(logo, f"{logo_file}:{line} logo", (path.resolve().parent, TEMPLATES_DIR))
     return template.model_copy(update={"logo": logo})
+
+
+def _check_logo(logo: Path, where: str, roots: tuple[Path, ...]) -> None:
+    """InputError unless ``logo`` is a PNG or JPEG file of bounded size inside ``roots``."""
+    try:
+        found = logo.is_file()
+    except (OSError, ValueError):
+        found = False
+    if not found:
+        raise InputError(f"{where}: image file not found: {logo}")
+    if not inside(logo, roots):
+        raise InputError(f"{where}: {logo} is outside the folders a template may read "
+                         f"({', '.join(str(r) for r in roots)})")
+    try:
+        if logo.stat().st_size > MAX_LOGO_BYTES:
+            raise InputError(f"{where}: {logo} is larger than {MAX_LOGO_BYTES // 1_000_000} MB")
+        with Image.open(logo) as image:
+            if image.format not in ("PNG", "JPEG"):
+                raise ValueError(image.format)
+            if max(image.size) > MAX_LOGO_PIXELS:
+                raise InputError(f"{where}: {logo} is {image.size[0]} × {image.size[1]} pixels; "
+                                 f"at most {MAX_LOGO_PIXELS} a side")
+            image.verify()
+    except InputError:
+        raise
+    except Exception:  # Pillow raises many kinds of errors on a file that is no image
+        raise InputError(f"{where}: {logo} is not a readable PNG or JPEG image") from None
