@@ -17,6 +17,8 @@ from damper_report.recording import (
     with_channel_overrides,
 )
 
+F32 = 2.0**-23
+"""Relative rounding of one float32 value: signals are stored as float32."""
 META = TripMeta(
     vehicle="MAN-12", car="M1", datetime="2024-05-01T10:30:00", speed_kmh=80.0, load="AW0",
     section="Niquía–Bello", direction="south",
@@ -30,7 +32,7 @@ def test_round_trip_keeps_signals_rate_channels_and_metadata(tmp_path, suffix):
     path = tmp_path / f"trip{suffix}"
     save_recording(original, path)
     loaded = load_recording(path, SHORT)
-    np.testing.assert_allclose(loaded.data, original.data, rtol=1e-9, atol=0)
+    np.testing.assert_allclose(loaded.data, original.data, rtol=F32 + 1e-9, atol=0)  # float32
     assert loaded.fs_hz == FS_HZ
     assert loaded.channels == NAMES and loaded.roles == ROLES
     assert loaded.meta == TripMeta(**{**META.__dict__, "source": str(path)})
@@ -54,7 +56,7 @@ def test_csv_digits_trade_precision_for_size(tmp_path):
     save_recording(original, tmp_path / "full.csv")
     save_recording(original, tmp_path / "small.csv", digits=7)
     small = load_recording(tmp_path / "small.csv", SHORT)
-    np.testing.assert_allclose(small.data, original.data, rtol=5e-7, atol=1e-12)
+    np.testing.assert_allclose(small.data, original.data, rtol=5e-7 + F32, atol=1e-12)
     assert (tmp_path / "small.csv").stat().st_size < 0.85 * (tmp_path / "full.csv").stat().st_size
 
 
@@ -63,7 +65,7 @@ def test_semicolon_csv_with_decimal_commas(tmp_path):
     path = write_csv(tmp_path / "es.csv", ["time", *NAMES], rows_of(data), sep=";", decimal=",")
     assert "0,02;" in path.read_text()
     loaded = load_recording(path, SHORT)
-    np.testing.assert_array_equal(loaded.data, data)
+    np.testing.assert_array_equal(loaded.data, data.astype(np.float32))
     assert loaded.fs_hz == pytest.approx(FS_HZ, rel=1e-12)
 
 
@@ -73,8 +75,8 @@ def test_units_g_from_metadata_and_from_header_suffix(tmp_path):
               "axlebox_lead (m/s²)"]
     path = write_csv(tmp_path / "g.csv", header, rows_of(data), meta=["units: g"])
     loaded = load_recording(path, SHORT)
-    np.testing.assert_allclose(loaded.data[:, :2], data[:, :2] * G_MS2, rtol=1e-15)
-    np.testing.assert_array_equal(loaded.data[:, 2:], data[:, 2:])
+    np.testing.assert_allclose(loaded.data[:, :2], data[:, :2] * G_MS2, rtol=2 * F32)
+    np.testing.assert_array_equal(loaded.data[:, 2:], data[:, 2:].astype(np.float32))
     assert loaded.channels == NAMES
 
 
@@ -82,7 +84,7 @@ def test_units_g_from_settings_when_file_is_silent(tmp_path):
     data = signals()
     path = write_csv(tmp_path / "g.csv", ["time", *NAMES], rows_of(data))
     loaded = load_recording(path, LoadSettings(min_duration_s=10.0, units="g"))
-    np.testing.assert_allclose(loaded.data, data * G_MS2, rtol=1e-15)
+    np.testing.assert_allclose(loaded.data, data * G_MS2, rtol=2 * F32)
 
 
 def test_sample_rate_from_metadata_without_time_column(tmp_path):
@@ -132,8 +134,9 @@ def test_workbook_data_sheet_is_first_non_meta_or_named(tmp_path):
     path = tmp_path / "two.xlsx"
     book.save(path)
     # openpyxl writes 16 significant digits
-    np.testing.assert_allclose(load_recording(path, SHORT).data, data, rtol=1e-15)
-    np.testing.assert_allclose(load_recording(path, SHORT, sheet="run2").data, 2 * data, rtol=1e-15)
+    np.testing.assert_array_equal(load_recording(path, SHORT).data, data.astype(np.float32))
+    np.testing.assert_array_equal(load_recording(path, SHORT, sheet="run2").data,
+                                  (2 * data).astype(np.float32))
     assert load_recording(path, SHORT).meta.vehicle == "X"
 
 
@@ -146,7 +149,7 @@ def test_channel_overrides_map_file_columns_to_canonical_names(tmp_path):
                 "axlebox_lead=Acc4"])
     loaded = load_recording(path, settings)
     assert loaded.channels == NAMES and loaded.roles == ROLES
-    np.testing.assert_array_equal(loaded.data, data)
+    np.testing.assert_array_equal(loaded.data, data.astype(np.float32))
 
 
 def test_override_of_an_optional_channel_makes_it_required():
@@ -195,7 +198,7 @@ def test_all_channels_takes_every_numeric_column_with_file_names(tmp_path):
     path = write_csv(tmp_path / "all.csv", ["time", "A1", "B2 [g]", "C3", "comment"], rows)
     loaded = load_recording(path, LoadSettings(all_channels=True, min_duration_s=10.0))
     assert loaded.channels == ("A1", "B2", "C3") and loaded.roles == (None, None, None)
-    np.testing.assert_allclose(loaded.data[:, 1], data[:, 1] * G_MS2, rtol=1e-15)
+    np.testing.assert_allclose(loaded.data[:, 1], data[:, 1] * G_MS2, rtol=2 * F32)
 
 
 def test_short_gaps_are_interpolated_linearly(tmp_path):
@@ -205,30 +208,9 @@ def test_short_gaps_are_interpolated_linearly(tmp_path):
     rows[200][3] = rows[201][3] = ""  # bogie_lead, two samples = 0.04 s
     path = write_csv(tmp_path / "gap.csv", ["time", *NAMES], rows)
     loaded = load_recording(path, LoadSettings(min_duration_s=10.0, max_gap_s=0.05))
-    assert loaded.data[100, 1] == pytest.approx((data[99, 1] + data[101, 1]) / 2, rel=1e-12)
+    assert loaded.data[100, 1] == pytest.approx((data[99, 1] + data[101, 1]) / 2, rel=4 * F32)
     b = data[:, 2]
     assert loaded.data[200:202, 2] == pytest.approx(
-        [b[199] + (b[202] - b[199]) / 3, b[199] + 2 * (b[202] - b[199]) / 3], rel=1e-12)
+        [b[199] + (b[202] - b[199]) / 3, b[199] + 2 * (b[202] - b[199]) / 3], rel=4 * F32)
     np.testing.assert_array_equal(np.delete(loaded.data, [100, 200, 201], 0),
-                                  np.delete(data, [100, 200, 201], 0))
-
-
-def test_workbook_falls_back_to_openpyxl_without_calamine(tmp_path, monkeypatch):
-    import pandas as pd
-
-    real = pd.ExcelFile
-    engines = []
-
-    def without_calamine(path, engine=None):
-        engines.append(engine)
-        if engine == "calamine":
-            raise ImportError("python-calamine not installed")
-        return real(path, engine=engine)
-
-    path = tmp_path / "trip.xlsx"
-    save_recording(recording(META), path)
-    monkeypatch.setattr(pd, "ExcelFile", without_calamine)
-    loaded = load_recording(path, SHORT)
-    assert engines == ["calamine", "openpyxl"]
-    np.testing.assert_allclose(loaded.data, recording().data, rtol=1e-15)
-    assert loaded.meta.extra == META.extra
+                                  np.delete(data, [100, 200, 201], 0).astype(np.float32))

@@ -1,84 +1,104 @@
-"""Checks of a loaded recording: time base and sample rate, gaps, duration, flat and clipped
-channels."""
+"""Checks of a loaded recording: time base and sample rate, gaps, plausible values, duration,
+flat and clipped channels. Long arrays are checked in chunks, so that no check needs a copy of
+a whole column."""
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 
 from ..errors import InputError
-from .columns import _Column, _not_found, _numbers
-from .tables import _Table
+from .columns import _Column
 from .values import TIME_STEP_TOLERANCE, LoadSettings, Recording
 
+_CHUNK = 1 << 20
+"""Samples per chunk of a chunked check."""
+Rows = Callable[[int], int]
+"""Data row index (0-based) → the row or line number the user sees."""
 
-def _sample_rate(table: _Table, time: _Column | None, fs_meta: float | None, name: str) -> float:
-    """Sample rate (Hz) from the time column, checked against the metadata when both exist."""
+
+def _first(x: np.ndarray, test: Callable[[np.ndarray], np.ndarray], step: bool = False) -> int | None:
+    """The first index where ``test`` holds for ``x`` (for its steps ``x[i+1] - x[i]`` with
+    ``step``), or None; computed chunk by chunk."""
+    n = x.size - 1 if step else x.size
+    for lo in range(0, n, _CHUNK):
+        part = np.diff(x[lo:lo + _CHUNK + 1]) if step else x[lo:lo + _CHUNK]
+        found = np.flatnonzero(test(part))
+        if found.size:
+            return lo + int(found[0])
+    return None
+
+
+def _sample_rate(where: str, time: _Column | None, t: np.ndarray | None, row: Rows,
+                 fs_meta: float | None, name: str, not_found: Callable[[], InputError]) -> float:
+    """Sample rate (Hz) from the time column (s), checked against the metadata when both
+    exist."""
     if time is None:
         if fs_meta is None:
-            raise _not_found(table, name, "time, s; or give sample_rate_hz in the metadata")
+            raise not_found()
         return fs_meta
     if time.unit and time.unit.strip().casefold() not in ("s", "sec"):
-        raise InputError(f"{table.where}: time column '{time.name}' in '{time.unit}'; expected s")
-    t = _numbers(table, time)
-    if np.isnan(t).any():
-        row = table.rows[np.flatnonzero(np.isnan(t))[0]]
-        raise InputError(f"{table.where}: column '{time.name}', row {row}: time is empty")
+        raise InputError(f"{where}: time column '{time.name}' in '{time.unit}'; expected s")
+    empty = _first(t, np.isnan)
+    if empty is not None:
+        raise InputError(f"{where}: column '{time.name}', row {row(empty)}: time is empty")
     if t.size < 2:
-        raise InputError(f"{table.where}: only {t.size} sample; cannot tell the sample rate")
-    step = np.diff(t)
-    back = np.flatnonzero(step <= 0)
-    if back.size:
-        i = back[0]
+        raise InputError(f"{where}: only {t.size} sample; cannot tell the sample rate")
+    i = _first(t, lambda s: s <= 0, step=True)
+    if i is not None:
         raise InputError(
-            f"{table.where}: column '{time.name}', row {table.rows[i + 1]}: time {t[i + 1]:g} s"
+            f"{where}: column '{time.name}', row {row(i + 1)}: time {t[i + 1]:g} s"
             f" does not increase (previous row {t[i]:g} s)"
         )
     mean_step = (t[-1] - t[0]) / (t.size - 1)
-    off = np.flatnonzero(np.abs(step - mean_step) > TIME_STEP_TOLERANCE * mean_step)
-    if off.size:
-        i = off[0]
+    i = _first(t, lambda s: np.abs(s - mean_step) > TIME_STEP_TOLERANCE * mean_step, step=True)
+    if i is not None:
         raise InputError(
-            f"{table.where}: column '{time.name}', row {table.rows[i + 1]}: irregular time step"
-            f" {step[i]:.6g} s; expected {mean_step:.6g} s ± {TIME_STEP_TOLERANCE:.0%}"
+            f"{where}: column '{time.name}', row {row(i + 1)}: irregular time step"
+            f" {t[i + 1] - t[i]:.6g} s; expected {mean_step:.6g} s ± {TIME_STEP_TOLERANCE:.0%}"
             " (missing or repeated samples?)"
         )
     fs = 1.0 / mean_step
     if fs_meta is not None:
         if abs(fs - fs_meta) > TIME_STEP_TOLERANCE * fs_meta:
             raise InputError(
-                f"{table.where}: time column gives {fs:.6g} Hz but metadata sample_rate_hz is"
+                f"{where}: time column gives {fs:.6g} Hz but metadata sample_rate_hz is"
                 f" {fs_meta:g} Hz"
             )
         return fs_meta
     return fs
 
 
-def _fill_gaps(
-    table: _Table, column: _Column, x: np.ndarray, fs: float, max_gap_s: float
-) -> np.ndarray:
-    """Linearly interpolate NaN runs up to ``max_gap_s`` (s) inside the record; reject others."""
+def _fill_gaps(where: str, x: np.ndarray, row: Rows, fs: float, max_gap_s: float) -> None:
+    """Linearly interpolate, in place, NaN runs up to ``max_gap_s`` (s) inside the record;
+    reject others. ``where`` names the file and column."""
+    if _first(x, np.isnan) is None:
+        return
     missing = np.isnan(x)
-    if not missing.any():
-        return x
-    where = f"{table.where}: column '{column.name}'"
     if missing.all():
         raise InputError(f"{where}: no values")
     edges = np.diff(np.concatenate(([0], missing.astype(np.int8), [0])))
     starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
     for start, end in zip(starts, ends):
-        first, last = table.rows[start], table.rows[end - 1]
-        rows = f"row {first}" if first == last else f"rows {first}–{last}"
-        if start == 0 or end == x.size:
-            raise InputError(f"{where}, {rows}: empty cells at the start or end of the record")
-        gap_s = (end - start) / fs
-        if gap_s > max_gap_s:
+        if start == 0 or end == x.size or (end - start) / fs > max_gap_s:
+            first, last = row(int(start)), row(int(end) - 1)
+            rows = f"row {first}" if first == last else f"rows {first}–{last}"
+            if start == 0 or end == x.size:
+                raise InputError(f"{where}, {rows}: empty cells at the start or end of the record")
             raise InputError(
-                f"{where}, {rows}: gap of {end - start} empty cells ({gap_s:.3g} s); gaps up to"
-                f" {max_gap_s:g} s are interpolated"
+                f"{where}, {rows}: gap of {end - start} empty cells ({(end - start) / fs:.3g} s);"
+                f" gaps up to {max_gap_s:g} s are interpolated"
             )
-    filled = x.copy()
-    filled[missing] = np.interp(np.flatnonzero(missing), np.flatnonzero(~missing), x[~missing])
-    return filled
+    x[missing] = np.interp(np.flatnonzero(missing), np.flatnonzero(~missing), x[~missing])
+
+
+def _check_range(where: str, x: np.ndarray, row: Rows, limit: float) -> None:
+    """InputError at the first sample beyond ± ``limit`` (m/s²)."""
+    i = _first(x, lambda part: np.abs(part) > limit)
+    if i is not None:
+        raise InputError(f"{where}, row {row(i)}: {float(x[i]):.6g} m/s² is beyond the plausible "
+                         f"range ±{limit:g} m/s² (rule file: recording.max_abs_m_s2)")
 
 
 def _check(recording: Recording, where: str, settings: LoadSettings) -> None:
@@ -94,17 +114,15 @@ def _check(recording: Recording, where: str, settings: LoadSettings) -> None:
             f"{where}: record is {recording.duration_s:.1f} s long; at least"
             f" {settings.min_duration_s:g} s is needed"
         )
-    x = recording.data
-    std = x.std(axis=0)
-    at_max = (x == x.max(axis=0)).mean(axis=0)
-    at_min = (x == x.min(axis=0)).mean(axis=0)
     for j, name in enumerate(recording.channels):
-        if std[j] < settings.flat_std:
+        x = recording.data[:, j]
+        std = float(x.std())
+        if std < settings.flat_std:
             raise InputError(
-                f"{where}: column '{name}' is flat (standard deviation {std[j]:.3g} m/s²):"
+                f"{where}: column '{name}' is flat (standard deviation {std:.3g} m/s²):"
                 " sensor dead or disconnected?"
             )
-        clipped = max(at_max[j], at_min[j])
+        clipped = max(np.count_nonzero(x == x.max()), np.count_nonzero(x == x.min())) / x.size
         if clipped > settings.clip_fraction:
             raise InputError(
                 f"{where}: column '{name}' is clipped: {clipped:.1%} of the samples sit at its"

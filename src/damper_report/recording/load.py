@@ -8,11 +8,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
-from .checks import _check, _fill_gaps, _sample_rate
-from .columns import _Column, _columns, _find, _is_numeric, _not_found, _numbers
+from ..errors import InputError, excerpt
+from .cells import Data
+from .checks import _check, _check_range, _fill_gaps, _sample_rate
+from .columns import _Column, _columns, _find, _not_found
 from .metadata import _UNIT_FACTORS, _parse_meta, _unit
-from .tables import _read_table, _Table
+from .tables import Table, read_table
 from .values import LoadSettings, Recording
 
 
@@ -56,30 +57,44 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
 def load_recording(
     path: str | Path, settings: LoadSettings = LoadSettings(), sheet: str | None = None
 ) -> Recording:
-    """Read and check a ``.csv`` or ``.xlsx`` recording; signals are returned in m/s².
+    """Read and check a ``.csv`` or ``.xlsx`` recording; signals are returned in m/s² as
+    float32 (the 24-bit mantissa resolves 6e-8 of full scale, finer than any accelerometer's
+    converter, and halves the memory of a long recording).
 
     Raises :class:`InputError` with one line naming file, sheet, column and row for every
     recording that cannot be used as given.
     """
     path = Path(path)
-    table = _read_table(path, sheet)
+    table = read_table(path, sheet)
     meta = _parse_meta(table, str(path))
     columns = _columns(table)
     time = _find(table, columns, settings.time_column, "time, s")
-    chosen = _select(table, columns, time, settings)
-    fs = _sample_rate(table, time, meta.fs_hz, settings.time_column)
+    candidates = _select(table, columns, time, settings)
+    data = table.read([c.index for _, _, c in candidates], None if time is None else time.index)
+    chosen, signals = _numeric(table, candidates, data, settings.all_channels)
+    for column in ([time] if time is not None else []) + [c for _, _, c in chosen]:
+        bad = data.bad.get(column.index)
+        if bad is not None:
+            expected = "a finite number" if bad.number else "a number"
+            raise InputError(f"{table.where}: column '{column.name}', row {data.row(bad.index)}:"
+                             f" expected {expected}, found {excerpt(bad.text)}")
+    fs = _sample_rate(table.where, time, data.time, data.row, meta.fs_hz, settings.time_column,
+                      lambda: _not_found(table, settings.time_column,
+                                         "time, s; or give sample_rate_hz in the metadata"))
     default_unit = meta.units or _unit(settings.units, "settings 'units'")
-    data = np.empty((len(table.rows), len(chosen)))
     for j, (_, _, column) in enumerate(chosen):
         unit = default_unit
         if column.unit:
             unit = _unit(column.unit, f"{table.where}: column '{column.name}'")
-        values = _fill_gaps(table, column, _numbers(table, column), fs, settings.max_gap_s)
-        data[:, j] = values * _UNIT_FACTORS[unit]
+        where = f"{table.where}: column '{column.name}'"
+        x = signals[:, j]
+        _fill_gaps(where, x, data.row, fs, settings.max_gap_s)
+        x *= _UNIT_FACTORS[unit]
+        _check_range(where, x, data.row, settings.max_abs_m_s2)
     recording = Recording(
         channels=tuple(name for name, _, _ in chosen),
         roles=tuple(role for _, role, _ in chosen),
-        data=data,
+        data=signals,
         fs_hz=fs,
         meta=meta.trip,
     )
@@ -88,20 +103,15 @@ def load_recording(
 
 
 def _select(
-    table: _Table, columns: dict[str, list[_Column]], time: _Column | None, settings: LoadSettings
+    table: Table, columns: dict[str, list[_Column]], time: _Column | None, settings: LoadSettings
 ) -> list[tuple[str, str | None, _Column]]:
     """(canonical name, role, file column) of each channel to load, in settings order; with
-    ``all_channels`` every numeric column but time, in file order, named as in the file."""
+    ``all_channels`` every column but time, in file order, named as in the file (those
+    without a number are dropped once read, see ``_numeric``)."""
     if settings.all_channels:
         skip = {time.index} if time else set()
-        chosen = sorted(
-            ((c.name, None, c) for group in columns.values() for c in group
-             if c.index not in skip and _is_numeric(table, c)),
-            key=lambda item: item[2].index,
-        )
-        if not chosen:
-            raise InputError(f"{table.where}: no numeric signal columns besides the time column")
-        return chosen
+        return sorted(((c.name, None, c) for group in columns.values() for c in group
+                       if c.index not in skip), key=lambda item: item[2].index)
     chosen = []
     for spec in settings.channels:
         what = f"channel {spec.name}, {spec.role or 'no role'}"
@@ -111,3 +121,17 @@ def _select(
         if column is not None:
             chosen.append((spec.name, spec.role, column))
     return chosen
+
+
+def _numeric(table: Table, candidates: list[tuple[str, str | None, _Column]], data: Data,
+             all_channels: bool) -> tuple[list[tuple[str, str | None, _Column]], np.ndarray]:
+    """The channels and their signals; with ``all_channels`` only the columns holding a
+    number."""
+    if not all_channels:
+        return candidates, data.signals
+    keep = [j for j, (_, _, c) in enumerate(candidates) if data.numeric[c.index]]
+    if not keep:
+        raise InputError(f"{table.where}: no numeric signal columns besides the time column")
+    if len(keep) == len(candidates):
+        return candidates, data.signals
+    return [candidates[j] for j in keep], np.asfortranarray(data.signals[:, keep])

@@ -6,8 +6,9 @@ import datetime as dt
 import re
 from dataclasses import dataclass
 
-from ..errors import InputError
-from .tables import _cell_text, _Table
+from ..errors import InputError, excerpt
+from .cells import cell_text as _cell_text
+from .tables import Table, check_text
 from .values import G_MS2, TripMeta
 
 _META_ALIASES = {"speed": "speed_kmh", "track_section": "section", "fs": "sample_rate_hz"}
@@ -28,11 +29,15 @@ class _Meta:
     units: str | None
 
 
-def _parse_meta(table: _Table, source: str) -> _Meta:
+def _parse_meta(table: Table, source: str) -> _Meta:
     where = table.meta_where
     known: dict[str, object] = {}
     extra: list[tuple[str, str]] = []
-    for raw_key, value in table.meta:
+    for raw_key, value, place in table.meta:
+        what = f"{where}, {place}: metadata"
+        check_text(raw_key, what)
+        if isinstance(value, str):
+            check_text(value, f"{what} '{raw_key.strip()}'")
         key = re.sub(r"\s+", "_", raw_key.strip().casefold())
         key = _META_ALIASES.get(key, key)
         if key in (*_META_TEXT_FIELDS, "speed_kmh", "sample_rate_hz", "units", "date", "time"):
@@ -68,11 +73,11 @@ def _meta_number(known: dict[str, object], key: str, where: str) -> float | None
     try:
         return float(str(value).strip().replace(",", "."))
     except ValueError:
-        raise InputError(f"{where}: metadata '{key}' is '{value}'; expected a number") from None
+        raise InputError(f"{where}: metadata '{key}' is {excerpt(value)}; expected a number") from None
 
 
 def _unit(text: str, what: str) -> str:
     unit = _UNIT_ALIASES.get(text.strip().replace(" ", "").casefold())
     if unit is None:
-        raise InputError(f"{what}: unknown unit '{text}'; expected m/s2 or g")
+        raise InputError(f"{what}: unknown unit {excerpt(text)}; expected m/s2 or g")
     return unit

@@ -8,11 +8,10 @@ import zipfile
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from ..atomic import atomic_path, write_text
 from ..errors import InputError
-from .tables import _META_SHEET
+from .xlsxfile import META_SHEET
 from .values import Recording
 
 _FIXED_TIME = dt.datetime(2000, 1, 1)
@@ -30,6 +29,8 @@ def save_recording(recording: Recording, path: str | Path, digits: int = 10) -> 
     suffix = path.suffix.lower()
     if suffix not in (".csv", ".xlsx"):
         raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected .csv or .xlsx")
+    import pandas as pd
+
     time = np.arange(recording.data.shape[0]) / recording.fs_hz
     frame = pd.DataFrame(recording.data, columns=list(recording.channels))
     frame.insert(0, "time", time)
@@ -53,7 +54,7 @@ def _meta_items(recording: Recording) -> list[tuple[str, str | float]]:
     return [*items, *m.extra, ("sample_rate_hz", float(recording.fs_hz)), ("units", "m/s2")]
 
 
-def _xlsx_bytes(frame: pd.DataFrame, meta: list[tuple[str, str | float]]) -> bytes:
+def _xlsx_bytes(frame, meta: list[tuple[str, str | float]]) -> bytes:
     """A workbook with sheets ``data`` and ``meta``, fixed times in properties and zip."""
     from openpyxl import Workbook
     from openpyxl.packaging.core import DocumentProperties
@@ -64,7 +65,7 @@ def _xlsx_bytes(frame: pd.DataFrame, meta: list[tuple[str, str | float]]) -> byt
     data.append(list(frame.columns))
     for row in frame.to_numpy().tolist():
         data.append(row)
-    sheet = book.create_sheet(_META_SHEET)
+    sheet = book.create_sheet(META_SHEET)
     sheet.append(["key", "value"])
     for key, value in meta:
         sheet.append([key, value])

@@ -33,7 +33,8 @@ class TripMeta:
 
 @dataclass(frozen=True, eq=False)
 class Recording:
-    """Signals of one trip. ``data`` is ``(n_samples, n_channels)`` in m/s²; ``roles`` maps each
+    """Signals of one trip. ``data`` is ``(n_samples, n_channels)`` in m/s² (float32 when read
+    from a file, see ``load_recording``); ``roles`` maps each
     channel to its role (``carbody``, ``bogie``, ``axlebox``) or ``None`` for an unmapped one."""
 
     channels: tuple[str, ...]
@@ -95,6 +96,8 @@ class LoadSettings:
     """A channel whose standard deviation (m/s²) is below this is flat (sensor dead)."""
     clip_fraction: float = 0.01
     """A channel with more than this fraction of samples at its extreme values is clipped."""
+    max_abs_m_s2: float = 5000.0
+    """Largest plausible acceleration (m/s², about 500 g); a sample beyond it is refused."""
 
 
 G_MS2 = 9.80665
