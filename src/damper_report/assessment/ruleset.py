@@ -81,6 +81,8 @@ class RecordingRules(_Frozen):
     min_fs_factor: float = Field(4.0, ge=2)
     flat_std: float = Field(1e-6, ge=0)
     clip_fraction: float = Field(0.01, gt=0, lt=1)
+    max_abs_m_s2: float = Field(5000.0, gt=0)
+    """Largest plausible acceleration (m/s²); a sample beyond it is refused on load."""
 
 
 class IrfRules(_Frozen):
@@ -382,6 +384,7 @@ class RuleSet(_Frozen):
             min_duration_s=r.min_duration_s,
             flat_std=r.flat_std,
             clip_fraction=r.clip_fraction,
+            max_abs_m_s2=r.max_abs_m_s2,
         )
 
     def oma_settings(self, channel_names: Sequence[str]) -> OmaSettings:

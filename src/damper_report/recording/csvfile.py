@@ -22,7 +22,7 @@ from .tables import Table, check_text
 MAX_LINE_BYTES = 1 << 20
 """Longest metadata or header line (bytes)."""
 BLOCK_BYTES = 1 << 22
-"""Bytes parsed at a time; also the longest data line."""
+"""Bytes parsed at a time."""
 _NULLS = sorted({v for m in MISSING for v in (m, m.upper(), m.title())} | {"NaN"})
 _BOMS = {b"\xff\xfe": "UTF-16", b"\xfe\xff": "UTF-16"}
 
@@ -85,7 +85,7 @@ def _read_columns(path: Path, offset: int, header_line: int, sep: str, decimal: 
                   n_headers: int, signal_columns: Sequence[int], time_column: int | None) -> Data:
     where = str(path)
     wanted = [*signal_columns, *([] if time_column is None else [time_column])]
-    fill = Filler(where, signal_columns, time_column, _count_lines(path, offset) + 1)
+    fill = Filler(where, signal_columns, time_column, _count_lines(path, offset))
     names = [f"c{i}" for i in range(n_headers)]
     ragged = []
 
@@ -140,13 +140,14 @@ def _text(cells: pa.Array, i: int) -> str:
 
 
 def _count_lines(path: Path, offset: int) -> int:
-    """Line breaks after ``offset``: an upper bound of the data rows."""
-    count = 0
+    """Lines after ``offset``: an upper bound of the data rows (blank lines are none)."""
+    count, last = 0, b"\n"
     with path.open("rb") as handle:
         handle.seek(offset)
         while chunk := handle.read(1 << 24):
             count += chunk.count(b"\n")
-    return count
+            last = chunk[-1:]
+    return count + (last != b"\n")
 
 
 def _line_of(path: Path, offset: int, header_line: int, index: int) -> int:
@@ -172,7 +173,4 @@ def _table_error(path: Path, offset: int, header_line: int, ragged: list,
                           f"{row.actual_columns} fields, expected {row.expected_columns} like "
                           "the header")
     message = " ".join(str(exc).split())
-    if "straddl" in message:
-        return InputError(f"{where}: cannot read the table: a line longer than "
-                          f"{BLOCK_BYTES >> 20} MB (not a recording?)")
     return InputError(f"{where}: cannot read the table: {excerpt(message, 120)[1:-1]}")

@@ -89,8 +89,8 @@ def check_sheet(book: zipfile.ZipFile, part: str, where: str) -> None:
             scan.add(buf[:cut])
             carry = buf[cut:]
             if len(carry) > _CHUNK:
-                raise InputError(f"{where}: an XML tag longer than {_CHUNK >> 20} MB; not a "
-                                 "recording")
+                raise InputError(f"{where}: a cell or tag of more than {_CHUNK >> 20} MB of XML "
+                                 "(a very long text?); not a recording")
             scan.check(where)
             if size > SHEET_BYTES_PER_CELL * scan.cells + SHEET_SLACK_BYTES:
                 raise InputError(f"{where}: more than {size // 1_000_000} MB of sheet XML for "
