@@ -104,8 +104,11 @@ def test_an_implausible_acceleration_is_refused_with_its_row(tmp_path):
     text = message(path)
     assert "column 'bogie_lead', row 101: 1e+30 m/s² is beyond the plausible range ±5000 m/s²" \
         in text and "recording.max_abs_m_s2" in text
-    loose = LoadSettings(min_duration_s=10.0, max_abs_m_s2=1e31)
-    assert load_recording(path, loose).data[99, 2] == pytest.approx(1e30, rel=1e-6)
+    rows[99][3] = 6e4
+    path = write_csv(tmp_path / "big.csv", HEADER, rows)
+    assert "row 101: 60000 m/s² is beyond" in message(path)
+    loose = LoadSettings(min_duration_s=10.0, max_abs_m_s2=1e5)
+    assert load_recording(path, loose).data[99, 2] == 6e4
 
 
 def test_plausible_range_applies_after_unit_conversion(tmp_path):

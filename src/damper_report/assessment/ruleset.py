@@ -81,7 +81,7 @@ class RecordingRules(_Frozen):
     min_fs_factor: float = Field(4.0, ge=2)
     flat_std: float = Field(1e-6, ge=0)
     clip_fraction: float = Field(0.01, gt=0, lt=1)
-    max_abs_m_s2: float = Field(5000.0, gt=0)
+    max_abs_m_s2: float = Field(5000.0, gt=0, le=1e6)
     """Largest plausible acceleration (m/s²); a sample beyond it is refused on load."""
 
 
