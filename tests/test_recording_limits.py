@@ -151,17 +151,17 @@ def test_control_character_in_workbook_metadata(tmp_path):
 
 def test_a_long_cell_is_quoted_as_a_short_excerpt(tmp_path):
     rows = rows_of(signals())
-    rows[2][1] = "y" * 2_000_000
+    rows[2][1] = "y" * 500_000
     path = write_csv(tmp_path / "long.csv", HEADER, rows)
     text = message(path)
     assert "column 'carbody_lead', row 4: expected a number, found 'yyyy" in text
 
 
-def test_a_number_longer_than_a_block_is_read_and_refused(tmp_path):
+def test_a_line_longer_than_a_block_is_refused(tmp_path):
     rows = rows_of(signals())
     rows[2][1] = "9" * 5_000_000
     path = write_csv(tmp_path / "long.csv", HEADER, rows)
-    assert "row 4: expected a finite number, found '9999999999" in message(path)
+    assert "cannot read the table: a line longer than 1 MB" in message(path)
 
 
 def test_binary_garbage_and_empty_lines_only(tmp_path):

@@ -41,3 +41,16 @@ class InconclusiveError(DamperReportError):
     """The analysis ran but cannot support a verdict, e.g. a mode not identified (exit code 1)."""
 
     exit_code = 1
+
+
+def failure_reason(exc: BaseException | str) -> str:
+    """One line saying why a trip failed: the project's message (its lines joined), or the
+    kind of an unexpected error — a bug, which the line asks to report."""
+    if isinstance(exc, str):
+        return exc
+    if isinstance(exc, DamperReportError):
+        return "; ".join(line for line in str(exc).splitlines() if line.strip())
+    if isinstance(exc, MemoryError):
+        return "out of memory while analysing this trip"
+    detail = excerpt(" ".join(str(exc).split()), 160)[1:-1]
+    return f"internal error ({type(exc).__name__}: {detail}); please report it"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 from pathlib import Path
 
 from ..errors import InputError
@@ -10,9 +11,10 @@ from ..errors import InputError
 TRIP_SUFFIXES = (".csv", ".xlsx")
 
 
-def find_trips(root: str | Path) -> tuple[Path, ...]:
+def find_trips(root: str | Path, exclude: Iterable[Path] = ()) -> tuple[Path, ...]:
     """Every ``.csv`` and ``.xlsx`` under ``root`` (recursively, sorted, absolute); hidden
-    files and folders (``.name``) and Excel lock files (``~$name``) are skipped."""
+    files and folders (``.name``), Excel lock files (``~$name``) and the files ``exclude``
+    are skipped."""
     root = Path(root)
     if not root.is_dir():
         raise InputError(f"{root}: not a folder; expected a folder of trips (.csv, .xlsx)")
@@ -22,4 +24,5 @@ def find_trips(root: str | Path) -> tuple[Path, ...]:
         found += [Path(folder, name) for name in files
                   if not name.startswith((".", "~$"))
                   and Path(name).suffix.lower() in TRIP_SUFFIXES]
-    return tuple(sorted(found))
+    skip = {Path(p).resolve() for p in exclude}  # found paths lie in the resolved root
+    return tuple(sorted(p for p in found if p not in skip))

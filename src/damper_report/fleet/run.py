@@ -9,19 +9,24 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import sqlite3
+import stat
 from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from datetime import datetime
+from functools import partial
 from pathlib import Path
 
 from ..analysis import TripResult, analyse_file, trip_to_dict
 from ..assessment.actions import most_severe
 from ..assessment.ruleset import RuleSet
-from ..errors import DamperReportError, InputError
+from ..errors import DamperReportError, InputError, failure_reason
 from ..atomic import content_sha256
 from .discovery import find_trips
-from .store import TripRow, forget_failed, load_rows, open_store, save_row, stored_keys
+from .pool import run_isolated
+from .store import (
+    TripRow, failed_paths, forget_failed, load_rows, open_store, save_row, stored_keys,
+)
 
 Progress = Callable[[int, int], None]
 """Called with (trips done, trips to analyse) at the start and after each trip."""
@@ -94,24 +99,30 @@ def _result_row(job: Job, result: TripResult) -> TripRow:
     )
 
 
-def _error_row(job: Job, rules: RuleSet, exc: DamperReportError) -> TripRow:
+def _error_row(job: Job, rules: RuleSet, exc: BaseException | str) -> TripRow:
     vehicle, car, notes = _identity(None, None, Path(job.path))
+    inconclusive = isinstance(exc, DamperReportError) and exc.exit_code == 1
     return TripRow(
         path=job.path, content_sha256=job.content_sha256, rules_sha256=rules.sha256,
         vehicle=vehicle, car=car, notes="; ".join(notes) or None, datetime=None, month=None,
-        status="inconclusive" if exc.exit_code == 1 else "failed", reason=str(exc),
+        status="inconclusive" if inconclusive else "failed", reason=failure_reason(exc),
         epsilon=None, epsilon_low=None, epsilon_high=None, sigma=None, hypothesis=None,
         action=None, severity=None, trip_json=None,
     )
 
 
 def analyse_trip(job: Job, rules: RuleSet) -> TripRow:
-    """The stored row of one trip; an error the user can cause becomes a row with its
-    one-line reason instead of stopping the run."""
+    """The stored row of one trip; any failure of the trip (bad input, numerics, a bug)
+    becomes a row with its one-line reason instead of stopping the run."""
     try:
         return _result_row(job, analyse_file(job.path, rules))
-    except DamperReportError as exc:
+    except Exception as exc:  # one trip's failure of any kind is that trip's, never the run's
         return _error_row(job, rules, exc)
+
+
+def _died_row(rules: RuleSet, job: Job) -> TripRow:
+    return _error_row(job, rules, "the analysis process died while analysing this trip "
+                                  "(out of memory, a crash, or killed)")
 
 
 def _inline(jobs: list[Job], rules: RuleSet) -> Iterator[TripRow]:
@@ -119,14 +130,8 @@ def _inline(jobs: list[Job], rules: RuleSet) -> Iterator[TripRow]:
 
 
 def _process_pool(jobs: list[Job], rules: RuleSet, workers: int) -> Iterator[TripRow]:
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = [pool.submit(analyse_trip, job, rules) for job in jobs]
-        try:
-            for future in as_completed(futures):
-                yield future.result()
-        finally:
-            for future in futures:
-                future.cancel()
+    return run_isolated(partial(analyse_trip, rules=rules), jobs, workers,
+                        partial(_died_row, rules))
 
 
 def _dask_cluster(jobs: list[Job], rules: RuleSet, address: str) -> Iterator[TripRow]:
@@ -145,10 +150,13 @@ def _dask_cluster(jobs: list[Job], rules: RuleSet, address: str) -> Iterator[Tri
     def rows() -> Iterator[TripRow]:
         with client:
             shared = client.scatter(rules, broadcast=True)
-            futures = [client.submit(analyse_trip, job, shared, pure=False) for job in jobs]
+            futures = {client.submit(analyse_trip, job, shared, pure=False): job for job in jobs}
             try:
                 for future in dask_completed(futures):
-                    yield future.result()
+                    try:
+                        yield future.result()
+                    except Exception as exc:  # a worker lost, killed for memory …
+                        yield _error_row(futures[future], rules, exc)
             finally:
                 client.cancel(futures)
 
@@ -168,31 +176,55 @@ def _results(jobs: list[Job], rules: RuleSet, workers: int | None,
     return _process_pool(jobs, rules, min(workers, len(jobs)))
 
 
+def _job(path: Path, rules: RuleSet) -> Job | TripRow:
+    """The job of a trip file, or its failure row when its content cannot be read (a
+    dangling or looping link, no permission, not a regular file)."""
+    try:
+        if not stat.S_ISREG(path.stat().st_mode):
+            raise InputError(f"{path}: not a regular file; expected a recording")
+        return Job(path.as_posix(), content_sha256(path))
+    except (OSError, InputError) as exc:
+        reason = exc if isinstance(exc, InputError) else InputError(
+            f"{path}: cannot read the file ({exc.strerror or type(exc).__name__})")
+        return _error_row(Job(path.as_posix(), ""), rules, reason)
+
+
 def run_fleet(root: str | Path, rules: RuleSet, store: str | Path, *,
               workers: int | None = None, scheduler: str | None = None,
-              progress: Progress | None = None) -> RunReport:
+              progress: Progress | None = None, retry_failed: bool = False,
+              exclude: Iterable[Path] = ()) -> RunReport:
     """Analyse every trip under ``root`` whose content or rule set changed since the store
-    last saw it, on ``workers`` local processes (default: every core; 1 = in this process)
-    or on the Dask scheduler at ``scheduler`` (its workers must see the same paths). Each
-    result is stored as it arrives; failed rows of files no longer under ``root`` are
-    dropped."""
-    trips = find_trips(root)
-    with contextlib.closing(open_store(store)) as conn:
-        known = stored_keys(conn)
-        folder = f"{Path(root).resolve().as_posix()}/"
-        forget_failed(conn, [p for p in known if p.startswith(folder) and not Path(p).exists()])
-        jobs = [Job(path.as_posix(), content_sha256(path)) for path in trips]
-        todo = [job for job in jobs
-                if known.get(job.path) != (job.content_sha256, rules.sha256)]
-        done = 0
-        if progress:
-            progress(done, len(todo))
-        for row in _results(todo, rules, workers, scheduler):
-            save_row(conn, row)
-            done += 1
+    last saw it (and, with ``retry_failed``, every trip that failed), on ``workers`` local
+    processes (default: every core; 1 = in this process) or on the Dask scheduler at
+    ``scheduler`` (its workers must see the same paths). The files ``exclude`` (the run's own
+    outputs) are no trips. Each result is stored as it arrives; failed rows of files no
+    longer under ``root`` are dropped."""
+    trips = find_trips(root, exclude)
+    try:
+        with contextlib.closing(open_store(store)) as conn:
+            known = stored_keys(conn)
+            folder = f"{Path(root).resolve().as_posix()}/"
+            found_paths = {path.as_posix() for path in trips}
+            forget_failed(conn, [p for p in known
+                                 if p.startswith(folder) and p not in found_paths])
+            found = [_job(path, rules) for path in trips]
+            for row in (r for r in found if isinstance(r, TripRow)):
+                save_row(conn, row)
+            jobs = [j for j in found if isinstance(j, Job)]
+            again = failed_paths(conn) if retry_failed else set()
+            todo = [job for job in jobs if job.path in again
+                    or known.get(job.path) != (job.content_sha256, rules.sha256)]
+            done = 0
             if progress:
                 progress(done, len(todo))
-        everything = load_rows(conn)
+            for row in _results(todo, rules, workers, scheduler):
+                save_row(conn, row)
+                done += 1
+                if progress:
+                    progress(done, len(todo))
+            everything = load_rows(conn)
+    except sqlite3.Error as exc:
+        raise InputError(f"{store}: the results store cannot be used ({exc})") from None
     by_path = {row.path: row for row in everything}
-    return RunReport(rows=tuple(by_path[job.path] for job in jobs),
+    return RunReport(rows=tuple(by_path[path.as_posix()] for path in trips),
                      analysed=tuple(sorted(job.path for job in todo)), store=everything)

@@ -104,6 +104,11 @@ def save_row(conn: sqlite3.Connection, row: TripRow) -> None:
                      astuple(row))
 
 
+def failed_paths(conn: sqlite3.Connection) -> set[str]:
+    """Paths of the stored trips that failed."""
+    return {p for (p,) in conn.execute("SELECT path FROM trips WHERE status = 'failed'")}
+
+
 def forget_failed(conn: sqlite3.Connection, paths: Iterable[str]) -> None:
     """Delete the rows of ``paths`` that record a failure, in one transaction."""
     with conn:

@@ -32,14 +32,30 @@ class Bad:
 
 
 @dataclass(frozen=True, eq=False)
+class Time:
+    """A time column (s) as its first and last value and its steps (float32: a step's
+    relative error 6e-8 is far below the 1 % regularity check), with the first empty cell
+    and the first step that does not increase (data row, previous time, time) found while
+    reading in float64."""
+
+    first: float
+    last: float
+    size: int
+    steps: np.ndarray
+    empty: int | None
+    back: tuple[int, float, float] | None
+
+
+@dataclass(frozen=True, eq=False)
 class Data:
     """The numbers of the columns asked for. ``signals`` is ``(n_rows, n_columns)`` float32
-    (NaN where a cell is empty or bad), ``time`` float64 or None; ``bad`` and ``numeric``
-    (how many cells are numbers) are keyed by the file column index; ``row`` gives the row or
-    line number of data row ``i`` as the user sees it in Excel or an editor."""
+    (NaN where a cell is empty or bad), ``time`` None without a time column; ``bad`` and
+    ``numeric`` (how many cells are numbers) are keyed by the file column index; ``row``
+    gives the row or line number of data row ``i`` as the user sees it in Excel or an
+    editor."""
 
     signals: np.ndarray
-    time: np.ndarray | None
+    time: Time | None
     bad: Mapping[int, Bad]
     numeric: Mapping[int, int]
     row: Callable[[int], int]
@@ -59,7 +75,10 @@ class Filler:
         self.signal_columns = tuple(signal_columns)
         self.time_column = time_column
         self.signals = np.empty((capacity, len(self.signal_columns)), np.float32, order="F")
-        self.time = None if time_column is None else np.empty(capacity)
+        self.steps = np.empty(max(capacity - 1, 0) if time_column is not None else 0, np.float32)
+        self.first = self.last = np.nan
+        self.empty: int | None = None
+        self.back: tuple[int, float, float] | None = None
         self.bad: dict[int, Bad] = {}
         self.numeric = dict.fromkeys((*self.signal_columns, *([] if time_column is None else
                                                               [time_column])), 0)
@@ -82,17 +101,36 @@ class Filler:
             values = values.copy()
             values[over] = np.nan
         self.numeric[column] += int(np.count_nonzero(~np.isnan(values)))
-        end = self.n + values.size
         if column == self.time_column:
-            self.time[self.n:end] = values
+            self._add_time(values)
         else:
-            self.signals[self.n:end, self.signal_columns.index(column)] = values
+            self.signals[self.n:self.n + values.size, self.signal_columns.index(column)] = values
+
+    def _add_time(self, values: np.ndarray) -> None:
+        if values.size == 0:
+            return
+        empty = np.flatnonzero(np.isnan(values))
+        if self.empty is None and empty.size:
+            self.empty = self.n + int(empty[0])
+        joined = values if self.n == 0 else np.concatenate(([self.last], values))
+        start = self.n - (self.n > 0)
+        steps = np.diff(joined)
+        back = np.flatnonzero(steps <= 0)
+        if self.back is None and back.size:
+            i = int(back[0])
+            self.back = (start + i + 1, float(joined[i]), float(joined[i + 1]))
+        self.steps[start:start + steps.size] = steps
+        if self.n == 0:
+            self.first = float(values[0])
+        self.last = float(values[-1])
 
     def advance(self, rows: int) -> None:
         self.n += rows
 
     def data(self, row: Callable[[int], int]) -> Data:
-        time = None if self.time is None else self.time[: self.n]
+        time = None if self.time_column is None else Time(
+            self.first, self.last, self.n, self.steps[: max(self.n - 1, 0)], self.empty,
+            self.back)
         return Data(self.signals[: self.n], time, self.bad, self.numeric, row)
 
 

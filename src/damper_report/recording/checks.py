@@ -9,6 +9,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..errors import InputError
+from .cells import Time
 from .columns import _Column
 from .values import TIME_STEP_TOLERANCE, LoadSettings, Recording
 
@@ -18,19 +19,16 @@ Rows = Callable[[int], int]
 """Data row index (0-based) → the row or line number the user sees."""
 
 
-def _first(x: np.ndarray, test: Callable[[np.ndarray], np.ndarray], step: bool = False) -> int | None:
-    """The first index where ``test`` holds for ``x`` (for its steps ``x[i+1] - x[i]`` with
-    ``step``), or None; computed chunk by chunk."""
-    n = x.size - 1 if step else x.size
-    for lo in range(0, n, _CHUNK):
-        part = np.diff(x[lo:lo + _CHUNK + 1]) if step else x[lo:lo + _CHUNK]
-        found = np.flatnonzero(test(part))
+def _first(x: np.ndarray, test: Callable[[np.ndarray], np.ndarray]) -> int | None:
+    """The first index where ``test`` holds for ``x``, or None; computed chunk by chunk."""
+    for lo in range(0, x.size, _CHUNK):
+        found = np.flatnonzero(test(x[lo:lo + _CHUNK]))
         if found.size:
             return lo + int(found[0])
     return None
 
 
-def _sample_rate(where: str, time: _Column | None, t: np.ndarray | None, row: Rows,
+def _sample_rate(where: str, time: _Column | None, t: Time | None, row: Rows,
                  fs_meta: float | None, name: str, not_found: Callable[[], InputError]) -> float:
     """Sample rate (Hz) from the time column (s), checked against the metadata when both
     exist."""
@@ -40,23 +38,22 @@ def _sample_rate(where: str, time: _Column | None, t: np.ndarray | None, row: Ro
         return fs_meta
     if time.unit and time.unit.strip().casefold() not in ("s", "sec"):
         raise InputError(f"{where}: time column '{time.name}' in '{time.unit}'; expected s")
-    empty = _first(t, np.isnan)
-    if empty is not None:
-        raise InputError(f"{where}: column '{time.name}', row {row(empty)}: time is empty")
+    if t.empty is not None:
+        raise InputError(f"{where}: column '{time.name}', row {row(t.empty)}: time is empty")
     if t.size < 2:
         raise InputError(f"{where}: only {t.size} sample; cannot tell the sample rate")
-    i = _first(t, lambda s: s <= 0, step=True)
-    if i is not None:
+    if t.back is not None:
+        i, previous, current = t.back
         raise InputError(
-            f"{where}: column '{time.name}', row {row(i + 1)}: time {t[i + 1]:g} s"
-            f" does not increase (previous row {t[i]:g} s)"
+            f"{where}: column '{time.name}', row {row(i)}: time {current:g} s"
+            f" does not increase (previous row {previous:g} s)"
         )
-    mean_step = (t[-1] - t[0]) / (t.size - 1)
-    i = _first(t, lambda s: np.abs(s - mean_step) > TIME_STEP_TOLERANCE * mean_step, step=True)
+    mean_step = (t.last - t.first) / (t.size - 1)
+    i = _first(t.steps, lambda s: np.abs(s - mean_step) > TIME_STEP_TOLERANCE * mean_step)
     if i is not None:
         raise InputError(
             f"{where}: column '{time.name}', row {row(i + 1)}: irregular time step"
-            f" {t[i + 1] - t[i]:.6g} s; expected {mean_step:.6g} s ± {TIME_STEP_TOLERANCE:.0%}"
+            f" {float(t.steps[i]):.6g} s; expected {mean_step:.6g} s ± {TIME_STEP_TOLERANCE:.0%}"
             " (missing or repeated samples?)"
         )
     fs = 1.0 / mean_step
@@ -101,6 +98,15 @@ def _check_range(where: str, x: np.ndarray, row: Rows, limit: float) -> None:
                          f"range ±{limit:g} m/s² (rule file: recording.max_abs_m_s2)")
 
 
+def _std(x: np.ndarray) -> float:
+    """Standard deviation of ``x``, accumulated in float64 chunk by chunk."""
+    mean = sum(float(np.sum(x[lo:lo + _CHUNK], dtype=np.float64))
+               for lo in range(0, x.size, _CHUNK)) / x.size
+    square = sum(float(np.sum((x[lo:lo + _CHUNK].astype(np.float64) - mean) ** 2))
+                 for lo in range(0, x.size, _CHUNK))
+    return (square / x.size) ** 0.5
+
+
 def _check(recording: Recording, where: str, settings: LoadSettings) -> None:
     """Sample rate, length, flat and clipped channels."""
     needed_fs = settings.min_fs_factor * settings.band_hz[1]
@@ -116,7 +122,7 @@ def _check(recording: Recording, where: str, settings: LoadSettings) -> None:
         )
     for j, name in enumerate(recording.channels):
         x = recording.data[:, j]
-        std = float(x.std())
+        std = _std(x)
         if std < settings.flat_std:
             raise InputError(
                 f"{where}: column '{name}' is flat (standard deviation {std:.3g} m/s²):"

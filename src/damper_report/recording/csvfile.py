@@ -21,8 +21,8 @@ from .tables import Table, check_text
 
 MAX_LINE_BYTES = 1 << 20
 """Longest metadata or header line (bytes)."""
-BLOCK_BYTES = 1 << 22
-"""Bytes parsed at a time."""
+BLOCK_BYTES = 1 << 20
+"""Bytes parsed at a time; also the longest data line."""
 _NULLS = sorted({v for m in MISSING for v in (m, m.upper(), m.title())} | {"NaN"})
 _BOMS = {b"\xff\xfe": "UTF-16", b"\xfe\xff": "UTF-16"}
 
@@ -103,7 +103,7 @@ def _read_columns(path: Path, offset: int, header_line: int, sep: str, decimal: 
             include_columns=[names[c] for c in wanted], null_values=_NULLS,
             column_types={names[c]: pa.string() for c in wanted}, strings_can_be_null=True,
             quoted_strings_can_be_null=True, check_utf8=False))
-    with path.open("rb") as handle:
+    with pa.OSFile(str(path)) as handle:  # native reads: no Python bytes per block
         handle.seek(offset)
         try:
             for batch in pa_csv.open_csv(handle, **options):
@@ -114,6 +114,7 @@ def _read_columns(path: Path, offset: int, header_line: int, sep: str, decimal: 
                 fill.advance(batch.num_rows)
         except pa.ArrowInvalid as exc:
             raise _table_error(path, offset, header_line, ragged, exc) from None
+    pa.default_memory_pool().release_unused()
     return fill.data(partial(_line_of, path, offset, header_line))
 
 
@@ -141,12 +142,12 @@ def _text(cells: pa.Array, i: int) -> str:
 
 def _count_lines(path: Path, offset: int) -> int:
     """Lines after ``offset``: an upper bound of the data rows (blank lines are none)."""
-    count, last = 0, b"\n"
-    with path.open("rb") as handle:
+    count, last, buffer = 0, b"\n", bytearray(1 << 22)
+    with path.open("rb", buffering=0) as handle:
         handle.seek(offset)
-        while chunk := handle.read(1 << 24):
-            count += chunk.count(b"\n")
-            last = chunk[-1:]
+        while size := handle.readinto(buffer):
+            count += buffer.count(b"\n", 0, size)
+            last = buffer[size - 1:size]
     return count + (last != b"\n")
 
 
@@ -173,4 +174,7 @@ def _table_error(path: Path, offset: int, header_line: int, ragged: list,
                           f"{row.actual_columns} fields, expected {row.expected_columns} like "
                           "the header")
     message = " ".join(str(exc).split())
+    if "straddl" in message:
+        return InputError(f"{where}: cannot read the table: a line longer than "
+                          f"{BLOCK_BYTES >> 20} MB (not a recording?)")
     return InputError(f"{where}: cannot read the table: {excerpt(message, 120)[1:-1]}")
