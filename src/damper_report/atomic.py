@@ -1,5 +1,6 @@
 """Files: atomic output (a temporary file beside the target, then a rename: a failure or
-Ctrl-C while writing leaves the previous file, or none, never half a file) and content hashes.
+Ctrl-C while writing leaves the previous file, or none, never half a file), a set of files
+written together, the output folder checked before any work, and content hashes.
 """
 
 from __future__ import annotations
@@ -8,8 +9,10 @@ import contextlib
 import hashlib
 import os
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from pathlib import Path
+
+from .errors import InputError
 
 
 @contextlib.contextmanager
@@ -44,6 +47,46 @@ def write_bytes(target: str | os.PathLike, payload: bytes) -> None:
 def write_text(target: str | os.PathLike, text: str) -> None:
     """Write UTF-8 ``text`` to ``target`` atomically."""
     write_bytes(target, text.encode("utf-8"))
+
+
+def write_all(files: Sequence[tuple[Path, bytes]]) -> list[Path]:
+    """Write every ``(path, payload)`` to a temporary file first, then rename them in order:
+    a failure before the renames leaves none of the new files, so put the one that vouches
+    for the others (the JSON) last. Returns the paths."""
+    staged: list[tuple[Path, Path]] = []
+    try:
+        for target, payload in files:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part",
+                                       dir=target.parent)
+            staged.append((Path(tmp), target))
+            with os.fdopen(fd, "wb") as handle:
+                handle.write(payload)
+            Path(tmp).chmod(0o666 & ~_umask())
+        for tmp, target in staged:
+            os.replace(tmp, target)
+    finally:
+        for tmp, _ in staged:
+            tmp.unlink(missing_ok=True)
+    return [target for target, _ in files]
+
+
+def output_folder(path: Path, option: str = "--out") -> Path:
+    """``path`` as a folder to write into (created if needed); InputError (one line) when a
+    file stands in the way or the folder cannot be written — checked before any work."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".write-test.", dir=path)
+        os.close(fd)
+        os.unlink(probe)
+    except FileExistsError:
+        raise InputError(f"{option} {path}: is a file; expected a folder") from None
+    except NotADirectoryError:
+        raise InputError(f"{option} {path}: a part of the path is a file; expected a folder") \
+            from None
+    except OSError as exc:
+        raise InputError(f"{option} {path}: cannot write there ({exc.strerror})") from None
+    return path
 
 
 def content_sha256(path: str | os.PathLike) -> str:

@@ -10,13 +10,16 @@ from __future__ import annotations
 import contextlib
 import json
 import math
+import re
+import signal
+import sqlite3
 import sys
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
-from .errors import DamperReportError, InputError
+from .errors import DamperReportError, InputError, failure_reason
 
 app = typer.Typer(
     help="Technical state of railway secondary vertical dampers from in-service "
@@ -42,13 +45,37 @@ ChannelOpt = Annotated[
 SheetOpt = Annotated[Optional[str], typer.Option("--sheet", help="Workbook sheet to read.")]
 
 
+_interrupted = False
+
+
+def _interrupt(signum, frame) -> None:
+    global _interrupted
+    _interrupted = True
+    raise KeyboardInterrupt
+
+
 def main() -> None:
-    """Console entry point: runs the app and turns the project's errors into one line."""
+    """Console entry point: runs the app and turns the project's errors, and those of the
+    environment (permissions, a full disk, a file where a folder is expected, the results
+    store), into one line and exit code 2. Ctrl-C exits with 130, even when a library
+    swallowed the interrupt."""
+    signal.signal(signal.SIGINT, _interrupt)
     try:
         app()
     except DamperReportError as exc:
         typer.echo(f"damper-report: {exc}", err=True)
         sys.exit(exc.exit_code)
+    except OSError as exc:
+        where = f"{exc.filename}: " if exc.filename else ""
+        typer.echo(f"damper-report: {where}{exc.strerror or exc}", err=True)
+        sys.exit(2)
+    except sqlite3.Error as exc:
+        typer.echo(f"damper-report: results store: {exc}", err=True)
+        sys.exit(2)
+    except SystemExit:
+        if _interrupted:
+            sys.exit(130)
+        raise
 
 
 def _emit_json(payload: dict) -> None:
@@ -208,15 +235,15 @@ def rules_validate(
 
 
 def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) -> list[Path]:
-    """``<stem>.json`` and the reports, each written atomically."""
+    """The reports and ``<stem>.json``, all rendered first and written together, the JSON
+    last: a failure leaves none of them new."""
     from .analysis import trip_to_dict
-    from .atomic import write_text
-    from .report import write_trip_reports
+    from .atomic import write_all
+    from .report import render_trip_reports
 
-    json_path = out / f"{stem}.json"
-    write_text(json_path, json.dumps(trip_to_dict(result), indent=2, ensure_ascii=False) + "\n")
-    return [json_path, *write_trip_reports(result, out, stem, pdf=pdf, excel=excel,
-                                           template=template)]
+    reports = render_trip_reports(result, out, stem, pdf=pdf, excel=excel, template=template)
+    text = json.dumps(trip_to_dict(result), indent=2, ensure_ascii=False) + "\n"
+    return write_all([*reports, (out / f"{stem}.json", text.encode("utf-8"))])
 
 
 @app.command()
@@ -393,6 +420,7 @@ def analyse(
 
     ruleset = _rules(rules)
     if out is not None:
+        from .atomic import output_folder
         from .report.template import load_template
 
         template = load_template(template)  # a bad template stops before any trip is analysed
@@ -401,21 +429,25 @@ def analyse(
         if twice:
             raise InputError(f"--out {out}: several trips are called {twice[0]!r}; their reports "
                              "would overwrite each other (analyse them into separate folders)")
+        output_folder(out)
     worst = 0
     results = []
     for trip in trips:
         try:
             result = analyse_file(trip, ruleset, sheet=sheet, channel_overrides=channel)
-        except DamperReportError as exc:
+            written = [] if out is None else _write_trip(result, out, trip.stem, pdf, excel,
+                                                         template)
+        except Exception as exc:  # in a batch, one trip's failure of any kind is that trip's
             if len(trips) == 1:
                 raise
-            typer.echo(f"damper-report: {exc}", err=True)
-            worst = max(worst, exc.exit_code)
+            reason = failure_reason(exc)
+            typer.echo(f"damper-report: {reason if str(trip) in reason else f'{trip}: {reason}'}",
+                       err=True)
+            worst = max(worst, getattr(exc, "exit_code", 2))
             continue
         results.append(result)
-        if out is not None:
-            for path in _write_trip(result, out, trip.stem, pdf, excel, template):
-                typer.echo(f"wrote {path}", err=True)
+        for path in written:
+            typer.echo(f"wrote {path}", err=True)
         if not json_out:
             typer.echo(trip_text(result))
         if not result.conclusive:
@@ -450,6 +482,9 @@ def fleet(
         Optional[str],
         typer.Option("--template", help="Report template: a name (default, es) or a YAML file."),
     ] = None,
+    retry_failed: Annotated[bool, typer.Option(
+        "--retry-failed", help="Analyse again the trips that failed before, even when their "
+        "file and the rules are unchanged.")] = False,
     json_out: JsonOpt = False,
 ) -> None:
     """Analyse every trip of a folder in parallel, keep each result in the store (a trip whose
@@ -459,27 +494,29 @@ def fleet(
     from rich.console import Console
     from rich.progress import Progress
 
-    from .atomic import write_text
+    from .atomic import output_folder, write_all
     from .fleet import check_month, fleet_month, fleet_settings, fleet_to_dict, run_fleet
+    from .report.fleet import render_fleet_reports
+    from .report.template import load_template
     from .report.text import fleet_text
 
     check_month(month)
     ruleset = _rules(rules)
+    looks = load_template(template)  # a bad template stops before any trip is analysed
+    output_folder(out)
+    own = [p for p in out.glob("fleet-*.xlsx") if re.fullmatch(r"fleet-\d{4}-\d{2}\.xlsx", p.name)]
     with Progress(console=Console(stderr=True), transient=True,
                   disable=not sys.stderr.isatty()) as bar:
         task = bar.add_task("analysing trips", total=None)
         report = run_fleet(folder, ruleset, store or out / "fleet.db", workers=workers,
-                           scheduler=scheduler,
+                           scheduler=scheduler, retry_failed=retry_failed, exclude=own,
                            progress=lambda done, total: bar.update(task, completed=done,
                                                                    total=total))
     result = fleet_month(report.store, month, fleet_settings(ruleset))
     payload = fleet_to_dict(result)
-    json_path = out / f"fleet-{month}.json"
-    write_text(json_path, json.dumps(payload, indent=2, ensure_ascii=False) + "\n")
-    from .report.fleet import write_fleet_reports
-
-    written = [json_path, *write_fleet_reports(result, out, trips=report.store,
-                                               template=template)]
+    text = json.dumps(payload, indent=2, ensure_ascii=False) + "\n"
+    written = write_all([*render_fleet_reports(result, out, trips=report.store, template=looks),
+                         (out / f"fleet-{month}.json", text.encode("utf-8"))])
     typer.echo(f"wrote {', '.join(str(p) for p in written)} ({len(report.analysed)} trips "
                f"analysed, {len(report.rows) - len(report.analysed)} reused from the store)",
                err=True)

@@ -69,7 +69,10 @@ def open_store(path: str | Path) -> sqlite3.Connection:
     """Open (or create) the store at ``path``; close the connection when done."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    conn = sqlite3.connect(path)
+    try:
+        conn = sqlite3.connect(path)
+    except sqlite3.OperationalError as exc:
+        raise InputError(f"{path}: cannot open the results store (SQLite: {exc})") from None
     try:
         version = conn.execute("PRAGMA user_version").fetchone()[0]
         tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
@@ -81,6 +84,9 @@ def open_store(path: str | Path) -> sqlite3.Connection:
             raise InputError(f"{path}: results store of schema {version}, expected schema "
                              f"{SCHEMA_VERSION}; use another --store or delete this file")
         conn.execute("PRAGMA journal_mode = WAL")
+    except sqlite3.OperationalError as exc:  # read-only, locked, full disk, a folder …
+        conn.close()
+        raise InputError(f"{path}: cannot use the results store (SQLite: {exc})") from None
     except sqlite3.DatabaseError as exc:
         conn.close()
         raise InputError(f"{path}: not a damper-report results store (SQLite: {exc})") from None

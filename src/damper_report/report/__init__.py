@@ -1,6 +1,8 @@
 """Report output (PDF, Excel, plots). Shows results; never computes a verdict.
 
-``write_trip_reports`` writes ``<stem>.pdf`` and ``<stem>.xlsx`` of one analysed trip.
+``render_trip_reports`` makes ``<stem>.pdf`` and ``<stem>.xlsx`` of one analysed trip (as
+bytes, so that a caller can write them together with other files); ``write_trip_reports``
+writes them.
 """
 
 from __future__ import annotations
@@ -8,10 +10,28 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..analysis import TripResult
-from ..atomic import write_bytes
+from ..atomic import write_all
 from .excel import trip_xlsx
 from .pdf import trip_pdf
 from .template import Template, load_template
+
+
+def render_trip_reports(
+    result: TripResult,
+    out_dir: str | Path,
+    stem: str,
+    *,
+    pdf: bool = True,
+    excel: bool = True,
+    template: Template | str | Path | None = None,
+) -> list[tuple[Path, bytes]]:
+    """The trip PDF and/or workbook as ``(path in out_dir, bytes)``, nothing written;
+    ``template`` is a loaded template, a shipped name or a file."""
+    t = template if isinstance(template, Template) else load_template(template)
+    out = Path(out_dir)
+    return [(out / f"{stem}{suffix}", render(result, t))
+            for wanted, suffix, render in ((pdf, ".pdf", trip_pdf), (excel, ".xlsx", trip_xlsx))
+            if wanted]
 
 
 def write_trip_reports(
@@ -23,15 +43,8 @@ def write_trip_reports(
     excel: bool = True,
     template: Template | str | Path | None = None,
 ) -> list[Path]:
-    """Write the trip PDF and/or workbook into ``out_dir`` atomically (no half-written file
-    after a failure or Ctrl-C); ``template`` is a loaded template, a shipped name or a file.
-    Returns the paths written."""
-    t = template if isinstance(template, Template) else load_template(template)
-    out = Path(out_dir)
-    written = []
-    for wanted, suffix, render in ((pdf, ".pdf", trip_pdf), (excel, ".xlsx", trip_xlsx)):
-        if wanted:
-            path = out / f"{stem}{suffix}"
-            write_bytes(path, render(result, t))
-            written.append(path)
-    return written
+    """Write the trip PDF and/or workbook into ``out_dir``, both or neither (no half-written
+    file after a failure or Ctrl-C); ``template`` as for ``render_trip_reports``. Returns the
+    paths written."""
+    return write_all(render_trip_reports(result, out_dir, stem, pdf=pdf, excel=excel,
+                                         template=template))
