@@ -56,13 +56,16 @@ def write_all(files: Sequence[tuple[Path, bytes]]) -> list[Path]:
     staged: list[tuple[Path, Path]] = []
     try:
         for target, payload in files:
-            target.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part",
-                                       dir=target.parent)
-            staged.append((Path(tmp), target))
-            with os.fdopen(fd, "wb") as handle:
-                handle.write(payload)
-            Path(tmp).chmod(0o666 & ~_umask())
+            try:
+                target.parent.mkdir(parents=True, exist_ok=True)
+                fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part",
+                                           dir=target.parent)
+                staged.append((Path(tmp), target))
+                with os.fdopen(fd, "wb") as handle:
+                    handle.write(payload)
+                Path(tmp).chmod(0o666 & ~_umask())
+            except OSError as exc:  # name the file the disk or the folder refused
+                raise OSError(exc.errno, exc.strerror or str(exc), str(target)) from None
         for tmp, target in staged:
             os.replace(tmp, target)
     finally:
