@@ -1,8 +1,19 @@
-"""Session-wide fixtures: simulated trips of the packaged vehicle, made once."""
+"""Session-wide fixtures: simulated trips of the packaged vehicle, made once; and the
+budget of the property-based (fuzz) tests: the ``ci`` profile by default, a larger one with
+``HYPOTHESIS_PROFILE=thorough`` (results in benchmarks/README.md)."""
 
 from __future__ import annotations
 
+import os
+
 import pytest
+from hypothesis import HealthCheck, settings
+
+settings.register_profile("ci", max_examples=60, deadline=None, database=None,
+                          derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("thorough", max_examples=3000, deadline=None, database=None,
+                          suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 from damper_report.recording import save_recording
 from damper_report.simulate.trip import simulate_trip, states_for

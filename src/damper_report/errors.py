@@ -23,6 +23,17 @@ def excerpt(value: object, limit: int = EXCERPT_CHARS) -> str:
     return text if len(text) <= 2 * limit else text[: 2 * limit - 1] + "…"
 
 
+def printable(text: str, limit: int = 200) -> str:
+    """``text`` on one line: runs of white space as one space, other characters that are not
+    printable (line and paragraph separators, control characters) escaped; cut after
+    ``limit`` characters (``…``)."""
+    text = " ".join(text.split())
+    if not text.isprintable():
+        text = "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                       for c in text)
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
 class DamperReportError(Exception):
     """Base of every error the tool reports without a traceback."""
 

@@ -22,7 +22,7 @@ from typing import Any, TypeVar
 import pydantic
 import yaml
 
-from .errors import DamperReportError, RuleError, excerpt
+from .errors import DamperReportError, RuleError, excerpt, printable
 
 KeyPath = tuple[str | int, ...]
 M = TypeVar("M")
@@ -49,7 +49,8 @@ def format_path(path: Iterable[str | int]) -> str:
     """``('a', 'b', 3, 'c')`` → ``a.b[3].c``; the empty path → ``(top level)``."""
     out = ""
     for part in path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+        text = printable(str(part))
+        out += f"[{part}]" if isinstance(part, int) else (f".{text}" if out else text)
     return out or "(top level)"
 
 
@@ -82,9 +83,10 @@ def load_yaml(path: str | Path, error_cls: type[DamperReportError] = RuleError) 
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else 1
-        raise error_cls(f"{name}:{line} YAML syntax error: {exc.problem or exc.context}") from None
+        raise error_cls(f"{name}:{line} YAML syntax error: "
+                        f"{printable(str(exc.problem or exc.context))}") from None
     except yaml.YAMLError as exc:
-        raise error_cls(f"{name}: YAML syntax error: {' '.join(str(exc).split())}") from None
+        raise error_cls(f"{name}: YAML syntax error: {printable(str(exc))}") from None
     _check_strings(data, name, error_cls)
     entries: dict[KeyPath, tuple[str, int]] = {(): (name, 1)}
     if node is not None:
@@ -104,7 +106,7 @@ def _construct(loader: yaml.SafeLoader, node: yaml.Node | None, name: str, error
 
 
 def _one_line(exc: Exception) -> str:
-    text = " ".join(str(exc).split())
+    text = printable(str(exc))
     return text if len(text) <= 120 else text[:119] + "…"
 
 

@@ -52,9 +52,12 @@ def read_csv(path: Path) -> Table:
         first = _first_data_line(handle, where, number)
     sep = max((",", ";", "\t"), key=header.count)
     decimal = "," if sep != "," and re.search(r"\d,\d", first) else "."
-    headers = tuple(h.strip() for h in next(csv.reader([header], delimiter=sep)))
-    for h in headers:
-        check_text(h, f"{where}: line {number}, column name")
+    try:
+        names = next(csv.reader([header], delimiter=sep))
+    except csv.Error as exc:
+        raise InputError(f"{where}: line {number}: cannot read the header ({exc})") from None
+    headers = tuple(check_text(" ".join(h.split()), f"{where}: line {number}, column name")
+                    for h in names)
     reader = partial(_read_columns, path, offset, number, sep, decimal, len(headers))
     return Table(where, headers, tuple(meta), where, reader)
 

@@ -47,8 +47,8 @@ def read_xlsx(path: Path, sheet: str | None) -> Table:
     rows, first_row, height = _rows(path, book, data_name)
     header, number, below = _header(where, rows, first_row, height)
     used = tuple(i for i, v in enumerate(header) if cell_text(v))
-    headers = tuple(check_text(cell_text(header[i]), f"{where}: row {number}, column name")
-                    for i in used)
+    headers = tuple(check_text(" ".join(cell_text(header[i]).split()),
+                               f"{where}: row {number}, column name") for i in used)
     meta_where = f"{path}, sheet '{meta_name}'"
     meta = () if meta_name is None else _meta(path, book, meta_name, meta_where)
     reader = partial(_read_columns, where, rows, used, below, number + 1)
