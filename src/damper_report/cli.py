@@ -66,8 +66,7 @@ def main() -> None:
         typer.echo(f"damper-report: {exc}", err=True)
         sys.exit(exc.exit_code)
     except OSError as exc:
-        where = f"{exc.filename}: " if exc.filename else ""
-        typer.echo(f"damper-report: {where}{exc.strerror or exc}", err=True)
+        typer.echo(f"damper-report: {failure_reason(exc)}", err=True)
         sys.exit(2)
     except sqlite3.Error as exc:
         typer.echo(f"damper-report: results store: {exc}", err=True)

@@ -55,12 +55,16 @@ class InconclusiveError(DamperReportError):
 
 
 def failure_reason(exc: BaseException | str) -> str:
-    """One line saying why a trip failed: the project's message (its lines joined), or the
-    kind of an unexpected error — a bug, which the line asks to report."""
+    """One line saying why a trip failed: the project's message (its lines joined), the file
+    and the reason the system gave, or the kind of an unexpected error — a bug, which the line
+    asks to report."""
     if isinstance(exc, str):
         return exc
     if isinstance(exc, DamperReportError):
         return "; ".join(line for line in str(exc).splitlines() if line.strip())
+    if isinstance(exc, OSError):  # the environment: permissions, a full disk …
+        where = f"{exc.filename}: " if exc.filename else ""
+        return printable(f"{where}{exc.strerror or exc}")
     if isinstance(exc, MemoryError):
         return "out of memory while analysing this trip"
     detail = excerpt(" ".join(str(exc).split()), 160)[1:-1]

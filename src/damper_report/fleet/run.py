@@ -152,13 +152,13 @@ def _dask_cluster(jobs: list[Job], rules: RuleSet, address: str) -> Iterator[Tri
             shared = client.scatter(rules, broadcast=True)
             futures = {client.submit(analyse_trip, job, shared, pure=False): job for job in jobs}
             try:
-                for future in dask_completed(futures):
+                for future in dask_completed(list(futures)):
                     try:
                         yield future.result()
                     except Exception as exc:  # a worker lost, killed for memory …
                         yield _error_row(futures[future], rules, exc)
             finally:
-                client.cancel(futures)
+                client.cancel(list(futures))
 
     return rows()
 
