@@ -29,9 +29,10 @@ SRC = str(ROOT / "src")
 MONTH = "2026-11"
 _WRAPPER = """
 import atexit, sys
+PEAK = sys.argv[1]
 def peak():
     line = next(l for l in open('/proc/self/status') if l.startswith('VmHWM'))
-    open(sys.argv[1], 'w').write(line.split()[1])
+    open(PEAK, 'w').write(line.split()[1])
 atexit.register(peak)
 from damper_report.cli import main
 sys.argv = ['damper-report', *sys.argv[2:]]
@@ -232,9 +233,10 @@ def single_cases(tmp: Path) -> list[tuple[str, bool, str]]:
     check("--out naming a file", ["analyse", trip, "--out", tmp / "file"])
     bad = tmp / "b.csv"
     bad.write_text("time,x\n1,2\n")
+    other = tmp / "c.xlsx"
+    shutil.copy(SAMPLES / "trip.xlsx", other)
     out = tmp / "batch"
-    run = Run(["analyse", trip, bad, SAMPLES / "trip.xlsx", "--rules", "sample-vehicle",
-               "--out", out], tmp)
+    run = Run(["analyse", trip, bad, other, "--rules", "sample-vehicle", "--out", out], tmp)
     names = sorted(p.name for p in out.iterdir()) if out.exists() else []
     rows.append(("analyse good bad good", run.code == 2 and not run.traceback and len(names) == 6
                  and len(run.lines) == 1, f"exit {run.code}, written: {', '.join(names)}"))

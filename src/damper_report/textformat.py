@@ -78,11 +78,21 @@ def check(text: str, sample: Callable[[str], Any] | Mapping[str, Any]) -> str:
 
 def render(text: str, values: Mapping[str, Any], missing: str = "n/a") -> str:
     """``text`` with each placeholder replaced by ``format(values[name], spec)``; a name
-    without a value (or ``None``) prints as ``missing``. ``text`` must have passed ``check``."""
+    without a value (or ``None``) prints as ``missing``. ``text`` must have passed ``check``;
+    this never reaches into an object, and never fails on a value of an unexpected type."""
     out = []
     for literal, name, spec, _ in string.Formatter().parse(text):
         out.append(literal)
         if name is not None:
-            value = values.get(name)
-            out.append(missing if value is None else format(value, spec))
+            out.append(_field(values.get(name), spec, missing))
     return "".join(out)
+
+
+def _field(value: Any, spec: str, missing: str) -> str:
+    """One field; a value of another type than the checked sample is shown as is."""
+    if value is None:
+        return missing
+    try:
+        return format(value, spec)
+    except (ValueError, TypeError):
+        return str(value)

@@ -179,5 +179,7 @@ def _count_tags(a: np.ndarray, n: int, tag: bytes) -> int:
                        | (after == 10) | (after == 13))).sum())
 
 
-CORRUPT = (zipfile.BadZipFile, zlib.error, EOFError, KeyError, ValueError, NotImplementedError)
-"""What ``zipfile`` raises on a damaged or unsupported archive."""
+CORRUPT = (zipfile.BadZipFile, zlib.error, EOFError, KeyError, ValueError, NotImplementedError,
+           OSError)
+"""What ``zipfile`` raises on a damaged or unsupported archive (an offset before the start of
+the file is an ``OSError``)."""
