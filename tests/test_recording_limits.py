@@ -189,3 +189,15 @@ def test_samples_are_stored_as_float32_in_column_order(tmp_path):
     loaded = load_recording(path, SHORT)
     assert loaded.data.dtype == np.float32 and loaded.data.flags.f_contiguous
     np.testing.assert_array_equal(loaded.data, data.astype(np.float32))
+
+
+def test_a_workbook_whose_zip_offsets_point_before_the_file_is_corrupt(tmp_path):
+    import struct
+
+    path = write_xlsx(tmp_path / "offsets.xlsx", HEADER, rows_of(signals(n=20)))
+    raw = bytearray(path.read_bytes())
+    end = raw.rfind(b"PK\x05\x06")  # end of central directory: its offset field at +16
+    (offset,) = struct.unpack_from("<I", raw, end + 16)
+    struct.pack_into("<I", raw, end + 16, offset + 5000)
+    path.write_bytes(bytes(raw))
+    assert "not a valid .xlsx workbook (file is corrupt)" in message(path)
