@@ -9,6 +9,10 @@ File layout (what :func:`load_recording` reads and :func:`save_recording` writes
 - metadata as ``# key: value`` lines at the top of a CSV, or a ``meta`` sheet (key, value) in a
   workbook; the data sheet is the first one not called ``meta``;
 - CSV with ``,`` separator and ``.`` decimals, or ``;`` separator and ``,`` decimals (detected).
+
+Reading is bounded whatever a file claims: a CSV is streamed in blocks into float32 arrays
+allocated once from its line count (``csvfile``, ``cells``); a workbook's sizes are checked
+before any sheet is loaded (``xlsxguard``).
 """
 
 from __future__ import annotations

@@ -22,8 +22,9 @@ def save_recording(recording: Recording, path: str | Path, digits: int = 10) -> 
     """Write ``recording`` as ``.csv`` or ``.xlsx`` (atomically, byte-reproducible).
 
     Signals in m/s² with a ``time`` column (s) and the metadata (incl. ``sample_rate_hz`` and
-    ``units: m/s2``). CSV values keep ``digits`` significant digits (10 reads back within
-    1e-9 relative; 7 gives files about 20 % smaller); a workbook keeps full precision.
+    ``units: m/s2``). CSV values keep ``digits`` significant digits (10 keep 1e-9 relative;
+    7 give files about 20 % smaller, about the precision of the float32 the reader keeps); a
+    workbook keeps full precision.
     """
     path = Path(path)
     suffix = path.suffix.lower()
