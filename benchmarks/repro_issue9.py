@@ -51,8 +51,10 @@ class Run:
         proc = subprocess.Popen([sys.executable, "-c", _WRAPPER, str(peak_file), *map(str, args)],
                                 cwd=cwd, env=env, stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True)
+        self.interrupted = False
         if interrupt_after is not None:
             time.sleep(interrupt_after)
+            self.interrupted = proc.poll() is None
             proc.send_signal(signal.SIGINT)
         self.stdout, stderr = proc.communicate(timeout=1800)
         self.seconds = time.perf_counter() - start
@@ -279,14 +281,17 @@ def other_cases(tmp: Path) -> list[tuple[str, bool, str]]:
     failures = json.loads(second.stdout)["failures"] if second.stdout else ["?"]
     rows.append(("--out inside the fleet folder, second run", failures == [],
                  f"exit {second.code}, failures {failures}"))
-    for delay in (1.0, 2.0, 3.0, 4.0):
-        out = tmp / f"int{delay}"
-        run = Run(["analyse", SAMPLES / "trip.xlsx", "--rules", "sample-vehicle", "--out", out],
-                  tmp, interrupt_after=delay)
+    command = ["analyse", SAMPLES / "trip.xlsx", "--rules", "sample-vehicle", "--out"]
+    whole = Run([*command, tmp / "whole"], tmp).seconds
+    for share in (0.2, 0.4, 0.6, 0.8, 0.9, 0.95, 0.99):
+        out = tmp / f"int{share}"
+        run = Run([*command, out], tmp, interrupt_after=share * whole)
         names = sorted(p.name for p in out.iterdir()) if out.exists() else []
         together = names in ([], ["trip.json", "trip.pdf", "trip.xlsx"])
-        rows.append((f"Ctrl-C after {delay:g} s (analyse --out)", run.code != 0 and together
-                     and not run.traceback, f"exit {run.code}, files: {names or 'none'}"))
+        rows.append((f"Ctrl-C at {share:.0%} of the run (analyse --out)",
+                     together and not run.traceback and (run.code != 0 or not run.interrupted),
+                     f"exit {run.code}, files: {names or 'none'}"
+                     + ("" if run.interrupted else " (finished before the interrupt)")))
     script = ("import sys, time, damper_report.fleet.run as r\n"
               "from damper_report.assessment.ruleset import load_rules\n"
               "r.analyse_file = lambda path, rules: time.sleep(300)\n"

@@ -75,6 +75,8 @@ def main() -> None:
         if _interrupted:
             sys.exit(130)
         raise
+    finally:  # from here on Ctrl-C ends the process at once, by the signal: never exit 0
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def _emit_json(payload: dict) -> None:
