@@ -201,3 +201,22 @@ def test_a_workbook_whose_zip_offsets_point_before_the_file_is_corrupt(tmp_path)
     struct.pack_into("<I", raw, end + 16, offset + 5000)
     path.write_bytes(bytes(raw))
     assert "not a valid .xlsx workbook (file is corrupt)" in message(path)
+
+
+@pytest.mark.filterwarnings("error::pytest.PytestUnraisableExceptionWarning")
+def test_a_ragged_row_that_is_no_utf8_is_one_line_and_nothing_else(tmp_path, capfd):
+    rows = rows_of(signals())
+    path = write_csv(tmp_path / "latin.csv", HEADER, rows)
+    lines = path.read_bytes().split(b"\n")
+    lines[5] += b",caf\xe9"
+    path.write_bytes(b"\n".join(lines))
+    assert "cannot read the table" in message(path)
+    assert capfd.readouterr().err == ""
+
+
+@pytest.mark.filterwarnings("error::RuntimeWarning")
+def test_a_time_step_beyond_float32_is_irregular_without_a_warning(tmp_path, capfd):
+    rows = rows_of(signals())
+    rows[10][0] = 1e300
+    path = write_csv(tmp_path / "t.csv", HEADER, rows)
+    assert "row 13: time" in message(path) and capfd.readouterr().err == ""

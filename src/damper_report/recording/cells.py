@@ -119,7 +119,8 @@ class Filler:
         if self.back is None and back.size:
             i = int(back[0])
             self.back = (start + i + 1, float(joined[i]), float(joined[i + 1]))
-        self.steps[start:start + steps.size] = steps
+        with np.errstate(over="ignore"):  # a step beyond float32 is inf: irregular
+            self.steps[start:start + steps.size] = steps
         if self.n == 0:
             self.first = float(values[0])
         self.last = float(values[-1])

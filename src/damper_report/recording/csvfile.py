@@ -4,9 +4,11 @@ count. Separator (``,`` ``;`` tab) and decimal comma are detected."""
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import re
-from collections.abc import Sequence
+import sys
+from collections.abc import Iterator, Sequence
 from functools import partial
 from pathlib import Path
 
@@ -106,7 +108,7 @@ def _read_columns(path: Path, offset: int, header_line: int, sep: str, decimal: 
             include_columns=[names[c] for c in wanted], null_values=_NULLS,
             column_types={names[c]: pa.string() for c in wanted}, strings_can_be_null=True,
             quoted_strings_can_be_null=True, check_utf8=False))
-    with pa.OSFile(str(path)) as handle:  # native reads: no Python bytes per block
+    with pa.OSFile(str(path)) as handle, _quiet_unraisable():  # native reads
         handle.seek(offset)
         try:
             for batch in pa_csv.open_csv(handle, **options):
@@ -119,6 +121,19 @@ def _read_columns(path: Path, offset: int, header_line: int, sep: str, decimal: 
             raise _table_error(path, offset, header_line, ragged, exc) from None
     pa.default_memory_pool().release_unused()
     return fill.data(partial(_line_of, path, offset, header_line))
+
+
+@contextlib.contextmanager
+def _quiet_unraisable() -> Iterator[None]:
+    """pyarrow passes an invalid row to the handler as text: a row that is no UTF-8 fails
+    before the handler runs, and Python would print that on stderr; the read then fails and
+    is reported in one line, so nothing else is printed."""
+    previous = sys.unraisablehook
+    sys.unraisablehook = lambda unraisable: None
+    try:
+        yield
+    finally:
+        sys.unraisablehook = previous
 
 
 def _floats(cells: pa.Array, decimal: str) -> tuple[np.ndarray, tuple[int, str] | None]:
