@@ -11,11 +11,15 @@ from pathlib import Path
 
 import numpy as np
 import openpyxl
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from damper_report.errors import DamperReportError
 from damper_report.recording import LoadSettings, Recording, load_recording
+
+pytestmark = pytest.mark.filterwarnings("error")  # a warning would print on stderr
+
 
 SETTINGS = LoadSettings(min_duration_s=1.0, max_gap_s=0.1)
 NAMES = ["time", "carbody_lead", "carbody_trail", "bogie_lead", "axlebox_lead"]

@@ -8,6 +8,7 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
+import pytest
 import yaml
 from hypothesis import given
 from hypothesis import strategies as st
@@ -17,6 +18,9 @@ from damper_report.assessment.actions import (
 )
 from damper_report.assessment.ruleset import RuleSet, check_rules, load_rules, packaged_rules_dir
 from damper_report.errors import RuleError
+
+pytestmark = pytest.mark.filterwarnings("error")  # a warning would print on stderr
+
 
 DEFAULT = (packaged_rules_dir() / "default.yaml").read_text(encoding="utf-8").splitlines()
 SNIPPETS = [

@@ -8,6 +8,7 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
+import pytest
 import yaml
 from hypothesis import given
 from hypothesis import strategies as st
@@ -15,6 +16,9 @@ from hypothesis import strategies as st
 from damper_report.errors import InputError
 from damper_report.report.template import TEMPLATES_DIR, Template, load_template
 from damper_report.report.words import action_text, hypothesis_words, meta_rows, verdict_text
+
+pytestmark = pytest.mark.filterwarnings("error")  # a warning would print on stderr
+
 
 DEFAULT = yaml.safe_load((TEMPLATES_DIR / "default.yaml").read_text(encoding="utf-8"))
 
