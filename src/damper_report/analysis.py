@@ -230,7 +230,7 @@ def analyse_file(path: str | Path, rules: RuleSet | RuleChoice, *, sheet: str | 
     ``RuleChoice`` gives for the vehicle the recording names."""
     refuse = None
     if isinstance(rules, RuleChoice):
-        rules, refuse = rules.for_vehicle(read_vehicle(path), str(path))
+        rules, refuse = rules.for_vehicle(read_vehicle(path, sheet), str(path))
     recording = load_trip(path, rules, sheet=sheet, channel_overrides=channel_overrides)
     return analyse(recording, rules, refuse)
 

@@ -85,6 +85,8 @@ class RecordingRules(_Frozen):
     """A car-body channel with a smaller r.m.s. (m/s²) is implausible for a car in service:
     warned (a file in g read as m/s² is 9.81× low; the OMA verdict does not depend on the
     scale, ride comfort does)."""
+    max_abs_m_s2: float = Field(5000.0, gt=0, le=1e6)
+    """Largest plausible acceleration (m/s²); a sample beyond it is refused on load."""
 
 
 class IrfRules(_Frozen):
@@ -461,6 +463,7 @@ class RuleSet(_Frozen):
             min_duration_s=r.min_duration_s,
             flat_std=r.flat_std,
             clip_fraction=r.clip_fraction,
+            max_abs_m_s2=r.max_abs_m_s2,
         )
 
     def oma_settings(self, channel_names: Sequence[str]) -> OmaSettings:

@@ -8,11 +8,10 @@ import zipfile
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from ..atomic import atomic_path, write_text
 from ..errors import InputError
-from .tables import _META_SHEET
+from .xlsxfile import META_SHEET
 from .values import Recording
 
 _FIXED_TIME = dt.datetime(2000, 1, 1)
@@ -23,13 +22,16 @@ def save_recording(recording: Recording, path: str | Path, digits: int = 10) -> 
     """Write ``recording`` as ``.csv`` or ``.xlsx`` (atomically, byte-reproducible).
 
     Signals in m/s² with a ``time`` column (s) and the metadata (incl. ``sample_rate_hz`` and
-    ``units: m/s2``). CSV values keep ``digits`` significant digits (10 reads back within
-    1e-9 relative; 7 gives files about 20 % smaller); a workbook keeps full precision.
+    ``units: m/s2``). CSV values keep ``digits`` significant digits (10 keep 1e-9 relative;
+    7 give files about 20 % smaller, about the precision of the float32 the reader keeps); a
+    workbook keeps full precision.
     """
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in (".csv", ".xlsx"):
         raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected .csv or .xlsx")
+    import pandas as pd
+
     time = np.arange(recording.data.shape[0]) / recording.fs_hz
     frame = pd.DataFrame(recording.data, columns=list(recording.channels))
     frame.insert(0, "time", time)
@@ -53,7 +55,7 @@ def _meta_items(recording: Recording) -> list[tuple[str, str | float]]:
     return [*items, *m.extra, ("sample_rate_hz", float(recording.fs_hz)), ("units", "m/s2")]
 
 
-def _xlsx_bytes(frame: pd.DataFrame, meta: list[tuple[str, str | float]]) -> bytes:
+def _xlsx_bytes(frame, meta: list[tuple[str, str | float]]) -> bytes:
     """A workbook with sheets ``data`` and ``meta``, fixed times in properties and zip."""
     from openpyxl import Workbook
     from openpyxl.packaging.core import DocumentProperties
@@ -64,7 +66,7 @@ def _xlsx_bytes(frame: pd.DataFrame, meta: list[tuple[str, str | float]]) -> byt
     data.append(list(frame.columns))
     for row in frame.to_numpy().tolist():
         data.append(row)
-    sheet = book.create_sheet(_META_SHEET)
+    sheet = book.create_sheet(META_SHEET)
     sheet.append(["key", "value"])
     for key, value in meta:
         sheet.append([key, value])
