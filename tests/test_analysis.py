@@ -54,7 +54,7 @@ def test_no_excited_mode_means_inconclusive(vehicle, rules):
     # at 60 km/h neither bounce (0.01) nor pitch (0.27) is excited enough to be trusted
     result = analyse(_trip(vehicle, 60.0, states=states_for("zeta1", 0.5)), rules)
     assert not result.conclusive
-    assert "fewer than" in result.inconclusive_reason
+    assert "no mode of the rules was measured" in result.inconclusive_reason
 
 
 def test_well_excited_modes_are_used_at_80_kmh(vehicle, rules):

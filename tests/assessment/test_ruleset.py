@@ -235,13 +235,17 @@ def test_thresholds_drive_the_actions(tmp_path):
                               "thresholds: {inspect: 0.75}\n"))
     from damper_report.assessment.hypotheses import ModalValues, assess
 
-    # Table 4 modes give ε = 0.71: below 0.75 is still "plan an inspection", and with the
-    # inspection threshold at 0.70 the same car stays in service
+    # Table 4 modes give ε = 0.71 ± 0.09 (0.62–0.80): below 0.75 is "plan an inspection";
+    # the car stays in service only when its whole interval clears the inspection threshold
     paper = {"bounce": ModalValues(1.53, 0.029), "pitch": ModalValues(2.18, 0.022)}
     assert [a.action for a in assess(paper, rules).actions] == ["plan_inspection"]
     relaxed = load_rules(_write(tmp_path, "u.yaml", "extends: default.yaml\n"
                                 "thresholds: {inspect: 0.70}\n"))
-    assert [a.action for a in assess(paper, relaxed).actions] == ["keep_in_service"]
+    assert [a.action for a in assess(paper, relaxed).actions] == ["plan_inspection"]
+    clear = load_rules(_write(tmp_path, "w.yaml", "extends: default.yaml\n"
+                              "thresholds: {inspect: 0.62, replace: 0.5}\n"))
+    a = assess(paper, clear)
+    assert a.state == "not_worn" and [x.action for x in a.actions] == ["keep_in_service"]
 
 
 def test_thresholds_must_be_ordered(tmp_path):

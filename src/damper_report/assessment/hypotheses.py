@@ -316,7 +316,7 @@ def _select_paper(results: Sequence[HypothesisResult], rules: RuleSet
 def _select_likelihood(results: Sequence[HypothesisResult], rules: RuleSet
                        ) -> tuple[HypothesisResult | None, str | None, list[str]]:
     """The most probable hypothesis, unless its χ² says the rules do not describe the car."""
-    usable = [h for h in results if h.n >= rules.decision.min_estimates and h.probability]
+    usable = [h for h in results if h.probability]
     if not usable:
         return None, ("no hypothesis can explain the measured parameters (a value outside "
                       "every model's reach)"), []
@@ -328,7 +328,7 @@ def _select_likelihood(results: Sequence[HypothesisResult], rules: RuleSet
                       f"{fit.p_value:.1g} < {rules.decision.min_p_value:g}); these rules were not "
                       f"calibrated for this vehicle or a sensor is wrong: check the sensors and "
                       f"run calibrate for this vehicle"), []
-    if fit.at_edge:
+    if fit.edge in ("high", "reach"):   # the lower end, ε = 0, is a physical bound
         return None, _outside(best.name, fit.epsilon, rules), []
     return best, None, []
 
@@ -340,9 +340,22 @@ def _outside(name: str, eps: float, rules: RuleSet) -> str:
             f"calibrate for it")
 
 
-def _eligible(results: Sequence[HypothesisResult], rules: RuleSet) -> str | None:
-    """The reason no hypothesis can be chosen at all, or None."""
+def _eligible(results: Sequence[HypothesisResult], rules: RuleSet,
+              observed: Mapping[str, ModalValues]) -> str | None:
+    """The reason no hypothesis can be chosen at all, or None. The paper's sample σ needs
+    ``min_estimates`` estimates; a likelihood fit needs one model evaluated (the same data
+    enter every hypothesis; ``max_width`` judges whether they say enough)."""
     decision = rules.decision
+    if decision.method == "likelihood":
+        if any(h.n for h in results):
+            return None
+        without = sorted({m for h in results for m in h.missing
+                          if m.partition(".")[0] in observed})
+        if without:
+            return (f"no model could be evaluated: {', '.join(without)} measured without the "
+                    f"standard uncertainty the likelihood method needs (identification."
+                    f"uncertainty, or σ given with assess --mode)")
+        return "no model could be evaluated: no mode of the rules was measured"
     enough = [h for h in results if h.n >= decision.min_estimates]
     if not enough:
         most = max(h.n for h in results)
@@ -433,12 +446,11 @@ def assess(
     build = _likelihood_result if decision.method == "likelihood" else _paper_result
     results = tuple(build(name, rules, observed) for name in rules.hypotheses)
     warnings = _warnings(results, rules, observed, why)
-    reason = refuse or _eligible(results, rules)
+    reason = refuse or _eligible(results, rules, observed)
     chosen = None
     if reason is None:
         if decision.method == "likelihood":
-            enough = [h.name for h in results if h.n >= decision.min_estimates]
-            results = _with_probabilities(results, enough)
+            results = _with_probabilities(results, [h.name for h in results if h.n])
             chosen, reason, more = _select_likelihood(results, rules)
         else:
             chosen, reason, more = _select_paper(results, rules)
@@ -458,8 +470,8 @@ def assess(
     dampers: tuple[int, ...] = ()
     if chosen is None:
         eps = sigma = None
-    else:
-        low, high = eps - k * sigma, eps + k * sigma
+    else:   # ε ≥ 0 is physical (dampers removed): the interval stops there
+        low, high = max(eps - k * sigma, decision.epsilon_range[0]), eps + k * sigma
         if round(low, decision.digits) >= rules.thresholds.inspect:
             state = "not_worn"
         else:
@@ -506,7 +518,7 @@ def _fit_dict(h: HypothesisResult) -> dict | None:
         return None
     return {"chi2": f.chi2 if math.isfinite(f.chi2) else None, "dof": f.dof, "birge": f.birge,
             "p_value": f.p_value, "fisher_sigma": f.fisher_sigma, "score": f.score
-            if math.isfinite(f.score) else None, "at_edge": f.at_edge,
+            if math.isfinite(f.score) else None, "edge": f.edge,
             "probability": h.probability}
 
 

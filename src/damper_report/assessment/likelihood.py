@@ -56,15 +56,20 @@ class Term:
 @dataclass(frozen=True)
 class Fit:
     """The maximum-likelihood state of one hypothesis. ``epsilon`` is None when no ε of the
-    searched range is predicted by every model; ``at_edge`` when the best ε is the edge of
-    the searched range or of what the models can predict (the data ask for more)."""
+    searched range is predicted by every model; ``edge`` says where the best ε sits when it
+    is not inside: ``low`` or ``high`` end of the searched range, ``reach`` the end of what
+    the models can predict (the data ask for more)."""
 
     epsilon: float | None
     fisher_sigma: float | None
     chi2: float
     dof: int
     log_norm: float
-    at_edge: bool
+    edge: str | None = None
+
+    @property
+    def at_edge(self) -> bool:
+        return self.edge is not None
 
     @property
     def birge(self) -> float | None:
@@ -102,7 +107,7 @@ def fit(terms: Sequence[Term], low: float, high: float) -> Fit:
     dof = len(terms) - 1
     best = int(np.argmin(chi2))
     if not np.isfinite(chi2[best]):
-        return Fit(None, None, math.inf, dof, log_norm, False)
+        return Fit(None, None, math.inf, dof, log_norm)
     eps, value = _refine(grid, chi2, best)
     fisher = 0.0
     for term in terms:
@@ -112,8 +117,9 @@ def fit(terms: Sequence[Term], low: float, high: float) -> Fit:
             if np.isfinite(slope):
                 fisher += (slope / term.sigma) ** 2
     sigma = 1.0 / math.sqrt(fisher) if fisher > 0 else None
-    at_edge = best in (0, grid.size - 1) or not np.all(np.isfinite(chi2[best - 1:best + 2]))
-    return Fit(eps, sigma, value, dof, log_norm, at_edge)
+    edge = ("low" if best == 0 else "high" if best == grid.size - 1 else
+            "reach" if not np.all(np.isfinite(chi2[best - 1:best + 2])) else None)
+    return Fit(eps, sigma, value, dof, log_norm, edge)
 
 
 def _refine(grid: np.ndarray, chi2: np.ndarray, best: int) -> tuple[float, float]:

@@ -152,38 +152,53 @@ class Polynomial:
 class Forward:
     """x = c0 + c1·ε + c2·ε² + … (``coefficients`` in rising powers of ε): the parameter as a
     function of the damper state, as calibration measures it (ε is the exactly known variable,
-    so the fit has no regression dilution). Monotone on ``domain`` (the calibrated ε range),
-    where ε(x) is its inverse; beyond it the polynomial is extrapolated."""
+    so the fit has no regression dilution). Monotone on ``domain`` (the calibrated ε range);
+    beyond it x(ε) continues along its tangent at the domain's end (a polynomial extrapolated
+    could turn over), so it is monotone everywhere and ε(x) is its inverse."""
 
     coefficients: tuple[float, ...]
     domain: tuple[float, float]
 
+    def _poly(self) -> _NpPolynomial:
+        return _NpPolynomial(self.coefficients)
+
     def predict(self, epsilon: np.ndarray) -> np.ndarray:
-        """The parameter x at each ε."""
-        return _NpPolynomial(self.coefficients)(np.asarray(epsilon, dtype=float))
+        """The parameter x at each ε (NaN stays NaN)."""
+        eps = np.asarray(epsilon, dtype=float)
+        poly, lo, hi = self._poly(), *self.domain
+        slope = poly.deriv()
+        inside = poly(np.clip(eps, lo, hi))
+        return np.where(eps < lo, poly(lo) + slope(lo) * (eps - lo),
+                        np.where(eps > hi, poly(hi) + slope(hi) * (eps - hi), inside))
 
     def invert(self, epsilon: float) -> float:
         """x at ``epsilon``."""
         return float(self.predict(epsilon))
 
     def evaluate(self, x: float) -> float:
-        """The ε with x(ε) = ``x``: the real solution nearest the domain (NaN when none)."""
-        shifted = _NpPolynomial(self.coefficients) - x
-        roots = [float(r.real) for r in shifted.roots()
-                 if abs(r.imag) <= 1e-9 * max(1.0, abs(r))]
-        if not roots:
+        """The ε with x(ε) = ``x`` (NaN for a value that is not finite)."""
+        if not np.isfinite(x):
             return float("nan")
-        lo, hi = self.domain
-        return min(roots, key=lambda r: (max(lo - r, 0.0, r - hi), abs(r - (lo + hi) / 2)))
+        poly, (lo, hi) = self._poly(), self.domain
+        ends = poly(lo), poly(hi)
+        if min(ends) <= x <= max(ends):
+            roots = [float(r.real) for r in (poly - x).roots()
+                     if abs(r.imag) <= 1e-9 * max(1.0, abs(r))]
+            inside = [r for r in roots if lo - 1e-9 <= r <= hi + 1e-9]
+            if inside:
+                return min(inside, key=lambda r: abs(r - (lo + hi) / 2))
+        end = lo if (x < min(ends)) == (ends[0] < ends[1]) else hi
+        return float(end + (x - poly(end)) / poly.deriv()(end))
 
     def slope(self, x: float) -> float:
         """dε/dx at ``x``."""
-        dx = float(_NpPolynomial(self.coefficients).deriv()(self.evaluate(x)))
+        lo, hi = self.domain
+        dx = float(self._poly().deriv()(np.clip(self.evaluate(x), lo, hi)))
         return 1.0 / dx if dx else float("inf")
 
     def monotone(self) -> bool:
-        """Whether x(ε) is monotone on ``domain``."""
-        d = _NpPolynomial(self.coefficients).deriv()(np.linspace(*self.domain, 401))
+        """Whether x(ε) is monotone on ``domain`` (and so everywhere)."""
+        d = self._poly().deriv()(np.linspace(*self.domain, 401))
         return bool(np.all(d > 0) or np.all(d < 0))
 
     def formula(self, x: str = "x") -> str:

@@ -139,8 +139,9 @@ decision:
                          #   name the dampers of every hypothesis with at least 1 − this
   digits: 2              # decimals of ε in reports; actions are decided on ε so rounded
 
-# ε thresholds (fractions of ε10) that the actions below and the fleet prognosis use:
-# ε ≥ inspect: in service; replace ≤ ε < inspect: plan an inspection; ε < replace: replace.
+# ε thresholds (fractions of ε10) that the actions below and the fleet prognosis use, fail-safe:
+# in service only when the whole interval lies at or above inspect (ε − kσ ≥ inspect: "no worn
+# dampers"); replace when ε < replace; plan an inspection in between.
 thresholds:
   inspect: 0.8
   replace: 0.6
@@ -165,11 +166,11 @@ actions:
     action: repeat_measurement
     severity: warning
     message: "No verdict from this trip; analyse another trip of the same car."
-  - when: epsilon >= thresholds.inspect
+  - when: epsilon_low >= thresholds.inspect
     action: keep_in_service
     severity: ok
     message: "Dampers in service: ε = {epsilon:.2f} ({epsilon_low:.2f}-{epsilon_high:.2f})."
-  - when: thresholds.replace <= epsilon < thresholds.inspect
+  - when: epsilon >= thresholds.replace and epsilon_low < thresholds.inspect
     action: plan_inspection
     severity: warning
     message: "Plan an inspection of dampers {dampers}: ε = {epsilon:.2f} ({epsilon_low:.2f}-{epsilon_high:.2f})."
