@@ -6,9 +6,10 @@ Run: PYTHONPATH=src python benchmarks/bench_verdict.py [--cache DIR] [--workers 
 
 For each vehicle of ``benchmarks/vehicles/`` (both differ from the sample vehicle):
 
-1. rules from the virtual test (``calibrate --vehicle``: 80 km/h, ERRI low, 3 runs per state,
-   10 min, ε 0.1 … 1.0) and from recordings with known states (``calibrate --recordings``:
-   78 simulated recordings, each its own track seed 200 000+, speeds 70/80/90 km/h, ERRI low);
+1. rules from the virtual test (``calibrate --vehicle``: 70/80/90 km/h, ERRI low, 3 runs per
+   state, 10 min, ε 0.1 … 1.0) and from recordings with known states (``calibrate
+   --recordings``: 84 simulated recordings, each its own track seed 200 000+, speeds 70/80/90
+   km/h, ERRI low);
 2. test trips at seeds 10 000+ (never calibrated): random ε in [0.3, 1] under the three
    hypotheses in turn, speed uniform in [60, 100] km/h, ERRI B176 low and FRA class 6 track
    alternately (two spectral shapes), 5, 10 and 20 minutes, analysed with each rule set;
@@ -232,15 +233,36 @@ def _row(label: str, scores: list[Score]) -> str:
     covered = sum(s.covered for s in done)
     bad_replace = sum(s.action == "replace_dampers" for s in done if s.trip.epsilon >= 0.9)
     bad_keep = sum(s.action == "keep_in_service" for s in done if s.trip.epsilon <= 0.5)
+    early_keep = sum(s.action == "keep_in_service" for s in done if s.trip.epsilon < 0.8)
     return (f"| {label} | {len(scores)} | {len(scores) - len(done)} | {np.median(errors):.3f} | "
             f"{np.percentile(errors, 95):.3f} | {right_h}/{len(worn)} | {right_d}/{len(worn)} | "
             f"{covered}/{len(done)} ({100 * covered / max(1, len(done)):.0f} %) | {bad_replace} | "
-            f"{bad_keep} |")
+            f"{bad_keep} | {early_keep} |")
 
 
 HEADER = ("| case | trips | inconclusive | median abs Δε | p95 abs Δε | right hypothesis (ε ≤ 0.85) "
-          "| right dampers named | coverage ε ± 2σ | replace at ε ≥ 0.9 | keep at ε ≤ 0.5 |\n"
-          "|---|---|---|---|---|---|---|---|---|---|")
+          "| right dampers named | coverage ε ± 2σ | replace at ε ≥ 0.9 | keep at ε ≤ 0.5 "
+          "| keep at ε < 0.8 |\n|---|---|---|---|---|---|---|---|---|---|---|")
+
+
+def _why(scores: list[Score]) -> str:
+    """The inconclusive trips by reason, and the conclusive ones whose most probable
+    hypothesis is wrong (ε ≤ 0.85) with the relative probabilities."""
+    kinds = {"no mode of the rules was measured": "no mode measured (speed notch)",
+             "wider than decision.max_width": "interval too wide",
+             "do not describe this car": "χ² improbable", "outside the range": "outside range"}
+    counts: dict[str, int] = {}
+    for s in scores:
+        if not s.conclusive:
+            kind = next((v for k, v in kinds.items() if k in s.a.inconclusive_reason), "other")
+            counts[kind] = counts.get(kind, 0) + 1
+    wrong = [s for s in scores if s.conclusive and s.trip.epsilon <= 0.85
+             and s.a.selected != s.trip.hypothesis]
+    lines = ["inconclusive: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items()))]
+    lines += [f"wrong hypothesis: true {s.trip.hypothesis} ε {s.trip.epsilon:.2f} → "
+              + ", ".join(f"{h.name} {h.probability or 0:.2f}" for h in s.a.hypotheses)
+              for s in wrong]
+    return "\n".join(lines)
 
 
 def main() -> None:
@@ -278,6 +300,9 @@ def main() -> None:
             fleet_lines.append(_row(f"{vehicle_file.stem}, {source}: latest trip only", latest))
     for label, scores in totals.items():
         print(_row(f"**all, {label}**", scores))
+    print()
+    for label, scores in totals.items():
+        print(f"{label}: {_why(scores)}")
     print()
     print(HEADER)
     print("\n".join(fleet_lines))

@@ -69,7 +69,7 @@ def test_trip_json_is_deterministic_and_complete(vehicle, rules):
     second = json.dumps(trip_to_dict(analyse(recording, rules)))
     assert first == second
     d = json.loads(first)
-    assert d["schema"] == "damper-report/trip@1" and d["status"] == "ok"
+    assert d["schema"] == "damper-report/trip@2" and d["status"] == "ok"
     assert {m["name"] for m in d["identification"]["modes"]} >= {"bounce", "pitch"}
     assert d["assessment"]["selected"] in ("zeta1", "zeta2", "zeta3")
     assert d["assessment"]["method"] == "likelihood" and d["assessment"]["state"] == "worn"

@@ -1,10 +1,11 @@
 # Rules calibrated by damper-report 0.1.0 calibrate on 2026-12-15 from vehicle
 # (samples/vehicle.yaml). Units: frequency Hz, damping %,
 # ratio = leading/trailing car-body amplitude; ε is a fraction of the nominal ε10.
-# Every model's r is √R² of ε; models with |r| < 0.96 are left out;
-# those steady across ε become `expect` entries (value, its scatter and the paper
-# method's tolerance). Each model's `scatter` is the std of the runs about it beyond
-# their identification σ; decision.method likelihood combines them (see the README):
+# A `forward` model gives the parameter as a polynomial of ε (fitted with ε exact); it
+# is kept when its trend is significant, otherwise the parameter becomes an `expect`
+# entry (its mean). Each `scatter` is the std of the runs about the model beyond their
+# own identification σ; decision.method likelihood combines them (see the README).
+# Parameters left out as models:
 #   zeta1 bounce ratio: no significant trend (p = 0.57 ≥ 0.001): expect 0.9933 ± 0.071
 #   zeta1 pitch damping: no significant trend (p = 0.92 ≥ 0.001): expect 3.181 ± 2.3
 #   zeta1 pitch ratio: no significant trend (p = 0.7 ≥ 0.001): expect 1.001 ± 0.025
@@ -30,7 +31,7 @@ hypotheses:
     - mode: bounce
       parameter: frequency
       form: forward
-      coefficients: [1.457060014, 0.1261894528, -0.02188001219]
+      coefficients: [1.457060014, 0.1261894505, -0.02188000967]
       domain: [0.1, 1.0]
       r: 0.9672
       scatter: 0.00235
@@ -44,7 +45,7 @@ hypotheses:
     - mode: pitch
       parameter: frequency
       form: forward
-      coefficients: [2.07739352, 0.3183890198, -0.1478340548]
+      coefficients: [2.07739352, 0.3183890203, -0.1478340552]
       domain: [0.1, 1.0]
       r: 0.9916
       scatter: 0.00301
@@ -59,28 +60,28 @@ hypotheses:
     - mode: bounce
       parameter: frequency
       form: forward
-      coefficients: [1.509255422, 0.05219997543]
+      coefficients: [1.509255422, 0.05219997609]
       domain: [0.1, 1.0]
       r: 0.8895
       scatter: 0.00407
     - mode: bounce
       parameter: ratio
       form: forward
-      coefficients: [1.319285776, -0.5608146328, 0.2270778012]
+      coefficients: [1.319285764, -0.560814561, 0.2270777178]
       domain: [0.1, 1.0]
       r: 0.9507
       scatter: 0.0159
     - mode: pitch
       parameter: frequency
       form: forward
-      coefficients: [2.172308845, 0.1307617693, -0.0511596114]
+      coefficients: [2.172308845, 0.1307617699, -0.05115961183]
       domain: [0.1, 1.0]
       r: 0.9681
       scatter: 0.00354
     - mode: pitch
       parameter: ratio
       form: forward
-      coefficients: [0.8577152867, 0.2721263394, -0.1321148258]
+      coefficients: [0.8577152862, 0.2721263411, -0.1321148291]
       domain: [0.1, 1.0]
       r: 0.9894
       scatter: 0.00389
@@ -94,28 +95,28 @@ hypotheses:
     - mode: bounce
       parameter: frequency
       form: forward
-      coefficients: [1.502687912, 0.08415991533, -0.0285665299]
+      coefficients: [1.502687912, 0.08415991352, -0.02856652769]
       domain: [0.1, 1.0]
       r: 0.9124
       scatter: 0.00429
     - mode: bounce
       parameter: ratio
       form: forward
-      coefficients: [0.7726763792, 0.3247540949, -0.08765926436]
+      coefficients: [0.7726763787, 0.3247537463, -0.08765888683]
       domain: [0.1, 1.0]
       r: 0.9088
       scatter: 0.0156
     - mode: pitch
       parameter: frequency
       form: forward
-      coefficients: [2.164329563, 0.1639525684, -0.07968443005]
+      coefficients: [2.164329563, 0.1639525691, -0.07968443088]
       domain: [0.1, 1.0]
       r: 0.9562
       scatter: 0.00351
     - mode: pitch
       parameter: ratio
       form: forward
-      coefficients: [1.151993553, -0.2897258218, 0.1380472617]
+      coefficients: [1.151994737, -0.2897328441, 0.138053325]
       domain: [0.1, 1.0]
       r: 0.994
       scatter: 0.00406
@@ -142,7 +143,7 @@ provenance:
   min_r: 0.96
   fits:
   - {hypothesis: zeta1, mode: bounce, parameter: frequency, form: forward, r: 0.9672, n: 30, used: true,
-    note: trend p = 6e-18, rms_epsilon: 0.0779, scatter: 0.00235, id_sigma: 0.00729, expect: null}
+    note: trend p = 6e-18, rms_epsilon: 0.0778, scatter: 0.00235, id_sigma: 0.00729, expect: null}
   - {hypothesis: zeta1, mode: bounce, parameter: damping, form: forward, r: 0.6485, n: 30, used: true,
     note: trend p = 0.0001, rms_epsilon: 0.3371, scatter: 0.538, id_sigma: 0.782, expect: null}
   - hypothesis: zeta1
@@ -158,7 +159,7 @@ provenance:
     id_sigma: 0.0393
     expect: {mode: bounce, parameter: ratio, value: 0.9933, tolerance: 0.071, scatter: 0.00718}
   - {hypothesis: zeta1, mode: pitch, parameter: frequency, form: forward, r: 0.9916, n: 23, used: true,
-    note: trend p = 6e-14, rms_epsilon: 0.0466, scatter: 0.00301, id_sigma: 0.00834, expect: null}
+    note: trend p = 6e-14, rms_epsilon: 0.0632, scatter: 0.00301, id_sigma: 0.00834, expect: null}
   - hypothesis: zeta1
     mode: pitch
     parameter: damping
@@ -198,9 +199,9 @@ provenance:
     id_sigma: 0.577
     expect: {mode: bounce, parameter: damping, value: 3.3639, tolerance: 1.8, scatter: 0.29}
   - {hypothesis: zeta2, mode: bounce, parameter: ratio, form: forward, r: 0.9507, n: 30, used: true, note: trend
-      p = 4e-14, rms_epsilon: 0.0964, scatter: 0.0159, id_sigma: 0.0361, expect: null}
+      p = 4e-14, rms_epsilon: 0.1544, scatter: 0.0159, id_sigma: 0.0361, expect: null}
   - {hypothesis: zeta2, mode: pitch, parameter: frequency, form: forward, r: 0.9681, n: 20, used: true,
-    note: trend p = 8e-11, rms_epsilon: 0.1015, scatter: 0.00354, id_sigma: 0.00915, expect: null}
+    note: trend p = 8e-11, rms_epsilon: 0.0976, scatter: 0.00354, id_sigma: 0.00915, expect: null}
   - hypothesis: zeta2
     mode: pitch
     parameter: damping
@@ -214,9 +215,9 @@ provenance:
     id_sigma: 0.399
     expect: {mode: pitch, parameter: damping, value: 3.045, tolerance: 1.6, scatter: 0.455}
   - {hypothesis: zeta2, mode: pitch, parameter: ratio, form: forward, r: 0.9894, n: 20, used: true, note: trend
-      p = 4e-11, rms_epsilon: 0.0502, scatter: 0.00389, id_sigma: 0.00967, expect: null}
+      p = 4e-11, rms_epsilon: 0.0729, scatter: 0.00389, id_sigma: 0.00967, expect: null}
   - {hypothesis: zeta3, mode: bounce, parameter: frequency, form: forward, r: 0.9124, n: 30, used: true,
-    note: trend p = 8e-12, rms_epsilon: 0.1512, scatter: 0.00429, id_sigma: 0.00728, expect: null}
+    note: trend p = 8e-12, rms_epsilon: 0.1612, scatter: 0.00429, id_sigma: 0.00728, expect: null}
   - hypothesis: zeta3
     mode: bounce
     parameter: damping
@@ -230,9 +231,9 @@ provenance:
     id_sigma: 0.57
     expect: {mode: bounce, parameter: damping, value: 3.5309, tolerance: 1.7, scatter: 0.398}
   - {hypothesis: zeta3, mode: bounce, parameter: ratio, form: forward, r: 0.9088, n: 30, used: true, note: trend
-      p = 7e-12, rms_epsilon: 0.115, scatter: 0.0156, id_sigma: 0.0397, expect: null}
+      p = 7e-12, rms_epsilon: 0.1617, scatter: 0.0156, id_sigma: 0.0397, expect: null}
   - {hypothesis: zeta3, mode: pitch, parameter: frequency, form: forward, r: 0.9562, n: 20, used: true,
-    note: trend p = 6e-09, rms_epsilon: 0.1191, scatter: 0.00351, id_sigma: 0.00853, expect: null}
+    note: trend p = 6e-09, rms_epsilon: 0.4196, scatter: 0.00351, id_sigma: 0.00853, expect: null}
   - hypothesis: zeta3
     mode: pitch
     parameter: damping
@@ -246,4 +247,4 @@ provenance:
     id_sigma: 0.57
     expect: {mode: pitch, parameter: damping, value: 2.9509, tolerance: 1.5, scatter: 0.291}
   - {hypothesis: zeta3, mode: pitch, parameter: ratio, form: forward, r: 0.994, n: 20, used: true, note: trend
-      p = 9e-12, rms_epsilon: 0.0371, scatter: 0.00406, id_sigma: 0.0105, expect: null}
+      p = 9e-12, rms_epsilon: 0.0516, scatter: 0.00406, id_sigma: 0.0105, expect: null}

@@ -30,7 +30,7 @@ from .oma.serialize import identification_to_dict
 from .recording import Recording, TripMeta, load_recording, with_channel_overrides
 from .recording.peek import read_vehicle
 
-JSON_SCHEMA = "damper-report/trip@1"
+JSON_SCHEMA = "damper-report/trip@2"
 
 
 @dataclass(frozen=True)

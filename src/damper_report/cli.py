@@ -543,6 +543,7 @@ def fleet(
 
     from .atomic import output_folder, write_all
     from .fleet import check_month, fleet_month, fleet_settings, fleet_to_dict, run_fleet
+    from .fleet.trends import most_used_rules
     from .report.fleet import render_fleet_reports
     from .report.template import load_template
     from .report.text import fleet_text
@@ -560,9 +561,11 @@ def fleet(
                            scheduler=scheduler, retry_failed=retry_failed, exclude=own,
                            progress=lambda done, total: bar.update(task, completed=done,
                                                                    total=total))
-    result = fleet_month(report.store, month, fleet_settings(choice.rule_sets[0]),
-                         rules_for=lambda row: choice.by_sha(
-                             json.loads(row.trip_json)["rules"]["sha256"]))
+    def rules_for(row):
+        return choice.by_sha(json.loads(row.trip_json)["rules"]["sha256"])
+
+    usual = most_used_rules(report.store, month, rules_for) or choice.rule_sets[0]
+    result = fleet_month(report.store, month, fleet_settings(usual), rules_for=rules_for)
     payload = fleet_to_dict(result)
     text = json.dumps(payload, indent=2, ensure_ascii=False) + "\n"
     written = write_all([*render_fleet_reports(result, out, trips=report.store, template=looks),

@@ -198,3 +198,42 @@ def test_pooling_trips_is_the_weighted_mean_and_flags_disagreement():
     assert pooled.trips == {"bounce": 2} and pooled.warnings == ()
     far = pool_observed([*trips, {"bounce": ModalValues(1.60, 0.03, 1.0, 0.002, 0.002, 0.01)}])
     assert any("disagree on bounce frequency" in w for w in far.warnings)
+
+
+def test_a_car_without_dampers_is_judged_at_the_physical_bound(rules):
+    a = assess(_car(0.0, 0.0, 1.0, sigma=0.002), rules)      # ε = 0: the lower end is physical
+    assert a.state == "worn" and a.epsilon == pytest.approx(0.0, abs=0.01)
+    assert a.epsilon_low == 0.0 and [x.action for x in a.actions] == ["replace_dampers"]
+    above = assess(_car(1.52, 1.52, 1.0, sigma=0.02), rules)  # beyond the range: not these rules
+    assert above.state == "inconclusive" and "outside the range" in above.inconclusive_reason
+    assert "run calibrate" in above.inconclusive_reason
+
+
+def test_an_uncertain_choice_averages_eps_and_widens_sigma():
+    from damper_report.assessment.hypotheses import HypothesisResult, _averaged
+
+    def hyp(name, eps, sigma, p):
+        return HypothesisResult(name, "", (1,), (), eps, sigma, 1, (), (), None, p)
+
+    a, b = hyp("a", 0.6, 0.04, 0.7), hyp("b", 0.8, 0.05, 0.3)
+    mean = 0.7 * 0.6 + 0.3 * 0.8                                   # 0.66
+    variance = 0.7 * (0.04 ** 2 + (0.6 - mean) ** 2) + 0.3 * (0.05 ** 2 + (0.8 - mean) ** 2)
+    assert _averaged(a, [a, b]) == pytest.approx((mean, variance ** 0.5))
+    sure = hyp("a", 0.6, 0.04, 1.0)
+    assert _averaged(sure, [sure, hyp("b", 0.8, 0.05, 0.0)]) == pytest.approx((0.6, 0.04))
+
+
+def test_paule_mandel_scatter_by_hand():
+    import numpy as np
+
+    from damper_report.calibrate.scatter import extra_scatter
+
+    residual = np.array([0.03, -0.02, 0.04, -0.05, 0.01, 0.02])
+    sigma = np.full(6, 0.01)
+    # equal σ: Σ r²/(σ² + s²) = n − p gives s² = Σ r²/(n − p) − σ²; plus the curve's error
+    s2 = np.sum(residual ** 2) / 4 - 0.01 ** 2
+    curve = 2 / 6 * (0.01 ** 2 + s2)
+    assert extra_scatter(residual, sigma, 2) == pytest.approx(np.sqrt(s2 + curve), rel=1e-6)
+    # residuals the σ alone explain: no scatter beyond them, only the curve's error
+    small = residual / 10
+    assert extra_scatter(small, sigma, 2) == pytest.approx(np.sqrt(2 / 6 * 0.01 ** 2))

@@ -14,6 +14,7 @@ from fleet_fixtures import CORRUPT, SHORT, TRIPS, simulator_rules
 from typer.testing import CliRunner
 
 import damper_report.fleet.run as fleet_run
+from damper_report.fleet.run import store_key
 from damper_report.assessment.ruleset import load_rules
 from damper_report.cli import app
 from damper_report.errors import InputError
@@ -71,7 +72,7 @@ def test_store_holds_every_trip_found_and_nothing_else(first_run, fleet_dir, rul
     assert found == expected | {CORRUPT, SHORT}
     for row in rows:
         assert row.content_sha256 == hashlib.sha256(Path(row.path).read_bytes()).hexdigest()
-        assert row.rules_sha256 == rules.sha256
+        assert row.rules_sha256 == store_key(rules)
         if row.status != "failed":
             assert (row.vehicle, row.month) == ("T-9", row.datetime[:7])
             stored = json.loads(row.trip_json)["assessment"]["epsilon"]
@@ -112,7 +113,7 @@ def test_changed_rules_analyse_every_trip_again(first_run, fleet_dir, tmp_path, 
     stricter = load_rules(simulator_rules(tmp_path / "k3.yaml", k=3.0))
     report = run_fleet(fleet_dir, stricter, store, workers=1)
     assert len(count_analyses) == N_TRIPS and len(report.analysed) == N_TRIPS
-    assert {row.rules_sha256 for row in report.rows} == {stricter.sha256}
+    assert {row.rules_sha256 for row in report.rows} == {store_key(stricter)}
     for row in report.rows:
         if row.status == "ok":
             assert row.epsilon_high - row.epsilon == pytest.approx(3 * row.sigma)

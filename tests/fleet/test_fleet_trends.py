@@ -11,7 +11,12 @@ from fleet_fixtures import START, row
 
 from damper_report.errors import InputError
 from damper_report.fleet import FleetSettings, fleet_month, fleet_to_dict, prognosis
-from damper_report.fleet.trends import trip_points
+from damper_report.fleet.trends import MonthPoint, trip_days
+
+
+def trip_points(rows):
+    """Store rows as points of a trend, one trip each."""
+    return [MonthPoint(r.month, 1, r.epsilon, r.sigma, trip_days(r.datetime)) for r in rows]
 
 def test_exact_linear_wear_crosses_on_the_true_date():
     # ε = 1 − 0.005/day: 0.6 is reached 80 days after START
@@ -25,7 +30,7 @@ def test_exact_linear_wear_crosses_on_the_true_date():
 
 def test_crossing_interval_covers_the_truth_about_as_often_as_k_says():
     rng = np.random.default_rng(3)
-    days = np.arange(0, 73, 3)                   # the last trip before the crossing (day 80)
+    days = np.arange(0, 61, 3)        # the last trip 2σ above the threshold crossed on day 80
     truth = str(START + timedelta(days=80))
     covered = 0
     for _ in range(300):
@@ -124,3 +129,35 @@ def test_fleet_settings_come_from_the_rule_file(tmp_path):
     s = fleet_settings(load_rules(path))
     assert (s.replace_below, s.inspect_below, s.min_months, s.k, s.sigma_floor) == (
         0.5, 0.8, 4, 3.0, 0.05)
+
+
+def test_a_change_within_the_month_is_not_pooled_away():
+    """Three healthy trips then one of a car whose dampers failed: the month is the latest
+    trip's verdict, with the change named — not a mean that keeps the car in service."""
+    from damper_report.analysis import JSON_SCHEMA
+    from damper_report.assessment.ruleset import load_rules
+    from damper_report.fleet.store import TripRow
+
+    rules = load_rules("sample-vehicle")
+    model = {m.mode: m.curve for m in rules.hypotheses["zeta1"].models if m.parameter == "frequency"}
+
+    def trip(day, eps):
+        observed = {mode: {"frequency_hz": float(curve.predict(eps)), "damping_ratio": 0.035,
+                           "ratio": 1.0, "frequency_sigma_hz": 0.004, "damping_sigma": 0.003,
+                           "ratio_sigma": 0.01} for mode, curve in model.items()}
+        doc = {"schema": JSON_SCHEMA, "rules": {"sha256": rules.sha256}, "observed": observed,
+               "refused": None, "comfort": None}
+        return TripRow(path=f"/f/{day}.csv", content_sha256="c", rules_sha256="r", vehicle="V",
+                       car="9", notes=None, datetime=f"2026-11-{day:02d}T08:00:00",
+                       month="2026-11", status="ok", reason=None, epsilon=eps,
+                       epsilon_low=None, epsilon_high=None, sigma=0.05, hypothesis="zeta1",
+                       action=None, severity=None, trip_json=json.dumps(doc))
+
+    rows = [trip(2, 1.0), trip(9, 1.0), trip(16, 1.0), trip(23, 0.4)]
+    (rank,) = fleet_month(rows, "2026-11", rules_for=lambda row: rules).ranking
+    assert rank.trips == 1 and rank.epsilon == pytest.approx(0.4, abs=0.05)
+    assert rank.action == "replace_dampers"
+    assert any("disagree" in w and "changed during the month" in w for w in rank.warnings)
+    steady = [trip(2, 0.7), trip(9, 0.7), trip(16, 0.7)]
+    (same,) = fleet_month(steady, "2026-11", rules_for=lambda row: rules).ranking
+    assert same.trips == 3 and not any("disagree" in w for w in same.warnings)

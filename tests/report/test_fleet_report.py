@@ -88,7 +88,7 @@ def test_pdf_has_prognosis_failures_and_crisp_plots(written):
     path = written[0] / "fleet-2026-03.pdf"
     text = _text(path)
     assert "crosses 0.6 about 2026-04-05" in text  # the straight line through A's trips
-    assert "not enough history (1 of 3 months with a verdict)" in text
+    assert "below 0.6 already: now" in text   # B's only month is below it: no future date
     assert BROKEN in text.replace("\n", " ")
     assert "/fleet/X/63.csv" in text
     images = [img for page in PdfReader(path).pages for img in page.images]
@@ -124,7 +124,7 @@ def test_workbook_values_equal_the_dict(written, month):
     assert prognosis["A"][2:8] == (a["status"], a["threshold"], a["months"], a["trips"],
                                    a["slope_per_year"], a["slope_sigma_per_year"])
     assert prognosis["A"][8].date().isoformat() == a["date"] == "2026-04-05"
-    assert prognosis["B"][2] == "not_enough_history" and prognosis["B"][8] is None
+    assert prognosis["B"][2] == "crossed" and prognosis["B"][8] is None
     failures = list(wb["Failures"].iter_rows(min_row=2, values_only=True))
     assert failures == [(x["path"], x["month"], x["reason"]) for x in d["failures"]]
     summary = {r[0]: r[1] for r in wb["Summary"].iter_rows(min_row=3, values_only=True)}

@@ -560,7 +560,11 @@ def _likelihood_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
     expectation's scatter, a domain for polynomials, and the same measured parameters
     (models or expectations) in every hypothesis, so that their likelihoods compare."""
     if rules.decision.method != "likelihood":
-        return []
+        return [(("hypotheses", name, "expect", i),
+                 "decision.method paper refuses a hypothesis by an expectation's 'tolerance': "
+                 "give one")
+                for name, hyp in rules.hypotheses.items() for i, rule in enumerate(hyp.expect)
+                if rule.tolerance is None]
     found: list[tuple[tuple, str]] = []
     if rules.identification.uncertainty.blocks < 2:
         found.append((("identification", "uncertainty", "blocks"),

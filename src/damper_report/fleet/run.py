@@ -7,6 +7,7 @@ cluster; the store is written only where the run is driven, one transaction per 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import os
 import sqlite3
@@ -17,7 +18,7 @@ from datetime import datetime
 from functools import partial
 from pathlib import Path
 
-from ..analysis import TripResult, analyse_file, trip_to_dict
+from ..analysis import JSON_SCHEMA, TripResult, analyse_file, trip_to_dict
 from ..assessment.actions import most_severe
 from ..assessment.rulebook import RuleChoice
 from ..assessment.ruleset import RuleSet
@@ -104,7 +105,7 @@ def _error_row(job: Job, rules: RuleChoice, exc: BaseException | str) -> TripRow
     vehicle, car, notes = _identity(None, None, Path(job.path))
     inconclusive = isinstance(exc, DamperReportError) and exc.exit_code == 1
     return TripRow(
-        path=job.path, content_sha256=job.content_sha256, rules_sha256=rules.sha256,
+        path=job.path, content_sha256=job.content_sha256, rules_sha256=store_key(rules),
         vehicle=vehicle, car=car, notes="; ".join(notes) or None, datetime=None, month=None,
         status="inconclusive" if inconclusive else "failed", reason=failure_reason(exc),
         epsilon=None, epsilon_low=None, epsilon_high=None, sigma=None, hypothesis=None,
@@ -117,7 +118,7 @@ def analyse_trip(job: Job, rules: RuleChoice) -> TripRow:
     of the trip (bad input, numerics, a bug) becomes a row with its one-line reason instead of
     stopping the run."""
     try:
-        return _result_row(job, analyse_file(job.path, rules), rules.sha256)
+        return _result_row(job, analyse_file(job.path, rules), store_key(rules))
     except Exception as exc:  # one trip's failure of any kind is that trip's, never the run's
         return _error_row(job, rules, exc)
 
@@ -191,6 +192,13 @@ def _job(path: Path, rules: RuleChoice) -> Job | TripRow:
         return _error_row(Job(path.as_posix(), ""), rules, reason)
 
 
+def store_key(rules: RuleSet | RuleChoice) -> str:
+    """What a stored trip was analysed under (its row's ``rules_sha256``): the rule choice and
+    the trip JSON's schema, so that a store written by a version with another schema is
+    analysed again."""
+    return hashlib.sha256(f"{_choice(rules).sha256}\n{JSON_SCHEMA}".encode()).hexdigest()
+
+
 def _choice(rules: RuleSet | RuleChoice) -> RuleChoice:
     """Rules for every trip as a choice (explicit rules, no vehicle check)."""
     if isinstance(rules, RuleChoice):
@@ -224,7 +232,7 @@ def run_fleet(root: str | Path, rules: RuleSet | RuleChoice, store: str | Path, 
             jobs = [j for j in found if isinstance(j, Job)]
             again = failed_paths(conn) if retry_failed else set()
             todo = [job for job in jobs if job.path in again
-                    or known.get(job.path) != (job.content_sha256, rules.sha256)]
+                    or known.get(job.path) != (job.content_sha256, store_key(rules))]
             done = 0
             if progress:
                 progress(done, len(todo))

@@ -2,10 +2,10 @@
 
 A car's verdict of a month is the joint estimate over all its trips of the month: their
 modal parameters pooled (``assessment.pooling``: the trips' likelihoods multiply, the models'
-scatter stays whole) and assessed once with the car's rules; ranking, chart, summary and
-workbook all show that one verdict, and its actions are decided on the value printed. The
-trend keeps the trips' own ε; the prognosis never dates a crossing in the past (already
-crossed: now).
+scatter stays whole) and assessed once with the car's rules — the trips since a change of the
+car, when the trips disagree; ranking, chart, summary and workbook all show that one verdict,
+and its actions are decided on the value printed. The trend is the car's monthly verdicts;
+the prognosis never dates a crossing in the past (already crossed: now).
 
 Pure functions over ``TripRow`` values; ε is a fraction of the nominal ε10. Trip times are
 days since 1970-01-01 (UTC; a date-time without zone is taken as UTC).
@@ -14,6 +14,7 @@ days since 1970-01-01 (UTC; a date-time without zone is taken as UTC).
 from __future__ import annotations
 
 import json
+import math
 import re
 from collections import Counter
 from collections.abc import Callable, Iterable, Sequence
@@ -23,6 +24,7 @@ from typing import Literal
 
 import numpy as np
 
+from ..analysis import JSON_SCHEMA as TRIP_SCHEMA
 from ..assessment.actions import EXTRA_NAMES, SEVERITIES, most_severe
 from ..assessment.hypotheses import Assessment, ModalValues, assess
 from ..assessment.pooling import pool_observed
@@ -227,8 +229,41 @@ def _document(row: TripRow) -> dict | None:
     return None if row.trip_json is None else json.loads(row.trip_json)
 
 
+_MODAL_FIELDS = tuple(ModalValues.__dataclass_fields__)
+
+
+def _number(value: object) -> float | None:
+    return float(value) if isinstance(value, int | float) and math.isfinite(value) else None
+
+
 def _observed(doc: dict) -> dict[str, ModalValues]:
-    return {name: ModalValues(**values) for name, values in (doc.get("observed") or {}).items()}
+    """The modal values a stored trip was assessed on; a mode whose frequency or damping is
+    not a number (a damaged or foreign store row) is left out, unknown fields ignored."""
+    out = {}
+    for name, values in (doc.get("observed") or {}).items():
+        fields = {f: _number(values.get(f)) for f in _MODAL_FIELDS} if isinstance(values, dict) else {}
+        if fields.get("frequency_hz") is not None and fields.get("damping_ratio") is not None:
+            out[name] = ModalValues(**fields)
+    return out
+
+
+def _since_the_change(trips: Sequence[tuple[TripRow, dict]]
+                      ) -> tuple[list[tuple[TripRow, dict]], str | None]:
+    """The latest trips that agree with one another: from the latest back, each earlier trip
+    is added while the trips still agree (``pooling``); the first that does not marks a change
+    of the car (a repair, a failure) or a faulty trip, and the month's verdict is that of the
+    trips since — with a warning that says so."""
+    ordered = sorted(trips, key=lambda pair: (trip_days(pair[0].datetime), pair[0].path),
+                     reverse=True)
+    kept = ordered[:1]
+    for pair in ordered[1:]:
+        if pool_observed([_observed(d) for _, d in [*kept, pair]]).warnings:
+            return kept, (f"the trips up to {pair[0].datetime} disagree with the {len(kept)} "
+                          f"later one(s): the car changed during the month (repair, failure?) "
+                          f"or a trip is faulty; the month's verdict is that of the trips since "
+                          f"{kept[-1][0].datetime}")
+        kept.append(pair)
+    return kept, None
 
 
 def _worst_comfort(docs: Sequence[dict]) -> dict[str, float]:
@@ -251,13 +286,16 @@ class MonthVerdict:
     trips: int
     warnings: tuple[str, ...]
     latest: TripRow
+    rules: RuleSet
 
 
 def month_verdict(rows: Sequence[TripRow], rules_for: RulesFor | None) -> MonthVerdict | None:
     """The pooled verdict of one car's analysed trips of a month under the rules of its
-    latest trip (trips analysed with other rules left out); None without stored trips or
-    rules at hand."""
-    analysed = [(r, d) for r in rows if r.status != "failed" and (d := _document(r))]
+    latest trip (trips analysed with other rules, or stored by another version, left out;
+    trips before a change of the car left out, see ``_since_the_change``); None without
+    stored trips or rules at hand."""
+    analysed = [(r, d) for r in rows if r.status != "failed" and (d := _document(r))
+                and d.get("schema") == TRIP_SCHEMA]
     if not analysed or rules_for is None:
         return None
     latest, doc = max(analysed, key=lambda pair: (trip_days(pair[0].datetime), pair[0].path))
@@ -265,13 +303,17 @@ def month_verdict(rows: Sequence[TripRow], rules_for: RulesFor | None) -> MonthV
     if rules is None:
         return None
     same = [(r, d) for r, d in analysed if d["rules"]["sha256"] == doc["rules"]["sha256"]]
-    pooled = pool_observed([_observed(d) for _, d in same])
-    a = assess(pooled.values, rules, _worst_comfort([d for _, d in same]),
+    since, change = _since_the_change(same)
+    pooled = pool_observed([_observed(d) for _, d in since])
+    a = assess(pooled.values, rules, _worst_comfort([d for _, d in since]),
                refuse=doc.get("refused"))
-    return MonthVerdict(a, len(same), pooled.warnings, latest)
+    return MonthVerdict(a, len(since), (*([change] if change else []), *pooled.warnings),
+                        latest, rules)
 
 
-def _from_verdict(v: MonthVerdict, s: FleetSettings) -> CarRank:
+def _from_verdict(v: MonthVerdict) -> CarRank:
+    """The car's place in the month from its verdict (the band by its own rules)."""
+    s = fleet_settings(v.rules)
     a, top = v.assessment, most_severe(v.assessment.actions)
     eps = None if a.epsilon is None else round(a.epsilon, s.digits)
     named = a.state == "worn" and a.dampers == a.hypothesis(a.selected).dampers
@@ -295,7 +337,7 @@ def _from_latest(car_rows: Sequence[TripRow], s: FleetSettings) -> CarRank:
 def _rank(car_rows: Sequence[TripRow], earlier: Sequence[TripRow], s: FleetSettings,
           rules_for: RulesFor | None) -> CarRank:
     verdict = month_verdict(car_rows, rules_for)
-    rank = _from_latest(car_rows, s) if verdict is None else _from_verdict(verdict, s)
+    rank = _from_latest(car_rows, s) if verdict is None else _from_verdict(verdict)
     months = sorted({r.month for r in earlier}, reverse=True)
     for month in months:
         before = [r for r in earlier if r.month == month]
@@ -336,52 +378,63 @@ def _points(rows: Sequence[TripRow], s: FleetSettings, rules_for: RulesFor | Non
     return tuple(points)
 
 
-def trip_points(rows: Sequence[TripRow]) -> tuple[MonthPoint, ...]:
-    """The conclusive trips of ``rows`` as points of a trend (one trip each)."""
-    return tuple(MonthPoint(r.month, 1, r.epsilon, r.sigma or 0.0, trip_days(r.datetime))
-                 for r in _conclusive(rows))
-
-
 def prognosis(points: Sequence[MonthPoint], s: FleetSettings) -> Prognosis:
     """Crossing of ``s.replace_below`` by the weighted linear trend of one car's ``points``
-    (its pooled months, or its trips); "not enough history" below ``s.min_months`` months, no
-    date unless the trend falls by more than ``s.k`` σ of its slope, and "now" when the trend
-    crossed already."""
-    rows = points
+    (its months' verdicts, or its trips): "now" when the latest point is already below it or
+    the trend crossed already (never a date in the past); "not enough history" below
+    ``s.min_months`` months; no date unless the trend falls by more than ``s.k`` σ of its
+    slope."""
     months = len({p.month for p in points})
+    trips = sum(p.trips for p in points)
     threshold = s.replace_below
+    empty = dict(slope_per_year=None, slope_sigma_per_year=None, date=None, date_low=None,
+                 date_high=None)
+    latest = max(points, key=lambda p: p.day, default=None)
+    if latest is not None and round(latest.epsilon, s.digits) < threshold:
+        return Prognosis("crossed", threshold, months, trips, **empty,
+                         message=f"ε is below {threshold:g} already: now")
     if months < s.min_months:
-        return Prognosis("not_enough_history", threshold, months,
-                         sum(p.trips for p in points), None, None, None, None, None,
-                         f"not enough history: {months} month(s) with a verdict, "
-                         f"{s.min_months} needed")
+        return Prognosis("not_enough_history", threshold, months, trips, **empty,
+                         message=f"not enough history: {months} month(s) with a verdict, "
+                                 f"{s.min_months} needed")
     days = np.array([p.day for p in points])
     t0 = float(days.mean())
-    sigma = np.maximum([p.sigma for p in points], s.sigma_floor / np.sqrt([p.trips for p in points]))
+    sigma = np.maximum([p.sigma for p in points],
+                       s.sigma_floor / np.sqrt([p.trips for p in points]))
     (a, b), cov = _wls(days - t0, np.array([p.epsilon for p in points]), sigma, 1)
     sb = float(np.sqrt(cov[1, 1]))
     per_year = dict(slope_per_year=float(b) * 365.25, slope_sigma_per_year=sb * 365.25)
     if b + s.k * sb >= 0:
-        return Prognosis("no_falling_trend", threshold, months, sum(p.trips for p in rows),
-                         **per_year,
+        return Prognosis("no_falling_trend", threshold, months, trips, **per_year,
                          date=None, date_low=None, date_high=None,
                          message=f"no falling trend: ε changes {b * 365.25:+.3f} ± "
-                         f"{s.k * sb * 365.25:.3f} per year")
+                                 f"{s.k * sb * 365.25:.3f} per year")
     g = (threshold - a) / b
     last = float(days.max())
     if t0 + g <= last:
-        return Prognosis("crossed", threshold, months, sum(p.trips for p in rows), **per_year,
-                         date=None,
+        return Prognosis("crossed", threshold, months, trips, **per_year, date=None,
                          date_low=None, date_high=None,
-                         message=f"ε is already below {threshold:g} by its trend: now")
+                         message=f"ε is below {threshold:g} by its trend already: now")
     sigma_t = float(np.sqrt(cov[0, 0] + g * g * cov[1, 1] + 2 * g * cov[0, 1]) / abs(b))
     date, low, high = (_iso_date(t0 + g + d) for d in (0.0, -s.k * sigma_t, s.k * sigma_t))
     low = max(low, _iso_date(last)) if low is not None else None
-    return Prognosis("crossing", threshold, months, sum(p.trips for p in rows), **per_year,
-                     date=date,
+    return Prognosis("crossing", threshold, months, trips, **per_year, date=date,
                      date_low=low, date_high=high,
                      message=f"ε reaches {threshold:g} about {date or 'after 9999'} "
-                     f"({low or '?'} to {high or 'after 9999'}, ±{s.k:g}σ)")
+                             f"({low or '?'} to {high or 'after 9999'}, ±{s.k:g}σ)")
+
+
+def most_used_rules(rows: Iterable[TripRow], month: str, rules_for: RulesFor) -> RuleSet | None:
+    """The rule set most trips of ``month`` were analysed with (its thresholds draw the fleet
+    chart's lines; each car is banded by its own rules)."""
+    used = Counter(r.trip_json and json.loads(r.trip_json)["rules"]["sha256"]
+                   for r in rows if r.month == month and r.trip_json)
+    for sha, _ in used.most_common():
+        found = rules_for(next(r for r in rows if r.month == month and r.trip_json
+                               and json.loads(r.trip_json)["rules"]["sha256"] == sha))
+        if found is not None:
+            return found
+    return None
 
 
 def _summary(states: Sequence[CarRank], month_rows: Sequence[TripRow], failed: int) -> Summary:

@@ -1,11 +1,14 @@
 """Estimation uncertainty of identified modes: the delete-one-block jackknife.
 
 The record is cut into B contiguous blocks; the correlation functions are sums over time, so
-leaving block b out is a subtraction (``correlation.CorrelationSums``). The whole
-identification (LSCE over the orders, stable columns, picking) runs again on each of the B
-reduced records, and the spread of a mode's replicates gives its standard error
-``√((B − 1)/B · Σ (θ_b − θ̄)²)`` (Efron & Stein; Künsch 1989 for blocks of a stationary
-series). Unlike the spread of a stable column over model orders — consecutive orders fit the
+leaving block b out is a subtraction (``correlation.CorrelationSums``). LSCE runs again over
+the orders on each of the B reduced records, and each mode's column is followed order by order
+through them (not picked again: re-picking made the replicates jump with the picking); the
+replicate of a mode is the mean of its tracked poles, and the spread of the replicates gives
+its standard error ``√((B − 1)/B · Σ (θ_b − θ̄)²)`` (Efron & Stein; Künsch 1989 for blocks of
+a stationary series). The mode's own value is the median of its column: the mean and the
+median of a column differ by far less than σ, and the benchmark (``bench_uncertainty.py``)
+checks the σ against the spread of the median over independent records. Unlike the spread of a stable column over model orders — consecutive orders fit the
 same data, so their poles agree far better than two records would — the replicates differ by
 data, which is what makes a second recording of the same state differ. Blocks must be long
 against the decay time of the modes (tens of seconds for car-body modes), so that they are

@@ -191,7 +191,7 @@ fleet:
   crossing: "crosses {threshold:g} about {date} ({low} to {high}, ±{k:g}σ)"
   not_enough_history: "not enough history ({months} of {needed} months with a verdict)"
   no_falling_trend: "no falling trend (ε {slope:+.3f} ± {spread:.3f} per year)"
-  crossed: "below {threshold:g} by its trend already: now"
+  crossed: "below {threshold:g} already: now"
   no_date: "after 9999"
   status: "Status"
   threshold: "Threshold (ε10)"

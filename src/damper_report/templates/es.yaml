@@ -214,7 +214,7 @@ fleet:
   crossing: "cruza {threshold:g} hacia el {date} (del {low} al {high}, ±{k:g}σ)"
   not_enough_history: "historia insuficiente ({months} de {needed} meses con veredicto)"
   no_falling_trend: "sin tendencia descendente (ε {slope:+.3f} ± {spread:.3f} por año)"
-  crossed: "ya por debajo de {threshold:g} según su tendencia: ahora"
+  crossed: "ya por debajo de {threshold:g}: ahora"
   no_date: "después de 9999"
   status: "Estado"
   threshold: "Umbral (ε10)"
