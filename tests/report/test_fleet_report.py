@@ -84,16 +84,15 @@ def test_pdf_first_page_has_summary_and_ranking_worst_first(written):
     assert "-0.10 since 2026-02" in first and "new" in first
 
 
-def test_pdf_has_prognosis_failures_and_crisp_plots(written):
+def test_pdf_has_prognosis_failures_and_vector_plots(written):
     path = written[0] / "fleet-2026-03.pdf"
     text = _text(path)
     assert "crosses 0.6 about 2026-04-05" in text  # the straight line through A's trips
     assert "not enough history (1 of 3 months with a verdict)" in text
     assert BROKEN in text.replace("\n", " ")
     assert "/fleet/X/63.csv" in text
-    images = [img for page in PdfReader(path).pages for img in page.images]
-    assert len(images) == 2  # ε per car, the trends
-    assert all(img.image.width >= 6.5 * 200 for img in images)
+    assert not [img for page in PdfReader(path).pages for img in page.images]
+    assert "inspect below 0.8" in text and "replace below 0.6" in text  # the charts' legends
 
 
 def test_workbook_sheets_frozen_filtered_and_charted(written):

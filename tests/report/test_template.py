@@ -3,16 +3,23 @@ file gives one line naming the file, line and key."""
 
 from __future__ import annotations
 
+import io
+
 import pytest
 import yaml
-
-from matplotlib.figure import Figure
+from PIL import Image
 from pypdf import PdfReader
 
 from damper_report.errors import InputError
 from damper_report.report import write_trip_reports
-from damper_report.report.plots import png
 from damper_report.report.template import TEMPLATES_DIR, Template, load_template
+
+
+def _png() -> bytes:
+    """A small PNG image (a logo)."""
+    buffer = io.BytesIO()
+    Image.new("RGB", (100, 50), "#1f3b5c").save(buffer, format="PNG")
+    return buffer.getvalue()
 
 
 def test_shipped_templates_are_complete_without_extends():
@@ -87,7 +94,7 @@ def test_unknown_template_name_lists_the_shipped_ones():
 
 
 def test_logo_is_found_beside_the_template(tmp_path, trip):
-    (tmp_path / "logo.png").write_bytes(png(Figure(figsize=(1, 0.5)), dpi=100))
+    (tmp_path / "logo.png").write_bytes(_png())
     path = tmp_path / "logo.yaml"
     path.write_text("extends: default.yaml\nlogo: logo.png\n", encoding="utf-8")
     assert load_template(path).logo == tmp_path / "logo.png"
@@ -97,7 +104,7 @@ def test_logo_is_found_beside_the_template(tmp_path, trip):
 
 def test_logo_must_be_an_image_inside_the_template_folder(tmp_path):
     secret = tmp_path / "secret.png"
-    secret.write_bytes(png(Figure(figsize=(1, 0.5)), dpi=100))
+    secret.write_bytes(_png())
     folder = tmp_path / "mine"
     folder.mkdir()
     (folder / "notes.png").write_text("password: hunter2\n", encoding="utf-8")

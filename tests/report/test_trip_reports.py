@@ -10,7 +10,7 @@ import pytest
 from openpyxl import load_workbook
 from pypdf import PdfReader
 
-import damper_report.report as report
+from damper_report.report import excel
 from damper_report.analysis import trip_to_dict
 from damper_report.report import write_trip_reports
 from damper_report.report.template import load_template
@@ -66,9 +66,9 @@ def test_pdf_has_every_section_and_the_plots(written):
     for heading in (t.section_diagram, t.section_spectra, t.section_modes, t.section_hypotheses,
                     t.section_comfort, t.section_channels, t.section_settings):
         assert heading in text
-    images = [img for page in PdfReader(path).pages for img in page.images]
-    assert len(images) == 2
-    assert all(img.image.width >= 6.5 * 200 for img in images)  # ≥ 200 dpi over 6.7 in
+    assert not [img for page in PdfReader(path).pages for img in page.images]  # vector plots
+    for label in (t.model_order, t.spectrum_axis, t.psd_axis, "carbody_lead", "s: stable"):
+        assert label in text  # the plots' words are the PDF's own text, sharp at any zoom
 
 
 def test_pdf_table4_has_each_estimate(written, trip):
@@ -105,7 +105,7 @@ def test_poles_sheet_has_every_pole_equal_to_json(written):
 
 
 def test_chart_has_one_series_per_code(trip, tmp_path):
-    wb = report.excel.trip_workbook(trip, load_template())
+    wb = excel.trip_workbook(trip, load_template())
     chart = wb["Poles"]._charts[0]
     codes = Counter(p.code for p in trip.identification.diagram.poles)
     assert len(chart.series) == len(codes)
@@ -171,7 +171,7 @@ def test_no_half_file_after_a_failure(trip, tmp_path, monkeypatch):
     def broken(result, template):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(report, "trip_xlsx", broken)
+    monkeypatch.setattr(excel, "trip_xlsx", broken)
     (tmp_path / "old.xlsx").write_bytes(b"previous")
     with pytest.raises(KeyboardInterrupt):
         write_trip_reports(trip, tmp_path, "old", pdf=False)

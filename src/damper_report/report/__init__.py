@@ -8,12 +8,13 @@ writes them.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from ..analysis import TripResult
 from ..atomic import write_all
-from .excel import trip_xlsx
-from .pdf import trip_pdf
 from .template import Template, load_template
+
+if TYPE_CHECKING:
+    from ..analysis import TripResult
 
 
 def render_trip_reports(
@@ -27,6 +28,9 @@ def render_trip_reports(
 ) -> list[tuple[Path, bytes]]:
     """The trip PDF and/or workbook as ``(path in out_dir, bytes)``, nothing written;
     ``template`` is a loaded template, a shipped name or a file."""
+    from .excel import trip_xlsx  # the writers' libraries load only when a report is made
+    from .pdf import trip_pdf
+
     t = template if isinstance(template, Template) else load_template(template)
     out = Path(out_dir)
     return [(out / f"{stem}{suffix}", render(result, t))

@@ -76,7 +76,7 @@ def _trends(month: FleetMonth, t: Template, st: Styles, width: float) -> list[Fl
     f = t.fleet
     out: list[Flowable] = [CondPageBreak(8 * cm), para(f.section_trends, st.h2),
                            para(f.text_trends, st.small)]
-    out += [figure(fig, width) for fig in fleet_plots.trend_figures(month, t)]
+    out += [figure(fig, width, t) for fig in fleet_plots.trend_figures(month, t)]
     rows = [[f.car, f.prognosis]] + [[car_name(tr.vehicle, tr.car), prognosis_text(tr.prognosis, month, t)]
                                      for tr in month.trends]
     return out + [Spacer(1, 4), table(rows, t, st, widths=[0.2 * width, 0.8 * width])]
@@ -113,7 +113,7 @@ def fleet_pdf(month: FleetMonth, t: Template, known: Descriptions | None = None)
         *_summary(month, t, st, width), *_ranking(month, known or {}, t, st, width),
         CondPageBreak(9 * cm),
         KeepTogether([para(f.section_chart, st.h2), para(f.text_chart, st.small),
-                      figure(fleet_plots.epsilon_figure(month, t), width)]),
+                      figure(fleet_plots.epsilon_figure(month, t), width, t)]),
         *_trends(month, t, st, width), *_failures(month, t, st, width),
         *_settings(month, t, st, width),
     ]

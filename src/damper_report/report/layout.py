@@ -5,36 +5,22 @@ from __future__ import annotations
 
 import io
 from collections.abc import Sequence
-from functools import lru_cache
-from pathlib import Path
 from xml.sax.saxutils import escape
 
-from matplotlib import get_data_path
-from matplotlib.figure import Figure
+from reportlab.graphics.shapes import Drawing
 from reportlab.lib import colors
 from reportlab.lib.enums import TA_CENTER
 from reportlab.lib.pagesizes import A4, letter
 from reportlab.lib.styles import ParagraphStyle
 from reportlab.lib.units import cm
-from reportlab.pdfbase import pdfmetrics
-from reportlab.pdfbase.ttfonts import TTFont
 from reportlab.platypus import Flowable, Image, Paragraph, SimpleDocTemplate, Table, TableStyle
 
-from . import plots
+from . import charts
+from .fonts import BOLD, FONT, register_fonts
 from .template import Template
 
 MARGIN = 2 * cm
-FONT, BOLD = "DejaVuSans", "DejaVuSans-Bold"
-"""A font with the Greek letters of the method (ε ζ σ φ δ Ω ξ), shipped with matplotlib."""
 PAGE_SIZES = {"A4": A4, "letter": letter}
-
-
-@lru_cache(maxsize=1)
-def register_fonts() -> None:
-    folder = Path(get_data_path()) / "fonts" / "ttf"
-    pdfmetrics.registerFont(TTFont(FONT, str(folder / "DejaVuSans.ttf")))
-    pdfmetrics.registerFont(TTFont(BOLD, str(folder / "DejaVuSans-Bold.ttf")))
-    pdfmetrics.registerFontFamily(FONT, normal=FONT, bold=BOLD, italic=FONT, boldItalic=BOLD)
 
 
 class Styles:
@@ -94,10 +80,10 @@ def table(rows: list[list], t: Template, st: Styles, widths=None, header_rows: i
     return out
 
 
-def figure(fig: Figure, width: float) -> Image:
-    """The matplotlib figure as a PNG image ``width`` points wide (``plots.DPI``)."""
-    w_in, h_in = fig.get_size_inches()
-    return Image(io.BytesIO(plots.png(fig)), width=width, height=width * h_in / w_in)
+def figure(chart: charts.Chart, width: float, t: Template) -> Drawing:
+    """The chart drawn as vector shapes ``width`` points wide, numbers in the template's
+    format."""
+    return charts.draw(chart, width, lambda value, decimals: t.number(value, f".{decimals}f"))
 
 
 def header(title: str, subtitle: str, t: Template, st: Styles, width: float) -> list[Flowable]:

@@ -195,11 +195,11 @@ def trip_pdf(r: TripResult, t: Template) -> bytes:
         _meta_table(r, t, st, width), *_warnings(r, t, st), KeepTogether(_hypotheses(r, t, st, width)),
         PageBreak(),
         KeepTogether([para(t.texts.section_diagram, st.h2), para(t.texts.text_diagram, st.small),
-                      figure(plots.stabilisation_figure(ident, t), width)]),
+                      figure(plots.stabilisation_figure(ident, t), width, t)]),
         *_modes(r, t, st), CondPageBreak(9 * cm),
         KeepTogether([para(t.texts.section_spectra, st.h2), para(t.texts.text_spectra, st.small),
                       figure(plots.spectra_figure(r.spectra.frequency_hz, r.spectra.psd,
-                                                  [c.name for c in r.channels], ident, t), width)]),
+                                                  [c.name for c in r.channels], ident, t), width, t)]),
         *_comfort(r, t, st, width), *_channels(r, t, st), *_settings(r, t, st, width),
     ]
     return build(story, t, title=t.texts.title,

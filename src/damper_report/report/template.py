@@ -8,10 +8,10 @@ reported as one line naming the file, its line and the key (``InputError``).
 from __future__ import annotations
 
 import re
+import string
 from pathlib import Path
 from typing import Annotated, Literal
 
-from PIL import Image
 from pydantic import AfterValidator, BaseModel, ConfigDict
 
 from .. import textformat
@@ -329,6 +329,22 @@ class FleetTexts(_Model):
     sheets: FleetSheetNames
 
 
+class _NumberFormatter(string.Formatter):
+    """``str.format`` that writes every float with the template's decimal separator."""
+
+    def __init__(self, template: "Template") -> None:
+        self.template = template
+
+    def format_field(self, value, format_spec: str) -> str:
+        if isinstance(value, float):
+            return self.template.number(value, format_spec)
+        return format(value, format_spec)
+
+
+_NEGATIVE_ZERO = re.compile(r"^-(?=[0.]*(?:e[+-]?\d+)?%?$)")
+"""A minus sign before a number that prints as zero (``-0.0000``)."""
+
+
 class Template(_Model):
     """Look and wording of the reports."""
 
@@ -337,6 +353,9 @@ class Template(_Model):
     """Image shown top right of the first page; relative to the template's folder."""
     page_size: Literal["A4", "letter"]
     font_size: float
+    decimal_separator: Literal[".", ","] = "."
+    """How numbers are written in the PDF and in the workbook's texts (the workbook's
+    numbers stay numbers, shown in the reader's own locale)."""
     colours: Colours
     texts: Texts
     fleet: FleetTexts
@@ -370,6 +389,16 @@ class Template(_Model):
 
     def hypothesis_symbol(self, name: str) -> str:
         return self.hypothesis_symbols.get(name, name)
+
+    def number(self, value: float, spec: str = ".2f") -> str:
+        """``value`` formatted by ``spec`` with the template's decimal separator; never
+        ``-0.00``."""
+        text = _NEGATIVE_ZERO.sub("", format(value, spec))
+        return text.translate(str.maketrans(".,", ",.")) if self.decimal_separator == "," else text
+
+    def fill(self, text: str, **values: object) -> str:
+        """``text.format(**values)`` with every float written by ``number``."""
+        return _NumberFormatter(self).format(text, **values)
 
 
 def template_path(name_or_file: str | Path | None) -> Path:
@@ -411,6 +440,8 @@ def load_template(name_or_file: str | Path | None = None) -> Template:
 
 def _check_logo(logo: Path, where: str, roots: tuple[Path, ...]) -> None:
     """InputError unless ``logo`` is a PNG or JPEG file of bounded size inside ``roots``."""
+    from PIL import Image
+
     try:
         found = logo.is_file()
     except (OSError, ValueError):
