@@ -27,8 +27,10 @@ from .assessment.ruleset import RuleSet
 from .jsonable import plain
 from .oma import Identification, identify
 from .oma.serialize import identification_to_dict
-from .recording import Recording, TripMeta, load_recording, with_channel_overrides
-from .recording.peek import read_vehicle
+from .recording import Recording, TripMeta, with_channel_overrides
+from .recording.load import table_recording
+from .recording.peek import table_vehicle
+from .recording.tables import Table, read_table
 
 JSON_SCHEMA = "damper-report/trip@1"
 
@@ -87,10 +89,11 @@ class TripResult:
 
 def load_trip(path: str | Path, rules: RuleSet, *, sheet: str | None = None,
               channel_overrides: Sequence[str] | None = None, all_channels: bool = False,
-              band_hz: tuple[float, float] | None = None) -> Recording:
+              band_hz: tuple[float, float] | None = None, table: Table | None = None) -> Recording:
     """Read and check a recording as the rule file says; ``channel_overrides`` are
     ``KEY=COLUMN`` items, ``all_channels`` takes every numeric column, ``band_hz`` (Hz)
-    replaces the rule file's band for the sample-rate check."""
+    replaces the rule file's band for the sample-rate check; ``table``: the file's table when
+    it is read already."""
     settings = rules.load_settings()
     if channel_overrides:
         settings = with_channel_overrides(settings, channel_overrides)
@@ -98,7 +101,8 @@ def load_trip(path: str | Path, rules: RuleSet, *, sheet: str | None = None,
         settings = replace(settings, all_channels=True)
     if band_hz is not None:
         settings = replace(settings, band_hz=band_hz)
-    return load_recording(path, settings, sheet=sheet)
+    path = Path(path)
+    return table_recording(read_table(path, sheet) if table is None else table, path, settings)
 
 
 def identify_recording(recording: Recording, rules: RuleSet,
@@ -228,10 +232,13 @@ def analyse_file(path: str | Path, rules: RuleSet | RuleChoice, *, sheet: str | 
                  channel_overrides: Sequence[str] | None = None) -> TripResult:
     """``analyse`` of the recording at ``path`` with ``rules``, or with the rules that
     ``RuleChoice`` gives for the vehicle the recording names."""
+    path = Path(path)
+    table = read_table(path, sheet)
     refuse = None
     if isinstance(rules, RuleChoice):
-        rules, refuse = rules.for_vehicle(read_vehicle(path, sheet), str(path))
-    recording = load_trip(path, rules, sheet=sheet, channel_overrides=channel_overrides)
+        rules, refuse = rules.for_vehicle(table_vehicle(table, path), str(path))
+    recording = load_trip(path, rules, sheet=sheet, channel_overrides=channel_overrides,
+                          table=table)
     return analyse(recording, rules, refuse)
 
 

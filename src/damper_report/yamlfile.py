@@ -62,6 +62,10 @@ MAX_NODES = 100_000
 """Most values a document may hold once every alias is expanded (a bounded "billion laughs")."""
 MAX_EXTENDS = 16
 """Longest chain of ``extends``."""
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+"""libyaml's parser where PyYAML has it (the same documents, several times faster)."""
+
+
 def load_yaml(path: str | Path, error_cls: type[DamperReportError] = RuleError) -> tuple[Any, LineMap]:
     """Read a YAML file as ``yaml.safe_load`` would, with the line of every key path.
 
@@ -71,15 +75,10 @@ def load_yaml(path: str | Path, error_cls: type[DamperReportError] = RuleError) 
     name = str(path)
     text = _read_text(Path(path), name, error_cls)
     try:
-        _check_events(text, name, error_cls)
-        loader = yaml.SafeLoader(text)
         try:
-            node = loader.get_single_node()
-            if node is not None:
-                _check_expansion(node, name, error_cls)
-            data = _construct(loader, node, name, error_cls)
-        finally:
-            loader.dispose()
+            node, data = _parse(text, name, error_cls, _LOADER)
+        except yaml.YAMLError:  # libyaml refused it: the Python parser says why, as it always did
+            node, data = _parse(text, name, error_cls, yaml.SafeLoader)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else 1
@@ -90,11 +89,25 @@ def load_yaml(path: str | Path, error_cls: type[DamperReportError] = RuleError) 
     _check_strings(data, name, error_cls)
     entries: dict[KeyPath, tuple[str, int]] = {(): (name, 1)}
     if node is not None:
-        _walk(node, (), name, entries, error_cls)
+        _walk(node, (), name, entries, error_cls, yaml.SafeLoader(""))
     return data, LineMap(entries)
 
 
-def _construct(loader: yaml.SafeLoader, node: yaml.Node | None, name: str, error_cls: type) -> Any:
+def _parse(text: str, name: str, error_cls: type, loader_cls: type) -> tuple[yaml.Node | None, Any]:
+    """The document's node and values, the limits checked on the way (YAMLError on a
+    syntax error)."""
+    _check_events(text, name, error_cls, loader_cls)
+    loader = loader_cls(text)
+    try:
+        node = loader.get_single_node()
+        if node is not None:
+            _check_expansion(node, name, error_cls)
+        return node, _construct(loader, node, name, error_cls)
+    finally:
+        loader.dispose()
+
+
+def _construct(loader: yaml.BaseLoader, node: yaml.Node | None, name: str, error_cls: type) -> Any:
     """The document's values; a tagged value that cannot be built (``!!timestamp 2026-13-45``,
     ``!!int zz``, an integer of 5000 digits) is a one-line error."""
     if node is None:
@@ -134,11 +147,11 @@ def _read_text(path: Path, name: str, error_cls: type) -> str:
     return text
 
 
-def _check_events(text: str, name: str, error_cls: type) -> None:
+def _check_events(text: str, name: str, error_cls: type, loader_cls: type) -> None:
     """Nesting at most ``MAX_DEPTH`` deep, checked on the parser's event stream (which does
     not recurse) before any node is built."""
     depth = 0
-    for event in yaml.parse(text, Loader=yaml.SafeLoader):
+    for event in yaml.parse(text, Loader=loader_cls):
         if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > MAX_DEPTH:
@@ -204,11 +217,13 @@ def _check_strings(data: Any, name: str, error_cls: type) -> None:
             stack.extend(item)
 
 
-def _walk(node: yaml.Node, path: KeyPath, name: str, entries: dict, error_cls: type) -> None:
+def _walk(node: yaml.Node, path: KeyPath, name: str, entries: dict, error_cls: type,
+          keys: yaml.SafeLoader) -> None:
+    """The line of every key path below ``node``; ``keys`` builds the key objects."""
     if isinstance(node, yaml.MappingNode):
         seen: dict[Any, int] = {}
         for key_node, value_node in node.value:
-            key = yaml.SafeLoader("").construct_object(key_node)
+            key = keys.construct_object(key_node)
             line = key_node.start_mark.line + 1
             if key in seen and key != "<<":
                 raise error_cls(
@@ -217,11 +232,11 @@ def _walk(node: yaml.Node, path: KeyPath, name: str, entries: dict, error_cls: t
                 )
             seen[key] = line
             entries[path + (key,)] = (name, line)
-            _walk(value_node, path + (key,), name, entries, error_cls)
+            _walk(value_node, path + (key,), name, entries, error_cls, keys)
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
             entries[path + (i,)] = (name, item.start_mark.line + 1)
-            _walk(item, path + (i,), name, entries, error_cls)
+            _walk(item, path + (i,), name, entries, error_cls, keys)
 
 
 def load_yaml_extending(

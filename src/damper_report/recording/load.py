@@ -65,7 +65,12 @@ def load_recording(
     recording that cannot be used as given.
     """
     path = Path(path)
-    table = read_table(path, sheet)
+    return table_recording(read_table(path, sheet), path, settings)
+
+
+def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSettings()) -> Recording:
+    """``load_recording`` of a file whose table (header and metadata) is read already: its
+    columns are read now (once)."""
     meta = _parse_meta(table, str(path))
     columns = _columns(table)
     time = _find(table, columns, settings.time_column, "time, s")

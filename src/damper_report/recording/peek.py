@@ -1,17 +1,15 @@
 """The vehicle a recording names, read from its header and metadata alone (before the rules
-that say how to read its columns are chosen). The readers read the columns only when asked,
-with the same size guards as a full load."""
+that say how to read its columns are chosen). The table's columns are read later, once, by
+``load.table_recording``."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 from .metadata import _parse_meta
-from .tables import read_table
+from .tables import Table
 
 
-def read_vehicle(path: str | Path, sheet: str | None = None) -> str | None:
-    """The ``vehicle`` metadata of a recording, or None when it names none. A file that
-    cannot be read raises the reader's own one-line InputError."""
-    path = Path(path)
-    return _parse_meta(read_table(path, sheet), str(path)).trip.vehicle
+def table_vehicle(table: Table, path: str | Path) -> str | None:
+    """The ``vehicle`` metadata of a recording's table, or None when it names none."""
+    return _parse_meta(table, str(path)).trip.vehicle
