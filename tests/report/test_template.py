@@ -31,7 +31,8 @@ def test_shipped_templates_are_complete_without_extends():
 
 def test_spanish_translates_every_text():
     en, es = load_template("default"), load_template("es")
-    names = {"codes", "severity", "sheets", "verdict_line", "param_frequency", "param_damping"}
+    names = {"codes", "severity", "sheets", "verdict_line", "param_frequency", "param_damping",
+             "word_no"}  # the same word in both languages
     same = [k for k, v in en.texts.model_dump().items() if k not in names and es.texts.model_dump()[k] == v]
     assert same == []
     assert es.texts.sheets.summary == "Resumen" and es.texts.verdict == "Veredicto"

@@ -50,7 +50,7 @@ def test_pdf_first_page_shows_verdict_hypothesis_and_trip(written, trip):
     pages = _texts(written[0] / "trip.pdf")
     a = trip.assessment
     first = pages[0]
-    assert f"ε = {a.epsilon:.2f} ε10 ± {a.k * a.sigma:.2f} (95.45 %)" in first
+    assert f"ε = {a.epsilon:.2f} ε₁₀ ± {a.k * a.sigma:.2f} (95.45 %)" in first
     description = a.hypothesis(a.selected).description
     assert description in first
     for fact in ("MAN-07", "M1", "2024-03-05T08:12:00", "80 km/h", "AW0", "trip_0305.xlsx",

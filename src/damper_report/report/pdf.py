@@ -4,9 +4,6 @@ checks and the settings. Shows the ``TripResult``; computes nothing of its own."
 
 from __future__ import annotations
 
-from dataclasses import asdict
-from xml.sax.saxutils import escape
-
 from reportlab.lib import colors
 from reportlab.lib.enums import TA_CENTER
 from reportlab.lib.styles import ParagraphStyle
@@ -19,7 +16,10 @@ from ..analysis import TripResult
 from ..assessment.actions import SEVERITIES
 from ..assessment.hypotheses import HypothesisResult
 from . import plots
-from .layout import Styles, build, coloured, figure, header, labelled, para, table, text_width
+from .appendix import identification_settings, setting_text
+from .layout import (
+    Styles, build, coloured, figure, header, labelled, markup, para, table, text_width,
+)
 from .template import Template
 from .words import (
     action_text, cell_text, comfort_summary, expectation_text, hypothesis_words,
@@ -32,8 +32,8 @@ def _meta_table(r: TripResult, t: Template, st: Styles, width: float) -> Table:
     rows = meta_rows(r, t)
     half = (len(rows) + 1) // 2
     left, right = rows[:half], rows[half:] + [("", "")] * (2 * half - len(rows))
-    cells = [[Paragraph(f"<b>{escape(a)}</b>", st.cell), para(b, st.cell),
-              Paragraph(f"<b>{escape(c)}</b>", st.cell), para(d, st.cell)]
+    cells = [[Paragraph(f"<b>{markup(a)}</b>", st.cell), para(b, st.cell),
+              Paragraph(f"<b>{markup(c)}</b>", st.cell), para(d, st.cell)]
              for (a, b), (c, d) in zip(left, right)]
     grid = Table(cells, colWidths=[0.17 * width, 0.33 * width, 0.17 * width, 0.33 * width])
     grid.setStyle(TableStyle([
@@ -52,16 +52,16 @@ def _verdict_box(r: TripResult, t: Template, st: Styles, width: float) -> Table:
     inner.append(para(verdict_text(a, t), st.verdict(colour)))
     if r.conclusive:
         if a.state == "worn" and a.epsilon < 1.0:
-            inner.append(para(texts.degradation.format(percent=100.0 * (1.0 - a.epsilon)), st.body))
+            inner.append(para(t.fill(texts.degradation, percent=100.0 * (1.0 - a.epsilon)), st.body))
         inner.append(labelled(texts.hypothesis, worn_text(a, t), st.body))
     else:
         inner += [labelled(label, text, st.body) for label, text in inconclusive_reasons(r, t)]
     for action in sorted(a.actions, key=lambda x: -SEVERITIES.index(x.severity)):
         c = getattr(t.colours.severity, action.severity)
         inner.append(Paragraph(
-            f'<b>{escape(texts.action)}:</b> <font color="{c}"><b>'
-            f"{escape(getattr(texts.severity, action.severity).upper())}</b></font> — "
-            f"{escape(action_text(action, a, t))}", st.body))
+            f'<b>{markup(texts.action)}:</b> <font color="{c}"><b>'
+            f"{markup(getattr(texts.severity, action.severity).upper())}</b></font> — "
+            f"{markup(action_text(action, a, t))}", st.body))
     inner.append(labelled(texts.comfort, comfort_summary(r.comfort, t), st.body))
     box = Table([[inner]], colWidths=[width])
     box.setStyle(TableStyle([
@@ -84,15 +84,16 @@ def _modes(r: TripResult, t: Template, st: Styles) -> list[Flowable]:
     excitation = dict(r.excitation)
     rows = [[tx.mode, f"{tx.frequency} (Hz)", f"{tx.spread} (Hz)", f"{tx.damping} (%)",
              f"{tx.spread} (%)", tx.n_poles, tx.orders, tx.excitation]]
+    n = t.number
     for m in r.identification.modes:
         factor = excitation.get(m.name)
-        rows.append([t.mode_name(m.name), f"{m.frequency_hz:.3f}", f"{m.frequency_spread_hz:.3f}",
-                     f"{100 * m.damping_ratio:.2f}", f"{100 * m.damping_spread:.2f}", m.n_poles,
-                     f"{min(m.orders)}–{max(m.orders)}", "—" if factor is None else f"{factor:.2f}"])
-    out: list[Flowable] = [para(tx.section_modes, st.h2), para(tx.text_modes, st.small), table(rows, t, st)]
+        rows.append([t.mode_name(m.name), n(m.frequency_hz, ".3f"), n(m.frequency_spread_hz, ".3f"),
+                     n(100 * m.damping_ratio, ".2f"), n(100 * m.damping_spread, ".2f"), m.n_poles,
+                     f"{min(m.orders)}–{max(m.orders)}", "—" if factor is None else n(factor, ".2f")])
+    out: list[Flowable] = [para(tx.section_modes, st.h2), para(tx.text_modes, st.intro), table(rows, t, st)]
     if r.identification.missing:
         missing = [[tx.mode, f"{tx.band} (Hz)", tx.reason]] + [
-            [t.mode_name(m.name), f"{m.low_hz:g}–{m.high_hz:g}", t.say(m.reason)]
+            [t.mode_name(m.name), f"{n(m.low_hz, 'g')}–{n(m.high_hz, 'g')}", t.say(m.reason)]
             for m in r.identification.missing]
         out += [para(tx.section_missing, st.h2), table(missing, t, st, widths=[3 * cm, 3 * cm, None])]
     return out
@@ -108,8 +109,8 @@ def _hypotheses(r: TripResult, t: Template, st: Styles, width: float) -> list[Fl
     params = parameter_rows(a)
     head = [[tx.modal_shape, tx.parameter, "", tx.epsilon_head] + [""] * (len(names) - 1),
             ["", "", tx.value] + [t.hypothesis_symbol(n) for n in names]]
-    body = [[t.mode_name(p.mode), parameter_label(p.parameter, t), value_text(p)]
-            + [cell_text(c) for c in p.cells] for p in params]
+    body = [[t.mode_name(p.mode), parameter_label(p.parameter, t), value_text(p, t)]
+            + [cell_text(c, t) for c in p.cells] for p in params]
     foot = [[label, "", ""] + cells for label, cells in summary_rows(a, t)]
     if a.method == "paper" and any(h.checks for h in a.hypotheses):
         foot[-1] = foot[-1][:3] + [_check_cell(h, t, st) for h in a.hypotheses]
@@ -132,8 +133,10 @@ def _hypotheses(r: TripResult, t: Template, st: Styles, width: float) -> list[Fl
     described = [para(hypothesis_words(a, n, t) + (f" — {expectation_text(h, t)}" if h.refused else ""),
                       st.small) for n, h in zip(names, a.hypotheses)]
     intro = tx.text_hypotheses_likelihood if a.method == "likelihood" else tx.text_hypotheses
-    return [para(tx.section_hypotheses, st.h2), para(intro, st.small),
-            table(rows, t, st, widths=widths, header_rows=2, extra=extra), Spacer(1, 4), *described]
+    flagged = any(e.out_of_range for h in a.hypotheses for e in h.estimates)
+    return [para(tx.section_hypotheses, st.h2), para(intro, st.intro),
+            table(rows, t, st, widths=widths, header_rows=2, extra=extra), Spacer(1, 4),
+            *([para(tx.out_of_range, st.small)] if flagged else []), *described]
 
 
 def _check_cell(h: HypothesisResult, t: Template, st: Styles) -> Paragraph:
@@ -151,8 +154,8 @@ def _comfort(r: TripResult, t: Template, st: Styles, width: float) -> list[Flowa
     rows: list[list] = [[tx.check, tx.result, tx.unit, tx.grade, tx.limit]]
     for c in r.comfort.checks:
         grade = coloured(t.say(c.grade), getattr(t.colours.severity, c.severity), st.cell)
-        rows.append([t.say(c.name), f"{c.value:.3g}", c.unit, grade, t.say_within(c.limits)])
-    widths = [0.2 * width, 0.1 * width, 0.08 * width, 0.24 * width, 0.38 * width]
+        rows.append([t.say(c.name), t.number(c.value, ".3g"), c.unit, grade, t.say_within(c.limits)])
+    widths = [0.19 * width, 0.09 * width, None, 0.2 * width, 0.44 * width]
     notes = [para(f"• {t.say(n)}", st.small) for n in r.comfort.notes]
     return [para(tx.section_comfort, st.h2), table(rows, t, st, widths=widths), Spacer(1, 3), *notes]
 
@@ -161,27 +164,26 @@ def _channels(r: TripResult, t: Template, st: Styles) -> list[Flowable]:
     tx = t.texts
     rows = [[tx.channel, tx.role, f"{tx.mean_channel} (m/s²)", f"{tx.std_channel} (m/s²)",
              f"{tx.rms} (m/s²)", f"{tx.peak} (m/s²)"]]
-    rows += [[c.name, c.role or "—", f"{c.mean:.4f}", f"{c.std:.4f}", f"{c.rms:.4f}", f"{c.peak:.4f}"]
-             for c in r.channels]
+    n = t.number
+    rows += [[c.name, t.say(c.role) if c.role else "—", n(c.mean, ".4f"), n(c.std, ".4f"),
+              n(c.rms, ".4f"), n(c.peak, ".4f")] for c in r.channels]
     return [para(tx.section_channels, st.h2), table(rows, t, st)]
 
 
-def settings_rows(r: TripResult) -> list[tuple[str, str]]:
-    """Every identification setting as ``(name, value)`` text (targets as bands in Hz)."""
-    settings = asdict(r.identification.settings)
-    targets = settings.pop("targets")
-    rows = [(k, str(v)) for k, v in settings.items()]
-    rows += [(f"targets.{x['name']}", f"{x['low_hz']:g}–{x['high_hz']:g} Hz"
-              + (f", {x['shape']}" if x["shape"] else "")) for x in targets]
-    return rows + [("identification fs_hz", f"{r.identification.fs_hz:g}")]
-
-
 def _settings(r: TripResult, t: Template, st: Styles, width: float) -> list[Flowable]:
+    """The identification settings in two columns of (rule-file key, value with its unit),
+    then the rule set."""
     tx = t.texts
-    rows = [[tx.setting, tx.value]] + [list(row) for row in settings_rows(r)]
-    rows.append([tx.rules, f"{r.rules_name} (SHA-256 {r.rules_sha256})"])
-    return [para(tx.section_settings, st.h2), para(tx.text_settings, st.small),
-            table(rows, t, st, widths=[0.3 * width, 0.7 * width])]
+    shown = [(s.key, setting_text(s, lambda v: t.number(v, "g"), tx.word_yes, tx.word_no,
+                                  tx.all_channels))
+             for s in identification_settings(r, tx.identification_rate)]
+    half = (len(shown) + 1) // 2
+    left, right = shown[:half], shown[half:] + [("", "")] * (2 * half - len(shown))
+    rows = [[tx.setting, tx.value, tx.setting, tx.value]]
+    rows += [[a, b, c, d] for (a, b), (c, d) in zip(left, right)]
+    return [para(tx.section_settings, st.h2), para(tx.text_settings, st.intro),
+            labelled(tx.rules, f"{r.rules_name}, SHA-256 {r.rules_sha256}", st.intro),
+            table(rows, t, st, widths=[0.31 * width, 0.19 * width, 0.31 * width, 0.19 * width])]
 
 
 def trip_pdf(r: TripResult, t: Template) -> bytes:
@@ -194,10 +196,10 @@ def trip_pdf(r: TripResult, t: Template) -> bytes:
         _verdict_box(r, t, st, width), Spacer(1, 10),
         _meta_table(r, t, st, width), *_warnings(r, t, st), KeepTogether(_hypotheses(r, t, st, width)),
         PageBreak(),
-        KeepTogether([para(t.texts.section_diagram, st.h2), para(t.texts.text_diagram, st.small),
+        KeepTogether([para(t.texts.section_diagram, st.h2), para(t.texts.text_diagram, st.intro),
                       figure(plots.stabilisation_figure(ident, t), width, t)]),
         *_modes(r, t, st), CondPageBreak(9 * cm),
-        KeepTogether([para(t.texts.section_spectra, st.h2), para(t.texts.text_spectra, st.small),
+        KeepTogether([para(t.texts.section_spectra, st.h2), para(t.texts.text_spectra, st.intro),
                       figure(plots.spectra_figure(r.spectra.frequency_hz, r.spectra.psd,
                                                   [c.name for c in r.channels], ident, t), width, t)]),
         *_comfort(r, t, st, width), *_channels(r, t, st), *_settings(r, t, st, width),

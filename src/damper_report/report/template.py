@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 import string
+from functools import lru_cache
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -198,7 +199,14 @@ class Texts(_Model):
     std_channel: str
     mean_channel: str
     setting: str
-    page: str
+    word_yes: str
+    word_no: str
+    all_channels: str
+    """A channel list left to its default (every channel)."""
+    identification_rate: str
+    """The sample rate the identification ran at, after decimation."""
+    page: Annotated[str, placeholders(page=1, pages=4)]
+    """Page number in the footer: {page} {pages}."""
     key: str
     excitation: str
     param_frequency: str
@@ -207,6 +215,8 @@ class Texts(_Model):
     epsilon_head: str
     """Head of the hypothesis columns: technical state ε (fraction of ε10)."""
     estimates: str
+    out_of_range: str
+    """Note under the hypothesis table when an estimate is flagged ``*``."""
     expectation: str
     """Row head of the hypotheses' expectation checks."""
     check_line: Annotated[str, placeholders(mode="bounce", parameter="Ω", measured=1.5,
@@ -341,6 +351,40 @@ class _NumberFormatter(string.Formatter):
         return format(value, format_spec)
 
 
+_NUMBER = re.compile(r"(?<![\w.])-?\d+\.\d+(?:e[+-]?\d+)?(?![\w])")
+"""A decimal number inside a message."""
+
+
+@lru_cache(maxsize=32)
+def _patterns(words: tuple[tuple[str, str], ...]) -> tuple[tuple[re.Pattern, str], ...]:
+    """The ``words`` entries with ``{name}`` placeholders as (regex, replacement), the longest
+    literal first."""
+    found = []
+    for key, value in words:
+        parts = list(string.Formatter().parse(key))
+        if not any(name for _, name, _, _ in parts):
+            continue
+        regex = "".join(re.escape(literal) + (f"(?P<{name}>.+?)" if name else "")
+                        for literal, name, _, _ in parts)
+        literal = sum(len(x) for x, _, _, _ in parts)
+        found.append((literal, re.compile(regex, re.S), value))
+    return tuple((regex, value) for _, regex, value in sorted(found, key=lambda x: -x[0]))
+
+
+def _word_patterns(value: dict[str, str]) -> dict[str, str]:
+    """Every placeholder of a translation is one of its key's (a pattern's captures)."""
+    for key, text in value.items():
+        try:
+            names = {n for _, n, _, _ in string.Formatter().parse(key) if n}
+            used = {n for _, n, _, _ in string.Formatter().parse(text) if n}
+        except ValueError as exc:
+            raise ValueError(f"words: {key[:60]!r}: {exc}") from None
+        if not used <= names or any(not n.isidentifier() for n in names):
+            raise ValueError(f"words: {key[:60]!r}: placeholders must be names of the key's own "
+                             f"(found {', '.join(sorted(used - names)) or 'a bad name'})")
+    return value
+
+
 _NEGATIVE_ZERO = re.compile(r"^-(?=[0.]*(?:e[+-]?\d+)?%?$)")
 """A minus sign before a number that prints as zero (``-0.0000``)."""
 
@@ -368,21 +412,46 @@ class Template(_Model):
     actions: dict[str, Annotated[str, placeholders(dampers="δ1, δ2")]] = {}
     """Texts for actions by rule-file action name (``{dampers}`` allowed); else the rule's
     message is shown."""
-    words: dict[str, str] = {}
-    """Translations of texts that come from the rule file (grades, actions, check names)."""
+    words: Annotated[dict[str, str], AfterValidator(_word_patterns)] = {}
+    """Translations of texts that come from the rule file or the analysis (grades, checks,
+    warnings, reasons). A key may hold ``{name}`` placeholders: it is then a pattern that
+    matches a whole message, each placeholder any text; the translation gets each captured
+    text translated in turn (a mode or hypothesis name into the template's words, a
+    message into its translation, numbers written with the template's decimal separator)."""
 
     def say(self, text: str) -> str:
-        """``text`` from a rule file in the template's language (unchanged when not listed)."""
-        return self.words.get(text, text)
+        """``text`` from a rule file or the analysis in the template's language (unchanged
+        when nothing in ``words`` matches it; its numbers always in the template's format)."""
+        if text in self.words:
+            return self.words[text]
+        for regex, replacement in _patterns(tuple(self.words.items())):
+            match = regex.fullmatch(text)
+            if match:
+                return replacement.format(**{k: self._term(v) for k, v in match.groupdict().items()})
+        return self._numbers(text)
+
+    def _term(self, text: str) -> str:
+        """A captured part of a message in the template's words."""
+        if text in self.mode_names:
+            return self.mode_names[text]
+        if text in self.hypothesis_symbols:
+            return self.hypothesis_symbols[text]
+        return self.say(text)
+
+    def _numbers(self, text: str) -> str:
+        """``text`` with its decimal numbers in the template's format."""
+        if self.decimal_separator == ".":
+            return text
+        return _NUMBER.sub(lambda m: m.group(0).replace(".", self.decimal_separator), text)
 
     def say_within(self, text: str) -> str:
         """``text`` with every listed phrase in it translated, longest first (a comfort scale
         such as "< 0.2 very comfortable; 0.2–0.3 comfortable; …")."""
-        if text in self.words or not self.words:
+        phrases = sorted((w for w in self.words if "{" not in w), key=len, reverse=True)
+        if text in self.words or not phrases:
             return self.say(text)
-        phrases = sorted(self.words, key=len, reverse=True)
         pattern = re.compile("|".join(rf"(?<![\w]){re.escape(p)}(?![\w])" for p in phrases))
-        return pattern.sub(lambda m: self.words[m.group(0)], text)
+        return self._numbers(pattern.sub(lambda m: self.words[m.group(0)], text))
 
     def mode_name(self, name: str | None) -> str:
         return self.mode_names.get(name, name) if name is not None else "—"

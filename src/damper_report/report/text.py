@@ -69,8 +69,8 @@ def assessment_text(a: Assessment, t: Template | None = None) -> str:
     t = t or load_template(None)
     names = [h.name for h in a.hypotheses]
     params = parameter_rows(a)
-    rows = [[f"{p.mode} {p.parameter} ({p.unit or '-'})", value_text(p),
-             *[cell_text(c) for c in p.cells]] for p in params]
+    rows = [[f"{p.mode} {p.parameter} ({p.unit or '-'})", value_text(p, t),
+             *[cell_text(c, t) for c in p.cells]] for p in params]
     rows += [[label, "", *cells] for label, cells in summary_rows(a, t)]
     lines = [_table(["mode parameter", "value", *names], rows)]
     if any(e.out_of_range for h in a.hypotheses for e in h.estimates):

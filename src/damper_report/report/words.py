@@ -26,8 +26,8 @@ def verdict_text(a: Assessment, t: Template) -> str:
     """E.g. ``ε = 0.71 ε10 ± 0.09 (95.45 %)``; the inconclusive heading without a verdict."""
     if a.selected is None:
         return t.texts.inconclusive
-    return t.texts.verdict_line.format(
-        eps=a.epsilon, half_width=a.k * a.sigma, low=a.epsilon_low, high=a.epsilon_high,
+    return t.fill(
+        t.texts.verdict_line, eps=a.epsilon, half_width=a.k * a.sigma, low=a.epsilon_low, high=a.epsilon_high,
         confidence=100.0 * a.confidence, k=a.k, hypothesis=t.hypothesis_symbol(a.selected),
     )
 
@@ -96,50 +96,49 @@ def parameter_rows(a: Assessment) -> list[ParameterRow]:
     return rows
 
 
-def cell_text(cell: Estimate | Check | None) -> str:
+def cell_text(cell: Estimate | Check | None, t: Template) -> str:
     """An estimate as ``0.54`` (``0.54 ± 0.07`` with its σ; ``*`` outside [0, 1]); an
     expectation as ``≈ 0.989`` (with its χ² share under the likelihood method)."""
+    n = t.number
     if cell is None:
         return "—"
     if isinstance(cell, Check):
         chi2 = cell.chi2
-        return f"≈ {cell.expected:.3g}" + ("" if chi2 is None else f" (χ² {chi2:.1f})")
+        return f"≈ {n(cell.expected, '.3g')}" + ("" if chi2 is None else f" (χ² {n(chi2, '.1f')})")
     if not math.isfinite(cell.epsilon):
         return "—*"
-    text = f"{cell.epsilon:.2f}" + ("*" if cell.out_of_range else "")
-    return text if cell.sigma is None or not math.isfinite(cell.sigma) else f"{text} ± {cell.sigma:.2f}"
+    text = n(cell.epsilon, ".2f") + ("*" if cell.out_of_range else "")
+    return text if cell.sigma is None or not math.isfinite(cell.sigma) else f"{text} ± {n(cell.sigma, '.2f')}"
 
 
-def value_text(row: ParameterRow) -> str:
+def value_text(row: ParameterRow, t: Template) -> str:
     """The measured value, with its identification σ when known."""
-    digits = {"frequency": 3, "damping": 2, "ratio": 3}[row.parameter]
-    text = f"{row.value:.{digits}f}"
-    return text if row.sigma is None else f"{text} ± {row.sigma:.{digits}f}"
+    spec = {"frequency": ".3f", "damping": ".2f", "ratio": ".3f"}[row.parameter]
+    text = t.number(row.value, spec)
+    return text if row.sigma is None else f"{text} ± {t.number(row.sigma, spec)}"
 
 
 def summary_rows(a: Assessment, t: Template) -> list[tuple[str, list[str]]]:
     """The rows under the hypothesis table: the paper's mean X̄ and σ (and the expectation
     checks), or the likelihood fit's ε, σ, χ²/ν and relative probability."""
     tx = t.texts
+    def num(x: float | None) -> str:
+        return "—" if x is None else t.number(x, ".2f")
+
     if a.method != "likelihood":
-        rows = [(tx.mean, [_num(h.mean) for h in a.hypotheses]),
-                (tx.std, [_num(h.std) for h in a.hypotheses])]
+        rows = [(tx.mean, [num(h.mean) for h in a.hypotheses]),
+                (tx.std, [num(h.std) for h in a.hypotheses])]
         if any(h.checks for h in a.hypotheses):
             rows.append((tx.expectation, [expectation_text(h, t) for h in a.hypotheses]))
         return rows
     fits = [h.fit for h in a.hypotheses]
     return [
-        (tx.likelihood_epsilon, [_num(h.mean) for h in a.hypotheses]),
-        (tx.likelihood_sigma, [_num(h.std) for h in a.hypotheses]),
-        (tx.chi2, ["—" if f is None or f.epsilon is None else f"{f.chi2:.1f} / {f.dof}"
+        (tx.likelihood_epsilon, [num(h.mean) for h in a.hypotheses]),
+        (tx.likelihood_sigma, [num(h.std) for h in a.hypotheses]),
+        (tx.chi2, ["—" if f is None or f.epsilon is None else f"{t.number(f.chi2, '.1f')} / {f.dof}"
                    for f in fits]),
-        (tx.probability, ["—" if h.probability is None else f"{h.probability:.2f}"
-                          for h in a.hypotheses]),
+        (tx.probability, [num(h.probability) for h in a.hypotheses]),
     ]
-
-
-def _num(x: float | None) -> str:
-    return "—" if x is None else f"{x:.2f}"
 
 
 def hypothesis_label(name: str, description: str | None, t: Template | None = None) -> str:
@@ -162,8 +161,8 @@ def check_text(c: Check, t: Template) -> str:
     """A failed expectation in the template's words (``bounce φ2 amplitude ratio … = 1.24
     outside the expected 1.008 ± 0.035``)."""
     unit = f" {c.unit}" if c.unit else ""
-    return t.texts.check_line.format(
-        mode=t.mode_name(c.mode), parameter=parameter_name(c.parameter, t), measured=c.measured,
+    return t.fill(
+        t.texts.check_line, mode=t.mode_name(c.mode), parameter=parameter_name(c.parameter, t), measured=c.measured,
         expected=c.expected, tolerance=c.tolerance, unit=unit)
 
 
@@ -181,8 +180,10 @@ def expectation_text(h: HypothesisResult, t: Template) -> str:
 def inconclusive_reasons(r: TripResult, t: Template) -> list[tuple[str, str]]:
     """Why there is no verdict, as (label, text): the assessment's reason, then each named
     mode not identified with its band and reason."""
-    return [(t.texts.reason, r.inconclusive_reason or "")] + [
-        (t.texts.section_missing, f"{t.mode_name(m.name)} ({m.low_hz:g}–{m.high_hz:g} Hz): {t.say(m.reason)}")
+    n = t.number
+    return [(t.texts.reason, t.say(r.inconclusive_reason or ""))] + [
+        (t.texts.section_missing,
+         f"{t.mode_name(m.name)} ({n(m.low_hz, 'g')}–{n(m.high_hz, 'g')} Hz): {t.say(m.reason)}")
         for m in r.identification.missing]
 
 
@@ -199,7 +200,8 @@ def comfort_summary(c: ComfortResult | None, t: Template) -> str:
     if c is None:
         return t.texts.comfort_none
     graded = [x for x in c.checks if x.unit != "%"][:5]
-    parts = [f"{t.say(x.name)} {x.value:.2f}{(' ' + x.unit) if x.unit else ''}: {t.say(x.grade)}" for x in graded]
+    parts = [f"{t.say(x.name)} {t.number(x.value, '.2f')}{(' ' + x.unit) if x.unit else ''}: "
+             f"{t.say(x.grade)}" for x in graded]
     return f"{getattr(t.texts.severity, worst(x.severity for x in c.checks))} — " + "; ".join(parts)
 
 
@@ -214,13 +216,13 @@ def meta_rows(r: TripResult, t: Template) -> list[tuple[str, str]]:
         (texts.vehicle, given(m.vehicle)),
         (texts.car, given(m.car)),
         (texts.datetime, given(m.datetime)),
-        (texts.speed, given(None if m.speed_kmh is None else f"{m.speed_kmh:g}", " km/h")),
+        (texts.speed, given(None if m.speed_kmh is None else t.number(m.speed_kmh, "g"), " km/h")),
         (texts.load, given(m.load)),
         (texts.section, given(m.section)),
         (texts.direction, given(m.direction)),
         (texts.source, given(m.source)),
-        (texts.duration, f"{r.duration_s:.0f} s"),
-        (texts.sample_rate, f"{r.fs_hz:g} Hz"),
+        (texts.duration, f"{t.number(r.duration_s, '.0f')} s"),
+        (texts.sample_rate, f"{t.number(r.fs_hz, 'g')} Hz"),
         (texts.rules, f"{r.rules_name} ({r.rules_sha256[:12]})"),
         (texts.tool_version, f"damper-report {r.tool_version}"),
     ]

@@ -1,0 +1,87 @@
+"""The identification settings a trip was analysed with, under the rule file's own keys and
+units (Hz, %, s, channel names), as the appendix of the PDF and the Settings sheet show them:
+the values used, which may differ from the file where the analysis adjusted them (the fit
+starts no earlier than the track delay; the highest model order is what the lags support)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..analysis import TripResult
+
+Value = float | int | str | bool | tuple[float, float] | tuple[str, ...] | None
+"""A setting's value: a number, a word, yes/no, a band (Hz) or channel names; ``None`` =
+every channel."""
+
+
+@dataclass(frozen=True)
+class Setting:
+    key: str
+    """The key in the rule file (``identification.irf.start_s``), or the program's name of
+    a setting the rule file has none for."""
+    value: Value
+    unit: str = ""
+
+
+def identification_settings(r: TripResult, rate_label: str) -> list[Setting]:
+    """Every identification setting of the trip, in rule-file keys and units, and last the
+    sample rate the identification ran at (Hz, after decimation) under ``rate_label``."""
+    s = r.identification.settings
+    names = [c.name for c in r.channels]
+
+    def channels(indices) -> tuple[str, ...] | None:
+        return None if indices is None else tuple(names[i] for i in indices)
+
+    rows = [
+        Setting("identification.band_hz", tuple(s.band_hz), "Hz"),
+        Setting("identification.decimate", s.decimate),
+        Setting("identification.oversampling", s.oversampling),
+        Setting("identification.irf.method", s.irf_method),
+        Setting("identification.irf.start_s", s.irf_start_s, "s"),
+        Setting("identification.irf.length_s", s.irf_length_s, "s"),
+        Setting("identification.irf.references", channels(s.references)),
+        Setting("identification.irf.responses", channels(s.responses)),
+        Setting("identification.irf.rd_trigger_std", s.rd_trigger_std, "σ"),
+        Setting("identification.orders.min", s.order_min),
+        Setting("identification.orders.max", s.order_max),
+        Setting("identification.orders.step", s.order_step),
+        Setting("identification.stability.frequency_pct", 100 * s.freq_tol, "%"),
+        Setting("identification.stability.damping_pct", 100 * s.damping_tol, "%"),
+        Setting("identification.stability.mac_min", s.mac_min),
+        Setting("identification.stability.column_codes", tuple(s.column_codes)),
+        Setting("identification.max_damping_pct", 100 * s.max_damping_ratio, "%"),
+        Setting("identification.min_stable_poles", s.min_stable_poles),
+        Setting("identification.min_fully_stable", s.min_fully_stable),
+    ]
+    for target in s.targets:
+        rows.append(Setting(f"identification.modes.{target.name}.band_hz",
+                            (target.low_hz, target.high_hz), "Hz"))
+        if target.shape:
+            rows.append(Setting(f"identification.modes.{target.name}.shape", target.shape))
+    rows += [
+        Setting("identification.shape_channels", channels(s.shape_channels) or ()),
+        Setting("identification.uncertainty.blocks", s.uncertainty_blocks),
+        Setting("identification.uncertainty.min_found_pct", 100 * s.min_replicates, "%"),
+        Setting("column_reach", s.column_reach),
+        Setting("min_energy", s.min_energy),
+        Setting(rate_label, r.identification.fs_hz, "Hz"),
+    ]
+    return rows
+
+
+def setting_text(setting: Setting, number, yes: str, no: str, every: str) -> str:
+    """A setting's value as the report writes it, with its unit; ``number(value)`` writes a
+    number, ``yes``/``no`` a switch and ``every`` a list of channels left to the default."""
+    value, unit = setting.value, f" {setting.unit}" if setting.unit else ""
+    if isinstance(value, bool):
+        return yes if value else no
+    if value is None:
+        return every
+    if isinstance(value, tuple) and value and not isinstance(value[0], str):
+        return f"{number(value[0])}–{number(value[1])}{unit}"
+    if isinstance(value, tuple):
+        return ", ".join(value) or "—"
+    if isinstance(value, float):
+        return f"{number(value)}{unit}"
+    return f"{value}{unit}"
+
