@@ -63,7 +63,7 @@ def test_burst_sets_running_maxima_and_fails_the_basic_method():
     assert r.mtvv_ratio == pytest.approx((b / a) / np.sqrt(1 + 99 * 10 / 600), rel=1e-2)
     assert not r.basic_method_valid
     mtvv = next(c for c in r.checks if c.name == "MTVV")
-    assert (mtvv.grade, mtvv.severity) == ("required", "info")
+    assert (mtvv.grade, mtvv.severity) == ("must be reported", "info")
 
 
 def test_nmv_is_the_95th_percentile_of_5s_blocks_per_section():

@@ -133,7 +133,7 @@ def test_workbook_values_equal_json(written):
     channels = [r for r in wb["Channels"].iter_rows(min_row=2, values_only=True)]
     assert [r[4] for r in channels] == [c["rms"] for c in d["recording"]["channels"]]
     summary = {r[0]: r[1] for r in wb["Summary"].iter_rows(min_row=3, values_only=True)}
-    assert excel_equal([summary["ε (ε10)"], summary["σ (ε10)"]],
+    assert excel_equal([summary["ε (ε₁₀)"], summary["σ (ε₁₀)"]],
                        [d["assessment"]["epsilon"], d["assessment"]["sigma"]])
     comfort = [r[1] for r in wb["Comfort"].iter_rows(min_row=2, values_only=True) if r[1] is not None]
     assert excel_equal(comfort, [c["value"] for c in d["comfort"]["checks"]])
@@ -144,12 +144,15 @@ def test_inconclusive_trip_gets_both_files_with_the_reason(inconclusive_trip, tm
     assert [p.name for p in paths] == ["bad.pdf", "bad.xlsx"]
     first = _texts(tmp_path / "bad.pdf")[0]
     assert load_template().texts.inconclusive in first
-    assert inconclusive_trip.inconclusive_reason in " ".join(first.split())
-    assert "ε10 ±" not in first
+    reason = inconclusive_trip.inconclusive_reason
+    assert reason.endswith("; modes: bounce not identified, pitch not identified")
+    worded = reason.replace("bounce", "bounce φ2").replace("pitch", "pitch φ4")  # as the tables
+    assert worded in " ".join(first.split())
+    assert "ε₁₀ ±" not in first
     summary = {r[0]: r[1] for r in load_workbook(tmp_path / "bad.xlsx")["Summary"]
                .iter_rows(min_row=3, values_only=True)}
-    assert summary["Reason"] == inconclusive_trip.inconclusive_reason
-    assert summary["ε (ε10)"] is None
+    assert summary["Reason"] == worded
+    assert summary["ε (ε₁₀)"] is None
 
 
 def test_spanish_template_gives_spanish_reports(trip, tmp_path):

@@ -431,7 +431,7 @@ def _checks(v: dict[str, Any], nmv_note: str, rules: ComfortRules) -> tuple[Comf
     cc_std = "EN 12299:2009 continuous comfort"
     iso = "ISO 2631-4, Wb" if v["aw_weighting"] == "Wb_iso2631_4" else "ISO 2631-1, Wk"
     required = not v["basic_method_valid"]
-    needed, needed_severity = ("required", "info") if required else ("supplementary", "ok")
+    needed, needed_severity = ("must be reported", "info") if required else ("optional", "ok")
     crest_high = v["crest_factor"] > CREST_LIMIT
     lo, hi = rules.bending_band_hz
     over = v["bending_share"] > rules.bending_share_limit

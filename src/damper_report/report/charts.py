@@ -284,7 +284,8 @@ def draw(chart: Chart, width: float, number: Callable[[float, int], str]) -> Dra
     cell_w = width / chart.columns
     cell_h = margins.top + chart.height + margins.bottom
     entries = _legend_entries(chart)
-    per_row = max(1, min(chart.legend_columns, len(entries)))
+    widest = max((text_width(label, size) for _, label in entries), default=0.0) + 24
+    per_row = max(1, min(chart.legend_columns, len(entries), int(width // widest)))
     legend_rows = math.ceil(len(entries) / per_row) if entries else 0
     legend_h = legend_rows * (size * 1.5) + (4 if entries else 0)
     total_h = rows * cell_h + legend_h

@@ -9,7 +9,7 @@ headers say; everything else is as in the JSON.
 from __future__ import annotations
 
 import io
-from collections.abc import Iterable
+from datetime import datetime
 from typing import Any
 
 from openpyxl import Workbook
@@ -17,8 +17,10 @@ from openpyxl.chart import Reference, ScatterChart, Series
 from openpyxl.styles import Alignment, Font
 
 from ..analysis import TripResult, trip_to_dict
+from ..jsonable import rounded
+from .appendix import identification_settings
 from .plots import CODES
-from .sheets import F2, F3, F4, argb, fill, sheet, title_row
+from .sheets import DATETIME, F2, F3, F4, argb, fill, sheet, title_row
 from .template import Template
 from .words import (
     action_text, expectation_text, hypothesis_words, inconclusive_reasons, meta_rows,
@@ -35,28 +37,44 @@ def _pct(x: float | None) -> float | None:
     return None if x is None else float(f"{PERCENT * x:.12g}")
 
 
+def _when(text: str | None) -> datetime | str | None:
+    """The trip's date and time as an Excel date when it is ISO 8601, else as given."""
+    try:
+        return datetime.fromisoformat(text).replace(tzinfo=None) if text else None
+    except ValueError:
+        return text
+
+
 def _summary(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
-    tx, a = t.texts, d["assessment"]
-    rows: list[list[Any]] = [[label, value] for label, value in meta_rows(r, t)]
+    """The trip's facts (speed, record length and date as numbers and a date) and the
+    verdict."""
+    tx, a, m = t.texts, d["assessment"], d["meta"]
+    facts = {tx.speed: (f"{tx.speed} (km/h)", m["speed_kmh"]),
+             tx.datetime: (tx.datetime, _when(m["datetime"])),
+             tx.duration: (f"{tx.duration} (s)", d["recording"]["duration_s"]),
+             tx.sample_rate: (f"{tx.sample_rate} (Hz)", d["recording"]["fs_hz"])}
+    rows: list[list[Any]] = [list(facts.get(label, (label, value))) for label, value in meta_rows(r, t)]
     rows += [
         [tx.verdict, verdict_text(r.assessment, t)],
         [tx.hypothesis, worn_text(r.assessment, t)],
-        ["ε (ε10)", a["epsilon"]], ["ε − kσ (ε10)", a["epsilon_low"]],
-        ["ε + kσ (ε10)", a["epsilon_high"]], ["σ (ε10)", a["sigma"]], ["k", a["k"]],
-        ["confidence (%)", _pct(a["confidence"])],
+        ["ε (ε₁₀)", a["epsilon"]], ["ε − kσ (ε₁₀)", a["epsilon_low"]],
+        ["ε + kσ (ε₁₀)", a["epsilon_high"]], ["σ (ε₁₀)", a["sigma"]], ["k", a["k"]],
+        [f"{tx.confidence} (%)", _pct(a["confidence"])],
     ]
     if d["reason"]:
         rows += [list(reason) for reason in inconclusive_reasons(r, t)]
     rows += [[f"{tx.action} ({getattr(tx.severity, x.severity)})", action_text(x, r.assessment, t)]
              for x in r.assessment.actions]
-    rows += [[tx.warnings, w] for w in dict.fromkeys((*d["warnings"], *a["warnings"]))]
+    rows += [[tx.warnings, t.say(w)] for w in dict.fromkeys((*d["warnings"], *a["warnings"]))]
     ws = sheet(wb, tx.sheets.summary, [tx.key, tx.value], rows, t, widths=[28, 90])
     title_row(ws, tx.title, t)
     for row in ws.iter_rows(min_row=3, min_col=2, max_col=2):
         for cell in row:
             if isinstance(cell.value, float):
                 cell.number_format = F4
-            cell.alignment = Alignment(wrap_text=True, vertical="top")
+            elif isinstance(cell.value, datetime):
+                cell.number_format = DATETIME
+            cell.alignment = Alignment(wrap_text=True, vertical="top", horizontal="left")
 
 
 def _modes(wb: Workbook, d: dict, t: Template) -> None:
@@ -177,7 +195,7 @@ def _comfort(wb: Workbook, d: dict, t: Template) -> None:
     tx, c = t.texts, d["comfort"]
     checks = [] if c is None else c["checks"]
     rows = [[t.say(x["name"]), x["value"], x["unit"], t.say(x["grade"]), getattr(tx.severity, x["severity"]),
-             t.say_within(x["limits"]), x["standard"], t.say(x["note"])] for x in checks]
+             t.say_within(x["limits"]), t.say(x["standard"]), t.say(x["note"])] for x in checks]
     if c is None:
         rows = [[tx.comfort_none]]
     ws = sheet(wb, tx.sheets.comfort, [tx.check, tx.result, tx.unit, tx.grade, tx.action, tx.limit,
@@ -196,26 +214,29 @@ def _channels(wb: Workbook, d: dict, t: Template) -> None:
            rows, t, formats={i: "0.00000" for i in range(2, 6)}, widths=[18, 12, 16, 16, 16, 16])
 
 
-def _flat(prefix: str, value: Any) -> Iterable[tuple[str, Any]]:
-    if isinstance(value, dict):
-        for k, v in value.items():
-            yield from _flat(f"{prefix}.{k}" if prefix else str(k), v)
-    elif isinstance(value, list) and any(isinstance(v, dict) for v in value):
-        for i, v in enumerate(value):
-            yield from _flat(f"{prefix}[{i}]", v)
-    elif isinstance(value, list):
-        yield prefix, ", ".join(str(v) for v in value)
-    else:
-        yield prefix, value
-
-
-def _settings(wb: Workbook, d: dict, t: Template) -> None:
+def _setting_value(value: Any, t: Template) -> Any:
+    """A setting as a cell: numbers stay numbers, a band is ``low–high``, channels a list."""
     tx = t.texts
-    rows = list(_flat("identification", d["identification"]["settings"]))
-    rows += [("identification.fs_hz", d["identification"]["fs_hz"]), ("rules.name", d["rules"]["name"]),
-             ("rules.sha256", d["rules"]["sha256"]), ("tool_version", d["tool_version"]),
-             ("schema", d["schema"])]
-    sheet(wb, tx.sheets.settings, [tx.setting, tx.value], rows, t, widths=[40, 70])
+    if isinstance(value, bool):
+        return tx.word_yes if value else tx.word_no
+    if value is None:
+        return tx.all_channels
+    if isinstance(value, tuple) and value and not isinstance(value[0], str):
+        return f"{t.number(value[0], 'g')}–{t.number(value[1], 'g')}"
+    if isinstance(value, tuple):
+        return ", ".join(value)
+    return rounded(value) if isinstance(value, float) else value
+
+
+def _settings(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
+    """The identification settings under the rule file's keys, each with its unit; the
+    rule set and the tool."""
+    tx = t.texts
+    rows: list[list[Any]] = [[s.key, _setting_value(s.value, t), s.unit]
+                             for s in identification_settings(r, tx.identification_rate)]
+    rows += [[tx.rules, d["rules"]["name"], ""], ["SHA-256", d["rules"]["sha256"], ""],
+             [tx.tool_version, d["tool_version"], ""], ["schema", d["schema"], ""]]
+    sheet(wb, tx.sheets.settings, [tx.setting, tx.value, tx.unit], rows, t, widths=[44, 70, 8])
 
 
 def trip_workbook(r: TripResult, t: Template) -> Workbook:
@@ -229,7 +250,7 @@ def trip_workbook(r: TripResult, t: Template) -> Workbook:
     _hypotheses(wb, r, d, t)
     _comfort(wb, d, t)
     _channels(wb, d, t)
-    _settings(wb, d, t)
+    _settings(wb, r, d, t)
     return wb
 
 

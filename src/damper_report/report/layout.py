@@ -17,7 +17,9 @@ from reportlab.lib.styles import ParagraphStyle
 from reportlab.lib.units import cm
 from reportlab.pdfbase.pdfmetrics import stringWidth
 from reportlab.pdfgen.canvas import Canvas
-from reportlab.platypus import Flowable, Image, Paragraph, SimpleDocTemplate, Table, TableStyle
+from reportlab.platypus import (
+    CondPageBreak, Flowable, Image, Paragraph, SimpleDocTemplate, Table, TableStyle,
+)
 
 from . import charts
 from .fonts import BOLD, FONT, register_fonts
@@ -29,6 +31,9 @@ PADDING = 4
 """Space between a table cell's text and its left and right rules (pt)."""
 MIN_ROWS = 4
 """A table split over two pages keeps at least this many rows on each (or moves whole)."""
+HEADING_ROOM = 4.5 * cm
+"""A section heading starts a new page when less than this is left below it: room for its
+introduction and the first rows of its table."""
 
 
 class Styles:
@@ -48,9 +53,9 @@ class Styles:
                                     leading=(size + 8) * 1.25, textColor=colors.HexColor(c.primary))
         self.h2 = ParagraphStyle("h2", self.body, fontName=BOLD, fontSize=size + 3,
                                  leading=(size + 3) * 1.3, spaceBefore=10, spaceAfter=4,
-                                 textColor=colors.HexColor(c.primary), keepWithNext=1)
-        self.intro = ParagraphStyle("intro", self.small, keepWithNext=1)
-        """The text under a heading: kept on the page of what it introduces."""
+                                 textColor=colors.HexColor(c.primary))
+        self.intro = self.small
+        """The text under a heading."""
 
     def verdict(self, colour: colors.Color) -> ParagraphStyle:
         size = self.body.fontSize + 8
@@ -199,6 +204,17 @@ def text_width(t: Template) -> float:
     return PAGE_SIZES[t.page_size][0] - 2 * MARGIN
 
 
+def _headings_with_room(story: Sequence[Flowable]) -> list[Flowable]:
+    """``story`` with a conditional page break before every section heading (style ``h2``),
+    so that no heading is left at the foot of a page."""
+    out: list[Flowable] = []
+    for flowable in story:
+        if isinstance(flowable, Paragraph) and flowable.style.name == "h2":
+            out.append(CondPageBreak(HEADING_ROOM))
+        out.append(flowable)
+    return out
+
+
 def build(story: Sequence[Flowable], t: Template, *, title: str, subject: str, footer: str,
           creator: str) -> bytes:
     """The PDF bytes of ``story`` on the template's page, ``footer`` and "page X of Y" at the
@@ -233,5 +249,5 @@ def build(story: Sequence[Flowable], t: Template, *, title: str, subject: str, f
     doc = SimpleDocTemplate(buffer, pagesize=page, leftMargin=MARGIN, rightMargin=MARGIN,
                             topMargin=1.6 * cm, bottomMargin=1.8 * cm, title=title,
                             author=t.organisation, subject=subject, creator=creator)
-    doc.build(list(story), canvasmaker=FooterCanvas)
+    doc.build(_headings_with_room(story), canvasmaker=FooterCanvas)
     return buffer.getvalue()

@@ -15,6 +15,7 @@ from .template import Template
 
 F3, F2, F4 = "0.000", "0.00", "0.0000"
 """Number formats: 3, 2 and 4 decimals."""
+DATETIME = "yyyy-mm-dd hh:mm:ss"
 
 
 def argb(colour: str) -> str:

@@ -199,6 +199,7 @@ class Texts(_Model):
     std_channel: str
     mean_channel: str
     setting: str
+    confidence: str
     word_yes: str
     word_no: str
     all_channels: str
@@ -355,17 +356,27 @@ _NUMBER = re.compile(r"(?<![\w.])-?\d+\.\d+(?:e[+-]?\d+)?(?![\w])")
 """A decimal number inside a message."""
 
 
+_CAPTURES = {"": ".+?", "w": r"[\w-]+", "n": r"-?\d+(?:\.\d+)?(?:e[+-]?\d+)?", "h": None, "m": None}
+"""What a placeholder of a ``words`` pattern matches: any text; ``{name:w}`` one word;
+``{name:n}`` a number; ``{name:h}`` a hypothesis and ``{name:m}`` a mode of the template's
+``hypothesis_symbols`` and ``mode_names``."""
+
+
 @lru_cache(maxsize=32)
-def _patterns(words: tuple[tuple[str, str], ...]) -> tuple[tuple[re.Pattern, str], ...]:
-    """The ``words`` entries with ``{name}`` placeholders as (regex, replacement), the longest
-    literal first."""
+def _patterns(words: tuple[tuple[str, str], ...], hypotheses: tuple[str, ...],
+              modes: tuple[str, ...]) -> tuple[tuple[re.Pattern, str], ...]:
+    """The ``words`` entries with placeholders as (regex, replacement), the longest literal
+    first."""
+    names = {"h": "|".join(map(re.escape, hypotheses)) or "(?!)",
+             "m": "|".join(map(re.escape, modes)) or "(?!)"}
     found = []
     for key, value in words:
         parts = list(string.Formatter().parse(key))
         if not any(name for _, name, _, _ in parts):
             continue
-        regex = "".join(re.escape(literal) + (f"(?P<{name}>.+?)" if name else "")
-                        for literal, name, _, _ in parts)
+        regex = "".join(re.escape(literal) + (f"(?P<{name}>{_CAPTURES[spec] or names[spec]})"
+                                              if name else "")
+                        for literal, name, spec, _ in parts)
         literal = sum(len(x) for x, _, _, _ in parts)
         found.append((literal, re.compile(regex, re.S), value))
     return tuple((regex, value) for _, regex, value in sorted(found, key=lambda x: -x[0]))
@@ -379,6 +390,11 @@ def _word_patterns(value: dict[str, str]) -> dict[str, str]:
             used = {n for _, n, _, _ in string.Formatter().parse(text) if n}
         except ValueError as exc:
             raise ValueError(f"words: {key[:60]!r}: {exc}") from None
+        specs = {spec for _, n, spec, _ in string.Formatter().parse(key) if n}
+        if not specs <= _CAPTURES.keys():
+            raise ValueError(f"words: {key[:60]!r}: a placeholder is {{name}} (any text), "
+                             f"{{name:w}} (a word), {{name:n}} (a number), {{name:h}} (a "
+                             f"hypothesis) or {{name:m}} (a mode)")
         if not used <= names or any(not n.isidentifier() for n in names):
             raise ValueError(f"words: {key[:60]!r}: placeholders must be names of the key's own "
                              f"(found {', '.join(sorted(used - names)) or 'a bad name'})")
@@ -415,20 +431,28 @@ class Template(_Model):
     words: Annotated[dict[str, str], AfterValidator(_word_patterns)] = {}
     """Translations of texts that come from the rule file or the analysis (grades, checks,
     warnings, reasons). A key may hold ``{name}`` placeholders: it is then a pattern that
-    matches a whole message, each placeholder any text; the translation gets each captured
+    matches a whole message, each placeholder any text (``{name:w}`` a word, ``{name:n}`` a
+    number, ``{name:h}``/``{name:m}`` a hypothesis or mode name); the translation gets each
+    captured
     text translated in turn (a mode or hypothesis name into the template's words, a
     message into its translation, numbers written with the template's decimal separator)."""
 
     def say(self, text: str) -> str:
         """``text`` from a rule file or the analysis in the template's language (unchanged
         when nothing in ``words`` matches it; its numbers always in the template's format)."""
+        said = self._match(text)
+        return self._numbers(text) if said is None else said
+
+    def _match(self, text: str) -> str | None:
+        """The translation of the whole ``text`` (an entry of ``words`` or a pattern), or None."""
         if text in self.words:
             return self.words[text]
-        for regex, replacement in _patterns(tuple(self.words.items())):
+        for regex, replacement in _patterns(tuple(self.words.items()), tuple(self.hypothesis_symbols),
+                                            tuple(self.mode_names)):
             match = regex.fullmatch(text)
             if match:
                 return replacement.format(**{k: self._term(v) for k, v in match.groupdict().items()})
-        return self._numbers(text)
+        return None
 
     def _term(self, text: str) -> str:
         """A captured part of a message in the template's words."""
@@ -447,9 +471,12 @@ class Template(_Model):
     def say_within(self, text: str) -> str:
         """``text`` with every listed phrase in it translated, longest first (a comfort scale
         such as "< 0.2 very comfortable; 0.2–0.3 comfortable; …")."""
+        said = self._match(text)
+        if said is not None:
+            return said
         phrases = sorted((w for w in self.words if "{" not in w), key=len, reverse=True)
-        if text in self.words or not phrases:
-            return self.say(text)
+        if not phrases:
+            return self._numbers(text)
         pattern = re.compile("|".join(rf"(?<![\w]){re.escape(p)}(?![\w])" for p in phrases))
         return self._numbers(pattern.sub(lambda m: self.words[m.group(0)], text))
 

@@ -5,6 +5,7 @@ organisation: "Rolling stock maintenance"
 logo: null                # image file (PNG/JPG), relative to this file
 page_size: A4             # A4 or letter
 font_size: 9              # body text (pt)
+decimal_separator: "."     # how numbers are written in the PDF and in the workbook's texts: "." or ","
 
 colours:
   primary: "#1f3b5c"
@@ -39,8 +40,37 @@ hypothesis_symbols:
 hypotheses: {}
 # Texts for the actions of the rule file by action name ({dampers} allowed); else its message.
 actions: {}
-# Translations of texts that come from the rule file or the analysis (grades, actions, checks).
-words: {}
+# Translations of texts that come from the rule file or the analysis (grades, checks, warnings,
+# reasons). A key with {placeholders} is a pattern matching a whole message ({x} any text,
+# {x:w} a word, {x:n} a number, {x:h} a hypothesis, {x:m} a mode); each captured part is put
+# in the template's words in turn. Here: the rule file's names of modes, hypotheses and
+# parameters as the tables write them.
+words:
+  frequency: "Ω"
+  damping: "ξ"
+  ratio: "amplitude ratio"
+  "{mode:m}.{parameter:w}": "{mode} {parameter}"
+  "{mode:m}.{parameter:w}, {rest}": "{mode} {parameter}, {rest}"
+  "{hypothesis:h} {p:n}": "{hypothesis} {p}"
+  "{hypothesis:h} {p:n}, {rest}": "{hypothesis} {p}, {rest}"
+  "mode '{mode:m}' {why}": "{mode} {why}"
+  "{mode:m} {why}": "{mode} {why}"
+  "{mode:m} {why}, {rest}": "{mode} {why}, {rest}"
+  "{reason}; modes: {modes}": "{reason}; modes: {modes}"
+  "{hypothesis:h}: {what} not evaluated": "{hypothesis}: {what} not evaluated"
+  "{hypothesis:h}: expected {what} not checked (not measured)": "{hypothesis}: expected {what} not checked (not measured)"
+  "{hypothesis:h} refused: {check}": "{hypothesis} refused: {check}"
+  "{hypothesis:h}: {check}": "{hypothesis}: {check}"
+  "{what:m}.{parameter:w} = {value} {where:w} the expected {expected}": "{what} {parameter} = {value} {where} the expected {expected}"
+  "{what:m}.{parameter:w} = {value}, expected {expected} (χ² {chi2})": "{what} {parameter} = {value}, expected {expected} (χ² {chi2})"
+  "{hypothesis:h}: ε from {what:m}.{parameter:w} = {value} is {epsilon}, outside [0, 1]": "{hypothesis}: ε from {what} {parameter} = {value} is {epsilon}, outside [0, 1]"
+  "which dampers are worn is uncertain ({odds}): {dampers} named": "which dampers are worn is uncertain ({odds}): {dampers} named"
+  "{mode:m} hardly excited at {speed} km/h (geometric filter {factor} < {limit} at {f} Hz): not used": "{mode} hardly excited at {speed} km/h (geometric filter {factor} < {limit} at {f} Hz): not used"
+  "{mode:m} weakly excited at {speed} km/h (geometric filter {factor} < {limit} at {f} Hz)": "{mode} weakly excited at {speed} km/h (geometric filter {factor} < {limit} at {f} Hz)"
+  "ε = {eps} under {hypothesis:h} is outside the range these rules hold for ({range}): these rules were not calibrated for this vehicle; run calibrate for it": "ε = {eps} under {hypothesis} is outside the range these rules hold for ({range}): these rules were not calibrated for this vehicle; run calibrate for it"
+  "ε = {eps} ± {half} under {hypothesis:h}: the interval is wider than decision.max_width {width}; too uncertain to decide — record a longer trip or pool more trips": "ε = {eps} ± {half} under {hypothesis}: the interval is wider than decision.max_width {width}; too uncertain to decide — record a longer trip or pool more trips"
+  "the rules do not describe this car: the best hypothesis {hypothesis:h} leaves {rest}": "the rules do not describe this car: the best hypothesis {hypothesis} leaves {rest}"
+  "the trips disagree on {mode:m} {what} ({rest}": "the trips disagree on {mode} {what} ({rest}"
 
 texts:
   title: "Secondary vertical dampers — trip report"
@@ -79,7 +109,7 @@ texts:
   section_comfort: "Ride comfort checks"
   section_channels: "Channels"
   section_settings: "Appendix — settings used"
-  text_settings: "Every setting of the identification as this trip used it, under its key and in its unit in the rule file (the analysis may raise irf.start_s to the track delay and lower orders.max to what the impulse responses support); column_reach and min_energy are the program's column rules, not set by the rule file."
+  text_settings: "The identification settings this trip used, under their keys and in their units of the rule file (irf.start_s may be raised to the track delay, orders.max lowered to what the lags support); column_reach and min_energy are fixed by the program."
   section_missing: "Modes not identified"
   model_order: "Model order"
   frequency: "Frequency"
@@ -112,6 +142,7 @@ texts:
   std_channel: "Std. deviation"
   mean_channel: "Mean"
   setting: "Setting"
+  confidence: "Confidence"
   word_yes: "yes"
   word_no: "no"
   all_channels: "every channel"
