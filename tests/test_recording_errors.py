@@ -67,12 +67,13 @@ def test_encrypted_workbook(tmp_path):
     assert "encrypted (password-protected)" in message(path)
 
 
-def test_missing_column_names_the_columns_found(tmp_path):
+def test_missing_column_names_the_columns_found_and_how_to_map_one(tmp_path):
     path = write_csv(tmp_path / "m.csv", ["time", "carbody_lead", "Acc3", "axlebox_lead"],
                      rows_of(signals(channels=3)))
     text = message(path)
     assert "no column 'bogie_lead' (channel bogie_lead, bogie)" in text
     assert "columns found: 'time', 'carbody_lead', 'Acc3', 'axlebox_lead'" in text
+    assert text.endswith("give --channel bogie_lead=COLUMN to read it from one of them")
 
 
 def test_duplicate_column(tmp_path):

@@ -21,29 +21,62 @@ import typer
 
 from .errors import DamperReportError, InputError, failure_reason
 
+def _argument_help(self, ctx) -> None:
+    """No type after an argument's name in ``--help``: its metavar (``TRIP...``, ``DIR``)
+    says what it is (typer 0.29 adds the Python type, ``<list[Path]>``)."""
+    return None
+
+
+def _argument_usage(self) -> str:
+    """An argument in the usage line as click writes it: ``TRIP...``, ``[FILE]``."""
+    name = self.display_name_raw
+    return name if name.startswith("[") or self.required else f"[{name}]"
+
+
+typer.core.TyperArgument.display_type_rich = _argument_help
+typer.core.TyperArgument._usage_display_name = _argument_usage
+
 app = typer.Typer(
     help="Technical state of railway secondary vertical dampers from in-service "
     "accelerations (OMA-LSCE).",
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     add_completion=False,
+    rich_markup_mode=None,
 )
-rules_app = typer.Typer(help="Check, show and validate rule files.", no_args_is_help=True)
+def _version(value: bool) -> None:
+    if value:
+        from . import __version__
+
+        typer.echo(f"damper-report {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _options(version: Annotated[bool, typer.Option(
+        "--version", help="Print the version and exit.", is_eager=True, callback=_version)] = False
+             ) -> None:
+    """Technical state of railway secondary vertical dampers from in-service accelerations
+    (OMA-LSCE): analyse trips, write trip and monthly fleet reports, calibrate rules."""
+
+
+rules_app = typer.Typer(help="Check, show and validate rule files.", no_args_is_help=True,
+                        rich_markup_mode=None)
 app.add_typer(rules_app, name="rules")
 
 RulesOpt = Annotated[
     Optional[Path],
-    typer.Option("--rules", help="Rule file (YAML), or a packaged rule set by name: default "
+    typer.Option("--rules", metavar="FILE|NAME", help="Rule file (YAML), or a packaged rule set by name: default "
                  "(the paper's), example-tuned, sample-vehicle. Default: default."),
 ]
 TripRulesOpt = Annotated[
     Optional[Path],
-    typer.Option("--rules", help="Rule file (YAML) or packaged rule set for every trip. "
+    typer.Option("--rules", metavar="FILE|NAME", help="Rule file (YAML) or packaged rule set for every trip. "
                  "Default: the rule set made for each recording's vehicle (see --rules-dir)."),
 ]
 RulesDirOpt = Annotated[
     Optional[list[Path]],
-    typer.Option("--rules-dir", help="Folder of rule sets to choose from by the recording's "
+    typer.Option("--rules-dir", metavar="DIR", help="Folder of rule sets to choose from by the recording's "
                  "vehicle, before the packaged ones; repeatable. Default: the folders in "
                  "DAMPER_REPORT_RULES."),
 ]
@@ -53,10 +86,10 @@ AnyVehicleOpt = Annotated[
 JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable JSON on stdout.")]
 ChannelOpt = Annotated[
     Optional[list[str]],
-    typer.Option("--channel", help="Map a column: ROLE=COLUMN or NAME=COLUMN, e.g. "
+    typer.Option("--channel", metavar="KEY=COLUMN", help="Map a column: ROLE=COLUMN or NAME=COLUMN, e.g. "
                  "carbody_lead=AccFront. Repeatable."),
 ]
-SheetOpt = Annotated[Optional[str], typer.Option("--sheet", help="Workbook sheet to read.")]
+SheetOpt = Annotated[Optional[str], typer.Option("--sheet", metavar="NAME", help="Workbook sheet to read.")]
 
 
 _interrupted = False
@@ -69,13 +102,24 @@ def _interrupt(signum, frame) -> None:
 
 
 def main() -> None:
-    """Console entry point: runs the app and turns the project's errors, and those of the
+    """Console entry point: runs the app and turns the project's errors, those of the
     environment (permissions, a full disk, a file where a folder is expected, the results
-    store), into one line and exit code 2. Ctrl-C exits with 130, even when a library
-    swallowed the interrupt."""
+    store) and a missing or malformed option into one line and exit code 2. Ctrl-C exits
+    with 130, even when a library swallowed the interrupt."""
     signal.signal(signal.SIGINT, _interrupt)
     try:
-        app()
+        code = app(standalone_mode=False, prog_name="damper-report")
+        sys.exit(130 if _interrupted else code or 0)
+    except typer._click.exceptions.NoArgsIsHelpError as exc:
+        exc.show()
+        sys.exit(2)
+    except typer._click.exceptions.UsageError as exc:  # a missing or malformed option: one line
+        where = exc.ctx.command_path if exc.ctx is not None else "damper-report"
+        typer.echo(f"{where}: {exc.format_message()} (see {where} --help)", err=True)
+        sys.exit(2)
+    except typer._click.exceptions.ClickException as exc:
+        exc.show()
+        sys.exit(exc.exit_code)
     except DamperReportError as exc:
         typer.echo(f"damper-report: {exc}", err=True)
         sys.exit(exc.exit_code)
@@ -121,16 +165,16 @@ def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[st
 
 @app.command()
 def identify(
-    trip: Annotated[Path, typer.Argument(help="Recording (.csv or .xlsx).")],
+    trip: Annotated[Path, typer.Argument(metavar="TRIP", help="Recording (.csv or .xlsx).")],
     rules: RulesOpt = None,
     json_out: JsonOpt = False,
     band: Annotated[
         Optional[tuple[float, float]],
-        typer.Option("--band", help="Band of interest LOW HIGH (Hz); overrides the rule file."),
+        typer.Option("--band", metavar="LOW HIGH", help="Band of interest LOW HIGH (Hz); overrides the rule file."),
     ] = None,
     channels: Annotated[
         Optional[str],
-        typer.Option("--channels", help="'all': every numeric column (general OMA use)."),
+        typer.Option("--channels", metavar="all", help="'all': every numeric column (general OMA use)."),
     ] = None,
     channel: ChannelOpt = None,
     sheet: SheetOpt = None,
@@ -164,7 +208,7 @@ def identify(
 def assess(
     mode: Annotated[
         list[str],
-        typer.Option("--mode", help="Identified mode NAME=FREQUENCY_HZ,DAMPING_PCT, e.g. "
+        typer.Option("--mode", metavar="NAME=HZ,PCT[,σHZ,σPCT]", help="Identified mode NAME=FREQUENCY_HZ,DAMPING_PCT, e.g. "
                      "bounce=1.53,2.90, or with their standard uncertainties "
                      "NAME=HZ,PCT,SIGMA_HZ,SIGMA_PCT (rules with the likelihood method). "
                      "Repeatable."),
@@ -197,7 +241,7 @@ def assess(
 
 
 @rules_app.command("check")
-def rules_check(file: Annotated[Path, typer.Argument(help="Rule file to check.")]) -> None:
+def rules_check(file: Annotated[Path, typer.Argument(metavar="FILE", help="Rule file to check.")]) -> None:
     """Validate a rule file: 'valid', or every error (exit code 2)."""
     from .assessment.ruleset import check_rules
 
@@ -211,7 +255,7 @@ def rules_check(file: Annotated[Path, typer.Argument(help="Rule file to check.")
 
 @rules_app.command("show")
 def rules_show(
-    file: Annotated[Optional[Path], typer.Argument(help="Rule file (default: packaged).")] = None,
+    file: Annotated[Optional[Path], typer.Argument(metavar="[FILE]", help="Rule file (default: packaged).")] = None,
 ) -> None:
     """Print the effective rules: defaults and parent files merged."""
     from .assessment.ruleset import effective_yaml
@@ -223,11 +267,11 @@ def rules_show(
 def rules_validate(
     ema: Annotated[
         Optional[list[str]],
-        typer.Option("--ema", help="EMA frequency with dampers removed, NAME=HZ, e.g. "
+        typer.Option("--ema", metavar="NAME=HZ", help="EMA frequency with dampers removed, NAME=HZ, e.g. "
                      "bounce=1.47. Repeatable."),
     ] = None,
     vehicle: Annotated[Optional[Path], typer.Option(
-        "--vehicle", help="Vehicle file (YAML): compare with its own eigenfrequencies with "
+        "--vehicle", metavar="FILE", help="Vehicle file (YAML): compare with its own eigenfrequencies with "
         "the dampers removed instead of --ema.")] = None,
     rules: RulesOpt = None,
     json_out: JsonOpt = False,
@@ -277,26 +321,26 @@ def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) 
 
 @app.command()
 def simulate(
-    output: Annotated[Path, typer.Option("-o", "--output", help="Recording to write: .xlsx or "
+    output: Annotated[Path, typer.Option("-o", "--output", metavar="FILE", help="Recording to write: .xlsx or "
                                          ".csv.")],
     vehicle: Annotated[Optional[Path], typer.Option(
-        "--vehicle", help="Vehicle file (YAML). Default: the packaged paper vehicle.")] = None,
+        "--vehicle", metavar="FILE", help="Vehicle file (YAML). Default: the packaged paper vehicle.")] = None,
     state: Annotated[str, typer.Option(
-        "--state", help="Damper state ε (fraction of nominal) of the degraded dampers, or four "
+        "--state", metavar="ε|ε1,ε2,ε3,ε4", help="Damper state ε (fraction of nominal) of the degraded dampers, or four "
         "values ε1,ε2,ε3,ε4 (δ1, δ2 leading; δ3, δ4 trailing).")] = "1.0",
     hypothesis: Annotated[str, typer.Option(
-        "--hypothesis", help="Which dampers a single --state degrades: zeta1 (all four), zeta2 "
+        "--hypothesis", metavar="NAME", help="Which dampers a single --state degrades: zeta1 (all four), zeta2 "
         "(leading two), zeta3 (trailing two).")] = "zeta1",
-    minutes: Annotated[float, typer.Option("--minutes", help="Duration (min).")] = 10.0,
-    speed: Annotated[float, typer.Option("--speed", help="Speed (km/h).")] = 80.0,
+    minutes: Annotated[float, typer.Option("--minutes", metavar="MIN", help="Duration (min).")] = 10.0,
+    speed: Annotated[float, typer.Option("--speed", metavar="KM/H", help="Speed (km/h).")] = 80.0,
     track: Annotated[str, typer.Option(
-        "--track", help="Track spectrum: erri-low, erri-high, fra1 … fra6.")] = "erri-low",
-    seed: Annotated[int, typer.Option("--seed", help="Random seed of the track and noise.")] = 1,
-    fs: Annotated[float, typer.Option("--fs", help="Sample rate (Hz).")] = 100.0,
-    noise: Annotated[float, typer.Option("--noise", help="Sensor noise r.m.s. (m/s²).")] = 0.005,
-    car: Annotated[str, typer.Option("--car", help="Car number in the metadata.")] = "1",
+        "--track", metavar="NAME", help="Track spectrum: erri-low, erri-high, fra1 … fra6.")] = "erri-low",
+    seed: Annotated[int, typer.Option("--seed", metavar="N", help="Random seed of the track and noise.")] = 1,
+    fs: Annotated[float, typer.Option("--fs", metavar="HZ", help="Sample rate (Hz).")] = 100.0,
+    noise: Annotated[float, typer.Option("--noise", metavar="M/S²", help="Sensor noise r.m.s. (m/s²).")] = 0.005,
+    car: Annotated[str, typer.Option("--car", metavar="NAME", help="Car number in the metadata.")] = "1",
     when: Annotated[str, typer.Option(
-        "--datetime", help="Trip start in the metadata (ISO 8601).")] = "2026-11-02T08:00:00",
+        "--datetime", metavar="ISO-8601", help="Trip start in the metadata (ISO 8601).")] = "2026-11-02T08:00:00",
 ) -> None:
     """Simulate a trip of the vertical vehicle model over a random track and write it as a
     recording that analyse reads, with the simulated truth in its metadata."""
@@ -348,42 +392,42 @@ def _progress_bar(label: str):
 
 @app.command()
 def calibrate(
-    output: Annotated[Path, typer.Option("-o", "--output", help="Rule file to write (YAML); "
+    output: Annotated[Path, typer.Option("-o", "--output", metavar="FILE", help="Rule file to write (YAML); "
                                          "the table (.table.csv/.xlsx) and the report "
                                          "(.report.pdf) are written beside it.")],
     vehicle: Annotated[Optional[Path], typer.Option(
-        "--vehicle", help="Vehicle file (YAML) for the virtual test. Default: the packaged "
+        "--vehicle", metavar="FILE", help="Vehicle file (YAML) for the virtual test. Default: the packaged "
         "paper vehicle.")] = None,
     recordings: Annotated[Optional[Path], typer.Option(
-        "--recordings", help="Folder of recordings whose metadata give the damper states "
+        "--recordings", metavar="DIR", help="Folder of recordings whose metadata give the damper states "
         "(hypothesis + epsilon, or damper_states).")] = None,
     table: Annotated[Optional[Path], typer.Option(
-        "--table", help="Modal table (.csv/.xlsx) laid out like the paper's Table 2.")] = None,
+        "--table", metavar="FILE", help="Modal table (.csv/.xlsx) laid out like the paper's Table 2.")] = None,
     rules: Annotated[Optional[Path], typer.Option(
-        "--rules", help="Base rules: identification, hypotheses, calibration.min_r. Default: "
+        "--rules", metavar="FILE|NAME", help="Base rules: identification, hypotheses, calibration.min_r. Default: "
         "the packaged paper rule set.")] = None,
     speeds: Annotated[str, typer.Option(
-        "--speeds", help="Speeds of the virtual test (km/h), comma-separated; the runs of "
+        "--speeds", metavar="KM/H,…", help="Speeds of the virtual test (km/h), comma-separated; the runs of "
         "each state take them in turn.")] = "70,80,90",
     track: Annotated[str, typer.Option(
-        "--track", help="Track spectrum: erri-low, erri-high, fra1 … fra6.")] = "erri-low",
-    seeds: Annotated[int, typer.Option("--seeds", help="Runs per state (each its own track "
+        "--track", metavar="NAME", help="Track spectrum: erri-low, erri-high, fra1 … fra6.")] = "erri-low",
+    seeds: Annotated[int, typer.Option("--seeds", metavar="N", help="Runs per state (each its own track "
                                        "realisation).", min=1)] = 3,
-    minutes: Annotated[float, typer.Option("--minutes", help="Trip duration (min).")] = 10.0,
+    minutes: Annotated[float, typer.Option("--minutes", metavar="MIN", help="Trip duration (min).")] = 10.0,
     epsilons: Annotated[str, typer.Option(
-        "--epsilons", help="Damper states ε of the virtual test, comma-separated.")] =
+        "--epsilons", metavar="ε,…", help="Damper states ε of the virtual test, comma-separated.")] =
         "0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0",
     form: Annotated[Optional[list[str]], typer.Option(
-        "--form", help="Candidate forms of one parameter, e.g. frequency=linear or "
+        "--form", metavar="PARAMETER=FORM", help="Candidate forms of one parameter, e.g. frequency=linear or "
         "damping=exponential,power. Repeatable. Default: the rule file's calibration.forms.")]
         = None,
-    name: Annotated[Optional[str], typer.Option("--name", help="Name of the new rules "
+    name: Annotated[Optional[str], typer.Option("--name", metavar="NAME", help="Name of the new rules "
                                                 "(default: the output file's stem).")] = None,
-    workers: Annotated[int, typer.Option("--workers", help="Parallel processes.", min=1)] = 1,
+    workers: Annotated[int, typer.Option("--workers", metavar="N", help="Parallel processes.", min=1)] = 1,
     date: Annotated[Optional[str], typer.Option(
-        "--date", help="Date written in the provenance (default: today).")] = None,
+        "--date", metavar="YYYY-MM-DD", help="Date written in the provenance (default: today).")] = None,
     for_vehicle: Annotated[Optional[list[str]], typer.Option(
-        "--for-vehicle", help="Vehicle name (a recording's 'vehicle' metadata) the rules are "
+        "--for-vehicle", metavar="NAME", help="Vehicle name (a recording's 'vehicle' metadata) the rules are "
         "for; repeatable. Default: the vehicles the recordings name, or the vehicle file's "
         "name.")] = None,
     json_out: JsonOpt = False,
@@ -439,20 +483,20 @@ def calibrate(
 
 @app.command()
 def analyse(
-    trips: Annotated[list[Path], typer.Argument(help="Recordings (.csv or .xlsx).")],
+    trips: Annotated[list[Path], typer.Argument(metavar="TRIP...", help="Recordings (.csv or .xlsx).")],
     rules: TripRulesOpt = None,
     rules_dir: RulesDirOpt = None,
     any_vehicle: AnyVehicleOpt = False,
     json_out: JsonOpt = False,
     out: Annotated[
         Optional[Path],
-        typer.Option("--out", help="Write <trip>.pdf, <trip>.xlsx and <trip>.json here."),
+        typer.Option("--out", metavar="DIR", help="Write <trip>.pdf, <trip>.xlsx and <trip>.json here."),
     ] = None,
     pdf: Annotated[bool, typer.Option("--pdf/--no-pdf", help="Write the PDF report.")] = True,
     excel: Annotated[bool, typer.Option("--excel/--no-excel", help="Write the workbook.")] = True,
     template: Annotated[
         Optional[str],
-        typer.Option("--template", help="Report template: a name (default, es) or a YAML file."),
+        typer.Option("--template", metavar="NAME|FILE", help="Report template: a name (default, es) or a YAML file."),
     ] = None,
     channel: ChannelOpt = None,
     sheet: SheetOpt = None,
@@ -500,34 +544,39 @@ def analyse(
     if json_out:
         payload = [trip_to_dict(r) for r in results]
         _emit_json(payload[0] if len(trips) == 1 else {"trips": payload})
+    if out is None and results:
+        typer.echo("no report written: give --out DIR for the PDF, workbook and JSON of each "
+                   "trip", err=True)
     if worst:
         raise typer.Exit(worst)
 
 
 @app.command()
 def fleet(
-    folder: Annotated[Path, typer.Argument(help="Folder of trips (.csv, .xlsx), searched "
+    folder: Annotated[Path, typer.Argument(metavar="DIR", help="Folder of trips (.csv, .xlsx), searched "
                                            "recursively; hidden and ~$ lock files skipped.")],
-    month: Annotated[str, typer.Option("--month", help="Month of the report, YYYY-MM.")],
-    out: Annotated[Path, typer.Option("--out", help="Write fleet-<month>.pdf, .xlsx and .json "
+    out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Write fleet-<month>.pdf, .xlsx and .json "
                                       "(and the store, by default) here.")],
+    month: Annotated[Optional[str], typer.Option(
+        "--month", metavar="YYYY-MM", help="Month of the report, YYYY-MM. Default: the latest month of the "
+        "folder's trips.")] = None,
     workers: Annotated[
-        Optional[int], typer.Option("--workers", help="Local processes (default: every core).")
+        Optional[int], typer.Option("--workers", metavar="N", help="Local processes (default: every core).")
     ] = None,
     store: Annotated[
-        Optional[Path], typer.Option("--store", help="Results store (default: OUT/fleet.db).")
+        Optional[Path], typer.Option("--store", metavar="FILE", help="Results store (default: OUT/fleet.db).")
     ] = None,
     rules: TripRulesOpt = None,
     rules_dir: RulesDirOpt = None,
     any_vehicle: AnyVehicleOpt = False,
     scheduler: Annotated[
         Optional[str],
-        typer.Option("--scheduler", help="Run the trips on this Dask scheduler, e.g. "
+        typer.Option("--scheduler", metavar="URL", help="Run the trips on this Dask scheduler, e.g. "
                      "tcp://HOST:8786 (needs damper-report[dask]; files visible to workers)."),
     ] = None,
     template: Annotated[
         Optional[str],
-        typer.Option("--template", help="Report template: a name (default, es) or a YAML file."),
+        typer.Option("--template", metavar="NAME|FILE", help="Report template: a name (default, es) or a YAML file."),
     ] = None,
     retry_failed: Annotated[bool, typer.Option(
         "--retry-failed", help="Analyse again the trips that failed before, even when their "
@@ -543,12 +592,14 @@ def fleet(
 
     from .atomic import output_folder, write_all
     from .fleet import check_month, fleet_month, fleet_settings, fleet_to_dict, run_fleet
+    from .fleet.shown import latest_month, relative_month, relative_rows
     from .report.fleet import render_fleet_reports
     from .report.template import load_template
     from .report.text import fleet_text
     from .assessment.rulebook import rule_choice
 
-    check_month(month)
+    if month is not None:
+        check_month(month)
     choice = rule_choice(rules, rules_dir or (), any_vehicle)
     looks = load_template(template)  # a bad template stops before any trip is analysed
     output_folder(out)
@@ -560,16 +611,23 @@ def fleet(
                            scheduler=scheduler, retry_failed=retry_failed, exclude=own,
                            progress=lambda done, total: bar.update(task, completed=done,
                                                                    total=total))
-    result = fleet_month(report.store, month, fleet_settings(choice.rule_sets[0]),
-                         rules_for=lambda row: choice.by_sha(
-                             json.loads(row.trip_json)["rules"]["sha256"]))
+    if month is None:
+        month = latest_month(report.rows)
+        if month is None:
+            raise InputError(f"{folder}: no trip with a date; give --month YYYY-MM")
+        typer.echo(f"month {month}: the latest of the trips in {folder}", err=True)
+    result = relative_month(fleet_month(report.store, month, fleet_settings(choice.rule_sets[0]),
+                                        rules_for=lambda row: choice.by_sha(
+                                            json.loads(row.trip_json)["rules"]["sha256"])),
+                            folder)
     payload = fleet_to_dict(result)
     text = json.dumps(payload, indent=2, ensure_ascii=False) + "\n"
-    written = write_all([*render_fleet_reports(result, out, trips=report.store, template=looks),
+    written = write_all([*render_fleet_reports(result, out, trips=relative_rows(report.store, folder),
+                                               template=looks),
                          (out / f"fleet-{month}.json", text.encode("utf-8"))])
-    typer.echo(f"wrote {', '.join(str(p) for p in written)} ({len(report.analysed)} trips "
-               f"analysed, {len(report.rows) - len(report.analysed)} reused from the store)",
-               err=True)
+    typer.echo(f"{len(report.rows)} trip files in {folder}: {len(report.analysed)} analysed now, "
+               f"{len(report.rows) - len(report.analysed)} taken from the store", err=True)
+    typer.echo(f"wrote {', '.join(str(p) for p in written)}", err=True)
     if json_out:
         _emit_json(payload)
     else:

@@ -79,8 +79,7 @@ def test_a_fleet_with_every_bad_trip_finishes_and_lists_each(small_fleet, rules_
     assert (out / "fleet-2026-11.pdf").stat().st_size > 0
     assert (out / "fleet-2026-11.xlsx").stat().st_size > 0
     payload = json.loads((out / "fleet-2026-11.json").read_text(encoding="utf-8"))
-    reasons = {Path(f["path"]).relative_to(small_fleet.resolve()).as_posix(): f["reason"]
-               for f in payload["failures"]}
+    reasons = {f["path"]: f["reason"] for f in payload["failures"]}  # relative to the folder
     assert set(reasons) == set(expected)
     for name, text in expected.items():
         assert text in reasons[name] and "\n" not in reasons[name], (name, reasons[name])

@@ -37,6 +37,9 @@ def _find(table: Table, columns: dict[str, list[_Column]], name: str, what: str)
     return matches[0] if matches else None
 
 
-def _not_found(table: Table, name: str, what: str) -> InputError:
+def _not_found(table: Table, name: str, what: str, key: str) -> InputError:
+    """No column ``name`` for channel ``key`` (or ``time``): the columns there are, and how to
+    map one."""
     found = ", ".join(f"'{h}'" for h in table.headers if h) or "none"
-    return InputError(f"{table.where}: no column '{name}' ({what}); columns found: {found}")
+    return InputError(f"{table.where}: no column '{name}' ({what}); columns found: {found}; "
+                      f"give --channel {key}=COLUMN to read it from one of them")

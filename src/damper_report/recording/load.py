@@ -85,7 +85,7 @@ def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSetti
                              f" expected {expected}, found {excerpt(bad.text)}")
     fs = _sample_rate(table.where, time, data.time, data.row, meta.fs_hz, settings.time_column,
                       lambda: _not_found(table, settings.time_column,
-                                         "time, s; or give sample_rate_hz in the metadata"))
+                                         "time, s; or give sample_rate_hz in the metadata", "time"))
     default_unit = meta.units or _unit(settings.units, "settings 'units'")
     for j, (_, _, column) in enumerate(chosen):
         unit = default_unit
@@ -122,7 +122,7 @@ def _select(
         what = f"channel {spec.name}, {spec.role or 'no role'}"
         column = _find(table, columns, spec.column, what)
         if column is None and spec.required:
-            raise _not_found(table, spec.column, what)
+            raise _not_found(table, spec.column, what, spec.name)
         if column is not None:
             chosen.append((spec.name, spec.role, column))
     return chosen

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Sequence
-from datetime import date
+from datetime import date, datetime
 
 from openpyxl import Workbook
 from openpyxl.chart import BarChart, Reference
@@ -19,8 +19,11 @@ from openpyxl.styles import Font
 
 from ..fleet.store import TripRow
 from ..fleet.trends import FleetMonth, fleet_to_dict
-from .fleet_words import Descriptions, action_name, month_trips, prognosis_text, rank_hypothesis
-from .sheets import F3, argb, sheet, title_row
+from ..jsonable import rounded
+from .fleet_words import (
+    RULE_KEYS, Descriptions, action_name, month_trips, prognosis_text, rank_hypothesis,
+)
+from .sheets import DATETIME, F3, argb, sheet, title_row
 from .template import Template
 
 DATE = "yyyy-mm-dd"
@@ -30,13 +33,21 @@ def _date(text: str | None) -> date | None:
     return None if text is None else date.fromisoformat(text)
 
 
+def _datetime(text: str | None) -> datetime | str | None:
+    """An ISO 8601 date-time as an Excel date (as given when it is not one)."""
+    try:
+        return None if text is None else datetime.fromisoformat(text).replace(tzinfo=None)
+    except ValueError:
+        return text
+
+
 def _summary(wb: Workbook, d: dict, t: Template) -> None:
     f, s = t.fleet, d["summary"]
     rows: list[list] = [[f.month, d["month"]], [f.cars, s["cars"]], [f.trips, s["trips"]],
                         [f.inconclusive, s["inconclusive"]], [f.failed, s["failed"]]]
     rows += [[f"{f.cars}: {getattr(t.texts.severity, sev)}", n] for sev, n in s["cars_by_severity"].items()]
     rows += [[f"{f.cars}: {action_name(a, t)}", n] for a, n in s["cars_by_action"].items()]
-    rows += [[f"{f.settings}: {k}", v] for k, v in d["settings"].items()]
+    rows += [[f"{f.settings}: {RULE_KEYS[k]}", v] for k, v in d["settings"].items()]
     ws = sheet(wb, f.sheets.summary, [t.texts.key, t.texts.value], rows, t, widths=[48, 16])
     title_row(ws, f"{f.title} — {d['month']}", t)
 
@@ -70,16 +81,16 @@ def _chart(ws, n: int, t: Template) -> None:
 
 def _ranking(wb: Workbook, month: FleetMonth, d: dict, known: Descriptions, t: Template) -> None:
     f = t.fleet
-    header = [f.rank, f.vehicle, f.car, f.latest_trip, f.epsilon, "ε − kσ (ε10)", "ε + kσ (ε10)",
+    header = [f.rank, f.vehicle, f.car, f.latest_trip, f.epsilon, "ε − kσ (ε₁₀)", "ε + kσ (ε₁₀)",
               f.sigma, f"{f.hypothesis} (id)", f.hypothesis, f"{f.action} (id)", f.action, f.severity, f.band,
               f.change, f.previous_month, f.file]
-    rows = [[i, r["vehicle"], r["car"], r["datetime"], r["epsilon"], r["epsilon_low"],
+    rows = [[i, r["vehicle"], r["car"], _datetime(r["datetime"]), r["epsilon"], r["epsilon_low"],
              r["epsilon_high"], r["sigma"], r["hypothesis"], rank_hypothesis(rank, known, t),
              r["action"], action_name(r["action"], t),
              None if r["severity"] is None else getattr(t.texts.severity, r["severity"]),
              getattr(f.bands, r["band"]), r["delta_epsilon"], r["previous_month"], r["path"]]
             for i, (r, rank) in enumerate(zip(d["ranking"], month.ranking), start=1)]
-    ws = sheet(wb, f.sheets.ranking, header, rows, t, formats={4: F3, 5: F3, 6: F3, 7: F3, 14: "+0.000;-0.000;0.000"},
+    ws = sheet(wb, f.sheets.ranking, header, rows, t, formats={3: DATETIME, 4: F3, 5: F3, 6: F3, 7: F3, 14: "+0.000;-0.000;0.000"},
                widths=[5, 10, 8, 20, 9, 12, 12, 9, 10, 40, 18, 26, 11, 12, 11, 12, 60], autofilter=True)
     for row, r in enumerate(d["ranking"], start=2):
         if r["severity"] is not None:
@@ -113,7 +124,7 @@ def _prognosis(wb: Workbook, month: FleetMonth, d: dict, t: Template) -> None:
 
 def _failures(wb: Workbook, d: dict, t: Template) -> None:
     f = t.fleet
-    rows = [[x["path"], x["month"], x["reason"]] for x in d["failures"]]
+    rows = [[x["path"], x["month"], t.say(x["reason"])] for x in d["failures"]]
     rows += [[path, None, f.undated] for path in d["undated"]]
     sheet(wb, f.sheets.failures, [f.file, f.month, f.reason], rows, t, widths=[70, 10, 90],
           autofilter=True)
@@ -121,14 +132,20 @@ def _failures(wb: Workbook, d: dict, t: Template) -> None:
 
 def _trips(wb: Workbook, trips: Sequence[TripRow], t: Template) -> None:
     f = t.fleet
-    rows = [[r.vehicle, r.car, r.datetime, getattr(f.statuses, r.status), r.epsilon, r.epsilon_low,
-             r.epsilon_high, r.sigma, r.hypothesis, action_name(r.action, t) if r.action else None,
-             None if r.severity is None else getattr(t.texts.severity, r.severity), r.reason,
+    def num(x: float | None) -> float | None:
+        return None if x is None else rounded(x)
+
+    rows = [[r.vehicle, r.car, _datetime(r.datetime), getattr(f.statuses, r.status), num(r.epsilon),
+             num(r.epsilon_low), num(r.epsilon_high), num(r.sigma),
+             r.hypothesis and t.hypothesis_symbol(r.hypothesis),
+             action_name(r.action, t) if r.action else None,
+             None if r.severity is None else getattr(t.texts.severity, r.severity),
+             r.reason and t.say(r.reason),
              r.notes, r.path] for r in trips]
-    sheet(wb, f.sheets.trips, [f.vehicle, f.car, f.date_axis, f.status, f.epsilon, "ε − kσ (ε10)",
-                               "ε + kσ (ε10)", f.sigma, f.hypothesis, f.action, f.severity, f.reason,
+    sheet(wb, f.sheets.trips, [f.vehicle, f.car, f.date_axis, f.status, f.epsilon, "ε − kσ (ε₁₀)",
+                               "ε + kσ (ε₁₀)", f.sigma, f.hypothesis, f.action, f.severity, f.reason,
                                f.notes, f.file], rows, t,
-          formats={4: F3, 5: F3, 6: F3, 7: F3},
+          formats={2: DATETIME, 4: F3, 5: F3, 6: F3, 7: F3},
           widths=[10, 8, 20, 16, 9, 12, 12, 9, 10, 24, 10, 60, 40, 60], autofilter=True)
 
 

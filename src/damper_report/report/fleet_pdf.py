@@ -16,7 +16,7 @@ from .. import __version__
 from ..fleet.trends import FleetMonth
 from . import fleet_plots
 from .fleet_words import (
-    Descriptions, action_name, car_name, change_text, interval_text, number, prognosis_text,
+    RULE_KEYS, Descriptions, action_name, car_name, change_text, interval_text, number, prognosis_text,
     rank_hypothesis, severity_colour, severity_name, summary_rows, trip_time,
 )
 from .layout import Styles, build, coloured, figure, header, para, table, text_width
@@ -65,7 +65,7 @@ def _ranking(month: FleetMonth, known: Descriptions, t: Template, st: Styles,
         action = (coloured(action_name(r.action, t), severity_colour(r.severity, t), st.cell)
                   if r.action else para("—", st.cell))
         rows.append([str(i), car_name(r.vehicle, r.car), trip_time(r.datetime),
-                     coloured(number(r.epsilon), band_colour[r.band], st.cell), interval_text(r),
+                     coloured(number(r.epsilon, t), band_colour[r.band], st.cell), interval_text(r, t),
                      rank_hypothesis(r, known, t), action, change_text(r, t)])
     fractions = (0.05, 0.1, 0.13, 0.075, 0.115, 0.2, 0.2, 0.13)
     return [para(f.section_ranking, st.h2), para(f.text_ranking, st.small),
@@ -85,7 +85,8 @@ def _trends(month: FleetMonth, t: Template, st: Styles, width: float) -> list[Fl
 def _failures(month: FleetMonth, t: Template, st: Styles, width: float) -> list[Flowable]:
     f = t.fleet
     if month.failures:
-        rows = [[f.file, f.reason]] + [[para(x.path, st.small), x.reason] for x in month.failures]
+        rows = [[f.file, f.reason]] + [[para(x.path, st.small), t.say(x.reason)]
+                                      for x in month.failures]
         listed: Flowable = table(rows, t, st, widths=[0.4 * width, 0.6 * width])
     else:
         listed = para(f.no_failures, st.body)
@@ -98,7 +99,8 @@ def _failures(month: FleetMonth, t: Template, st: Styles, width: float) -> list[
 
 
 def _settings(month: FleetMonth, t: Template, st: Styles, width: float) -> list[Flowable]:
-    rows = [[t.texts.setting, t.texts.value]] + [[k, f"{v:g}"] for k, v in asdict(month.settings).items()]
+    rows = [[t.texts.setting, t.texts.value]] + [[RULE_KEYS[k], t.number(v, "g")]
+                                                 for k, v in asdict(month.settings).items()]
     return [para(t.fleet.settings, st.h2), table(rows, t, st, widths=[0.3 * width, 0.2 * width])]
 
 

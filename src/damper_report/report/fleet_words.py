@@ -12,6 +12,11 @@ from ..fleet.trends import CarRank, FleetMonth, Prognosis
 from .template import Template
 from .words import hypothesis_label
 
+RULE_KEYS = {"replace_below": "thresholds.replace", "inspect_below": "thresholds.inspect",
+             "min_months": "prognosis.min_months", "k": "decision.k",
+             "sigma_floor": "prognosis.sigma_floor", "digits": "decision.digits"}
+"""The rule-file key of each fleet setting."""
+
 Descriptions = Mapping[tuple[str, str], str]
 """(trip path, hypothesis name) → the rule file's description of the hypothesis."""
 
@@ -69,20 +74,20 @@ def change_text(rank: CarRank, t: Template) -> str:
         return t.fleet.new
     if rank.delta_epsilon is None:
         return "—"
-    return t.fleet.change_line.format(delta=rank.delta_epsilon, month=rank.previous_month)
+    return t.fill(t.fleet.change_line, delta=rank.delta_epsilon, month=rank.previous_month)
 
 
 def prognosis_text(p: Prognosis, month: FleetMonth, t: Template) -> str:
     """The prognosis in the template's words."""
     f = t.fleet
     if p.status == "not_enough_history":
-        return f.not_enough_history.format(months=p.months, needed=month.settings.min_months)
+        return t.fill(f.not_enough_history, months=p.months, needed=month.settings.min_months)
     if p.status == "crossed":
-        return f.crossed.format(threshold=p.threshold)
+        return t.fill(f.crossed, threshold=p.threshold)
     if p.status == "no_falling_trend":
-        return f.no_falling_trend.format(slope=p.slope_per_year,
+        return t.fill(f.no_falling_trend, slope=p.slope_per_year,
                                          spread=month.settings.k * p.slope_sigma_per_year)
-    return f.crossing.format(threshold=p.threshold, date=p.date or f.no_date,
+    return t.fill(f.crossing, threshold=p.threshold, date=p.date or f.no_date,
                              low=p.date_low or "—", high=p.date_high or f.no_date,
                              k=month.settings.k)
 
@@ -97,15 +102,15 @@ def trip_time(text: str | None) -> str:
         return text
 
 
-def number(value: float | None, spec: str = ".2f") -> str:
-    return "—" if value is None else format(value, spec)
+def number(value: float | None, t: Template, spec: str = ".2f") -> str:
+    return "—" if value is None else t.number(value, spec)
 
 
-def interval_text(rank: CarRank) -> str:
+def interval_text(rank: CarRank, t: Template) -> str:
     """``0.40 … 0.45``, ``—`` without a verdict."""
     if rank.epsilon_low is None or rank.epsilon_high is None:
         return "—"
-    return f"{rank.epsilon_low:.2f} … {rank.epsilon_high:.2f}"
+    return f"{t.number(rank.epsilon_low)} … {t.number(rank.epsilon_high)}"
 
 
 def summary_rows(month: FleetMonth, t: Template) -> list[tuple[str, int]]:

@@ -129,8 +129,8 @@ def fleet_text(month: FleetMonth) -> str:
     """Summary, ranking (worst first) with prognosis, and the failed trips of ``month``."""
     s = month.summary
     states = ", ".join(f"{n} {sev}" for sev, n in s.cars_by_severity) or "none"
-    lines = [f"Fleet {month.month}: {s.cars} cars ({states}); {s.trips} trips analysed, "
-             f"{s.inconclusive} inconclusive, {s.failed} could not be analysed"]
+    lines = [f"Fleet {month.month}: {s.cars} cars ({states}); {s.trips} trips of the month "
+             f"analysed ({s.inconclusive} inconclusive), {s.failed} could not be analysed"]
     trends = {(t.vehicle, t.car): t for t in month.trends}
     for rank in month.ranking:
         delta = ("new" if rank.previous_month is None else
