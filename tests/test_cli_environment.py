@@ -81,7 +81,7 @@ def test_store_that_is_a_folder(tmp_path, worn_trip_csv):
 
 
 _XLSX_FAILS_FOR_A = (
-    "import damper_report.report as r\n"
+    "import damper_report.report.excel as r\n"
     "real = r.trip_xlsx\n"
     "def xlsx(result, t):\n"
     "    if result.meta.source.endswith('a.csv'): raise ValueError('cannot be used in worksheets')\n"
@@ -105,7 +105,7 @@ def test_a_writer_failure_in_a_batch_writes_nothing_of_that_trip(tmp_path, worn_
 
 _SLOW_XLSX = (
     "import time\n"
-    "import damper_report.report as r\n"
+    "import damper_report.report.excel as r\n"
     "real = r.trip_xlsx\n"
     "def xlsx(result, t):\n"
     "    print('rendering', file=sys.stderr, flush=True)\n"

@@ -55,8 +55,7 @@ def test_run_finishes_and_reports_both_failures_with_their_reasons(first_run, fl
     assert result.exit_code == 2, result.output
     payload = json.loads((out / "fleet-2026-11.json").read_text(encoding="utf-8"))
     assert json.loads(result.stdout) == payload
-    reasons = {Path(f["path"]).relative_to(fleet_dir).as_posix(): f["reason"]
-               for f in payload["failures"]}
+    reasons = {f["path"]: f["reason"] for f in payload["failures"]}  # relative to the folder
     assert set(reasons) == {CORRUPT, SHORT}
     assert "60.0 s long; at least 120 s" in reasons[SHORT]
     assert "no column 'carbody_lead'" in reasons[CORRUPT]

@@ -13,10 +13,8 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-import scipy.signal
 from pydantic import ConfigDict
 
-from damper_report.assessment.weighting import DEFINED_UP_TO_HZ, apply_weighting
 from damper_report.errors import InputError, RuleError
 from damper_report.jsonable import plain
 
@@ -317,6 +315,8 @@ def _mean_comfort(
 
 def _welch(x: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
     nperseg = min(x.size, 2 ** round(np.log2(WELCH_SEGMENT_S * fs_hz)))
+    import scipy.signal
+
     return scipy.signal.welch(x, fs_hz, nperseg=nperseg)
 
 
@@ -329,6 +329,8 @@ def _dominant(x: np.ndarray, fs_hz: float) -> tuple[float, ...]:
     """The strongest clear peaks of the unweighted spectrum between 0.3 Hz and fs/2.5: each
     stands at least half its height above the valleys around it (no noise ripple)."""
     f, psd = _welch(x, fs_hz)
+    import scipy.signal
+
     peaks, props = scipy.signal.find_peaks(psd, prominence=0.0)
     clear = props["prominences"] >= 0.5 * psd[peaks]
     peaks = peaks[clear & (f[peaks] >= 0.3) & (f[peaks] <= fs_hz / 2.5)]
@@ -339,6 +341,10 @@ def _dominant(x: np.ndarray, fs_hz: float) -> tuple[float, ...]:
 def comfort_indices(az: np.ndarray, fs_hz: float, rules: ComfortRules) -> ComfortResult:
     """Comfort indices and graded checks from the car-body floor vertical acceleration ``az``
     (m/s², sampled at ``fs_hz`` Hz), with the settings and scales of ``rules``."""
+    # the filters load with the first comfort computed: the rule files' comfort section
+    # (ComfortRules) is read without them
+    from damper_report.assessment.weighting import DEFINED_UP_TO_HZ, apply_weighting
+
     x = _checked_signal(az, fs_hz, rules)
     duration_s = x.size / fs_hz
     notes = []

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from datetime import datetime
 from functools import partial
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from ..analysis import TripResult, analyse_file, trip_to_dict
 from ..assessment.actions import most_severe
 from ..assessment.rulebook import RuleChoice
 from ..assessment.ruleset import RuleSet
@@ -29,8 +29,25 @@ from .store import (
     TripRow, failed_paths, forget_failed, load_rows, open_store, save_row, stored_keys,
 )
 
+if TYPE_CHECKING:
+    from ..analysis import TripResult
+
 Progress = Callable[[int, int], None]
 """Called with (trips done, trips to analyse) at the start and after each trip."""
+
+
+def analyse_file(path: str, rules: RuleSet | RuleChoice) -> TripResult:
+    """``analysis.analyse_file``, loaded on first use: a run whose trips all come from the
+    store never imports the analysis and its numerical libraries."""
+    from ..analysis import analyse_file as analyse
+
+    return analyse(path, rules)
+
+
+def _trip_dict(result: TripResult) -> dict:
+    from ..analysis import trip_to_dict
+
+    return trip_to_dict(result)
 
 
 @dataclass(frozen=True)
@@ -96,7 +113,7 @@ def _result_row(job: Job, result: TripResult, rules_key: str) -> TripRow:
         reason=result.inconclusive_reason, epsilon=a.epsilon, epsilon_low=a.epsilon_low,
         epsilon_high=a.epsilon_high, sigma=a.sigma, hypothesis=a.selected, action=action,
         severity=severity,
-        trip_json=json.dumps(trip_to_dict(result), ensure_ascii=False, separators=(",", ":")),
+        trip_json=json.dumps(_trip_dict(result), ensure_ascii=False, separators=(",", ":")),
     )
 
 

@@ -3,14 +3,18 @@
 
 from __future__ import annotations
 
-from ..analysis import TripResult
-from ..assessment.hypotheses import Assessment
-from ..assessment.validation import EmaRow
-from ..fleet.trends import FleetMonth
-from ..oma.values import Identification
-from ..recording import Recording
+from typing import TYPE_CHECKING
+
 from .template import Template, load_template
 from .words import cell_text, dampers_text, parameter_rows, summary_rows, value_text
+
+if TYPE_CHECKING:  # for annotations only: the fleet's summary loads no analysis
+    from ..analysis import TripResult
+    from ..assessment.hypotheses import Assessment
+    from ..assessment.validation import EmaRow
+    from ..fleet.trends import FleetMonth
+    from ..oma.values import Identification
+    from ..recording import Recording
 
 
 def _table(header: list[str], rows: list[list[str]]) -> str:

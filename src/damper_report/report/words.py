@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from ..analysis import TripResult
 from ..assessment.actions import SEVERITIES, Action
-from ..assessment.comfort import ComfortResult
 from ..assessment.hypotheses import Assessment, Check, Estimate, HypothesisResult
 from .template import Template
+
+if TYPE_CHECKING:  # for annotations only: the fleet's words load no analysis
+    from ..analysis import TripResult
+    from ..assessment.comfort import ComfortResult
 
 def worst(severities) -> str:
     """The most severe of ``severities`` (``ok`` when there is none)."""
