@@ -435,7 +435,7 @@ def calibrate(
     """The paper's virtual test (or recordings, or a table) → regression fits → a rule file."""
     from .calibrate import (VirtualTest, calibrate as run_calibrate, check_base, read_table,
                             recordings_table, virtual_table, write_calibration)
-    from .calibrate.summary import fits_dict, fits_text
+    from .calibrate.summary import fit_warnings, fits_dict, fits_text
     from .simulate.vehiclefile import DEFAULT_VEHICLE, load_vehicle, packaged_vehicle
 
     if sum(x is not None for x in (vehicle, recordings, table)) > 1:
@@ -473,10 +473,14 @@ def calibrate(
                                          tuple(for_vehicle or named))
     for path in (files.table_csv, files.table_xlsx, files.report_pdf, files.rules):
         typer.echo(f"wrote {path}", err=True)
+    warnings = fit_warnings(result.fits, tuple(base.hypotheses))
+    for warning in warnings:
+        typer.echo(f"warning: {warning}", err=True)
     if json_out:
         _emit_json({"rules": str(files.rules), "sha256": new_rules.sha256,
                     "table_csv": str(files.table_csv), "table_xlsx": str(files.table_xlsx),
-                    "report_pdf": str(files.report_pdf), "fits": fits_dict(result.fits)})
+                    "report_pdf": str(files.report_pdf), "fits": fits_dict(result.fits),
+                    "warnings": warnings})
     else:
         typer.echo(fits_text(result.fits, base.calibration.min_r))
 

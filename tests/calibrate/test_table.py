@@ -1,5 +1,6 @@
 """``calibrate --table``: the paper's Table 2 gives back the paper's ζ1 coefficients."""
 
+import json
 from pathlib import Path
 
 import pytest
@@ -7,6 +8,7 @@ from typer.testing import CliRunner
 
 from damper_report.assessment.ruleset import load_rules
 from damper_report.calibrate import calibrate, read_table
+from damper_report.calibrate.summary import fit_warnings
 from damper_report.calibrate.table import write_table
 from damper_report.cli import app
 from damper_report.errors import InputError
@@ -73,3 +75,18 @@ def test_bad_tables_name_file_column_and_row(tmp_path, text, message):
     with pytest.raises(InputError, match="bad.csv") as info:
         read_table(path, ("zeta1", "zeta2", "zeta3"))
     assert message in str(info.value)
+
+
+def test_a_hypothesis_left_with_one_model_is_warned_about(tmp_path):
+    base = load_rules()
+    linear = calibrate(read_table(TABLE2, tuple(base.hypotheses)), base, "table", (str(TABLE2),),
+                       forms={"frequency": ("linear",)})
+    warnings = fit_warnings(linear.fits, tuple(base.hypotheses))
+    single = {w.split()[0] for w in warnings if "keeps a single model" in w}
+    kept = {h: sum(f.used for f in linear.fits if f.hypothesis == h) for h in base.hypotheses}
+    assert single == {h for h, n in kept.items() if n == 1} and single  # ζ2, ζ3 in the paper's table
+    result = CliRunner().invoke(app, ["calibrate", "--table", str(TABLE2), "--form",
+                                      "frequency=linear", "-o", str(tmp_path / "l.yaml"), "--json"])
+    assert json.loads(result.stdout)["warnings"] == warnings
+    forward = calibrate(read_table(TABLE2, tuple(base.hypotheses)), base, "table", (str(TABLE2),))
+    assert fit_warnings(forward.fits, tuple(base.hypotheses)) == []  # two models or more each

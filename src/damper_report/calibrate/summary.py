@@ -2,8 +2,36 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
+import numpy as np
+
 from .fitting import ModelFit
 from .rulefile import expectation_entry
+
+MIN_STATES = 4
+"""A model kept from fewer distinct damper states is warned about: its curve is hardly
+constrained (three points fit a quadratic exactly)."""
+
+
+def fit_warnings(fits: Sequence[ModelFit], hypotheses: Sequence[str]) -> list[str]:
+    """What makes the new rules weak: a hypothesis left with fewer than two models (its ε
+    rests on one parameter, or none), a model kept from fewer than ``MIN_STATES`` states."""
+    out = []
+    for name in hypotheses:
+        kept = [f"{f.mode} {f.parameter}" for f in fits if f.hypothesis == name and f.used]
+        if len(kept) < 2:
+            what = f"a single model ({kept[0]})" if kept else "no model"
+            out.append(f"{name} keeps {what}: its ε rests on {'one parameter' if kept else 'nothing'}"
+                       " and the likelihood can hardly tell it from the other hypotheses; give "
+                       "more states or runs, or recordings with both car-body sensors (the "
+                       "front/rear amplitude ratio)")
+    for f in fits:
+        states = np.unique(np.round(f.epsilon, 9)).size
+        if f.used and states < MIN_STATES:
+            out.append(f"{f.hypothesis} {f.mode} {f.parameter}: kept from {states} damper "
+                       f"states only; give at least {MIN_STATES} (--epsilons)")
+    return out
 
 
 def fits_text(fits: tuple[ModelFit, ...], min_r: float) -> str:

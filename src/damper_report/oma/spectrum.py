@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy import fft, signal
+from scipy import fft
 
 SEGMENTS_AT_ONCE = 32
 """Welch segments transformed together: bounds the memory to a few segments' spectra."""
@@ -18,6 +18,8 @@ def cross_spectra(x: np.ndarray, fs_hz: float, nperseg: int) -> tuple[np.ndarray
     nperseg = min(nperseg, n)
     step = nperseg - nperseg // 2
     starts = np.arange(0, n - nperseg + 1, step)
+    from scipy import signal  # on first use: the settings load without the filter library
+
     window = signal.get_window("hann", nperseg)
     out = np.zeros((nperseg // 2 + 1, x.shape[1], x.shape[1]), complex)
     for k in range(0, starts.size, SEGMENTS_AT_ONCE):
