@@ -1,10 +1,14 @@
-"""The README is the front door: its rule-file reference names every field of the schema, and
-its quick start is the one CI runs."""
+"""The README is the front door: its rule-file reference names every field of the schema, its
+quick start is the one CI runs, and every command it shows runs as written."""
 
 from __future__ import annotations
 
 import dataclasses
+import os
 import re
+import shlex
+import subprocess
+import sys
 import typing
 from pathlib import Path
 
@@ -85,3 +89,44 @@ def test_quick_start_is_two_commands_and_ci_runs_them():
     assert "pytest" in commands[1]
     ci = (ROOT / ".ci" / "run").read_text()
     assert "analyse" in ci and "samples/trip.xlsx" in ci and "pytest" in ci
+
+
+def _readme_commands() -> list[str]:
+    """Every ``damper-report`` command of the README's ``sh`` blocks (the part of a quick-start
+    chain after the installation, which CI runs as written) and its inline examples."""
+    found = []
+    for block in re.findall(r"```sh\n(.*?)```", README, re.S):
+        for line in block.splitlines():
+            for part in line.split("&&"):
+                part = part.split("#")[0].strip()
+                if re.match(r"(\.venv/bin/)?damper-report ", part):
+                    found.append(part)
+    found += re.findall(r"e\.g\. `(damper-report [^`]*)`", README)
+    found += re.findall(r"form, `(damper-report calibrate [^`]*)`", README)
+    return found
+
+
+COMMANDS = _readme_commands()
+
+
+def test_the_readme_commands_are_found():
+    assert len(COMMANDS) >= 9
+    assert any(c.startswith("damper-report calibrate --vehicle samples/vehicle.yaml") for c in COMMANDS)
+
+
+def test_every_readme_command_runs_as_written(tmp_path):
+    """In the README's order, in a folder holding the checkout's samples, as a user would:
+    each ends with 0 (or 1: a verdict the evidence does not support is a result), no
+    traceback, and what a later command needs is written by an earlier one."""
+    (tmp_path / "samples").symlink_to(ROOT / "samples")
+    (tmp_path / "rules").mkdir()
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    for command in COMMANDS:
+        args = shlex.split(command)
+        result = subprocess.run([sys.executable, "-m", "damper_report", *args[1:]], cwd=tmp_path,
+                                env=env, capture_output=True, text=True, timeout=600)
+        assert result.returncode in (0, 1), (command, result.stderr[-2000:])
+        assert "Traceback" not in result.stderr, (command, result.stderr[-2000:])
+    assert (tmp_path / "reports" / "trip.pdf").is_file()
+    assert (tmp_path / "rules" / "man-a.yaml").is_file()
+    assert (tmp_path / "fleet-report" / "fleet-2026-11.pdf").is_file()
