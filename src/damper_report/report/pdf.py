@@ -9,7 +9,7 @@ from reportlab.lib.enums import TA_CENTER
 from reportlab.lib.styles import ParagraphStyle
 from reportlab.lib.units import cm
 from reportlab.platypus import (
-    CondPageBreak, Flowable, KeepTogether, PageBreak, Paragraph, Spacer, Table, TableStyle,
+    CondPageBreak, Flowable, KeepTogether, Paragraph, Spacer, Table, TableStyle,
 )
 
 from ..analysis import TripResult
@@ -195,7 +195,6 @@ def trip_pdf(r: TripResult, t: Template) -> bytes:
         *header(t.texts.title, t.texts.subtitle, t, st, width), Spacer(1, 8),
         _verdict_box(r, t, st, width), Spacer(1, 10),
         _meta_table(r, t, st, width), *_warnings(r, t, st), KeepTogether(_hypotheses(r, t, st, width)),
-        PageBreak(),
         KeepTogether([para(t.texts.section_diagram, st.h2), para(t.texts.text_diagram, st.intro),
                       figure(plots.stabilisation_figure(ident, t), width, t)]),
         *_modes(r, t, st), CondPageBreak(9 * cm),
