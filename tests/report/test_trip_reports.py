@@ -10,7 +10,7 @@ import pytest
 from openpyxl import load_workbook
 from pypdf import PdfReader
 
-import damper_report.report as report
+from damper_report.report import excel
 from damper_report.analysis import trip_to_dict
 from damper_report.report import write_trip_reports
 from damper_report.report.template import load_template
@@ -50,7 +50,7 @@ def test_pdf_first_page_shows_verdict_hypothesis_and_trip(written, trip):
     pages = _texts(written[0] / "trip.pdf")
     a = trip.assessment
     first = pages[0]
-    assert f"ε = {a.epsilon:.2f} ε10 ± {a.k * a.sigma:.2f} (95.45 %)" in first
+    assert f"ε = {a.epsilon:.2f} ε₁₀ ± {a.k * a.sigma:.2f} (95.45 %)" in first
     description = a.hypothesis(a.selected).description
     assert description in first
     for fact in ("MAN-07", "M1", "2024-03-05T08:12:00", "80 km/h", "AW0", "trip_0305.xlsx",
@@ -66,9 +66,9 @@ def test_pdf_has_every_section_and_the_plots(written):
     for heading in (t.section_diagram, t.section_spectra, t.section_modes, t.section_hypotheses,
                     t.section_comfort, t.section_channels, t.section_settings):
         assert heading in text
-    images = [img for page in PdfReader(path).pages for img in page.images]
-    assert len(images) == 2
-    assert all(img.image.width >= 6.5 * 200 for img in images)  # ≥ 200 dpi over 6.7 in
+    assert not [img for page in PdfReader(path).pages for img in page.images]  # vector plots
+    for label in (t.model_order, t.spectrum_axis, t.psd_axis, "carbody_lead", "s: stable"):
+        assert label in text  # the plots' words are the PDF's own text, sharp at any zoom
 
 
 def test_pdf_table4_has_each_estimate(written, trip):
@@ -105,7 +105,7 @@ def test_poles_sheet_has_every_pole_equal_to_json(written):
 
 
 def test_chart_has_one_series_per_code(trip, tmp_path):
-    wb = report.excel.trip_workbook(trip, load_template())
+    wb = excel.trip_workbook(trip, load_template())
     chart = wb["Poles"]._charts[0]
     codes = Counter(p.code for p in trip.identification.diagram.poles)
     assert len(chart.series) == len(codes)
@@ -133,7 +133,7 @@ def test_workbook_values_equal_json(written):
     channels = [r for r in wb["Channels"].iter_rows(min_row=2, values_only=True)]
     assert [r[4] for r in channels] == [c["rms"] for c in d["recording"]["channels"]]
     summary = {r[0]: r[1] for r in wb["Summary"].iter_rows(min_row=3, values_only=True)}
-    assert excel_equal([summary["ε (ε10)"], summary["σ (ε10)"]],
+    assert excel_equal([summary["ε (ε₁₀)"], summary["σ (ε₁₀)"]],
                        [d["assessment"]["epsilon"], d["assessment"]["sigma"]])
     comfort = [r[1] for r in wb["Comfort"].iter_rows(min_row=2, values_only=True) if r[1] is not None]
     assert excel_equal(comfort, [c["value"] for c in d["comfort"]["checks"]])
@@ -144,12 +144,15 @@ def test_inconclusive_trip_gets_both_files_with_the_reason(inconclusive_trip, tm
     assert [p.name for p in paths] == ["bad.pdf", "bad.xlsx"]
     first = _texts(tmp_path / "bad.pdf")[0]
     assert load_template().texts.inconclusive in first
-    assert inconclusive_trip.inconclusive_reason in " ".join(first.split())
-    assert "ε10 ±" not in first
+    reason = inconclusive_trip.inconclusive_reason
+    assert reason.endswith("; modes: bounce not identified, pitch not identified")
+    worded = reason.replace("bounce", "bounce φ2").replace("pitch", "pitch φ4")  # as the tables
+    assert worded in " ".join(first.split())
+    assert "ε₁₀ ±" not in first
     summary = {r[0]: r[1] for r in load_workbook(tmp_path / "bad.xlsx")["Summary"]
                .iter_rows(min_row=3, values_only=True)}
-    assert summary["Reason"] == inconclusive_trip.inconclusive_reason
-    assert summary["ε (ε10)"] is None
+    assert summary["Reason"] == worded
+    assert summary["ε (ε₁₀)"] is None
 
 
 def test_spanish_template_gives_spanish_reports(trip, tmp_path):
@@ -171,7 +174,7 @@ def test_no_half_file_after_a_failure(trip, tmp_path, monkeypatch):
     def broken(result, template):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(report, "trip_xlsx", broken)
+    monkeypatch.setattr(excel, "trip_xlsx", broken)
     (tmp_path / "old.xlsx").write_bytes(b"previous")
     with pytest.raises(KeyboardInterrupt):
         write_trip_reports(trip, tmp_path, "old", pdf=False)

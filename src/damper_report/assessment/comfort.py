@@ -13,11 +13,11 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-import scipy.signal
 from pydantic import ConfigDict
 
 from damper_report.assessment.weighting import DEFINED_UP_TO_HZ, apply_weighting
 from damper_report.errors import InputError, RuleError
+from damper_report.oma.dsp import find_peaks, welch
 from damper_report.jsonable import plain
 
 Severity = Literal["ok", "info", "warning", "alarm"]
@@ -317,7 +317,7 @@ def _mean_comfort(
 
 def _welch(x: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
     nperseg = min(x.size, 2 ** round(np.log2(WELCH_SEGMENT_S * fs_hz)))
-    return scipy.signal.welch(x, fs_hz, nperseg=nperseg)
+    return welch(x, fs_hz, nperseg)
 
 
 def _band_share(f: np.ndarray, psd: np.ndarray, band: tuple[float, float]) -> float:
@@ -329,8 +329,8 @@ def _dominant(x: np.ndarray, fs_hz: float) -> tuple[float, ...]:
     """The strongest clear peaks of the unweighted spectrum between 0.3 Hz and fs/2.5: each
     stands at least half its height above the valleys around it (no noise ripple)."""
     f, psd = _welch(x, fs_hz)
-    peaks, props = scipy.signal.find_peaks(psd, prominence=0.0)
-    clear = props["prominences"] >= 0.5 * psd[peaks]
+    peaks, prominences = find_peaks(psd)
+    clear = prominences >= 0.5 * psd[peaks]
     peaks = peaks[clear & (f[peaks] >= 0.3) & (f[peaks] <= fs_hz / 2.5)]
     strongest = peaks[np.argsort(psd[peaks], kind="stable")[::-1][:N_DOMINANT]]
     return tuple(float(v) for v in f[strongest])
@@ -431,7 +431,7 @@ def _checks(v: dict[str, Any], nmv_note: str, rules: ComfortRules) -> tuple[Comf
     cc_std = "EN 12299:2009 continuous comfort"
     iso = "ISO 2631-4, Wb" if v["aw_weighting"] == "Wb_iso2631_4" else "ISO 2631-1, Wk"
     required = not v["basic_method_valid"]
-    needed, needed_severity = ("required", "info") if required else ("supplementary", "ok")
+    needed, needed_severity = ("must be reported", "info") if required else ("optional", "ok")
     crest_high = v["crest_factor"] > CREST_LIMIT
     lo, hi = rules.bending_band_hz
     over = v["bending_share"] > rules.bending_share_limit

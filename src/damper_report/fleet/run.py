@@ -17,8 +17,8 @@ from dataclasses import dataclass
 from datetime import datetime
 from functools import partial
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from ..analysis import JSON_SCHEMA, TripResult, analyse_file, trip_to_dict
 from ..assessment.actions import most_severe
 from ..assessment.rulebook import RuleChoice
 from ..assessment.ruleset import RuleSet
@@ -30,8 +30,25 @@ from .store import (
     TripRow, failed_paths, forget_failed, load_rows, open_store, save_row, stored_keys,
 )
 
+if TYPE_CHECKING:
+    from ..analysis import TripResult
+
 Progress = Callable[[int, int], None]
 """Called with (trips done, trips to analyse) at the start and after each trip."""
+
+
+def analyse_file(path: str, rules: RuleSet | RuleChoice) -> TripResult:
+    """``analysis.analyse_file``, loaded on first use: a run whose trips all come from the
+    store never imports the analysis and its numerical libraries."""
+    from ..analysis import analyse_file as analyse
+
+    return analyse(path, rules)
+
+
+def _trip_dict(result: TripResult) -> dict:
+    from ..analysis import trip_to_dict
+
+    return trip_to_dict(result)
 
 
 @dataclass(frozen=True)
@@ -97,7 +114,7 @@ def _result_row(job: Job, result: TripResult, rules_key: str) -> TripRow:
         reason=result.inconclusive_reason, epsilon=a.epsilon, epsilon_low=a.epsilon_low,
         epsilon_high=a.epsilon_high, sigma=a.sigma, hypothesis=a.selected, action=action,
         severity=severity,
-        trip_json=json.dumps(trip_to_dict(result), ensure_ascii=False, separators=(",", ":")),
+        trip_json=json.dumps(_trip_dict(result), ensure_ascii=False, separators=(",", ":")),
     )
 
 
@@ -196,6 +213,8 @@ def store_key(rules: RuleSet | RuleChoice) -> str:
     """What a stored trip was analysed under (its row's ``rules_sha256``): the rule choice and
     the trip JSON's schema, so that a store written by a version with another schema is
     analysed again."""
+    from ..analysis import JSON_SCHEMA  # on use: a re-run over a full store loads no analysis
+
     return hashlib.sha256(f"{_choice(rules).sha256}\n{JSON_SCHEMA}".encode()).hexdigest()
 
 

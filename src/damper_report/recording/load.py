@@ -65,7 +65,12 @@ def load_recording(
     recording that cannot be used as given.
     """
     path = Path(path)
-    table = read_table(path, sheet)
+    return table_recording(read_table(path, sheet), path, settings)
+
+
+def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSettings()) -> Recording:
+    """``load_recording`` of a file whose table (header and metadata) is read already: its
+    columns are read now (once)."""
     meta = _parse_meta(table, str(path))
     columns = _columns(table)
     time = _find(table, columns, settings.time_column, "time, s")
@@ -80,7 +85,7 @@ def load_recording(
                              f" expected {expected}, found {excerpt(bad.text)}")
     fs = _sample_rate(table.where, time, data.time, data.row, meta.fs_hz, settings.time_column,
                       lambda: _not_found(table, settings.time_column,
-                                         "time, s; or give sample_rate_hz in the metadata"))
+                                         "time, s; or give sample_rate_hz in the metadata", "time"))
     default_unit = meta.units or _unit(settings.units, "settings 'units'")
     for j, (_, _, column) in enumerate(chosen):
         unit = default_unit
@@ -117,7 +122,7 @@ def _select(
         what = f"channel {spec.name}, {spec.role or 'no role'}"
         column = _find(table, columns, spec.column, what)
         if column is None and spec.required:
-            raise _not_found(table, spec.column, what)
+            raise _not_found(table, spec.column, what, spec.name)
         if column is not None:
             chosen.append((spec.name, spec.role, column))
     return chosen

@@ -8,10 +8,11 @@ reported as one line naming the file, its line and the key (``InputError``).
 from __future__ import annotations
 
 import re
+import string
+from functools import lru_cache
 from pathlib import Path
 from typing import Annotated, Literal
 
-from PIL import Image
 from pydantic import AfterValidator, BaseModel, ConfigDict
 
 from .. import textformat
@@ -198,7 +199,15 @@ class Texts(_Model):
     std_channel: str
     mean_channel: str
     setting: str
-    page: str
+    confidence: str
+    word_yes: str
+    word_no: str
+    all_channels: str
+    """A channel list left to its default (every channel)."""
+    identification_rate: str
+    """The sample rate the identification ran at, after decimation."""
+    page: Annotated[str, placeholders(page=1, pages=4)]
+    """Page number in the footer: {page} {pages}."""
     key: str
     excitation: str
     param_frequency: str
@@ -207,6 +216,8 @@ class Texts(_Model):
     epsilon_head: str
     """Head of the hypothesis columns: technical state ε (fraction of ε10)."""
     estimates: str
+    out_of_range: str
+    """Note under the hypothesis table when an estimate is flagged ``*``."""
     expectation: str
     """Row head of the hypotheses' expectation checks."""
     check_line: Annotated[str, placeholders(mode="bounce", parameter="Ω", measured=1.5,
@@ -329,6 +340,71 @@ class FleetTexts(_Model):
     sheets: FleetSheetNames
 
 
+class _NumberFormatter(string.Formatter):
+    """``str.format`` that writes every float with the template's decimal separator."""
+
+    def __init__(self, template: "Template") -> None:
+        self.template = template
+
+    def format_field(self, value, format_spec: str) -> str:
+        if isinstance(value, float):
+            return self.template.number(value, format_spec)
+        return format(value, format_spec)
+
+
+_NUMBER = re.compile(r"(?<![\w.])-?\d+\.\d+(?:e[+-]?\d+)?(?![\w])")
+"""A decimal number inside a message."""
+
+
+_CAPTURES = {"": ".+?", "w": r"[\w-]+", "n": r"-?\d+(?:\.\d+)?(?:e[+-]?\d+)?", "h": None, "m": None}
+"""What a placeholder of a ``words`` pattern matches: any text; ``{name:w}`` one word;
+``{name:n}`` a number; ``{name:h}`` a hypothesis and ``{name:m}`` a mode of the template's
+``hypothesis_symbols`` and ``mode_names``."""
+
+
+@lru_cache(maxsize=32)
+def _patterns(words: tuple[tuple[str, str], ...], hypotheses: tuple[str, ...],
+              modes: tuple[str, ...]) -> tuple[tuple[re.Pattern, str], ...]:
+    """The ``words`` entries with placeholders as (regex, replacement), the longest literal
+    first."""
+    names = {"h": "|".join(map(re.escape, hypotheses)) or "(?!)",
+             "m": "|".join(map(re.escape, modes)) or "(?!)"}
+    found = []
+    for key, value in words:
+        parts = list(string.Formatter().parse(key))
+        if not any(name for _, name, _, _ in parts):
+            continue
+        regex = "".join(re.escape(literal) + (f"(?P<{name}>{_CAPTURES[spec] or names[spec]})"
+                                              if name else "")
+                        for literal, name, spec, _ in parts)
+        literal = sum(len(x) for x, _, _, _ in parts)
+        found.append((literal, re.compile(regex, re.S), value))
+    return tuple((regex, value) for _, regex, value in sorted(found, key=lambda x: -x[0]))
+
+
+def _word_patterns(value: dict[str, str]) -> dict[str, str]:
+    """Every placeholder of a translation is one of its key's (a pattern's captures)."""
+    for key, text in value.items():
+        try:
+            names = {n for _, n, _, _ in string.Formatter().parse(key) if n}
+            used = {n for _, n, _, _ in string.Formatter().parse(text) if n}
+        except ValueError as exc:
+            raise ValueError(f"words: {key[:60]!r}: {exc}") from None
+        specs = {spec for _, n, spec, _ in string.Formatter().parse(key) if n}
+        if not specs <= _CAPTURES.keys():
+            raise ValueError(f"words: {key[:60]!r}: a placeholder is {{name}} (any text), "
+                             f"{{name:w}} (a word), {{name:n}} (a number), {{name:h}} (a "
+                             f"hypothesis) or {{name:m}} (a mode)")
+        if not used <= names or any(not n.isidentifier() for n in names):
+            raise ValueError(f"words: {key[:60]!r}: placeholders must be names of the key's own "
+                             f"(found {', '.join(sorted(used - names)) or 'a bad name'})")
+    return value
+
+
+_NEGATIVE_ZERO = re.compile(r"^-(?=[0.]*(?:e[+-]?\d+)?%?$)")
+"""A minus sign before a number that prints as zero (``-0.0000``)."""
+
+
 class Template(_Model):
     """Look and wording of the reports."""
 
@@ -337,6 +413,9 @@ class Template(_Model):
     """Image shown top right of the first page; relative to the template's folder."""
     page_size: Literal["A4", "letter"]
     font_size: float
+    decimal_separator: Literal[".", ","] = "."
+    """How numbers are written in the PDF and in the workbook's texts (the workbook's
+    numbers stay numbers, shown in the reader's own locale)."""
     colours: Colours
     texts: Texts
     fleet: FleetTexts
@@ -349,27 +428,73 @@ class Template(_Model):
     actions: dict[str, Annotated[str, placeholders(dampers="δ1, δ2")]] = {}
     """Texts for actions by rule-file action name (``{dampers}`` allowed); else the rule's
     message is shown."""
-    words: dict[str, str] = {}
-    """Translations of texts that come from the rule file (grades, actions, check names)."""
+    words: Annotated[dict[str, str], AfterValidator(_word_patterns)] = {}
+    """Translations of texts that come from the rule file or the analysis (grades, checks,
+    warnings, reasons). A key may hold ``{name}`` placeholders: it is then a pattern that
+    matches a whole message, each placeholder any text (``{name:w}`` a word, ``{name:n}`` a
+    number, ``{name:h}``/``{name:m}`` a hypothesis or mode name); the translation gets each
+    captured
+    text translated in turn (a mode or hypothesis name into the template's words, a
+    message into its translation, numbers written with the template's decimal separator)."""
 
     def say(self, text: str) -> str:
-        """``text`` from a rule file in the template's language (unchanged when not listed)."""
-        return self.words.get(text, text)
+        """``text`` from a rule file or the analysis in the template's language (unchanged
+        when nothing in ``words`` matches it; its numbers always in the template's format)."""
+        said = self._match(text)
+        return self._numbers(text) if said is None else said
+
+    def _match(self, text: str) -> str | None:
+        """The translation of the whole ``text`` (an entry of ``words`` or a pattern), or None."""
+        if text in self.words:
+            return self.words[text]
+        for regex, replacement in _patterns(tuple(self.words.items()), tuple(self.hypothesis_symbols),
+                                            tuple(self.mode_names)):
+            match = regex.fullmatch(text)
+            if match:
+                return replacement.format(**{k: self._term(v) for k, v in match.groupdict().items()})
+        return None
+
+    def _term(self, text: str) -> str:
+        """A captured part of a message in the template's words."""
+        if text in self.mode_names:
+            return self.mode_names[text]
+        if text in self.hypothesis_symbols:
+            return self.hypothesis_symbols[text]
+        return self.say(text)
+
+    def _numbers(self, text: str) -> str:
+        """``text`` with its decimal numbers in the template's format."""
+        if self.decimal_separator == ".":
+            return text
+        return _NUMBER.sub(lambda m: m.group(0).replace(".", self.decimal_separator), text)
 
     def say_within(self, text: str) -> str:
         """``text`` with every listed phrase in it translated, longest first (a comfort scale
         such as "< 0.2 very comfortable; 0.2–0.3 comfortable; …")."""
-        if text in self.words or not self.words:
-            return self.say(text)
-        phrases = sorted(self.words, key=len, reverse=True)
+        said = self._match(text)
+        if said is not None:
+            return said
+        phrases = sorted((w for w in self.words if "{" not in w), key=len, reverse=True)
+        if not phrases:
+            return self._numbers(text)
         pattern = re.compile("|".join(rf"(?<![\w]){re.escape(p)}(?![\w])" for p in phrases))
-        return pattern.sub(lambda m: self.words[m.group(0)], text)
+        return self._numbers(pattern.sub(lambda m: self.words[m.group(0)], text))
 
     def mode_name(self, name: str | None) -> str:
         return self.mode_names.get(name, name) if name is not None else "—"
 
     def hypothesis_symbol(self, name: str) -> str:
         return self.hypothesis_symbols.get(name, name)
+
+    def number(self, value: float, spec: str = ".2f") -> str:
+        """``value`` formatted by ``spec`` with the template's decimal separator; never
+        ``-0.00``."""
+        text = _NEGATIVE_ZERO.sub("", format(value, spec))
+        return text.translate(str.maketrans(".,", ",.")) if self.decimal_separator == "," else text
+
+    def fill(self, text: str, **values: object) -> str:
+        """``text.format(**values)`` with every float written by ``number``."""
+        return _NumberFormatter(self).format(text, **values)
 
 
 def template_path(name_or_file: str | Path | None) -> Path:
@@ -411,6 +536,8 @@ def load_template(name_or_file: str | Path | None = None) -> Template:
 
 def _check_logo(logo: Path, where: str, roots: tuple[Path, ...]) -> None:
     """InputError unless ``logo`` is a PNG or JPEG file of bounded size inside ``roots``."""
+    from PIL import Image
+
     try:
         found = logo.is_file()
     except (OSError, ValueError):

@@ -3,14 +3,18 @@
 
 from __future__ import annotations
 
-from ..analysis import TripResult
-from ..assessment.hypotheses import Assessment
-from ..assessment.validation import EmaRow
-from ..fleet.trends import FleetMonth
-from ..oma.values import Identification
-from ..recording import Recording
+from typing import TYPE_CHECKING
+
 from .template import Template, load_template
 from .words import cell_text, dampers_text, parameter_rows, summary_rows, value_text
+
+if TYPE_CHECKING:  # for annotations only: the fleet's summary loads no analysis
+    from ..analysis import TripResult
+    from ..assessment.hypotheses import Assessment
+    from ..assessment.validation import EmaRow
+    from ..fleet.trends import FleetMonth
+    from ..oma.values import Identification
+    from ..recording import Recording
 
 
 def _table(header: list[str], rows: list[list[str]]) -> str:
@@ -69,8 +73,8 @@ def assessment_text(a: Assessment, t: Template | None = None) -> str:
     t = t or load_template(None)
     names = [h.name for h in a.hypotheses]
     params = parameter_rows(a)
-    rows = [[f"{p.mode} {p.parameter} ({p.unit or '-'})", value_text(p),
-             *[cell_text(c) for c in p.cells]] for p in params]
+    rows = [[f"{p.mode} {p.parameter} ({p.unit or '-'})", value_text(p, t),
+             *[cell_text(c, t) for c in p.cells]] for p in params]
     rows += [[label, "", *cells] for label, cells in summary_rows(a, t)]
     lines = [_table(["mode parameter", "value", *names], rows)]
     if any(e.out_of_range for h in a.hypotheses for e in h.estimates):
@@ -129,8 +133,8 @@ def fleet_text(month: FleetMonth) -> str:
     """Summary, ranking (worst first) with prognosis, and the failed trips of ``month``."""
     s = month.summary
     states = ", ".join(f"{n} {sev}" for sev, n in s.cars_by_severity) or "none"
-    lines = [f"Fleet {month.month}: {s.cars} cars ({states}); {s.trips} trips analysed, "
-             f"{s.inconclusive} inconclusive, {s.failed} could not be analysed"]
+    lines = [f"Fleet {month.month}: {s.cars} cars ({states}); {s.trips} trips of the month "
+             f"analysed ({s.inconclusive} inconclusive), {s.failed} could not be analysed"]
     trends = {(t.vehicle, t.car): t for t in month.trends}
     for rank in month.ranking:
         delta = ("new" if rank.previous_month is None else
