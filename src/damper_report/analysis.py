@@ -10,6 +10,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
+from scipy import signal
 
 from . import __version__
 from .assessment.comfort import ComfortResult, comfort_indices, comfort_to_dict
@@ -25,7 +26,6 @@ from .assessment.rulebook import RuleChoice
 from .assessment.ruleset import RuleSet
 from .jsonable import plain
 from .oma import Identification, identify
-from .oma.dsp import welch
 from .oma.serialize import identification_to_dict
 from .recording import Recording, TripMeta, with_channel_overrides
 from .recording.load import table_recording
@@ -143,7 +143,7 @@ def _channel_stats(recording: Recording) -> tuple[ChannelStats, ...]:
 def _spectra(recording: Recording) -> Spectra:
     """Welch auto-spectra, about 0.05 Hz resolution (Hz, (m/s²)²/Hz)."""
     nperseg = min(recording.data.shape[0], int(2 ** np.ceil(np.log2(recording.fs_hz * 20))))
-    f, psd = welch(recording.data, recording.fs_hz, nperseg, axis=0)
+    f, psd = signal.welch(recording.data, fs=recording.fs_hz, nperseg=nperseg, axis=0)
     return Spectra(f, psd)
 
 

@@ -15,9 +15,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import ConfigDict
 
-from damper_report.assessment.weighting import DEFINED_UP_TO_HZ, apply_weighting
 from damper_report.errors import InputError, RuleError
-from damper_report.oma.dsp import find_peaks, welch
 from damper_report.jsonable import plain
 
 Severity = Literal["ok", "info", "warning", "alarm"]
@@ -317,7 +315,9 @@ def _mean_comfort(
 
 def _welch(x: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
     nperseg = min(x.size, 2 ** round(np.log2(WELCH_SEGMENT_S * fs_hz)))
-    return welch(x, fs_hz, nperseg)
+    import scipy.signal
+
+    return scipy.signal.welch(x, fs_hz, nperseg=nperseg)
 
 
 def _band_share(f: np.ndarray, psd: np.ndarray, band: tuple[float, float]) -> float:
@@ -329,8 +329,10 @@ def _dominant(x: np.ndarray, fs_hz: float) -> tuple[float, ...]:
     """The strongest clear peaks of the unweighted spectrum between 0.3 Hz and fs/2.5: each
     stands at least half its height above the valleys around it (no noise ripple)."""
     f, psd = _welch(x, fs_hz)
-    peaks, prominences = find_peaks(psd)
-    clear = prominences >= 0.5 * psd[peaks]
+    import scipy.signal
+
+    peaks, props = scipy.signal.find_peaks(psd, prominence=0.0)
+    clear = props["prominences"] >= 0.5 * psd[peaks]
     peaks = peaks[clear & (f[peaks] >= 0.3) & (f[peaks] <= fs_hz / 2.5)]
     strongest = peaks[np.argsort(psd[peaks], kind="stable")[::-1][:N_DOMINANT]]
     return tuple(float(v) for v in f[strongest])
@@ -339,6 +341,10 @@ def _dominant(x: np.ndarray, fs_hz: float) -> tuple[float, ...]:
 def comfort_indices(az: np.ndarray, fs_hz: float, rules: ComfortRules) -> ComfortResult:
     """Comfort indices and graded checks from the car-body floor vertical acceleration ``az``
     (m/s², sampled at ``fs_hz`` Hz), with the settings and scales of ``rules``."""
+    # the filters load with the first comfort computed: the rule files' comfort section
+    # (ComfortRules) is read without them
+    from damper_report.assessment.weighting import DEFINED_UP_TO_HZ, apply_weighting
+
     x = _checked_signal(az, fs_hz, rules)
     duration_s = x.size / fs_hz
     notes = []

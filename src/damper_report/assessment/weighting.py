@@ -19,9 +19,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 import numpy as np
 import scipy.fft
+import scipy.signal
 
 from damper_report.errors import InputError
-from damper_report.oma.dsp import tf_to_zpk, zpk_response
 
 _Q1 = 1.0 / np.sqrt(2.0)
 
@@ -76,7 +76,7 @@ def _sperling_bz() -> Zpk:
     c = 1.0 / (2 * np.pi)
     num = 0.588 * np.array([0.25 * c**2, 1.3824 * c, 0.0])
     den = np.array([0.0368 * c**3, 0.277 * c**2, 1.563 * c, 1.0])
-    z, p, k = tf_to_zpk(num, den)
+    z, p, k = scipy.signal.tf2zpk(num, den)
     return Zpk(z.astype(complex), p.astype(complex), float(k))
 
 
@@ -107,8 +107,10 @@ def _zpk(name: str) -> Zpk:
 def weighting_response(name: str, f_hz: np.ndarray | float) -> np.ndarray:
     """Complex analogue response W(j2πf) of weighting ``name`` at ``f_hz`` (Hz)."""
     zpk = _zpk(name)
-    return zpk_response(zpk.zeros, zpk.poles, zpk.gain,
-                        2 * np.pi * np.atleast_1d(np.asarray(f_hz, float)))
+    _, h = scipy.signal.freqs_zpk(
+        zpk.zeros, zpk.poles, zpk.gain, 2 * np.pi * np.atleast_1d(np.asarray(f_hz, float))
+    )
+    return h
 
 
 def weighting_magnitude(name: str, f_hz: np.ndarray | float) -> np.ndarray | float:

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from damper_report.oma import dsp
-
 STOPBAND_DB = 60.0
 """Attenuation of the anti-alias filter where content would fold back into the band (dB)."""
 
@@ -31,11 +29,14 @@ def detrend(x: np.ndarray) -> np.ndarray:
 def anti_alias_fir(q: int, fs_hz: float, high_hz: float) -> np.ndarray:
     """Linear-phase Kaiser FIR for decimation by ``q``: flat up to ``high_hz``, ``STOPBAND_DB``
     down from ``fs/q − high_hz``, the lowest frequency that folds back into the band."""
+    from scipy import signal  # on first use: the settings load without the filter library
+
     nyquist = fs_hz / 2
     low_edge, stop_edge = high_hz, fs_hz / q - high_hz
-    numtaps, beta = dsp.kaiser_order(STOPBAND_DB, (stop_edge - low_edge) / nyquist)
+    numtaps, beta = signal.kaiserord(STOPBAND_DB, (stop_edge - low_edge) / nyquist)
     numtaps += 1 - numtaps % 2                                   # odd: integer delay
-    return dsp.lowpass_fir(numtaps, (low_edge + stop_edge) / 2, beta, fs_hz)
+    return signal.firwin(numtaps, (low_edge + stop_edge) / 2, window=("kaiser", beta),
+                         fs=fs_hz)
 
 
 def decimated(x: np.ndarray, fs_hz: float, high_hz: float, oversampling: float,
@@ -48,8 +49,10 @@ def decimated(x: np.ndarray, fs_hz: float, high_hz: float, oversampling: float,
     q = decimation_factor(fs_hz, high_hz, oversampling) if decimate else 1
     if q == 1:
         return x, fs_hz
+    from scipy import signal
+
     fir = anti_alias_fir(q, fs_hz, high_hz)
-    y = dsp.decimate_fir(np.ascontiguousarray(x.T), q, fir)
+    y = signal.resample_poly(np.ascontiguousarray(x.T), 1, q, axis=-1, window=fir)
     return y.T, fs_hz / q                   # column-major: each channel contiguous
 
 

@@ -5,8 +5,6 @@ from __future__ import annotations
 import numpy as np
 from scipy import fft
 
-from damper_report.oma import dsp
-
 SEGMENTS_AT_ONCE = 32
 """Welch segments transformed together: bounds the memory to a few segments' spectra."""
 
@@ -20,7 +18,9 @@ def cross_spectra(x: np.ndarray, fs_hz: float, nperseg: int) -> tuple[np.ndarray
     nperseg = min(nperseg, n)
     step = nperseg - nperseg // 2
     starts = np.arange(0, n - nperseg + 1, step)
-    window = dsp.hann(nperseg)
+    from scipy import signal  # on first use: the settings load without the filter library
+
+    window = signal.get_window("hann", nperseg)
     out = np.zeros((nperseg // 2 + 1, x.shape[1], x.shape[1]), complex)
     for k in range(0, starts.size, SEGMENTS_AT_ONCE):
         idx = starts[k:k + SEGMENTS_AT_ONCE, None] + np.arange(nperseg)[None, :]
