@@ -1,7 +1,10 @@
-"""Benchmark: ``analyse`` of a 10-minute 100 Hz workbook to PDF + Excel + JSON.
+"""Benchmark: ``analyse`` of a 10-minute 100 Hz workbook to PDF + Excel + JSON, and a fleet
+re-run over a full store.
 
-Times each stage in one process (read, identify, comfort + assess, PDF, workbook, JSON) and the
-whole command as a user runs it (a fresh process, imports included). Target: under 2 s in all.
+Times each stage in one process (read, identify, comfort + assess, PDF, workbook, JSON), the
+whole command as a user runs it (``damper-report analyse samples/trip.xlsx --out DIR``, a
+fresh process, imports included; target ≤ 2 s, median of ``--repeat``), and ``damper-report
+fleet samples/fleet --out DIR`` fresh and again over the store it filled.
 
 Run: ``PYTHONPATH=src python benchmarks/bench_analyse.py [--repeat 5]``.
 """
@@ -11,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -19,6 +23,8 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 SAMPLE = HERE.parent / "samples" / "trip.xlsx"
+FLEET = HERE.parent / "samples" / "fleet"
+ENV = {**os.environ, "PYTHONPATH": str(HERE.parent / "src")}
 
 
 def _best(fn, repeat: int) -> tuple[float, object]:
@@ -50,14 +56,25 @@ def stages(repeat: int) -> dict[str, float]:
     return times
 
 
-def command(repeat: int) -> float:
-    env = {**os.environ, "PYTHONPATH": str(HERE.parent / "src")}
+def _seconds(args: list[str]) -> float:
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "damper_report", *args], env=ENV,
+                   capture_output=True, check=False)
+    return time.perf_counter() - t0
+
+
+def command(repeat: int) -> list[float]:
+    """Wall times of the fresh ``analyse`` process (as the user types it: the rules chosen by
+    the trip's vehicle)."""
     with tempfile.TemporaryDirectory() as out:
-        args = [sys.executable, "-m", "damper_report", "analyse", str(SAMPLE), "--rules",
-                "sample-vehicle", "--out", out]
-        best, _ = _best(lambda: subprocess.run(args, env=env, capture_output=True, check=True),
-                        repeat)
-    return best
+        return [_seconds(["analyse", str(SAMPLE), "--out", out]) for _ in range(repeat)]
+
+
+def fleet(repeat: int) -> tuple[float, list[float]]:
+    """The sample fleet into a new store, then ``repeat`` re-runs over it (every trip reused)."""
+    with tempfile.TemporaryDirectory() as out:
+        fresh = _seconds(["fleet", str(FLEET), "--out", out])
+        return fresh, [_seconds(["fleet", str(FLEET), "--out", out]) for _ in range(repeat)]
 
 
 def main() -> None:
@@ -69,8 +86,12 @@ def main() -> None:
     for name, seconds in times.items():
         print(f"| {name} | {seconds:.3f} |")
     print(f"| sum of stages | {sum(times.values()):.3f} |")
-    print(f"| `damper-report analyse samples/trip.xlsx --out DIR` (fresh process) | "
-          f"{command(repeat):.3f} |")
+    runs = command(repeat)
+    print(f"| `damper-report analyse samples/trip.xlsx --out DIR` (fresh process), median of "
+          f"{repeat} | {statistics.median(runs):.3f} (min {min(runs):.3f}, max {max(runs):.3f}) |")
+    fresh, again = fleet(repeat)
+    print(f"| `damper-report fleet samples/fleet --out DIR`, new store | {fresh:.3f} |")
+    print(f"| the same over the full store, median of {repeat} | {statistics.median(again):.3f} |")
 
 
 if __name__ == "__main__":
