@@ -68,3 +68,64 @@ def test_without_blocks_there_is_no_uncertainty_and_bad_block_counts_are_refused
             for n in re.findall(r"uncertainty from (\d+) jackknife blocks instead of 200", note)]
     assert used and all(2 <= n < 200 for n in used)
     assert all(m.replicates.blocks in used for m in fewer.modes)
+
+
+def test_segment_sums_never_cross_a_join_and_blocks_are_cut_from_the_segments_end_to_end():
+    """Two segments: each lag-k term pairs samples of one segment only; the blocks cut the
+    segments laid end to end into nearly equal parts, and a segment end is a cut."""
+    rng = np.random.default_rng(5)
+    a, b = rng.standard_normal((300, 2)), rng.standard_normal((211, 2))
+    sums = next_sums([a, b], 9, references=(0,), blocks=4)
+    assert sums.blocks == 4
+    np.testing.assert_allclose(sums.counts[:, 0, 0, 0], np.diff(block_edges(511, 4)))
+    for k in (0, 4, 8):
+        direct = (a[k:].T @ a[:300 - k, [0]] + b[k:].T @ b[:211 - k, [0]]) / (511 - 2 * k)
+        np.testing.assert_allclose(sums.total()[k], direct, atol=1e-12)
+    edges = block_edges(511, 4)                       # block 1 spans the join at 300
+    t0, t1 = edges[1], edges[2]
+    keep_a = np.r_[0:t0, t1:300] if t1 < 300 else np.r_[0:t0]
+    keep_b = np.r_[max(t1 - 300, 0):211]
+    k = 3
+    ta, tb = keep_a[keep_a + k < 300], keep_b[keep_b + k < 211]
+    direct = (a[ta + k].T @ a[ta][:, [0]] + b[tb + k].T @ b[tb][:, [0]]) / (ta.size + tb.size)
+    np.testing.assert_allclose(sums.without(1)[k], direct, atol=1e-12)
+
+
+def test_random_decrement_of_segments_triggers_inside_each_segment_only():
+    rng = np.random.default_rng(6)
+    a, b = rng.standard_normal((400, 2)), rng.standard_normal((350, 2))
+    pooled = random_decrement_sums([a, b], 10, 1.0, references=(0,), blocks=3)
+    level = np.concatenate([a[:, 0], b[:, 0]]).std()
+    total, count = np.zeros((10, 2)), 0
+    for x in (a, b):
+        above = x[:, 0] >= level
+        k = np.flatnonzero(above[1:] != above[:-1])
+        idx = k + (np.abs(x[k + 1, 0] - level) < np.abs(x[k, 0] - level))
+        for i in idx[idx <= x.shape[0] - 10]:
+            total += x[i:i + 10]
+            count += 1
+    np.testing.assert_allclose(pooled.total()[:, :, 0], total / count, atol=1e-12)
+
+
+def test_identify_on_segments_finds_the_modes_of_a_known_structure(ten_minutes):
+    """The record cut into three segments with gaps between them (as steady stretches of a
+    service day): the modes and their uncertainty are still found, near the truth."""
+    n = ten_minutes.data.shape[0]
+    segments = [(0, n // 4), (n // 3, 2 * n // 3), (3 * n // 4, n)]
+    ident = identify(ten_minutes.data, ten_minutes.fs_hz, band=(0.5, 3.0), uncertainty_blocks=10,
+                     segments=segments)
+    truth = ten_minutes.truth
+    assert len(ident.modes) == len(truth.frequency_hz)
+    for mode, f in zip(ident.modes, truth.frequency_hz):
+        assert mode.replicates.blocks == 10
+        assert abs(mode.frequency_hz - f) < 4 * mode.frequency_sigma_hz
+    whole = identify(ten_minutes.data, ten_minutes.fs_hz, band=(0.5, 3.0), uncertainty_blocks=10)
+    same = identify(ten_minutes.data, ten_minutes.fs_hz, band=(0.5, 3.0), uncertainty_blocks=10,
+                    segments=[(0, n)])
+    assert [m.frequency_hz for m in same.modes] == [m.frequency_hz for m in whole.modes]
+
+
+@pytest.mark.parametrize("segments", [[(10, 5)], [(0, 50), (40, 90)], [(0, 10 ** 9)], []])
+def test_bad_segments_are_one_line(ten_minutes, segments):
+    with pytest.raises(InputError, match="segments"):
+        identify(ten_minutes.data, ten_minutes.fs_hz, band=(0.5, 3.0), segments=segments)

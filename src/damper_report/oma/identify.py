@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
@@ -10,7 +11,7 @@ from damper_report.errors import InputError
 from damper_report.oma import derive
 from damper_report.oma.correlation import CorrelationSums, next_sums, random_decrement_sums
 from damper_report.oma.lsce import physical_poles, regression
-from damper_report.oma.preprocess import decimated, detrend
+from damper_report.oma.preprocess import decimated_segments
 from damper_report.oma.spectrum import first_singular_value
 from damper_report.oma.stabilisation import coded_poles, no_mode_reason, pick_modes
 from damper_report.oma.uncertainty import with_replicates
@@ -34,14 +35,21 @@ def _settings(settings: OmaSettings | None, band: tuple[float, float] | None,
     return replace(settings, **overrides)
 
 
-def _check(x: np.ndarray, fs_hz: float, s: OmaSettings) -> None:
+def _check(x: np.ndarray, fs_hz: float, s: OmaSettings,
+           segments: tuple[tuple[int, int], ...]) -> None:
     """One clear line for every input that cannot be analysed."""
     if x.ndim != 2 or x.shape[0] == 0 or x.shape[1] == 0:
         raise InputError(f"data must be a (n_samples, n_channels) array, got shape {x.shape}")
-    bad = np.argwhere(~np.isfinite(x))
-    if bad.size:
-        raise InputError(f"data has a missing or non-finite value at row {bad[0][0]}, "
-                         f"channel {bad[0][1]}")
+    ends = [end for segment in segments for end in segment]
+    if not segments or ends != sorted(ends) or any(a >= b for a, b in segments) \
+            or ends[0] < 0 or ends[-1] > x.shape[0]:
+        raise InputError(f"segments {[list(g) for g in segments][:4]}: expected (start, stop) "
+                         f"sample pairs in rising order, not overlapping, within 0–{x.shape[0]}")
+    for start, stop in segments:
+        bad = np.argwhere(~np.isfinite(x[start:stop]))
+        if bad.size:
+            raise InputError(f"data has a missing or non-finite value at row "
+                             f"{start + bad[0][0]}, channel {bad[0][1]}")
     if not fs_hz > 0:
         raise InputError(f"sample rate must be positive, got {fs_hz} Hz")
     low, high = s.band_hz
@@ -179,7 +187,7 @@ def _grown(irf: np.ndarray, fs: float, s: OmaSettings, most: int
                         f"responses support no higher order (limit {derive.ORDER_LIMIT})")
 
 
-def _sums(y: np.ndarray, n_lags: int, s: OmaSettings, blocks: int) -> CorrelationSums:
+def _sums(y: list[np.ndarray], n_lags: int, s: OmaSettings, blocks: int) -> CorrelationSums:
     if s.irf_method == "next":
         return next_sums(y, n_lags, s.references, blocks)
     return random_decrement_sums(y, n_lags, s.rd_trigger_std, s.references, blocks)
@@ -214,14 +222,17 @@ def _check_length(duration: float, n_samples: int, n_lags: int, s: OmaSettings) 
                          f"irf_length_s = {window:g} s: at least {4 * window:g} s expected")
 
 
-def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings) -> tuple[_Fit, np.ndarray]:
-    """Identification of one band of ``x`` (detrended), decimated to it; returns the fit
-    (settings resolved) and the decimated data. A derived window is ``irf_cycles`` periods
-    of the band's lower edge (at most a tenth of the record); when every mode found then
-    decays within ``derive.DECAY_TIMES`` decay times of a shorter window, the band is fitted
-    again with that one (the tail beyond it is estimation noise)."""
-    y, fs = decimated(x, fs_hz, s.band_hz[1], s.oversampling, s.decimate)
-    duration = x.shape[0] / fs_hz
+def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int, int], ...]
+         ) -> tuple[_Fit, list[np.ndarray]]:
+    """Identification of one band of the ``segments`` of ``x``, each detrended and decimated
+    to the band; returns the fit (settings resolved) and the decimated segments. A derived
+    window is ``irf_cycles`` periods of the band's lower edge (at most a tenth of the
+    record); when every mode found then decays within ``derive.DECAY_TIMES`` decay times of
+    a shorter window, the band is fitted again with that one (the tail beyond it is
+    estimation noise)."""
+    ys, fs = decimated_segments(x, fs_hz, segments, s.band_hz[1], s.oversampling, s.decimate)
+    duration = sum(b - a for a, b in segments) / fs_hz
+    n_samples = sum(y.shape[0] for y in ys)
     derived = s.irf_length_s is None
     if derived:
         length = derive.irf_length_s(s.band_hz[0], s.irf_cycles)
@@ -231,13 +242,13 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings) -> tuple[_Fit, np.ndarray]
             length, note = cap, f"a tenth of the {duration:.0f} s record"
         s = replace(s, irf_length_s=length)
     start, n_lags = int(round(s.irf_start_s * fs)), int(round(s.irf_length_s * fs))
-    _check_length(duration, y.shape[0], start + n_lags, s)
-    blocks, block_notes = _blocks(s, y.shape[0], start + n_lags, fs)
+    _check_length(duration, n_samples, start + n_lags, s)
+    blocks, block_notes = _blocks(s, n_samples, start + n_lags, fs)
     s = replace(s, uncertainty_blocks=blocks)
-    sums = _sums(y, start + n_lags, s, max(blocks, 1))
+    sums = _sums(ys, start + n_lags, s, max(blocks, 1))
     fit = _fit_sums(sums, start, fs, s, x.shape[1])
     if not derived:
-        return replace(fit, notes=(*fit.notes, *block_notes)), y
+        return replace(fit, notes=(*fit.notes, *block_notes)), ys
     slowest = derive.slowest(fit.modes)
     if slowest is not None:
         shorter = derive.decay_window_s(*slowest)
@@ -246,7 +257,7 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings) -> tuple[_Fit, np.ndarray]
             note = (f"{derive.DECAY_TIMES:g} decay times of the slowest mode found with "
                     f"{length:g} s ({slowest[0]:.4g} Hz, {100 * slowest[1]:.3g} %)")
     return replace(fit, notes=(f"irf_length_s {fit.settings.irf_length_s:g} s (derived): "
-                               f"{note}", *fit.notes, *block_notes)), y
+                               f"{note}", *fit.notes, *block_notes)), ys
 
 
 def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, n_lags: int,
@@ -263,14 +274,15 @@ def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int,
     return with_replicates(modes, replicates, s)
 
 
-def _spectrum(y: np.ndarray, fs: float, band_hz: tuple[float, float]
+def _spectrum(y: list[np.ndarray], fs: float, band_hz: tuple[float, float]
               ) -> tuple[np.ndarray, np.ndarray]:
     """The diagram's background spectrum, ``SPECTRUM_LINES`` lines across ``band_hz``."""
     resolution_hz = (band_hz[1] - band_hz[0]) / SPECTRUM_LINES
     return first_singular_value(y, fs, int(round(fs / resolution_hz)))
 
 
-def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, ...]
+def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, ...],
+              segments: tuple[tuple[int, int], ...]
               ) -> tuple[list[_Fit], tuple[np.ndarray, np.ndarray], tuple[SubBand, ...]]:
     """Each sub-band fitted with its own window, orders and decimation, one after the other
     (one decimated record in memory at a time); the targets go to the sub-band whose core
@@ -282,7 +294,7 @@ def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, 
                         if sub.core_hz[0] <= (t.low_hz + t.high_hz) / 2 <= sub.core_hz[1])
         fit, y = _fit(x, fs_hz, replace(s, band_hz=sub.band_hz, irf_length_s=sub.irf_length_s,
                                         order_max=sub.order_max, targets=targets,
-                                        sub_bands=None))
+                                        sub_bands=None), segments)
         if sub is subs[-1]:
             spectrum = _spectrum(y, fit.fs_hz, s.band_hz)
         del y
@@ -309,29 +321,36 @@ def _merged(fits: list[_Fit], subs: tuple[SubBand, ...], tol: float
 
 
 def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
-             settings: OmaSettings | None = None, **overrides) -> Identification:
+             settings: OmaSettings | None = None,
+             segments: Sequence[tuple[int, int]] | None = None, **overrides) -> Identification:
     """Modes of ``data`` (n_samples, n_channels), sampled at ``fs_hz`` Hz, inside ``band``
     (Hz; default ``settings.band_hz``), by NExT or random decrement and multi-channel LSCE
     over the stabilisation diagram; with ``uncertainty_blocks`` the jackknife replicates of
-    every mode. ``overrides`` replace fields of ``settings``. Settings left ``None`` follow
-    the data (``oma.derive``); a band wider than ``sub_band_ratio`` with a derived window is
+    every mode. ``segments``: the ``(start, stop)`` sample ranges of ``data`` to use (default
+    the whole record), each detrended and decimated on its own, their correlation functions
+    pooled and never taken across a join; the jackknife blocks are cut from them laid end to
+    end. ``overrides`` replace fields of ``settings``. Settings left ``None`` follow the
+    data (``oma.derive``); a band wider than ``sub_band_ratio`` with a derived window is
     fitted in overlapping sub-bands and merged. ``Identification.settings`` holds every value
     used, ``notes`` how each derived one was found."""
     s = _settings(settings, band, overrides)
-    x = np.asarray(data, dtype=float)
-    _check(x, fs_hz, s)
-    x = detrend(x)
+    x = np.asarray(data)
+    if not np.issubdtype(x.dtype, np.floating):
+        x = x.astype(float)
+    spans = ((0, x.shape[0] if x.ndim else 0),) if segments is None or x.ndim != 2 else tuple(
+        (int(a), int(b)) for a, b in segments)
+    _check(x, fs_hz, s, spans)
     subs = s.sub_bands
     if subs is None and s.irf_length_s is None:
         subs = derive.split_band(s.band_hz, s.sub_band_ratio)
     if subs is None:
-        fit, y = _fit(x, fs_hz, s)
+        fit, y = _fit(x, fs_hz, s, spans)
         poles, modes, missing, s, fs, notes = (fit.poles, fit.modes, fit.missing, fit.settings,
                                                fit.fs_hz, fit.notes)
         spectrum = _spectrum(y, fs, s.band_hz)
         orders = tuple(range(s.order_min, s.order_max + 1, s.order_step))
     else:
-        fits, spectrum, subs = _sub_fits(x, fs_hz, s, subs)
+        fits, spectrum, subs = _sub_fits(x, fs_hz, s, subs, spans)
         poles, modes, missing = _merged(fits, subs, s.freq_tol)
         s, fs = replace(s, sub_bands=subs), fits[-1].fs_hz
         notes = tuple(f"sub-band {sub.band_hz[0]:.3g}–{sub.band_hz[1]:.3g} Hz (modes kept in "
