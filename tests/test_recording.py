@@ -163,7 +163,7 @@ def test_override_of_an_optional_channel_makes_it_required():
     ("item", "expected"),
     [
         ("wheel=Acc9", "unknown key 'wheel'; valid keys: carbody_lead, carbody_trail, bogie_lead,"
-                       " axlebox_lead, carbody, bogie, axlebox, time"),
+                       " axlebox_lead, speed, distance, carbody, bogie, axlebox, time"),
         ("bogie", "expected KEY=COLUMN"),
         ("bogie=", "expected KEY=COLUMN"),
     ],

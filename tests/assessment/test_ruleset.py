@@ -68,7 +68,9 @@ def test_load_settings(default):
         ("carbody_lead", "carbody_lead", "carbody", True),
         ("carbody_trail", "carbody_trail", "carbody", False),
         ("bogie_lead", "bogie_lead", "bogie", True),
-        ("axlebox_lead", "axlebox_lead", "axlebox", True)]
+        ("axlebox_lead", "axlebox_lead", "axlebox", True),
+        ("speed", "speed", "speed", False),
+        ("distance", "distance", "distance", False)]
     assert (s.time_column, s.max_gap_s, s.min_duration_s, s.band_hz) == ("time", 0.1, 120, (0.5, 3.0))
 
 

@@ -33,6 +33,7 @@ from pydantic import (
 from ..errors import InputError, RuleError
 from ..oma.values import ModeTarget, OmaSettings, ShapeRule
 from ..recording import ChannelSpec, LoadSettings
+from ..recording.speed import MOTION_ROLES
 from ..yamlfile import LineMap, format_path, load_yaml_extending, problems
 from .actions import ActionRule, Condition, check_message, compile_condition
 from .comfort import ComfortRules, Severity
@@ -66,7 +67,9 @@ class ChannelRule(_Frozen):
     """A recording column under its canonical name (the key under ``channels``)."""
 
     column: str
-    role: Literal["carbody", "bogie", "axlebox"]
+    role: Literal["carbody", "bogie", "axlebox", "speed", "distance"]
+    """``speed`` and ``distance`` give the vehicle's motion, not a signal (at most one of them
+    is read: see ``recording.DEFAULT_CHANNELS``)."""
     required: bool = True
 
 
@@ -514,7 +517,7 @@ class RuleSet(_Frozen):
 def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
     """Checks between sections: (key path, problem)."""
     modes = rules.identification.modes
-    channels = rules.channels
+    channels = {n: c for n, c in rules.channels.items() if c.role not in MOTION_ROLES}
     found: list[tuple[tuple, str]] = []
     for name, hyp in rules.hypotheses.items():
         for i, model in enumerate(hyp.models):

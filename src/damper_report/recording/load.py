@@ -13,6 +13,7 @@ from .cells import Data
 from .checks import _check, _check_range, _fill_gaps, _sample_rate
 from .columns import _Column, _columns, _find, _not_found
 from .metadata import _UNIT_FACTORS, _parse_meta, _unit
+from .speed import MOTION_ROLES, speed_kmh, unit_factor
 from .tables import Table, read_table
 from .values import LoadSettings, Recording
 
@@ -28,7 +29,7 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
     mapped: set[int] = set()
     names = [c.name for c in channels]
     roles = list(dict.fromkeys(c.role for c in channels if c.role))
-    valid = ", ".join([*names, *roles, "time"])
+    valid = ", ".join(dict.fromkeys([*names, *roles, "time"]))
     for item in items:
         key, sep, column = (part.strip() for part in item.partition("="))
         if not sep or not key or not column:
@@ -70,9 +71,11 @@ def load_recording(
     columns = _columns(table)
     time = _find(table, columns, settings.time_column, "time, s")
     candidates = _select(table, columns, time, settings)
-    data = table.read([c.index for _, _, c in candidates], None if time is None else time.index)
+    motion = _motion(table, columns, time, candidates, settings)
+    data = table.read([c.index for _, _, c in [*candidates, *motion]],
+                      None if time is None else time.index)
     chosen, signals = _numeric(table, candidates, data, settings.all_channels)
-    for column in ([time] if time is not None else []) + [c for _, _, c in chosen]:
+    for column in ([time] if time is not None else []) + [c for _, _, c in [*chosen, *motion]]:
         bad = data.bad.get(column.index)
         if bad is not None:
             expected = "a finite number" if bad.number else "a number"
@@ -91,29 +94,63 @@ def load_recording(
         _fill_gaps(where, x, data.row, fs, settings.max_gap_s)
         x *= _UNIT_FACTORS[unit]
         _check_range(where, x, data.row, settings.max_abs_m_s2)
+    speed = None
+    for _, role, column in motion:
+        where = f"{table.where}: column '{column.name}'"
+        x = data.signals[:, len(candidates)]
+        factor = unit_factor(role, column.unit, where)
+        _fill_gaps(where, x, data.row, fs, settings.max_gap_s)
+        speed = speed_kmh(role, x, factor, fs, where, data.row)
     recording = Recording(
         channels=tuple(name for name, _, _ in chosen),
         roles=tuple(role for _, role, _ in chosen),
         data=signals,
         fs_hz=fs,
         meta=meta.trip,
+        speed_kmh=speed,
     )
     _check(recording, table.where, settings)
     return recording
 
 
+def _motion(table: Table, columns: dict[str, list[_Column]], time: _Column | None,
+            signals: list[tuple[str, str | None, _Column]], settings: LoadSettings
+            ) -> list[tuple[str, str, _Column]]:
+    """The one column of the vehicle's motion to read, as (name, role, file column): the
+    speed, else the distance; the distance first when only it was asked for explicitly
+    (``required``). A required one that is missing is an InputError."""
+    taken = {c.index for _, _, c in signals} | ({time.index} if time else set())
+    found = []
+    for spec in settings.channels:
+        if spec.role not in MOTION_ROLES:
+            continue
+        what = f"vehicle {spec.role}, {'km/h or m/s' if spec.role == 'speed' else 'm or km'}"
+        column = _find(table, columns, spec.column, what)
+        if column is None and spec.required:
+            raise _not_found(table, spec.column, what)
+        if column is not None and column.index not in taken:
+            found.append((spec, column))
+    found.sort(key=lambda item: (not item[0].required, MOTION_ROLES.index(item[0].role)))
+    return [(spec.name, spec.role, column) for spec, column in found[:1]]
+
+
 def _select(
     table: Table, columns: dict[str, list[_Column]], time: _Column | None, settings: LoadSettings
 ) -> list[tuple[str, str | None, _Column]]:
-    """(canonical name, role, file column) of each channel to load, in settings order; with
-    ``all_channels`` every column but time, in file order, named as in the file (those
-    without a number are dropped once read, see ``_numeric``)."""
+    """(canonical name, role, file column) of each signal channel to load, in settings
+    order; with ``all_channels`` every column but time and the motion columns named in the
+    settings, in file order, named as in the file (those without a number are dropped once
+    read, see ``_numeric``)."""
     if settings.all_channels:
         skip = {time.index} if time else set()
+        skip |= {c.index for spec in settings.channels if spec.role in MOTION_ROLES
+                 for c in columns.get(spec.column.casefold(), [])}
         return sorted(((c.name, None, c) for group in columns.values() for c in group
                        if c.index not in skip), key=lambda item: item[2].index)
     chosen = []
     for spec in settings.channels:
+        if spec.role in MOTION_ROLES:
+            continue
         what = f"channel {spec.name}, {spec.role or 'no role'}"
         column = _find(table, columns, spec.column, what)
         if column is None and spec.required:
@@ -126,12 +163,13 @@ def _select(
 def _numeric(table: Table, candidates: list[tuple[str, str | None, _Column]], data: Data,
              all_channels: bool) -> tuple[list[tuple[str, str | None, _Column]], np.ndarray]:
     """The channels and their signals; with ``all_channels`` only the columns holding a
-    number."""
+    number. The signals are the first columns read (the motion column follows them)."""
+    signals = data.signals[:, :len(candidates)]
     if not all_channels:
-        return candidates, data.signals
+        return candidates, signals
     keep = [j for j, (_, _, c) in enumerate(candidates) if data.numeric[c.index]]
     if not keep:
         raise InputError(f"{table.where}: no numeric signal columns besides the time column")
     if len(keep) == len(candidates):
-        return candidates, data.signals
-    return [candidates[j] for j in keep], np.asfortranarray(data.signals[:, keep])
+        return candidates, signals
+    return [candidates[j] for j in keep], np.asfortranarray(signals[:, keep])

@@ -14,6 +14,7 @@ from ..errors import InputError
 from .xlsxfile import META_SHEET
 from .values import Recording
 
+SPEED_HEADER = "speed [km/h]"
 _FIXED_TIME = dt.datetime(2000, 1, 1)
 """Document and zip-entry time of every saved workbook, so that saving is reproducible."""
 
@@ -21,8 +22,8 @@ _FIXED_TIME = dt.datetime(2000, 1, 1)
 def save_recording(recording: Recording, path: str | Path, digits: int = 10) -> None:
     """Write ``recording`` as ``.csv`` or ``.xlsx`` (atomically, byte-reproducible).
 
-    Signals in m/s² with a ``time`` column (s) and the metadata (incl. ``sample_rate_hz`` and
-    ``units: m/s2``). CSV values keep ``digits`` significant digits (10 keep 1e-9 relative;
+    Signals in m/s² with a ``time`` column (s), the speed (if any) as ``speed [km/h]`` (4
+    decimals) and the metadata (incl. ``sample_rate_hz`` and ``units: m/s2``). CSV values keep ``digits`` significant digits (10 keep 1e-9 relative;
     7 give files about 20 % smaller, about the precision of the float32 the reader keeps); a
     workbook keeps full precision.
     """
@@ -35,6 +36,8 @@ def save_recording(recording: Recording, path: str | Path, digits: int = 10) -> 
     time = np.arange(recording.data.shape[0]) / recording.fs_hz
     frame = pd.DataFrame(recording.data, columns=list(recording.channels))
     frame.insert(0, "time", time)
+    if recording.speed_kmh is not None:
+        frame[SPEED_HEADER] = np.round(recording.speed_kmh.astype(np.float64), 4)
     meta = _meta_items(recording)
     if suffix == ".csv":
         header = "".join(f"# {key}: {value}\n" for key, value in meta)

@@ -35,13 +35,17 @@ class TripMeta:
 class Recording:
     """Signals of one trip. ``data`` is ``(n_samples, n_channels)`` in m/s² (float32 when read
     from a file, see ``load_recording``); ``roles`` maps each
-    channel to its role (``carbody``, ``bogie``, ``axlebox``) or ``None`` for an unmapped one."""
+    channel to its role (``carbody``, ``bogie``, ``axlebox``) or ``None`` for an unmapped one.
+    The speed is no channel: it is ``speed_kmh``."""
 
     channels: tuple[str, ...]
     roles: tuple[str | None, ...]
     data: np.ndarray
     fs_hz: float
     meta: TripMeta = field(default_factory=TripMeta)
+    speed_kmh: np.ndarray | None = None
+    """Vehicle speed per sample (km/h), from a speed or distance column; None when the file
+    has neither (``meta.speed_kmh``, a constant speed, may then apply)."""
 
     @property
     def duration_s(self) -> float:
@@ -72,7 +76,11 @@ DEFAULT_CHANNELS = (
     ChannelSpec("carbody_trail", "carbody", required=False),
     ChannelSpec("bogie_lead", "bogie"),
     ChannelSpec("axlebox_lead", "axlebox"),
+    ChannelSpec("speed", "speed", required=False),
+    ChannelSpec("distance", "distance", required=False),
 )
+"""The signals, and the vehicle's motion (role ``speed``: km/h or m/s; ``distance``: m or
+km, differentiated): at most one of these two is read, the speed when both are there."""
 
 
 @dataclass(frozen=True)

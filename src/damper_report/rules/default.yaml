@@ -24,6 +24,10 @@ channels:
   carbody_trail: {column: carbody_trail, role: carbody, required: false}  # floor over the trailing bogie
   bogie_lead:    {column: bogie_lead,    role: bogie,   required: true}   # frame near the leading axle
   axlebox_lead:  {column: axlebox_lead,  role: axlebox, required: true}   # axle box of the leading axle
+  speed:         {column: speed,         role: speed,   required: false}  # vehicle speed, km/h or m/s by
+                         #   its unit label (`speed [m/s]`; none = km/h): the steady stretches
+  distance:      {column: distance,      role: distance, required: false} # or an odometer (m or km),
+                         #   differentiated; the speed column is read when both are there
 
 # How recordings are read and checked.
 recording:
