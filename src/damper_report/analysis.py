@@ -1,5 +1,5 @@
 """``analyse(recording, rules) -> TripResult``: the one place that wires the chain
-load → identify → comfort → assess. The CLI, the fleet run and calibrate all call it, so they
+load → steady stretches → identify (pooled over them) → excitation → comfort → assess. The CLI, the fleet run and calibrate all call it, so they
 can never disagree.
 """
 
@@ -14,7 +14,7 @@ from scipy import signal
 
 from . import __version__
 from .assessment.comfort import ComfortResult, comfort_indices, comfort_to_dict
-from .assessment.excitation import filter_factor
+from .assessment.excitation import effective_factor, filter_factor
 from .assessment.hypotheses import (
     Assessment,
     ModalValues,
@@ -29,8 +29,11 @@ from .oma import Identification, identify
 from .oma.serialize import identification_to_dict
 from .recording import Recording, TripMeta, load_recording, with_channel_overrides
 from .recording.peek import read_vehicle
+from .recording.stretches import Stretch, check_steady, stretches, whole_record
 
 JSON_SCHEMA = "damper-report/trip@1"
+PROFILE_POINTS = 3600
+"""Most points of the speed profile kept for the reports (one a second up to an hour)."""
 
 
 @dataclass(frozen=True)
@@ -75,6 +78,11 @@ class TripResult:
     rules_sha256: str
     tool_version: str
     warnings: tuple[str, ...]
+    stretches: tuple[Stretch, ...] = ()
+    """Every part of the record, used or not and why (a constant-speed trip: one, used)."""
+    speed_profile: tuple[np.ndarray, np.ndarray] | None = None
+    """Time (s) and speed (km/h, mean over each step) of a recording with a speed channel,
+    at most ``PROFILE_POINTS`` points."""
 
     @property
     def inconclusive_reason(self) -> str | None:
@@ -101,30 +109,81 @@ def load_trip(path: str | Path, rules: RuleSet, *, sheet: str | None = None,
     return load_recording(path, settings, sheet=sheet)
 
 
+def steady_stretches(recording: Recording, rules: RuleSet
+                     ) -> tuple[tuple[Stretch, ...], tuple[Stretch, ...]]:
+    """Every stretch of the recording and the steady ones (see ``recording.stretches``); a
+    recording without a speed channel is one stretch at its metadata speed. InputError when
+    no stretch is steady long enough, saying what the longest was."""
+    if recording.speed_kmh is None:
+        whole = whole_record(recording.data.shape[0], recording.fs_hz, recording.meta.speed_kmh)
+        return whole, whole
+    settings = rules.stretch_settings()
+    found = stretches(recording.speed_kmh, recording.fs_hz, settings)
+    return found, check_steady(found, settings, rules.recording.min_duration_s,
+                               recording.meta.source or "recording")
+
+
 def identify_recording(recording: Recording, rules: RuleSet,
-                       band_hz: tuple[float, float] | None = None) -> Identification:
-    """OMA-LSCE of every channel of ``recording`` with the rule file's settings; with
+                       band_hz: tuple[float, float] | None = None,
+                       used: Sequence[Stretch] | None = None) -> Identification:
+    """OMA-LSCE of every channel of ``recording`` over the ``used`` stretches (default: the
+    steady ones), their correlation functions pooled, with the rule file's settings; with
     ``band_hz`` (Hz) only the named modes whose band lies inside it are looked for. With the
-    trip's speed known, the fit starts no earlier than the track delay between the first and
-    the last wheelset, past which the correlation functions are free decays."""
+    speed known, the fit starts no earlier than the largest track delay between the first
+    and the last wheelset among the stretches, past which the correlation functions are
+    free decays."""
+    if used is None:
+        used = steady_stretches(recording, rules)[1]
     settings = rules.oma_settings(recording.channels)
-    delay = _track_delay_s(recording, rules)
+    delay = _track_delay_s(used, rules)
     if delay is not None and delay > settings.irf_start_s:
         settings = replace(settings, irf_start_s=round(delay, 3))
     if band_hz is not None:
         low, high = float(band_hz[0]), float(band_hz[1])
         targets = tuple(t for t in settings.targets if low <= t.low_hz and t.high_hz <= high)
         settings = replace(settings, band_hz=(low, high), targets=targets)
-    return identify(recording.data, recording.fs_hz, settings=settings)
+    return identify(recording.data, recording.fs_hz, settings=settings,
+                    segments=[(s.start, s.stop) for s in used])
 
 
-def _track_delay_s(recording: Recording, rules: RuleSet) -> float | None:
-    """Time (s) the last wheelset runs behind the first at the trip's speed, or None."""
-    speed = recording.meta.speed_kmh
-    if speed is None or speed <= 0:
+def _track_delay_s(used: Sequence[Stretch], rules: RuleSet) -> float | None:
+    """Time (s) the last wheelset runs behind the first at the slowest speed of the
+    stretches, or None when a speed is unknown."""
+    speeds = [s.min_speed_kmh for s in used]
+    if any(v is None or v <= 0 for v in speeds):
         return None
     ex = rules.excitation
-    return 2.0 * (ex.bogie_half_distance_m + ex.half_wheelbase_m) / (speed / 3.6)
+    return 2.0 * (ex.bogie_half_distance_m + ex.half_wheelbase_m) / (min(speeds) / 3.6)
+
+
+def _targets(ident: Identification):
+    """The named modes with a shape rule and the frequency (Hz) to check them at: as
+    identified, else their band's centre."""
+    for target in ident.settings.targets:
+        if target.shape is not None:
+            mode = ident.mode(target.name)
+            yield target, mode.frequency_hz if mode else 0.5 * (target.low_hz + target.high_hz)
+
+
+def _refuse_weak(found: tuple[Stretch, ...], steady: tuple[Stretch, ...], ident: Identification,
+                 rules: RuleSet) -> tuple[tuple[Stretch, ...], tuple[Stretch, ...]]:
+    """The excitation check of each steady stretch at its own speed: a stretch at whose speed
+    the wheelbase filters a mode out of the track input (factor below ``refuse_below`` at the
+    mode's frequency) is refused, as long as the others last ``recording.min_duration_s``;
+    otherwise every steady stretch is used and such a mode is judged over all of them (as
+    for a constant-speed trip). Returns every stretch and the used ones."""
+    ex = rules.excitation
+    if len(steady) < 2:
+        return found, steady
+    weak = {s.start: tuple(t.name for t, f in _targets(ident)
+                           if filter_factor(t.shape, f, s.mean_speed_kmh, ex.bogie_half_distance_m,
+                                            ex.half_wheelbase_m) < ex.refuse_below)
+            for s in steady}
+    kept = tuple(s for s in steady if not weak[s.start])
+    refuse = bool(kept) and sum(s.duration_s for s in kept) >= rules.recording.min_duration_s
+    marked = tuple(replace(s, weak=weak[s.start], reason="excitation" if refuse else None)
+                   if s.used and weak[s.start] else s for s in found)
+    return marked, kept if refuse else steady
 
 
 def _channel_stats(recording: Recording) -> tuple[ChannelStats, ...]:
@@ -136,39 +195,69 @@ def _channel_stats(recording: Recording) -> tuple[ChannelStats, ...]:
     )
 
 
+WELCH_SEGMENTS = 128
+"""Welch segments of the trip spectra computed at a time (bounds the memory of a long
+record; a trip of up to about 20 minutes is one such chunk)."""
+
+
 def _spectra(recording: Recording) -> Spectra:
-    """Welch auto-spectra, about 0.05 Hz resolution (Hz, (m/s²)²/Hz)."""
-    nperseg = min(recording.data.shape[0], int(2 ** np.ceil(np.log2(recording.fs_hz * 20))))
-    f, psd = signal.welch(recording.data, fs=recording.fs_hz, nperseg=nperseg, axis=0)
-    return Spectra(f, psd)
+    """Welch auto-spectra of the whole record, about 0.05 Hz resolution (Hz,
+    (m/s²)²/Hz), averaged over chunks of ``WELCH_SEGMENTS`` segments weighted by their
+    number."""
+    x, n = recording.data, recording.data.shape[0]
+    nperseg = min(n, int(2 ** np.ceil(np.log2(recording.fs_hz * 20))))
+    step = nperseg - nperseg // 2
+    span = (WELCH_SEGMENTS - 1) * step + nperseg
+    total, count, f = 0.0, 0, None
+    for start in range(0, n - nperseg + 1, WELCH_SEGMENTS * step):
+        part = x[start:start + span]
+        f, psd = signal.welch(part, fs=recording.fs_hz, nperseg=nperseg, axis=0)
+        segments = (part.shape[0] - nperseg) // step + 1
+        if count == 0 and start + span >= n:
+            return Spectra(f, psd)
+        total, count = total + psd.astype(np.float64) * segments, count + segments
+    return Spectra(f, total / count)
 
 
-def _excitation(recording: Recording, ident: Identification, rules: RuleSet
+def _excitation(used: Sequence[Stretch], ident: Identification, rules: RuleSet
                 ) -> tuple[tuple[tuple[str, float], ...], list[str], set[str]]:
-    """Geometric-filter factor of each named mode at the trip's speed, warnings, and the
-    modes refused because the track hardly excited them."""
-    speed = recording.meta.speed_kmh
-    targets = [t for t in ident.settings.targets if t.shape is not None]
+    """Geometric-filter factor of each named mode over the used stretches (each at its own
+    speed, see ``effective_factor``), warnings, and the modes refused because the track
+    hardly excited them."""
+    targets = list(_targets(ident))
     if not targets:
         return (), [], set()
-    if speed is None or speed <= 0:
+    speeds = [s.mean_speed_kmh for s in used]
+    if any(v is None or v <= 0 for v in speeds):
         return (), ["trip speed unknown: the excitation of the modes was not checked"], set()
+    at = f"{speeds[0]:g} km/h" if len(speeds) == 1 else \
+        f"{min(speeds):.0f}–{max(speeds):.0f} km/h"
     ex = rules.excitation
     factors, warnings, refused = [], [], set()
-    for target in targets:
-        mode = ident.mode(target.name)
-        f = mode.frequency_hz if mode else 0.5 * (target.low_hz + target.high_hz)
-        factor = filter_factor(target.shape, f, speed, ex.bogie_half_distance_m,
-                               ex.half_wheelbase_m)
+    for target, f in targets:
+        factor = effective_factor(
+            [filter_factor(target.shape, f, v, ex.bogie_half_distance_m, ex.half_wheelbase_m)
+             for v in speeds], [s.duration_s for s in used])
         factors.append((target.name, factor))
         if factor < ex.refuse_below:
             refused.add(target.name)
-            warnings.append(f"{target.name} hardly excited at {speed:g} km/h (geometric filter "
+            warnings.append(f"{target.name} hardly excited at {at} (geometric filter "
                             f"{factor:.2f} < {ex.refuse_below:g} at {f:.2f} Hz): not used")
         elif factor < ex.warn_below:
-            warnings.append(f"{target.name} weakly excited at {speed:g} km/h (geometric filter "
+            warnings.append(f"{target.name} weakly excited at {at} (geometric filter "
                             f"{factor:.2f} < {ex.warn_below:g} at {f:.2f} Hz)")
     return tuple(factors), warnings, refused
+
+
+def _speed_profile(recording: Recording) -> tuple[np.ndarray, np.ndarray] | None:
+    """Time (s, step starts) and mean speed (km/h) per step of at least 1 s."""
+    speed = recording.speed_kmh
+    if speed is None:
+        return None
+    step = max(int(round(recording.fs_hz)), -(-speed.size // PROFILE_POINTS), 1)
+    starts = np.arange(0, speed.size, step)
+    counts = np.diff(np.append(starts, speed.size))
+    return starts / recording.fs_hz, np.add.reduceat(speed.astype(np.float64), starts) / counts
 
 
 def _level_warnings(recording: Recording, rules: RuleSet) -> list[str]:
@@ -196,8 +285,12 @@ def _comfort(recording: Recording, rules: RuleSet) -> ComfortResult | None:
 def analyse(recording: Recording, rules: RuleSet, refuse: str | None = None) -> TripResult:
     """Identify, check the excitation, compute comfort and assess one recorded trip;
     ``refuse``: a reason to give no verdict (see ``assessment.assess``)."""
-    ident = identify_recording(recording, rules)
-    factors, warnings, refused = _excitation(recording, ident, rules)
+    found, steady = steady_stretches(recording, rules)
+    ident = identify_recording(recording, rules, used=steady)
+    found, used = _refuse_weak(found, steady, ident, rules)
+    if used != steady:
+        ident = identify_recording(recording, rules, used=used)
+    factors, warnings, refused = _excitation(used, ident, rules)
     warnings += _level_warnings(recording, rules)
     settings = ident.settings
     observed = {name: values for name, values
@@ -221,6 +314,7 @@ def analyse(recording: Recording, rules: RuleSet, refuse: str | None = None) -> 
         assessment=assessment, comfort=comfort, excitation=factors,
         observed=tuple(observed.items()), refused=refuse, rules_name=rules.name,
         rules_sha256=rules.sha256, tool_version=__version__, warnings=tuple(warnings),
+        stretches=found, speed_profile=_speed_profile(recording),
     )
 
 
@@ -254,6 +348,24 @@ def trip_to_dict(result: TripResult) -> dict:
         "observed": {name: plain(values) for name, values in result.observed},
         "refused": result.refused,
         "warnings": list(result.warnings),
+        **stretches_to_dict(result),
         "spectra": {"frequency_hz": plain(result.spectra.frequency_hz),
                     "psd": {n: plain(result.spectra.psd[:, i]) for i, n in enumerate(names)}},
+    }
+
+
+def stretches_to_dict(result: TripResult) -> dict:
+    """The stretches of a trip (start and length in s, speeds in km/h, used, why not, the
+    modes weakly excited at its speed) and its speed profile (null without a speed
+    channel), for the JSON."""
+    profile = result.speed_profile
+    return {
+        "stretches": [{"start_s": plain(s.start_s), "duration_s": plain(s.duration_s),
+                       "mean_speed_kmh": plain(s.mean_speed_kmh),
+                       "min_speed_kmh": plain(s.min_speed_kmh),
+                       "max_speed_kmh": plain(s.max_speed_kmh), "used": s.used,
+                       "reason": s.reason, "weak_modes": list(s.weak)}
+                      for s in result.stretches],
+        "speed_profile": None if profile is None else {"time_s": plain(profile[0]),
+                                                       "speed_kmh": plain(profile[1])},
     }

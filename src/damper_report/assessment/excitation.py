@@ -36,3 +36,14 @@ def filter_factor(
     axles = abs(np.cos(np.pi * frequency_hz * 2 * half_wheelbase_m / v))
     car = abs(np.cos(bogies)) if shape == "in_phase" else abs(np.sin(bogies))
     return float(car * axles)
+
+
+def effective_factor(factors: list[float], weights: list[float]) -> float:
+    """The geometric-filter factor of correlation functions pooled over stretches run at
+    different speeds: the r.m.s. of each stretch's factor weighted by its length (a mode's
+    share of the pooled correlation goes with the square of its input); one stretch: its
+    factor."""
+    if len(factors) == 1:
+        return float(factors[0])
+    f, w = np.asarray(factors, dtype=float), np.asarray(weights, dtype=float)
+    return float(np.sqrt(np.sum(w * f**2) / np.sum(w)))

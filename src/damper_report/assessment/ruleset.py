@@ -34,6 +34,7 @@ from ..errors import InputError, RuleError
 from ..oma.values import ModeTarget, OmaSettings, ShapeRule
 from ..recording import ChannelSpec, LoadSettings
 from ..recording.speed import MOTION_ROLES
+from ..recording.stretches import StretchSettings
 from ..yamlfile import LineMap, format_path, load_yaml_extending, problems
 from .actions import ActionRule, Condition, check_message, compile_condition
 from .comfort import ComfortRules, Severity
@@ -90,6 +91,15 @@ class RecordingRules(_Frozen):
     scale, ride comfort does)."""
     max_abs_m_s2: float = Field(5000.0, gt=0, le=1e6)
     """Largest plausible acceleration (m/s²); a sample beyond it is refused on load."""
+
+
+class StretchRules(_Frozen):
+    """What a steady stretch of a recording with a speed channel is (see
+    ``recording.stretches``): speeds in km/h, times in s."""
+
+    min_speed_kmh: float = Field(20.0, ge=0)
+    speed_tolerance_kmh: float = Field(5.0, gt=0)
+    min_duration_s: float = Field(20.0, gt=0)
 
 
 class IrfRules(_Frozen):
@@ -422,6 +432,7 @@ class RuleSet(_Frozen):
     explicitly)."""
     channels: dict[str, ChannelRule]
     recording: RecordingRules = RecordingRules()
+    stretches: StretchRules = StretchRules()
     identification: IdentificationRules
     hypotheses: dict[str, HypothesisRule] = Field(min_length=1)
     decision: DecisionRules = DecisionRules()
@@ -468,6 +479,10 @@ class RuleSet(_Frozen):
             clip_fraction=r.clip_fraction,
             max_abs_m_s2=r.max_abs_m_s2,
         )
+
+    def stretch_settings(self) -> StretchSettings:
+        """The ``stretches`` section as ``recording.stretches.StretchSettings``."""
+        return StretchSettings(**self.stretches.model_dump())
 
     def oma_settings(self, channel_names: Sequence[str]) -> OmaSettings:
         """The ``identification`` section for a recording with ``channel_names`` (canonical

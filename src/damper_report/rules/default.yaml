@@ -40,6 +40,14 @@ recording:
   flat_std: 1.0e-6       # a channel with a smaller standard deviation (m/s²) is dead
   clip_fraction: 0.01    # a channel with more samples than this at its extremes is clipped
 
+# Steady stretches of a recording with a speed (or distance) channel: the analysis uses only
+# the parts where the car runs steadily, and pools their correlation functions. Stops,
+# acceleration and braking are dropped. A recording without a speed channel is one stretch.
+stretches:
+  min_speed_kmh: 20        # slower running is dropped (weak track input in the car-body band)
+  speed_tolerance_kmh: 5   # steady: every sample within ± this of the stretch's middle speed
+  min_duration_s: 20       # shortest steady stretch used
+
 # Operational modal analysis (OMA-LSCE).
 identification:
   band_hz: [0.5, 3.0]    # band of interest (paper §1): low-pass and decimate to it
