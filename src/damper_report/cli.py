@@ -297,12 +297,30 @@ def simulate(
     car: Annotated[str, typer.Option("--car", help="Car number in the metadata.")] = "1",
     when: Annotated[str, typer.Option(
         "--datetime", help="Trip start in the metadata (ISO 8601).")] = "2026-11-02T08:00:00",
+    profile: Annotated[str, typer.Option(
+        "--profile", help="constant (one speed, --speed) or service (a metro line: stations, "
+        "acceleration, cruise, braking, dwell; writes the speed channel).")] = "constant",
+    station_spacing: Annotated[str, typer.Option(
+        "--station-spacing", help="--profile service: distance between stations (m), "
+        "MIN,MAX (each run draws its own).")] = "1000,2000",
+    cruise: Annotated[str, typer.Option(
+        "--cruise", help="--profile service: cruise speed (km/h), MIN,MAX (each run draws "
+        "its own).")] = "60,80",
+    acceleration: Annotated[float, typer.Option(
+        "--acceleration", help="--profile service: acceleration (m/s²).")] = 1.0,
+    braking: Annotated[float, typer.Option(
+        "--braking", help="--profile service: braking deceleration (m/s²).")] = 1.0,
+    dwell: Annotated[float, typer.Option(
+        "--dwell", help="--profile service: stop at each station (s).")] = 30.0,
 ) -> None:
     """Simulate a trip of the vertical vehicle model over a random track and write it as a
     recording that analyse reads, with the simulated truth in its metadata."""
     from .recording import save_recording
     from .simulate.trip import simulate_trip, states_for
     from .simulate.vehiclefile import load_vehicle
+
+    if profile not in ("constant", "service"):
+        raise InputError(f"--profile {profile!r}: expected constant or service")
 
     values = _parse_pairs([f"state={state}"], "--state", len(state.split(",")))["state"]
     if len(values) == 4:
@@ -311,12 +329,25 @@ def simulate(
         states = states_for(hypothesis, values[0])
     else:
         raise InputError(f"--state {state!r}: expected one value or four (ε1,ε2,ε3,ε4)")
-    recording = simulate_trip(load_vehicle(vehicle), states, speed_kmh=speed,
-                              track=track.replace("-", "_"), minutes=minutes, fs_hz=fs,
-                              seed=seed, noise_rms=noise, car=car, datetime=when)
+    if profile == "service":
+        from .simulate.service import ServiceProfile, simulate_service
+
+        line = ServiceProfile(
+            tuple(_parse_pairs([f"x={station_spacing}"], "--station-spacing", 2)["x"]),
+            tuple(_parse_pairs([f"x={cruise}"], "--cruise", 2)["x"]), acceleration, braking,
+            dwell)
+        recording = simulate_service(load_vehicle(vehicle), states, line,
+                                     track=track.replace("-", "_"), minutes=minutes, fs_hz=fs,
+                                     seed=seed, noise_rms=noise, car=car, datetime=when)
+        running = f"service, stations every {station_spacing} m, cruise {cruise} km/h"
+    else:
+        recording = simulate_trip(load_vehicle(vehicle), states, speed_kmh=speed,
+                                  track=track.replace("-", "_"), minutes=minutes, fs_hz=fs,
+                                  seed=seed, noise_rms=noise, car=car, datetime=when)
+        running = f"{speed:g} km/h"
     save_recording(recording, output)
     typer.echo(f"wrote {output}: {recording.duration_s:.0f} s at {fs:g} Hz, damper states "
-               f"{', '.join(f'{v:g}' for v in states)}, {speed:g} km/h on {track}", err=True)
+               f"{', '.join(f'{v:g}' for v in states)}, {running} on {track}", err=True)
 
 
 def _forms(items: list[str] | None) -> dict[str, tuple[str, ...]]:

@@ -8,6 +8,8 @@ system is diagonalised, so each mode is a first-order recursion run by ``scipy.s
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator
+
 import numpy as np
 from scipy import linalg, signal
 
@@ -23,14 +25,24 @@ def simulate(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray,
              u: np.ndarray, dt: float) -> np.ndarray:
     """Response ``y`` (n_samples, n_outputs) to input ``u`` (n_samples, n_inputs) sampled at
     ``dt`` seconds, from rest."""
-    u = np.asarray(u, dtype=float)
-    if u.ndim == 1:
-        u = u[:, None]
+    return next(simulate_chunks(a, b, c, d, [u], dt))
+
+
+def simulate_chunks(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray,
+                    chunks: Iterable[np.ndarray], dt: float) -> Iterator[np.ndarray]:
+    """The response to an input given in consecutive chunks (each (n, n_inputs), sampled at
+    ``dt`` s), chunk by chunk, from rest: the modal state is carried from one chunk to the
+    next, so that memory follows the chunk, not the record."""
     ad, bd, cd, dd = discretise(a, b, c, d, dt)
     eigval, vec = linalg.eig(ad)
-    drive = linalg.solve(vec, bd) @ u.T          # (n_states, n_samples), modal coordinates
-    modal = np.empty_like(drive)
-    for k, lam in enumerate(eigval):
-        modal[k] = signal.lfilter([0.0, 1.0], [1.0, -lam], drive[k])
-    y = (cd @ vec @ modal).real.T + u @ dd.T
-    return y
+    out = cd @ vec
+    state = np.zeros((eigval.size, 1), complex)
+    for u in chunks:
+        u = np.asarray(u, dtype=float)
+        if u.ndim == 1:
+            u = u[:, None]
+        drive = linalg.solve(vec, bd) @ u.T      # (n_states, n_samples), modal coordinates
+        modal = np.empty_like(drive)
+        for k, lam in enumerate(eigval):
+            modal[k], state[k] = signal.lfilter([0.0, 1.0], [1.0, -lam], drive[k], zi=state[k])
+        yield (out @ modal).real.T + u @ dd.T

@@ -113,6 +113,30 @@ def wheel_inputs(profile: Profile, positions_m: np.ndarray, speed_ms: float, t_s
     without a step."""
     positions = np.asarray(positions_m, dtype=float)
     s = speed_ms * np.asarray(t_s, dtype=float)[:, None] + (positions - positions.max())[None, :]
+    r, r1, r2 = _under_wheels(profile, s, ramp_m)
+    return np.hstack([r, speed_ms * r1, speed_ms**2 * r2])
+
+
+def moving_wheel_inputs(profile: Profile, positions_m: np.ndarray, distance_m: np.ndarray,
+                        speed_ms: np.ndarray, acceleration_ms2: np.ndarray,
+                        ramp_m: float = 0.0) -> np.ndarray:
+    """``wheel_inputs`` at a time-varying speed: the leading wheelset at ``distance_m`` (m)
+    along the track at each sample, running at ``speed_ms`` (m/s) and accelerating at
+    ``acceleration_ms2`` (m/s²); every wheelset meets the track where the leading one was
+    (so the delays between them follow the speed), and by the chain rule
+    dr/dt = r'·v, d²r/dt² = r''·v² + r'·a."""
+    positions = np.asarray(positions_m, dtype=float)
+    s = np.asarray(distance_m, dtype=float)[:, None] + (positions - positions.max())[None, :]
+    r, r1, r2 = _under_wheels(profile, s, ramp_m)
+    v = np.asarray(speed_ms, dtype=float)[:, None]
+    a = np.asarray(acceleration_ms2, dtype=float)[:, None]
+    return np.hstack([r, v * r1, v**2 * r2 + a * r1])
+
+
+def _under_wheels(profile: Profile, s: np.ndarray, ramp_m: float
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Height (m), slope and curvature of the track at positions ``s`` (m), zero before
+    s = 0 and raised from zero over the first ``ramp_m`` metres (raised cosine)."""
     grid = np.arange(profile.r.size) * profile.dx_m
     r, r1, r2 = (np.interp(s, grid, x, left=0.0) for x in (profile.r, profile.r1, profile.r2))
     if ramp_m > 0:
@@ -122,4 +146,4 @@ def wheel_inputs(profile: Profile, positions_m: np.ndarray, speed_ms: float, t_s
         w1 = np.where(inside, 0.5 * np.pi / ramp_m * np.sin(np.pi * u), 0.0)
         w2 = np.where(inside, 0.5 * (np.pi / ramp_m) ** 2 * np.cos(np.pi * u), 0.0)
         r, r1, r2 = w * r, w1 * r + w * r1, w2 * r + 2 * w1 * r1 + w * r2
-    return np.hstack([r, speed_ms * r1, speed_ms**2 * r2])
+    return r, r1, r2

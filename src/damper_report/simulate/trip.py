@@ -92,12 +92,12 @@ def simulate_trip(
         load=load,
         section=f"simulated {track}",
         source="simulated",
-        extra=_truth(vehicle, states, track, seed),
+        extra=truth_meta(vehicle, states, track, seed),
     )
     return Recording(channels=OUTPUTS, roles=ROLES, data=y, fs_hz=float(fs_hz), meta=meta)
 
 
-def _truth(vehicle: Vehicle, states, track: str, seed: int) -> tuple[tuple[str, str], ...]:
+def truth_meta(vehicle: Vehicle, states, track: str, seed: int) -> tuple[tuple[str, str], ...]:
     """The simulated truth as metadata: hypothesis and ε when the states express one, the four
     states, track and seed, and the eigen frequency (Hz) and damping ratio (fraction) of the
     car-body bounce and pitch modes."""
