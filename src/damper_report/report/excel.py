@@ -19,6 +19,7 @@ from openpyxl.styles import Alignment, Font
 from ..analysis import TripResult, trip_to_dict
 from .plots import CODES
 from .sheets import F2, F3, F4, argb, fill, sheet, title_row
+from .stretches import stretches_sheet
 from .template import Template
 from .words import (
     action_text, expectation_text, hypothesis_words, inconclusive_reasons, meta_rows,
@@ -229,6 +230,7 @@ def trip_workbook(r: TripResult, t: Template) -> Workbook:
     _hypotheses(wb, r, d, t)
     _comfort(wb, d, t)
     _channels(wb, d, t)
+    stretches_sheet(wb, r, d, t)
     _settings(wb, d, t)
     return wb
 

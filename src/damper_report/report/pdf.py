@@ -18,7 +18,7 @@ from reportlab.platypus import (
 from ..analysis import TripResult
 from ..assessment.actions import SEVERITIES
 from ..assessment.hypotheses import HypothesisResult
-from . import plots
+from . import plots, stretches
 from .layout import Styles, build, coloured, figure, header, labelled, para, table, text_width
 from .template import Template
 from .words import (
@@ -200,6 +200,7 @@ def trip_pdf(r: TripResult, t: Template) -> bytes:
         KeepTogether([para(t.texts.section_spectra, st.h2), para(t.texts.text_spectra, st.small),
                       figure(plots.spectra_figure(r.spectra.frequency_hz, r.spectra.psd,
                                                   [c.name for c in r.channels], ident, t), width)]),
+        *stretches.pdf_section(r, t, st, width),
         *_comfort(r, t, st, width), *_channels(r, t, st), *_settings(r, t, st, width),
     ]
     return build(story, t, title=t.texts.title,

@@ -123,6 +123,43 @@ def placeholders(**samples: object):
     return AfterValidator(check)
 
 
+class StretchReasonTexts(_Model):
+    """Why a part of a service recording was not used (``recording.stretches.REASONS``)."""
+
+    stopped: str
+    slow: str
+    accelerating: str
+    braking: str
+    short: str
+    excitation: Annotated[str, placeholders(modes="bounce, pitch")]
+    """Placeholder {modes}: the modes hardly excited at the stretch's speed."""
+
+
+class StretchTexts(_Model):
+    """The speed profile and the table of stretches of a recording with a speed channel."""
+
+    section: str
+    text: str
+    time_axis: str
+    speed_axis: str
+    used_label: str
+    """Legend of the shading of the used stretches."""
+    start: str
+    length: str
+    mean_speed: str
+    speed_range: str
+    status: str
+    used: str
+    refused: str
+    weak: Annotated[str, placeholders(modes="bounce")]
+    """A used stretch at whose speed a mode is weakly excited; placeholder {modes}."""
+    summary: Annotated[str, placeholders(used=3, steady=5, used_s=120.0, total_s=600.0)]
+    """Placeholders: {used} of {steady} steady stretches, {used_s} s used of the record's
+    {total_s} s."""
+    sheet: SheetName
+    reasons: StretchReasonTexts
+
+
 class Texts(_Model):
     """Every fixed text of the trip reports."""
 
@@ -229,6 +266,7 @@ class Texts(_Model):
     codes: CodeTexts
     severity: SeverityTexts
     sheets: SheetNames
+    stretches: StretchTexts
 
 
 class FleetSheetNames(_Model):

@@ -151,6 +151,29 @@ texts:
     comfort: "Comfort"
     channels: "Channels"
     settings: "Settings"
+  stretches:
+    section: "Speed and steady stretches"
+    text: "Speed of the car over the recording. The analysis uses only the stretches where the car runs steadily (shaded) and pools their correlation functions, never across the join of two; stops, acceleration, braking and slow running are left out, and so is a steady stretch at whose speed the wheelbase filters a mode out of the track input."
+    time_axis: "Time (s)"
+    speed_axis: "Speed (km/h)"
+    used_label: "used"
+    start: "Start (s)"
+    length: "Length (s)"
+    mean_speed: "Mean speed (km/h)"
+    speed_range: "Speed range (km/h)"
+    status: "Used"
+    used: "used"
+    refused: "not used"
+    weak: "{modes} weakly excited"
+    summary: "{used} of {steady} steady stretches used: {used_s:.0f} s of the record's {total_s:.0f} s."
+    sheet: "Stretches"
+    reasons:
+      stopped: "stopped"
+      slow: "below the minimum speed"
+      accelerating: "accelerating"
+      braking: "braking"
+      short: "steady for less than the minimum time"
+      excitation: "{modes} hardly excited at this speed (geometric filter)"
 
 # The monthly fleet report (PDF and workbook).
 fleet:

@@ -174,6 +174,29 @@ texts:
     comfort: "Confort"
     channels: "Canales"
     settings: "Parámetros"
+  stretches:
+    section: "Velocidad y tramos estables"
+    text: "Velocidad del coche a lo largo del registro. El análisis usa solo los tramos en que el coche circula a velocidad estable (sombreados) y combina sus funciones de correlación, nunca a través de la unión de dos; se descartan las paradas, las aceleraciones, los frenados y la marcha lenta, y también un tramo estable a cuya velocidad la batalla filtra un modo de la excitación de la vía."
+    time_axis: "Tiempo (s)"
+    speed_axis: "Velocidad (km/h)"
+    used_label: "usado"
+    start: "Inicio (s)"
+    length: "Duración (s)"
+    mean_speed: "Velocidad media (km/h)"
+    speed_range: "Rango de velocidad (km/h)"
+    status: "Usado"
+    used: "usado"
+    refused: "no usado"
+    weak: "{modes} poco excitado"
+    summary: "{used} de {steady} tramos estables usados: {used_s:.0f} s de los {total_s:.0f} s del registro."
+    sheet: "Tramos"
+    reasons:
+      stopped: "parado"
+      slow: "por debajo de la velocidad mínima"
+      accelerating: "acelerando"
+      braking: "frenando"
+      short: "estable durante menos del tiempo mínimo"
+      excitation: "{modes} apenas excitado a esta velocidad (filtro geométrico)"
 
 # El informe mensual de la flota (PDF y libro).
 fleet:

@@ -1,0 +1,99 @@
+"""The speed profile and the stretches of a recording with a speed channel, for the trip
+PDF (a figure with the used stretches shaded, a summary and a table) and the workbook (a
+sheet). Shows the ``TripResult`` and its JSON; computes nothing of its own."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from openpyxl import Workbook
+from reportlab.lib.units import cm
+from reportlab.platypus import Flowable, KeepTogether
+
+from ..analysis import TripResult
+from ..recording.stretches import Stretch
+from .layout import Styles, figure, para, table
+from .plots import WIDTH_IN
+from .sheets import F2, sheet
+from .template import Template
+
+
+def _modes(names, t: Template) -> str:
+    return ", ".join(t.mode_name(n) for n in names)
+
+
+def reason_text(s: Stretch, t: Template) -> str:
+    """Why a stretch was not used, or the modes a used one weakly excites ('' if none)."""
+    tx = t.texts.stretches
+    if s.reason == "excitation":
+        return tx.reasons.excitation.format(modes=_modes(s.weak, t))
+    if s.reason is not None:
+        return getattr(tx.reasons, s.reason)
+    return tx.weak.format(modes=_modes(s.weak, t)) if s.weak else ""
+
+
+def summary_text(r: TripResult, t: Template) -> str:
+    used = [s for s in r.stretches if s.used]
+    steady = [s for s in r.stretches if s.used or s.reason == "excitation"]
+    return t.texts.stretches.summary.format(used=len(used), steady=len(steady),
+                                            used_s=sum(s.duration_s for s in used),
+                                            total_s=r.duration_s)
+
+
+def speed_figure(r: TripResult, t: Template) -> Figure:
+    """Speed (km/h) over time (s), the used stretches shaded."""
+    tx = t.texts.stretches
+    fig = Figure(figsize=(WIDTH_IN, 2.6), layout="constrained", facecolor="white")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    for i, s in enumerate(x for x in r.stretches if x.used):
+        ax.axvspan(s.start_s, s.start_s + s.duration_s, color=t.colours.band, alpha=0.6, lw=0,
+                   label=tx.used_label if i == 0 else None, zorder=0)
+    time_s, speed = r.speed_profile
+    ax.plot(time_s, speed, color=t.colours.primary, lw=0.7, zorder=2)
+    ax.set_xlim(0, r.duration_s)
+    ax.set_ylim(bottom=0)
+    ax.set_xlabel(tx.time_axis)
+    ax.set_ylabel(tx.speed_axis)
+    ax.grid(True, lw=0.3, alpha=0.5)
+    ax.legend(fontsize=7, loc="upper right")
+    return fig
+
+
+def _speed_range(s: Stretch) -> str:
+    return f"{s.min_speed_kmh:.1f}–{s.max_speed_kmh:.1f}"
+
+
+def pdf_section(r: TripResult, t: Template, st: Styles, width: float) -> list[Flowable]:
+    """The speed profile, the summary and the table of stretches; nothing for a trip
+    without a speed channel."""
+    if r.speed_profile is None:
+        return []
+    tx = t.texts.stretches
+    rows: list[list[Any]] = [[tx.start, tx.length, tx.mean_speed, tx.speed_range, tx.status, ""]]
+    rows += [[f"{s.start_s:.1f}", f"{s.duration_s:.1f}", f"{s.mean_speed_kmh:.1f}",
+              _speed_range(s), tx.used if s.used else tx.refused, reason_text(s, t)]
+             for s in r.stretches]
+    widths = [1.7 * cm, 1.7 * cm, 2.3 * cm, 2.7 * cm, 1.8 * cm, None]
+    return [KeepTogether([para(tx.section, st.h2), para(tx.text, st.small),
+                          figure(speed_figure(r, t), width), para(summary_text(r, t), st.body)]),
+            table(rows, t, st, widths=widths, extra=[("SPAN", (4, 0), (5, 0))])]
+
+
+def stretches_sheet(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
+    """A sheet of the stretches, every number as in the JSON ``d``; none without a speed
+    channel."""
+    if d["speed_profile"] is None:
+        return
+    tx = t.texts.stretches
+    rows = [[x["start_s"], x["duration_s"], x["mean_speed_kmh"], x["min_speed_kmh"],
+             x["max_speed_kmh"], tx.used if x["used"] else tx.refused, reason_text(s, t)]
+            for x, s in zip(d["stretches"], r.stretches)]
+    ws = sheet(wb, tx.sheet, [tx.start, tx.length, tx.mean_speed, f"min {tx.speed_range}",
+                              f"max {tx.speed_range}", tx.status, ""], rows, t,
+               formats={0: F2, 1: F2, 2: F2, 3: F2, 4: F2}, widths=[11, 11, 14, 14, 14, 10, 60],
+               autofilter=True)
+    ws.append([])
+    ws.append([summary_text(r, t)])
