@@ -1,0 +1,137 @@
+"""A recording from service: the steady stretches pooled, checked against the simulator's
+truth; a constant-speed trip is one stretch and gives exactly the result of the metadata
+speed; the reports carry the stretches; a recording never steady is one line."""
+
+from __future__ import annotations
+
+import io
+import json
+from dataclasses import replace
+
+import numpy as np
+import openpyxl
+import pytest
+
+from damper_report.analysis import analyse, trip_to_dict
+from damper_report.assessment.excitation import filter_factor
+from damper_report.assessment.ruleset import load_rules
+from damper_report.oma import identify
+from damper_report.recording import save_recording
+from damper_report.report import excel, pdf
+from damper_report.report.template import load_template
+from damper_report.simulate.service import ServiceProfile, simulate_service
+from damper_report.simulate.trip import simulate_trip, states_for
+from test_cli import one_line_error, run
+
+
+@pytest.fixture(scope="module")
+def rules():
+    return load_rules("sample-vehicle")
+
+
+@pytest.fixture(scope="module")
+def day(vehicle):
+    """40 minutes of service of a car with all four dampers at ε = 0.6 (seed 131)."""
+    return simulate_service(vehicle, states_for("zeta1", 0.6), minutes=40, fs_hz=40.0,
+                            seed=131)
+
+
+@pytest.fixture(scope="module")
+def result(day, rules):
+    return analyse(day, rules)
+
+
+def _without_stretches(d: dict) -> dict:
+    return {k: v for k, v in d.items() if k not in ("stretches", "speed_profile")}
+
+
+def test_a_constant_speed_channel_is_one_stretch_and_changes_nothing(vehicle, rules):
+    trip = simulate_trip(vehicle, states_for("zeta2", 0.5), speed_kmh=75.0, minutes=4, seed=57)
+    with_channel = replace(trip, speed_kmh=np.full(trip.data.shape[0], 75.0, np.float32),
+                           meta=replace(trip.meta, speed_kmh=None))
+    plain, channel = analyse(trip, rules), analyse(with_channel, rules)
+    assert len(plain.stretches) == len(channel.stretches) == 1
+    assert channel.stretches[0].used and channel.stretches[0].duration_s == trip.duration_s
+    a, b = trip_to_dict(plain), trip_to_dict(channel)
+    a["meta"]["speed_kmh"] = None
+    assert _without_stretches(a) == _without_stretches(b)
+    assert a["stretches"] == [{"start_s": 0.0, "duration_s": 240.0, "mean_speed_kmh": 75.0,
+                               "min_speed_kmh": 75.0, "max_speed_kmh": 75.0, "used": True,
+                               "reason": None, "weak_modes": []}]
+    assert a["speed_profile"] is None and b["speed_profile"] is not None
+
+
+def test_the_modes_of_a_service_day_are_the_simulators(result, day):
+    for name in ("bounce", "pitch"):
+        mode = result.identification.mode(name)
+        truth = float(day.meta.get(f"{name}_frequency_hz"))
+        assert abs(mode.frequency_hz - truth) < 4 * mode.frequency_sigma_hz, name
+        assert mode.replicates.blocks == 10
+
+
+def test_the_identification_is_the_one_of_the_used_stretches_pooled(result, day, rules):
+    used = [s for s in result.stretches if s.used]
+    assert 3 <= len(used) < len(result.stretches)
+    slowest = min(s.min_speed_kmh for s in used)
+    ex = rules.excitation
+    start = round(2 * (ex.bogie_half_distance_m + ex.half_wheelbase_m) / (slowest / 3.6), 3)
+    assert result.identification.settings.irf_start_s == max(start, rules.identification.irf.start_s)
+    again = identify(day.data, day.fs_hz, settings=replace(result.identification.settings,
+                                                           order_max=rules.identification.orders.max),
+                     segments=[(s.start, s.stop) for s in used])
+    assert [m.frequency_hz for m in again.modes] == [m.frequency_hz for m in result.identification.modes]
+
+
+def test_stretches_refused_for_excitation_are_those_at_a_notch_speed(result, day, rules):
+    ex = rules.excitation
+    refused = [s for s in result.stretches if s.reason == "excitation"]
+    kept = [s for s in result.stretches if s.used]
+    assert refused and all(s.weak for s in refused)
+    shapes = {"bounce": "in_phase", "pitch": "out_of_phase"}
+    truth = {n: float(day.meta.get(f"{n}_frequency_hz")) for n in shapes}
+
+    def factor(name, s):
+        return filter_factor(shapes[name], truth[name], s.mean_speed_kmh,
+                             ex.bogie_half_distance_m, ex.half_wheelbase_m)
+
+    for s in refused:
+        assert min(factor(n, s) for n in s.weak) < ex.refuse_below + 0.05
+    for s in kept:
+        assert all(factor(n, s) > ex.refuse_below - 0.05 for n in shapes)
+
+
+def test_the_stretches_tile_the_record_and_the_reports_carry_them(result, day):
+    d = trip_to_dict(result)
+    ends = [(s["start_s"], s["start_s"] + s["duration_s"]) for s in d["stretches"]]
+    assert ends[0][0] == 0 and ends[-1][1] == pytest.approx(day.duration_s)
+    assert all(b == pytest.approx(c) for (_, b), (c, _) in zip(ends[:-1], ends[1:]))
+    assert {s["reason"] for s in d["stretches"]} >= {None, "stopped", "accelerating", "braking"}
+    assert len(d["speed_profile"]["time_s"]) == pytest.approx(day.duration_s, abs=1)
+    assert json.loads(json.dumps(d)) == d
+    for name in ("default", "es"):
+        t = load_template(name)
+        book = openpyxl.load_workbook(io.BytesIO(excel.trip_xlsx(result, t)))
+        ws = book[t.texts.stretches.sheet]
+        assert ws.cell(1, 1).value == t.texts.stretches.start
+        assert ws.max_row >= len(d["stretches"]) + 1
+        assert [ws.cell(i + 2, 2).value for i in range(len(d["stretches"]))] == \
+            [s["duration_s"] for s in d["stretches"]]
+    from pypdf import PdfReader
+
+    text = " ".join(p.extract_text() for p in PdfReader(io.BytesIO(pdf.trip_pdf(
+        result, load_template("es")))).pages)
+    assert "Velocidad y tramos estables" in text and "frenando" in text
+
+
+def test_a_recording_never_steady_is_one_line_and_writes_nothing(tmp_path, vehicle):
+    crawl = simulate_service(vehicle, states_for("zeta1", 0.8), ServiceProfile(cruise_kmh=(12, 15)),
+                             minutes=4, fs_hz=40.0, seed=3)
+    save_recording(crawl, tmp_path / "crawl.csv", digits=7)
+    out = tmp_path / "out"
+    proc = run("analyse", tmp_path / "crawl.csv", "--out", out)
+    assert proc.returncode == 2
+    assert one_line_error(proc).endswith("crawl.csv: no steady stretch of at least 20 s with the "
+                                         "speed within ±5 km/h above 20 km/h (rule file: "
+                                         "stretches): the speed never reaches 20 km/h (highest "
+                                         f"{crawl.speed_kmh.max():.1f} km/h)")
+    assert list(out.iterdir()) == []
