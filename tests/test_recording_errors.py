@@ -29,7 +29,7 @@ def test_file_not_found(tmp_path):
 def test_unsupported_extension(tmp_path):
     path = tmp_path / "trip.txt"
     path.write_text("time,carbody_lead\n")
-    assert "unsupported file type '.txt'; expected .csv or .xlsx" in message(path)
+    assert "unsupported file type '.txt'; expected .csv, .xlsx, .mf4, .tdms, .parquet" in message(path)
 
 
 def test_empty_csv(tmp_path):

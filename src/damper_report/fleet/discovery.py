@@ -7,12 +7,12 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from ..errors import InputError
-
-TRIP_SUFFIXES = (".csv", ".xlsx")
+from ..recording.tables import SUFFIXES as TRIP_SUFFIXES
 
 
 def find_trips(root: str | Path, exclude: Iterable[Path] = ()) -> tuple[Path, ...]:
-    """Every ``.csv`` and ``.xlsx`` under ``root`` (recursively, sorted, absolute); hidden
+    """Every recording (``TRIP_SUFFIXES``: ``.csv``, ``.xlsx``, ``.mf4``, ``.tdms``,
+    ``.parquet``) under ``root`` (recursively, sorted, absolute); hidden
     files and folders (``.name``), Excel lock files (``~$name``) and the files ``exclude``
     are skipped."""
     root = Path(root)

@@ -61,8 +61,10 @@ class Data:
     row: Callable[[int], int]
 
 
-Reader = Callable[[Sequence[int], int | None], Data]
-"""Reads the signal columns and the time column (file column indices) of a table, once."""
+Reader = Callable[..., Data]
+"""``read(signal_columns, time_column, interpolate=())``: reads the signal columns and the
+time column (file column indices) of a table, once; a format whose channels carry their own
+time base interpolates the columns of ``interpolate`` onto that of the others (``daq``)."""
 
 
 class Filler:

@@ -87,7 +87,9 @@ def _first_data_line(handle, where: str, header_line: int) -> str:
 
 
 def _read_columns(path: Path, offset: int, header_line: int, sep: str, decimal: str,
-                  n_headers: int, signal_columns: Sequence[int], time_column: int | None) -> Data:
+                  n_headers: int, signal_columns: Sequence[int], time_column: int | None,
+                  interpolate: Sequence[int] = ()) -> Data:
+    """The columns (one time base: ``interpolate`` has nothing to do)."""
     where = str(path)
     wanted = [*signal_columns, *([] if time_column is None else [time_column])]
     fill = Filler(where, signal_columns, time_column, _count_lines(path, offset))

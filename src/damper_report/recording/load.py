@@ -58,7 +58,7 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
 def load_recording(
     path: str | Path, settings: LoadSettings = LoadSettings(), sheet: str | None = None
 ) -> Recording:
-    """Read and check a ``.csv`` or ``.xlsx`` recording; signals are returned in m/s² as
+    """Read and check a recording (``.csv``, ``.xlsx``, ``.mf4``, ``.tdms``, ``.parquet``); signals are returned in m/s² as
     float32 (the 24-bit mantissa resolves 6e-8 of full scale, finer than any accelerometer's
     converter, and halves the memory of a long recording).
 
@@ -73,7 +73,8 @@ def load_recording(
     candidates = _select(table, columns, time, settings)
     motion = _motion(table, columns, time, candidates, settings)
     data = table.read([c.index for _, _, c in [*candidates, *motion]],
-                      None if time is None else time.index)
+                      None if time is None else time.index,
+                      interpolate=[c.index for _, _, c in motion])
     chosen, signals = _numeric(table, candidates, data, settings.all_channels)
     for column in ([time] if time is not None else []) + [c for _, _, c in [*chosen, *motion]]:
         bad = data.bad.get(column.index)

@@ -1,4 +1,5 @@
-"""Saving a recording as ``.csv`` or ``.xlsx``, byte-reproducible."""
+"""Saving a recording as ``.csv`` or ``.xlsx`` (byte-reproducible), or in a data-acquisition
+format (``daqsave``)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ import numpy as np
 
 from ..atomic import atomic_path, write_text
 from ..errors import InputError
+from .daqsave import save_daq
+from .tables import DAQ_READERS, SUFFIXES
 from .xlsxfile import META_SHEET
 from .values import Recording
 
@@ -20,24 +23,27 @@ _FIXED_TIME = dt.datetime(2000, 1, 1)
 
 
 def save_recording(recording: Recording, path: str | Path, digits: int = 10) -> None:
-    """Write ``recording`` as ``.csv`` or ``.xlsx`` (atomically, byte-reproducible).
+    """Write ``recording`` as ``.csv`` or ``.xlsx`` (atomically, byte-reproducible), or as
+    ``.mf4``, ``.tdms`` or ``.parquet`` (float32, see ``daqsave``).
 
-    Signals in m/s² with a ``time`` column (s), the speed (if any) as ``speed [km/h]`` (4
-    decimals) and the metadata (incl. ``sample_rate_hz`` and ``units: m/s2``). CSV values keep ``digits`` significant digits (10 keep 1e-9 relative;
+    Signals in m/s² with a ``time`` column (s), the speed (if any) as ``speed [km/h]`` and the metadata (incl. ``sample_rate_hz`` and ``units: m/s2``). CSV values keep ``digits`` significant digits (10 keep 1e-9 relative;
     7 give files about 20 % smaller, about the precision of the float32 the reader keeps); a
     workbook keeps full precision.
     """
     path = Path(path)
     suffix = path.suffix.lower()
-    if suffix not in (".csv", ".xlsx"):
-        raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected .csv or .xlsx")
+    if suffix not in SUFFIXES:
+        raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected "
+                         f"{', '.join(SUFFIXES)}")
+    if suffix in DAQ_READERS:
+        return save_daq(recording, path, _meta_items(recording))
     import pandas as pd
 
     time = np.arange(recording.data.shape[0]) / recording.fs_hz
     frame = pd.DataFrame(recording.data, columns=list(recording.channels))
     frame.insert(0, "time", time)
     if recording.speed_kmh is not None:
-        frame[SPEED_HEADER] = np.round(recording.speed_kmh.astype(np.float64), 4)
+        frame[SPEED_HEADER] = recording.speed_kmh
     meta = _meta_items(recording)
     if suffix == ".csv":
         header = "".join(f"# {key}: {value}\n" for key, value in meta)

@@ -1,8 +1,10 @@
 """Raw tables of a recording file: the header, the metadata and a reader of the columns, for
-``.csv`` (``csvfile``) and ``.xlsx`` (``xlsxfile``)."""
+``.csv`` (``csvfile``), ``.xlsx`` (``xlsxfile``) and the data-acquisition formats ``.mf4``
+(``mdffile``), ``.tdms`` (``tdmsfile``) and ``.parquet`` (``parquetfile``)."""
 
 from __future__ import annotations
 
+import importlib
 import re
 import stat
 from dataclasses import dataclass
@@ -11,6 +13,11 @@ from pathlib import Path
 from ..errors import InputError
 from .cells import Reader
 
+DAQ_READERS = {".mf4": (".mdffile", "read_mdf"), ".tdms": (".tdmsfile", "read_tdms"),
+               ".parquet": (".parquetfile", "read_parquet")}
+"""Readers of the data-acquisition formats, by file suffix (MDF4 and TDMS need an extra)."""
+SUFFIXES = (".csv", ".xlsx", *DAQ_READERS)
+"""Every recording file type the tool reads."""
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
 """Control characters (tab excepted): they cannot be written to a workbook or a PDF."""
 
@@ -53,9 +60,13 @@ def read_table(path: Path, sheet: str | None) -> Table:
             from .xlsxfile import read_xlsx
 
             return read_xlsx(path, sheet)
+        if suffix in DAQ_READERS:
+            module, name = DAQ_READERS[suffix]
+            return getattr(importlib.import_module(module, __package__), name)(path)
     except PermissionError as exc:
         raise InputError(f"{path}: cannot read the file ({exc.strerror})") from None
-    raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected .csv or .xlsx")
+    raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected "
+                     f"{', '.join(SUFFIXES)}")
 
 
 def check_text(text: str, what: str) -> str:

@@ -121,7 +121,9 @@ def _meta(path: Path, book, name: str, where: str) -> tuple[tuple[str, object, s
 
 
 def _read_columns(where: str, rows: Iterator[list], used: tuple[int, ...], height: int,
-                  first_row: int, signal_columns: Sequence[int], time_column: int | None) -> Data:
+                  first_row: int, signal_columns: Sequence[int], time_column: int | None,
+                  interpolate: Sequence[int] = ()) -> Data:
+    """The columns (one time base: ``interpolate`` has nothing to do)."""
     wanted = [*signal_columns, *([] if time_column is None else [time_column])]
     fill = Filler(where, signal_columns, time_column, height)
     while fill.n < height and (block := list(itertools.islice(rows, min(_BLOCK_ROWS,
