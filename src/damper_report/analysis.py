@@ -5,7 +5,7 @@ can never disagree.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -319,14 +319,21 @@ def analyse(recording: Recording, rules: RuleSet, refuse: str | None = None) -> 
 
 
 def analyse_file(path: str | Path, rules: RuleSet | RuleChoice, *, sheet: str | None = None,
-                 channel_overrides: Sequence[str] | None = None) -> TripResult:
+                 channel_overrides: Sequence[str] | None = None,
+                 progress: Callable[[str, int, int], None] | None = None) -> TripResult:
     """``analyse`` of the recording at ``path`` with ``rules``, or with the rules that
-    ``RuleChoice`` gives for the vehicle the recording names."""
+    ``RuleChoice`` gives for the vehicle the recording names; ``progress(stage, done,
+    total)`` is told each stage (reading, analysing)."""
+    tell = progress or (lambda stage, done, total: None)
+    tell(f"{Path(path).name}: reading", 0, 2)
     refuse = None
     if isinstance(rules, RuleChoice):
         rules, refuse = rules.for_vehicle(read_vehicle(path, sheet), str(path))
     recording = load_trip(path, rules, sheet=sheet, channel_overrides=channel_overrides)
-    return analyse(recording, rules, refuse)
+    tell(f"{Path(path).name}: steady stretches, identification, assessment", 1, 2)
+    result = analyse(recording, rules, refuse)
+    tell(f"{Path(path).name}: analysed", 2, 2)
+    return result
 
 
 def trip_to_dict(result: TripResult) -> dict:

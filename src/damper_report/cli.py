@@ -377,6 +377,20 @@ def _progress_bar(label: str):
     return bar, lambda done, total: bar.update(task, completed=done, total=total)
 
 
+def _stage_bar():
+    """A rich progress bar on a terminal (stderr) whose callback names the stage, and None
+    when piped."""
+    if not sys.stderr.isatty():
+        return None, None
+    from rich.console import Console
+    from rich.progress import Progress
+
+    bar = Progress(console=Console(stderr=True), transient=True)
+    task = bar.add_task("", total=None)
+    return bar, lambda stage, done, total: bar.update(task, description=stage, completed=done,
+                                                      total=total)
+
+
 @app.command()
 def calibrate(
     output: Annotated[Path, typer.Option("-o", "--output", help="Rule file to write (YAML); "
@@ -508,11 +522,16 @@ def analyse(
         output_folder(out)
     worst = 0
     results = []
+    bar, progress = _stage_bar()
     for trip in trips:
         try:
-            result = analyse_file(trip, ruleset, sheet=sheet, channel_overrides=channel)
-            written = [] if out is None else _write_trip(result, out, trip.stem, pdf, excel,
-                                                         template)
+            with bar or contextlib.nullcontext():
+                result = analyse_file(trip, ruleset, sheet=sheet, channel_overrides=channel,
+                                      progress=progress)
+                if out is not None and progress:
+                    progress(f"{trip.name}: writing the reports", 2, 2)
+                written = [] if out is None else _write_trip(result, out, trip.stem, pdf,
+                                                             excel, template)
         except Exception as exc:  # in a batch, one trip's failure of any kind is that trip's
             if len(trips) == 1:
                 raise
