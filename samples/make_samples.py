@@ -1,10 +1,12 @@
-"""Rebuild the samples, byte for byte: a trip (``trip.xlsx``, ``trip.csv``), a fleet month
+"""Rebuild the samples, byte for byte: a trip (``trip.xlsx``, ``trip.csv``), half an hour of
+service with its speed channel (``service.parquet``), a fleet month
 (``fleet/``) and, with ``--calibrate``, the packaged rules ``sample-vehicle.yaml`` (with its
 table and report under ``calibration/``).
 
 Run from the repository: ``PYTHONPATH=src python samples/make_samples.py [--calibrate]``.
 
-Every trip is the packaged vehicle (``vehicle.yaml``) at 80 km/h on ERRI low track; the
+Every trip is the packaged vehicle (``vehicle.yaml``) at 80 km/h on ERRI low track (the
+service day at the speeds of a metro line); the
 simulated truth is in each file's metadata (hypothesis, epsilon, damper_states, seed).
 """
 
@@ -18,6 +20,7 @@ from damper_report.assessment.ruleset import load_rules, packaged_rules_dir
 from damper_report.atomic import content_sha256
 from damper_report.calibrate import VirtualTest, calibrate, virtual_table, write_calibration
 from damper_report.recording import save_recording
+from damper_report.simulate.service import simulate_service
 from damper_report.simulate.trip import simulate_trip, states_for
 from damper_report.simulate.vehiclefile import load_vehicle
 
@@ -42,6 +45,15 @@ def make_trip(vehicle) -> None:
                               vehicle_id="MAN-A", car="12", datetime="2026-11-05T08:30:00")
     save_recording(recording, HERE / "trip.xlsx")
     save_recording(recording, HERE / "trip.csv")
+
+
+def make_service(vehicle) -> None:
+    """Half an hour of service of the same car (all four dampers at ε = 0.6): stations every
+    1–2 km, cruise 60–80 km/h, 40 Hz, with the speed channel, as Parquet (small)."""
+    recording = simulate_service(vehicle, states_for("zeta1", 0.6), minutes=30.0, fs_hz=40.0,
+                                 seed=7, vehicle_id="MAN-A", car="12",
+                                 datetime="2026-11-06T07:00:00")
+    save_recording(recording, HERE / "service.parquet")
 
 
 def _fleet_trip(vehicle, folder: Path, car: str, hypothesis: str, eps: float, day: str,
@@ -88,10 +100,11 @@ def main() -> None:
     vehicle_file = HERE / "vehicle.yaml"
     vehicle = load_vehicle(vehicle_file)
     make_trip(vehicle)
+    make_service(vehicle)
     make_fleet(vehicle)
     if args.calibrate:
         make_rules(vehicle_file, args.workers)
-    for path in sorted(HERE.glob("trip.*")):
+    for path in sorted([*HERE.glob("trip.*"), HERE / "service.parquet"]):
         print(f"{path.name}  {content_sha256(path)[:16]}")
 
 
