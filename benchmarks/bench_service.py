@@ -35,7 +35,8 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 SRC = HERE.parent / "src"
 STATES = (("zeta1", 0.6), ("zeta2", 0.5), ("zeta3", 0.7), ("zeta1", 0.9), ("zeta2", 0.8),
-          ("zeta3", 0.4))
+          ("zeta3", 0.4), ("zeta1", 0.4), ("zeta2", 0.7), ("zeta3", 0.5), ("zeta1", 0.75),
+          ("zeta2", 0.6), ("zeta3", 0.85))
 SEED = 70_000
 SIX_CHANNELS = """extends: sample-vehicle.yaml
 name: sample-vehicle-6ch
@@ -65,6 +66,7 @@ def _case(args: tuple[str, float, int]) -> dict:
     out["used_s"] = sum(s.duration_s for s in used)
     out["used"] = len(used)
     out["refused_excitation"] = sum(s.reason == "excitation" for s in day.stretches)
+    out["notes"] = [n for n in day.identification.notes if "steady stretches" in n]
     for name, r in (("day", day), ("trip", trip)):
         a = r.assessment
         out[name] = {"epsilon": a.epsilon, "sigma": a.sigma, "selected": a.selected,
@@ -78,7 +80,7 @@ def accuracy(workers: int) -> list[dict]:
     cases = [(h, e, SEED + 10 * i) for i, (h, e) in enumerate(STATES)]
     with ProcessPoolExecutor(workers) as pool:
         rows = list(pool.map(_case, cases))
-    print("| truth | seed | day: stretches used (s) | refused for excitation | day ε ± 2σ | "
+    print("| truth | seed | day: stretches used (s) | refused (no mode excited) | day ε ± 2σ | "
           "20-min trip ε ± 2σ | Δε | day holds the truth |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
@@ -93,6 +95,19 @@ def accuracy(workers: int) -> list[dict]:
         for x in (d, t):
             if x["reason"]:
                 print(f"|  | | | | {x['reason']} | | | |")
+    both = [r for r in rows if r["day"]["epsilon"] is not None and r["trip"]["epsilon"] is not None]
+    deltas = sorted(abs(r["day"]["epsilon"] - r["trip"]["epsilon"]) for r in both)
+    day = [r for r in rows if r["day"]["epsilon"] is not None]
+    trip = [r for r in rows if r["trip"]["epsilon"] is not None]
+    err = lambda rs, k: np.median([abs(r[k]["epsilon"] - r["epsilon"]) for r in rs])
+    print(f"\nconclusive: day {len(day)}/{len(rows)}, trip {len(trip)}/{len(rows)}; |Δε| over "
+          f"{len(both)} cases with both: median {np.median(deltas):.3f}, max {max(deltas):.3f}, "
+          f"≤ 0.03 in {sum(d <= 0.03 for d in deltas)}; ε ± 2σ holds the truth: day "
+          f"{sum(r['day']['holds'] for r in day)}/{len(day)}, trip "
+          f"{sum(r['trip']['holds'] for r in trip)}/{len(trip)}; median |ε − truth|: day "
+          f"{err(day, 'day'):.3f}, trip {err(trip, 'trip'):.3f}; right hypothesis: day "
+          f"{sum(r['day']['selected'] == r['hypothesis'] for r in day)}/{len(day)}, trip "
+          f"{sum(r['trip']['selected'] == r['hypothesis'] for r in trip)}/{len(trip)}")
     return rows
 
 

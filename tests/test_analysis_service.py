@@ -69,24 +69,28 @@ def test_the_modes_of_a_service_day_are_the_simulators(result, day):
         assert mode.replicates.blocks == 10
 
 
-def test_the_identification_is_the_one_of_the_used_stretches_pooled(result, day, rules):
-    used = [s for s in result.stretches if s.used]
-    assert 3 <= len(used) < len(result.stretches)
-    slowest = min(s.min_speed_kmh for s in used)
-    ex = rules.excitation
-    start = round(2 * (ex.bogie_half_distance_m + ex.half_wheelbase_m) / (slowest / 3.6), 3)
-    assert result.identification.settings.irf_start_s == max(start, rules.identification.irf.start_s)
-    again = identify(day.data, day.fs_hz, settings=replace(result.identification.settings,
-                                                           order_max=rules.identification.orders.max),
-                     segments=[(s.start, s.stop) for s in used])
-    assert [m.frequency_hz for m in again.modes] == [m.frequency_hz for m in result.identification.modes]
+def _mode_stretches(result, name):
+    return [s for s in result.stretches if s.used and name not in s.weak]
 
 
-def test_stretches_refused_for_excitation_are_those_at_a_notch_speed(result, day, rules):
+def test_each_mode_is_identified_from_the_stretches_that_excite_it_pooled(result, day, rules):
     ex = rules.excitation
-    refused = [s for s in result.stretches if s.reason == "excitation"]
-    kept = [s for s in result.stretches if s.used]
-    assert refused and all(s.weak for s in refused)
+    for name in ("bounce", "pitch"):
+        used = _mode_stretches(result, name)
+        assert 3 <= len(used) < len(result.stretches)
+        slowest = min(s.min_speed_kmh for s in used)
+        start = round(2 * (ex.bogie_half_distance_m + ex.half_wheelbase_m) / (slowest / 3.6), 3)
+        settings = replace(rules.oma_settings(day.channels),
+                           irf_start_s=max(start, rules.identification.irf.start_s))
+        again = identify(day.data, day.fs_hz, settings=settings,
+                         segments=[(s.start, s.stop) for s in used])
+        assert again.mode(name).frequency_hz == result.identification.mode(name).frequency_hz
+        assert any(f"{name}: from the {len(used)} steady stretches" in n
+                   for n in result.identification.notes)
+
+
+def test_each_mode_leaves_out_the_stretches_at_its_notch_speeds(result, day, rules):
+    ex = rules.excitation
     shapes = {"bounce": "in_phase", "pitch": "out_of_phase"}
     truth = {n: float(day.meta.get(f"{n}_frequency_hz")) for n in shapes}
 
@@ -94,10 +98,16 @@ def test_stretches_refused_for_excitation_are_those_at_a_notch_speed(result, day
         return filter_factor(shapes[name], truth[name], s.mean_speed_kmh,
                              ex.bogie_half_distance_m, ex.half_wheelbase_m)
 
-    for s in refused:
-        assert min(factor(n, s) for n in s.weak) < ex.refuse_below + 0.05
-    for s in kept:
-        assert all(factor(n, s) > ex.refuse_below - 0.05 for n in shapes)
+    steady = [s for s in result.stretches if s.used or s.reason == "excitation"]
+    assert any(s.reason == "excitation" for s in steady) and any(s.weak and s.used
+                                                                for s in steady)
+    for s in steady:
+        assert (s.reason == "excitation") == (set(s.weak) == set(shapes))
+        for name in shapes:
+            if name in s.weak:
+                assert factor(name, s) < ex.refuse_below + 0.05
+            else:
+                assert factor(name, s) > ex.refuse_below - 0.05
 
 
 def test_the_stretches_tile_the_record_and_the_reports_carry_them(result, day):

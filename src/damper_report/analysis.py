@@ -165,25 +165,61 @@ def _targets(ident: Identification):
             yield target, mode.frequency_hz if mode else 0.5 * (target.low_hz + target.high_hz)
 
 
-def _refuse_weak(found: tuple[Stretch, ...], steady: tuple[Stretch, ...], ident: Identification,
-                 rules: RuleSet) -> tuple[tuple[Stretch, ...], tuple[Stretch, ...]]:
-    """The excitation check of each steady stretch at its own speed: a stretch at whose speed
-    the wheelbase filters a mode out of the track input (factor below ``refuse_below`` at the
-    mode's frequency) is refused, as long as the others last ``recording.min_duration_s``;
-    otherwise every steady stretch is used and such a mode is judged over all of them (as
-    for a constant-speed trip). Returns every stretch and the used ones."""
+def _mode_stretches(found: tuple[Stretch, ...], steady: tuple[Stretch, ...],
+                    ident: Identification, rules: RuleSet
+                    ) -> tuple[tuple[Stretch, ...], dict[str, tuple[Stretch, ...]]]:
+    """The excitation check of each steady stretch at its own speed: each named mode is
+    identified from the stretches at whose speed the wheelbase lets the track excite it
+    (factor at least ``refuse_below`` at its frequency), as long as they last
+    ``recording.min_duration_s``; otherwise from every steady stretch, and the trip's check
+    judges it (as for a constant-speed trip). Returns every stretch — one no mode uses
+    refused for ``excitation``, the others naming the modes not taken from them (``weak``)
+    — and the stretches of each mode."""
     ex = rules.excitation
+    targets = list(_targets(ident))
     if len(steady) < 2:
-        return found, steady
-    weak = {s.start: tuple(t.name for t, f in _targets(ident)
-                           if filter_factor(t.shape, f, s.mean_speed_kmh, ex.bogie_half_distance_m,
-                                            ex.half_wheelbase_m) < ex.refuse_below)
-            for s in steady}
-    kept = tuple(s for s in steady if not weak[s.start])
-    refuse = bool(kept) and sum(s.duration_s for s in kept) >= rules.recording.min_duration_s
-    marked = tuple(replace(s, weak=weak[s.start], reason="excitation" if refuse else None)
-                   if s.used and weak[s.start] else s for s in found)
-    return marked, kept if refuse else steady
+        return found, {t.name: steady for t, _ in targets}
+    by_mode = {}
+    for target, f in targets:
+        kept = tuple(s for s in steady if filter_factor(
+            target.shape, f, s.mean_speed_kmh, ex.bogie_half_distance_m,
+            ex.half_wheelbase_m) >= ex.refuse_below)
+        enough = kept and sum(s.duration_s for s in kept) >= rules.recording.min_duration_s
+        by_mode[target.name] = kept if enough else steady
+    marked = []
+    for s in found:
+        if s.used:
+            weak = tuple(n for n, kept in by_mode.items() if s not in kept)
+            s = replace(s, weak=weak, reason="excitation" if weak and len(weak) == len(
+                by_mode) else None)
+        marked.append(s)
+    return tuple(marked), by_mode
+
+
+def _pooled_identification(recording: Recording, rules: RuleSet, steady: tuple[Stretch, ...],
+                           first: Identification, by_mode: dict[str, tuple[Stretch, ...]]
+                           ) -> Identification:
+    """Each named mode from the identification over its own stretches (``first`` is the one
+    over every steady stretch); the diagram, the settings and the unnamed modes of the
+    longest of those, and a note per mode taken from another."""
+    sets = {}
+    for name, used in by_mode.items():
+        sets.setdefault(tuple(s.start for s in used), (used, []))[1].append(name)
+    if len(sets) == 1 and next(iter(sets.values()))[0] == steady:
+        return first
+    fits = {key: (first if used == steady else identify_recording(recording, rules, used=used),
+                  used, names) for key, (used, names) in sets.items()}
+    main, main_used, _ = max(fits.values(), key=lambda v: sum(s.duration_s for s in v[1]))
+    taken = {n: fit for fit, _, names in fits.values() for n in names}
+    modes = [m for m in main.modes if m.name is None or m.name not in taken]
+    modes += [m for n, fit in taken.items() if (m := fit.mode(n)) is not None]
+    missing = [m for n, fit in taken.items() for m in fit.missing if m.name == n]
+    missing += [m for m in main.missing if m.name not in taken]
+    notes = [f"{', '.join(names)}: from the {len(used)} steady stretches that excite it "
+             f"({sum(s.duration_s for s in used):.0f} s), fit from {fit.settings.irf_start_s:g} s"
+             for fit, used, names in fits.values()]
+    return replace(main, modes=tuple(sorted(modes, key=lambda m: m.frequency_hz)),
+                   missing=tuple(missing), notes=(*main.notes, *notes))
 
 
 def _channel_stats(recording: Recording) -> tuple[ChannelStats, ...]:
@@ -219,22 +255,24 @@ def _spectra(recording: Recording) -> Spectra:
     return Spectra(f, total / count)
 
 
-def _excitation(used: Sequence[Stretch], ident: Identification, rules: RuleSet
-                ) -> tuple[tuple[tuple[str, float], ...], list[str], set[str]]:
-    """Geometric-filter factor of each named mode over the used stretches (each at its own
-    speed, see ``effective_factor``), warnings, and the modes refused because the track
-    hardly excited them."""
+def _excitation(by_mode: dict[str, tuple[Stretch, ...]], ident: Identification,
+                rules: RuleSet) -> tuple[tuple[tuple[str, float], ...], list[str], set[str]]:
+    """Geometric-filter factor of each named mode over its stretches (each at its own speed,
+    see ``effective_factor``), warnings, and the modes refused because the track hardly
+    excited them."""
     targets = list(_targets(ident))
     if not targets:
         return (), [], set()
-    speeds = [s.mean_speed_kmh for s in used]
-    if any(v is None or v <= 0 for v in speeds):
+    if any(v is None or v <= 0 for used in by_mode.values() for v in
+           (s.mean_speed_kmh for s in used)):
         return (), ["trip speed unknown: the excitation of the modes was not checked"], set()
-    at = f"{speeds[0]:g} km/h" if len(speeds) == 1 else \
-        f"{min(speeds):.0f}–{max(speeds):.0f} km/h"
     ex = rules.excitation
     factors, warnings, refused = [], [], set()
     for target, f in targets:
+        used = by_mode[target.name]
+        speeds = [s.mean_speed_kmh for s in used]
+        at = f"{speeds[0]:g} km/h" if len(speeds) == 1 else \
+            f"{min(speeds):.0f}–{max(speeds):.0f} km/h"
         factor = effective_factor(
             [filter_factor(target.shape, f, v, ex.bogie_half_distance_m, ex.half_wheelbase_m)
              for v in speeds], [s.duration_s for s in used])
@@ -286,11 +324,10 @@ def analyse(recording: Recording, rules: RuleSet, refuse: str | None = None) -> 
     """Identify, check the excitation, compute comfort and assess one recorded trip;
     ``refuse``: a reason to give no verdict (see ``assessment.assess``)."""
     found, steady = steady_stretches(recording, rules)
-    ident = identify_recording(recording, rules, used=steady)
-    found, used = _refuse_weak(found, steady, ident, rules)
-    if used != steady:
-        ident = identify_recording(recording, rules, used=used)
-    factors, warnings, refused = _excitation(used, ident, rules)
+    first = identify_recording(recording, rules, used=steady)
+    found, by_mode = _mode_stretches(found, steady, first, rules)
+    ident = _pooled_identification(recording, rules, steady, first, by_mode)
+    factors, warnings, refused = _excitation(by_mode, ident, rules)
     warnings += _level_warnings(recording, rules)
     settings = ident.settings
     observed = {name: values for name, values

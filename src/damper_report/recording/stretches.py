@@ -28,8 +28,8 @@ RAMP_KMH_S = 1.0
 0.3 m/s²) on average is accelerating or braking."""
 REASONS = ("stopped", "slow", "accelerating", "braking", "short", "excitation")
 """Why a stretch is not used: a stop; below ``min_speed_kmh``; accelerating or braking
-(``RAMP_KMH_S``); steady for less than ``min_duration_s``; a mode
-hardly excited at its speed (the analysis decides that, see ``analysis``)."""
+(``RAMP_KMH_S``); steady for less than ``min_duration_s``; no mode excited at its speed
+(the analysis decides that, see ``analysis``)."""
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,8 @@ class StretchSettings:
 class Stretch:
     """A part of the record: samples ``start``–``stop`` (start s, length s), its speed
     (km/h: mean, min, max; None when unknown) and why it is not used (None: used; see
-    ``REASONS``), with the modes its speed hardly excites (``weak``) for ``excitation``."""
+    ``REASONS``), with the modes its speed hardly excites (``weak``): not identified from it
+    (``excitation``: none is)."""
 
     start: int
     stop: int

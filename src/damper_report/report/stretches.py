@@ -25,7 +25,7 @@ def _modes(names, t: Template) -> str:
 
 
 def reason_text(s: Stretch, t: Template) -> str:
-    """Why a stretch was not used, or the modes a used one weakly excites ('' if none)."""
+    """Why a stretch was not used, or the modes a used one was not used for ('' if none)."""
     tx = t.texts.stretches
     if s.reason == "excitation":
         return tx.reasons.excitation.format(modes=_modes(s.weak, t))

@@ -132,7 +132,8 @@ class StretchReasonTexts(_Model):
     braking: str
     short: str
     excitation: Annotated[str, placeholders(modes="bounce, pitch")]
-    """Placeholder {modes}: the modes hardly excited at the stretch's speed."""
+    """A stretch used for no mode; placeholder {modes}: the modes hardly excited at its
+    speed."""
 
 
 class StretchTexts(_Model):
@@ -152,7 +153,7 @@ class StretchTexts(_Model):
     used: str
     refused: str
     weak: Annotated[str, placeholders(modes="bounce")]
-    """A used stretch at whose speed a mode is weakly excited; placeholder {modes}."""
+    """A stretch used for some modes, not for {modes} (hardly excited at its speed)."""
     summary: Annotated[str, placeholders(used=3, steady=5, used_s=120.0, total_s=600.0)]
     """Placeholders: {used} of {steady} steady stretches, {used_s} s used of the record's
     {total_s} s."""

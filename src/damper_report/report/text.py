@@ -114,6 +114,7 @@ def trip_text(result: TripResult) -> str:
     ident = result.identification
     modes = ", ".join(f"{md.name} {md.frequency_hz:.3f} Hz {100 * md.damping_ratio:.2f} %"
                       for md in ident.modes if md.name) or "no named mode"
+    lines += stretches_lines(result)
     lines.append(f"modes: {modes}")
     lines += [f"not identified: {md.name} ({md.low_hz:g}-{md.high_hz:g} Hz): {md.reason}"
               for md in ident.missing]
@@ -123,6 +124,20 @@ def trip_text(result: TripResult) -> str:
                   for c in result.comfort.checks]
     lines += [f"warning: {w}" for w in result.warnings]
     return "\n".join(lines)
+
+
+def stretches_lines(result: TripResult) -> list[str]:
+    """How much of a recording with a speed channel was used (none without one)."""
+    if result.speed_profile is None:
+        return []
+    used = [s for s in result.stretches if s.used]
+    refused = [s for s in result.stretches if s.reason == "excitation"]
+    partly = [s for s in used if s.weak]
+    speeds = f" at {min(s.min_speed_kmh for s in used):.0f}–" \
+             f"{max(s.max_speed_kmh for s in used):.0f} km/h" if used else ""
+    return [f"stretches: {len(used)} steady used ({sum(s.duration_s for s in used):.0f} s of "
+            f"{result.duration_s:.0f} s){speeds}, {len(partly)} of them not for every mode; "
+            f"{len(refused)} refused for their speed (no mode excited there)"]
 
 
 def fleet_text(month: FleetMonth) -> str:

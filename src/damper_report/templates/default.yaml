@@ -153,7 +153,7 @@ texts:
     settings: "Settings"
   stretches:
     section: "Speed and steady stretches"
-    text: "Speed of the car over the recording. The analysis uses only the stretches where the car runs steadily (shaded) and pools their correlation functions, never across the join of two; stops, acceleration, braking and slow running are left out, and so is a steady stretch at whose speed the wheelbase filters a mode out of the track input."
+    text: "Speed of the car over the recording. The analysis uses only the stretches where the car runs steadily (shaded) and pools their correlation functions, never across the join of two; stops, acceleration, braking and slow running are left out. Each mode is identified from the steady stretches at whose speed the track excites it: a stretch at whose speed the wheelbase filters a mode out of the track input is not used for that mode."
     time_axis: "Time (s)"
     speed_axis: "Speed (km/h)"
     used_label: "used"
@@ -164,7 +164,7 @@ texts:
     status: "Used"
     used: "used"
     refused: "not used"
-    weak: "{modes} weakly excited"
+    weak: "not used for {modes} (hardly excited at this speed)"
     summary: "{used} of {steady} steady stretches used: {used_s:.0f} s of the record's {total_s:.0f} s."
     sheet: "Stretches"
     reasons:

@@ -176,7 +176,7 @@ texts:
     settings: "Parámetros"
   stretches:
     section: "Velocidad y tramos estables"
-    text: "Velocidad del coche a lo largo del registro. El análisis usa solo los tramos en que el coche circula a velocidad estable (sombreados) y combina sus funciones de correlación, nunca a través de la unión de dos; se descartan las paradas, las aceleraciones, los frenados y la marcha lenta, y también un tramo estable a cuya velocidad la batalla filtra un modo de la excitación de la vía."
+    text: "Velocidad del coche a lo largo del registro. El análisis usa solo los tramos en que el coche circula a velocidad estable (sombreados) y combina sus funciones de correlación, nunca a través de la unión de dos; se descartan las paradas, las aceleraciones, los frenados y la marcha lenta. Cada modo se identifica con los tramos estables a cuya velocidad la vía lo excita: un tramo a cuya velocidad la batalla filtra un modo de la excitación de la vía no se usa para ese modo."
     time_axis: "Tiempo (s)"
     speed_axis: "Velocidad (km/h)"
     used_label: "usado"
@@ -187,7 +187,7 @@ texts:
     status: "Usado"
     used: "usado"
     refused: "no usado"
-    weak: "{modes} poco excitado"
+    weak: "no usado para {modes} (apenas excitado a esta velocidad)"
     summary: "{used} de {steady} tramos estables usados: {used_s:.0f} s de los {total_s:.0f} s del registro."
     sheet: "Tramos"
     reasons:
