@@ -120,3 +120,11 @@ def test_a_tdms_channel_without_a_sample_rate_is_one_line(tmp_path):
     with pytest.raises(InputError, match="raw.tdms: channel 'carbody_lead' has no waveform time "
                                          "step"):
         load_recording(path, SHORT)
+
+
+def test_the_fleet_finds_daq_recordings(tmp_path):
+    from damper_report.fleet.discovery import find_trips
+
+    for name in ("a.mf4", "b.TDMS", "c.parquet", "d.csv", "e.txt", ".f.parquet"):
+        (tmp_path / name).write_bytes(b"")
+    assert [p.name for p in find_trips(tmp_path)] == ["a.mf4", "b.TDMS", "c.parquet", "d.csv"]
