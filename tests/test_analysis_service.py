@@ -145,3 +145,13 @@ def test_a_recording_never_steady_is_one_line_and_writes_nothing(tmp_path, vehic
                                          "stretches): the speed never reaches 20 km/h (highest "
                                          f"{crawl.speed_kmh.max():.1f} km/h)")
     assert list(out.iterdir()) == []
+
+
+def test_rules_whose_modes_have_no_shape_rule_pool_every_steady_stretch(tmp_path, day):
+    path = tmp_path / "noshape.yaml"
+    path.write_text("extends: sample-vehicle.yaml\nidentification:\n  modes:\n"
+                    "    bounce: {band_hz: [1.3, 1.8], shape: null}\n"
+                    "    pitch: {band_hz: [1.9, 2.5], shape: null}\n", encoding="utf-8")
+    result = analyse(day, load_rules(path))
+    assert all(s.reason != "excitation" and not s.weak for s in result.stretches)
+    assert result.excitation == ()

@@ -205,7 +205,7 @@ def _pooled_identification(recording: Recording, rules: RuleSet, steady: tuple[S
     sets = {}
     for name, used in by_mode.items():
         sets.setdefault(tuple(s.start for s in used), (used, []))[1].append(name)
-    if len(sets) == 1 and next(iter(sets.values()))[0] == steady:
+    if all(used == steady for used, _ in sets.values()):
         return first
     fits = {key: (first if used == steady else identify_recording(recording, rules, used=used),
                   used, names) for key, (used, names) in sets.items()}
