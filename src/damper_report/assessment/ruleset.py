@@ -33,6 +33,8 @@ from pydantic import (
 from ..errors import InputError, RuleError
 from ..oma.values import ModeTarget, OmaSettings, ShapeRule
 from ..recording import ChannelSpec, LoadSettings
+from ..recording.speed import MOTION_ROLES
+from ..recording.stretches import StretchSettings
 from ..yamlfile import LineMap, format_path, load_yaml_extending, problems
 from .actions import ActionRule, Condition, check_message, compile_condition
 from .comfort import ComfortRules, Severity
@@ -66,7 +68,9 @@ class ChannelRule(_Frozen):
     """A recording column under its canonical name (the key under ``channels``)."""
 
     column: str
-    role: Literal["carbody", "bogie", "axlebox"]
+    role: Literal["carbody", "bogie", "axlebox", "speed", "distance"]
+    """``speed`` and ``distance`` give the vehicle's motion, not a signal (at most one of them
+    is read: see ``recording.DEFAULT_CHANNELS``)."""
     required: bool = True
 
 
@@ -87,6 +91,15 @@ class RecordingRules(_Frozen):
     scale, ride comfort does)."""
     max_abs_m_s2: float = Field(5000.0, gt=0, le=1e6)
     """Largest plausible acceleration (m/s²); a sample beyond it is refused on load."""
+
+
+class StretchRules(_Frozen):
+    """What a steady stretch of a recording with a speed channel is (see
+    ``recording.stretches``): speeds in km/h, times in s."""
+
+    min_speed_kmh: float = Field(20.0, ge=0)
+    speed_tolerance_kmh: float = Field(5.0, gt=0)
+    min_duration_s: float = Field(20.0, gt=0)
 
 
 class IrfRules(_Frozen):
@@ -419,6 +432,7 @@ class RuleSet(_Frozen):
     explicitly)."""
     channels: dict[str, ChannelRule]
     recording: RecordingRules = RecordingRules()
+    stretches: StretchRules = StretchRules()
     identification: IdentificationRules
     hypotheses: dict[str, HypothesisRule] = Field(min_length=1)
     decision: DecisionRules = DecisionRules()
@@ -465,6 +479,10 @@ class RuleSet(_Frozen):
             clip_fraction=r.clip_fraction,
             max_abs_m_s2=r.max_abs_m_s2,
         )
+
+    def stretch_settings(self) -> StretchSettings:
+        """The ``stretches`` section as ``recording.stretches.StretchSettings``."""
+        return StretchSettings(**self.stretches.model_dump())
 
     def oma_settings(self, channel_names: Sequence[str]) -> OmaSettings:
         """The ``identification`` section for a recording with ``channel_names`` (canonical
@@ -514,7 +532,7 @@ class RuleSet(_Frozen):
 def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
     """Checks between sections: (key path, problem)."""
     modes = rules.identification.modes
-    channels = rules.channels
+    channels = {n: c for n, c in rules.channels.items() if c.role not in MOTION_ROLES}
     found: list[tuple[tuple, str]] = []
     for name, hyp in rules.hypotheses.items():
         for i, model in enumerate(hyp.models):

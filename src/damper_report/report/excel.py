@@ -21,6 +21,7 @@ from ..jsonable import rounded
 from .appendix import identification_settings
 from .plots import CODES
 from .sheets import DATETIME, F2, F3, F4, argb, fill, sheet, title_row
+from .stretches import stretches_sheet
 from .template import Template
 from .words import (
     action_text, expectation_text, hypothesis_words, inconclusive_reasons, meta_rows,
@@ -250,6 +251,7 @@ def trip_workbook(r: TripResult, t: Template) -> Workbook:
     _hypotheses(wb, r, d, t)
     _comfort(wb, d, t)
     _channels(wb, d, t)
+    stretches_sheet(wb, r, d, t)
     _settings(wb, r, d, t)
     return wb
 

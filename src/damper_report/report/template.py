@@ -124,6 +124,44 @@ def placeholders(**samples: object):
     return AfterValidator(check)
 
 
+class StretchReasonTexts(_Model):
+    """Why a part of a service recording was not used (``recording.stretches.REASONS``)."""
+
+    stopped: str
+    slow: str
+    accelerating: str
+    braking: str
+    short: str
+    excitation: Annotated[str, placeholders(modes="bounce, pitch")]
+    """A stretch used for no mode; placeholder {modes}: the modes hardly excited at its
+    speed."""
+
+
+class StretchTexts(_Model):
+    """The speed profile and the table of stretches of a recording with a speed channel."""
+
+    section: str
+    text: str
+    time_axis: str
+    speed_axis: str
+    used_label: str
+    """Legend of the shading of the used stretches."""
+    start: str
+    length: str
+    mean_speed: str
+    speed_range: str
+    status: str
+    used: str
+    refused: str
+    weak: Annotated[str, placeholders(modes="bounce")]
+    """A stretch used for some modes, not for {modes} (hardly excited at its speed)."""
+    summary: Annotated[str, placeholders(used=3, steady=5, used_s=120.0, total_s=600.0)]
+    """Placeholders: {used} of {steady} steady stretches, {used_s} s used of the record's
+    {total_s} s."""
+    sheet: SheetName
+    reasons: StretchReasonTexts
+
+
 class Texts(_Model):
     """Every fixed text of the trip reports."""
 
@@ -240,6 +278,7 @@ class Texts(_Model):
     codes: CodeTexts
     severity: SeverityTexts
     sheets: SheetNames
+    stretches: StretchTexts
 
 
 class FleetSheetNames(_Model):

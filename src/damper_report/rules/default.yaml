@@ -24,6 +24,10 @@ channels:
   carbody_trail: {column: carbody_trail, role: carbody, required: false}  # floor over the trailing bogie
   bogie_lead:    {column: bogie_lead,    role: bogie,   required: true}   # frame near the leading axle
   axlebox_lead:  {column: axlebox_lead,  role: axlebox, required: true}   # axle box of the leading axle
+  speed:         {column: speed,         role: speed,   required: false}  # vehicle speed, km/h or m/s by
+                         #   its unit label (`speed [m/s]`; none = km/h): the steady stretches
+  distance:      {column: distance,      role: distance, required: false} # or an odometer (m or km),
+                         #   differentiated; the speed column is read when both are there
 
 # How recordings are read and checked.
 recording:
@@ -35,6 +39,14 @@ recording:
   min_fs_factor: 4       # sample rate ≥ this × upper edge of identification.band_hz
   flat_std: 1.0e-6       # a channel with a smaller standard deviation (m/s²) is dead
   clip_fraction: 0.01    # a channel with more samples than this at its extremes is clipped
+
+# Steady stretches of a recording with a speed (or distance) channel: the analysis uses only
+# the parts where the car runs steadily, and pools their correlation functions. Stops,
+# acceleration and braking are dropped. A recording without a speed channel is one stretch.
+stretches:
+  min_speed_kmh: 20        # slower running is dropped (weak track input in the car-body band)
+  speed_tolerance_kmh: 5   # steady: every sample within ± this of the stretch's middle speed
+  min_duration_s: 20       # shortest steady stretch used
 
 # Operational modal analysis (OMA-LSCE).
 identification:
