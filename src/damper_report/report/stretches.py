@@ -4,6 +4,7 @@ sheet). Shows the ``TripResult`` and its JSON; computes nothing of its own."""
 
 from __future__ import annotations
 
+from collections import Counter
 from typing import Any
 
 from openpyxl import Workbook
@@ -11,12 +12,14 @@ from reportlab.lib.units import cm
 from reportlab.platypus import Flowable, KeepTogether
 
 from ..analysis import TripResult
-from ..recording.stretches import Stretch
+from ..recording.stretches import REASONS, Stretch
 from .charts import Axis, Chart, Panel, Points, Span
 from .layout import Styles, figure, para, table
-from .plots import BAND_OPACITY
 from .sheets import F2, sheet
 from .template import Template
+
+USED_OPACITY = 0.8
+"""Of the shading of the used stretches over white."""
 
 
 def _modes(names, t: Template) -> str:
@@ -45,7 +48,7 @@ def speed_figure(r: TripResult, t: Template) -> Chart:
     """Speed (km/h) over time (s), the used stretches shaded."""
     tx = t.texts.stretches
     used = [x for x in r.stretches if x.used]
-    items: list = [Span(s.start_s, s.start_s + s.duration_s, t.colours.band, BAND_OPACITY,
+    items: list = [Span(s.start_s, s.start_s + s.duration_s, t.colours.band, USED_OPACITY,
                         tx.used_label if i == 0 else None) for i, s in enumerate(used)]
     time_s, speed = r.speed_profile
     items.append(Points(time_s, speed, t.colours.primary, marker=None, line=0.7))
@@ -59,20 +62,38 @@ def _speed_range(s: Stretch) -> str:
     return f"{s.min_speed_kmh:.1f}–{s.max_speed_kmh:.1f}"
 
 
+def others_text(r: TripResult, t: Template) -> str:
+    """How many stretches were left out for each reason other than the track's excitation,
+    in the order of ``recording.stretches.REASONS`` ('' when none)."""
+    counts = Counter(s.reason for s in r.stretches if not _steady(s))
+    if not counts:
+        return ""
+    reasons = t.texts.stretches.reasons
+    return t.texts.stretches.others.format(counts=", ".join(
+        f"{n} {getattr(reasons, reason)}" for reason, n in sorted(
+            counts.items(), key=lambda item: REASONS.index(item[0]))))
+
+
+def _steady(s: Stretch) -> bool:
+    return s.used or s.reason == "excitation"
+
+
 def pdf_section(r: TripResult, t: Template, st: Styles, width: float) -> list[Flowable]:
-    """The speed profile, the summary and the table of stretches; nothing for a trip
-    without a speed channel."""
+    """The speed profile, the summary, the table of the steady stretches and how many of the
+    others were left out for each reason; nothing for a trip without a speed channel."""
     if r.speed_profile is None:
         return []
     tx = t.texts.stretches
     rows: list[list[Any]] = [[tx.start, tx.length, tx.mean_speed, tx.speed_range, tx.status, ""]]
     rows += [[f"{s.start_s:.1f}", f"{s.duration_s:.1f}", f"{s.mean_speed_kmh:.1f}",
               _speed_range(s), tx.used if s.used else tx.refused, reason_text(s, t)]
-             for s in r.stretches]
+             for s in r.stretches if _steady(s)]
     widths = [1.7 * cm, 1.7 * cm, 2.3 * cm, 2.7 * cm, 1.8 * cm, None]
+    others = others_text(r, t)
     return [KeepTogether([para(tx.section, st.h2), para(tx.text, st.intro),
                           figure(speed_figure(r, t), width, t), para(summary_text(r, t), st.body)]),
-            table(rows, t, st, widths=widths, extra=[("SPAN", (4, 0), (5, 0))])]
+            table(rows, t, st, widths=widths, extra=[("SPAN", (4, 0), (5, 0))]),
+            *([para(others, st.small)] if others else [])]
 
 
 def stretches_sheet(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:

@@ -158,6 +158,9 @@ class StretchTexts(_Model):
     summary: Annotated[str, placeholders(used=3, steady=5, used_s=120.0, total_s=600.0)]
     """Placeholders: {used} of {steady} steady stretches, {used_s} s used of the record's
     {total_s} s."""
+    others: Annotated[str, placeholders(counts="12 stopped, 9 braking")]
+    """Under the PDF's table of the steady stretches; placeholder {counts}: how many of the
+    other stretches were left out for each reason (all are in the workbook)."""
     sheet: SheetName
     reasons: StretchReasonTexts
 

@@ -202,6 +202,7 @@ texts:
     refused: "not used"
     weak: "not used for {modes} (hardly excited at this speed)"
     summary: "{used} of {steady} steady stretches used: {used_s:.0f} s of the record's {total_s:.0f} s."
+    others: "Left out (each listed in the workbook's Stretches sheet): {counts}."
     sheet: "Stretches"
     reasons:
       stopped: "stopped"

@@ -280,6 +280,7 @@ texts:
     refused: "no usado"
     weak: "no usado para {modes} (apenas excitado a esta velocidad)"
     summary: "{used} de {steady} tramos estables usados: {used_s:.0f} s de los {total_s:.0f} s del registro."
+    others: "Descartados (cada uno en la hoja Tramos del libro): {counts}."
     sheet: "Tramos"
     reasons:
       stopped: "parado"
