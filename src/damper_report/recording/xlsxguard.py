@@ -134,11 +134,12 @@ class _Scan:
         if not buf:
             return
         a = np.frombuffer(buf + b"\0" * 16, np.uint8)
-        n = len(buf)
-        self.cells += _count_tags(a, n, b"<c")
-        self.row_tags += _count_tags(a, n, b"<row")
-        ref = np.flatnonzero((a[:n] == 32) & (a[1:n + 1] == ord("r")) & (a[2:n + 2] == ord("="))
-                             & (a[3:n + 3] == ord('"'))) + 4
+        opening = np.flatnonzero(a[:len(buf)] == ord("<"))
+        self.cells += _count_tags(a, opening, b"c")
+        self.row_tags += _count_tags(a, opening, b"row")
+        quote = np.flatnonzero(a[3:len(buf)] == ord('"')) + 3
+        ref = quote[(a[quote - 1] == ord("=")) & (a[quote - 2] == ord("r"))
+                    & (a[quote - 3] == ord(" "))] + 1
         if not ref.size:
             return
         letters = np.zeros(ref.size, np.int64)
@@ -147,6 +148,8 @@ class _Scan:
         for k in range(3):
             ch = a[ref + k].astype(np.int64)
             going &= (ch >= 65) & (ch <= 90)
+            if not going.any():
+                break
             col = np.where(going, col * 26 + ch - 64, col)
             letters += going
         row = np.zeros(ref.size, np.int64)
@@ -154,6 +157,8 @@ class _Scan:
         for k in range(10):
             ch = a[ref + letters + k].astype(np.int64)
             going &= (ch >= 48) & (ch <= 57)
+            if not going.any():
+                break
             row = np.where(going, row * 10 + ch - 48, row)
         is_cell = letters > 0
         self.cell_refs += int(is_cell.sum())
@@ -169,14 +174,16 @@ class _Scan:
                              f"most {MAX_CELLS} cells can be read (a stray cell far away?)")
 
 
-def _count_tags(a: np.ndarray, n: int, tag: bytes) -> int:
-    """Occurrences of ``<tag`` followed by a space, ``>`` or ``/`` in ``a[:n]``."""
-    hit = np.ones(n, bool)
-    for k, ch in enumerate(tag):
-        hit &= a[k:n + k] == ch
-    after = a[len(tag):n + len(tag)]
-    return int((hit & ((after == 32) | (after == 62) | (after == 47) | (after == 9)
-                       | (after == 10) | (after == 13))).sum())
+def _count_tags(a: np.ndarray, opening: np.ndarray, name: bytes) -> int:
+    """How many of the ``<`` at positions ``opening`` of ``a`` open a ``name`` tag: ``name``
+    followed by a space, ``>``, ``/``, a tab or a line break."""
+    hit = np.ones(opening.size, bool)
+    for k, ch in enumerate(name, 1):
+        hit &= a[opening + k] == ch
+    return int((hit & np.isin(a[opening + len(name) + 1], _TAG_ENDS)).sum())
+
+
+_TAG_ENDS = np.frombuffer(b" >/\t\n\r", np.uint8)
 
 
 CORRUPT = (zipfile.BadZipFile, zlib.error, EOFError, KeyError, ValueError, NotImplementedError,
