@@ -204,8 +204,10 @@ def test_a_car_without_dampers_is_judged_at_the_physical_bound(rules):
     a = assess(_car(0.0, 0.0, 1.0, sigma=0.002), rules)      # ε = 0: the lower end is physical
     assert a.state == "worn" and a.epsilon == pytest.approx(0.0, abs=0.01)
     assert a.epsilon_low == 0.0 and [x.action for x in a.actions] == ["replace_dampers"]
-    above = assess(_car(1.52, 1.52, 1.0, sigma=0.02), rules)  # beyond the range: not these rules
-    assert above.state == "inconclusive" and "outside the range" in above.inconclusive_reason
+    above = assess(_car(1.52, 1.52, 1.0, sigma=0.02), rules)  # beyond the range: no ε ± 2σ
+    assert above.state == "inconclusive" and above.epsilon is None
+    assert "at the upper end of the range these rules hold for" in above.inconclusive_reason
+    assert "the dampers look at least that strong" in above.inconclusive_reason
     assert "run calibrate" in above.inconclusive_reason
 
 

@@ -328,7 +328,9 @@ def _select_likelihood(results: Sequence[HypothesisResult], rules: RuleSet
                       f"{fit.p_value:.1g} < {rules.decision.min_p_value:g}); these rules were not "
                       f"calibrated for this vehicle or a sensor is wrong: check the sensors and "
                       f"run calibrate for this vehicle"), []
-    if fit.edge in ("high", "reach"):   # the lower end, ε = 0, is a physical bound
+    if fit.edge == "high":
+        return None, _at_top(best.name, fit.epsilon, rules), []
+    if fit.edge == "reach":   # the lower end, ε = 0, is a physical bound
         return None, _outside(best.name, fit.epsilon, rules), []
     return best, None, []
 
@@ -338,6 +340,13 @@ def _outside(name: str, eps: float, rules: RuleSet) -> str:
     return (f"ε = {eps:.2f} under {name} is outside the range these rules hold for "
             f"({low:g}–{high:g} ε10): these rules were not calibrated for this vehicle; run "
             f"calibrate for it")
+
+
+def _at_top(name: str, eps: float, rules: RuleSet) -> str:
+    low, high = rules.decision.epsilon_range
+    return (f"ε = {eps:.2f} under {name} is at the upper end of the range these rules hold for "
+            f"({low:g}–{high:g} ε10), so no ε ± 2σ can be given: the dampers look at least that "
+            f"strong, or these rules were not calibrated for this vehicle (run calibrate for it)")
 
 
 def _eligible(results: Sequence[HypothesisResult], rules: RuleSet,
