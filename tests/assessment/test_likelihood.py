@@ -211,18 +211,29 @@ def test_a_car_without_dampers_is_judged_at_the_physical_bound(rules):
     assert "run calibrate" in above.inconclusive_reason
 
 
-def test_an_uncertain_choice_averages_eps_and_widens_sigma():
+def test_an_uncertain_choice_averages_eps_and_widens_sigma(rules):
     from damper_report.assessment.hypotheses import HypothesisResult, _averaged
 
     def hyp(name, eps, sigma, p):
         return HypothesisResult(name, "", (1,), (), eps, sigma, 1, (), (), None, p)
 
+    assert rules.decision.min_probability == 0.9
     a, b = hyp("a", 0.6, 0.04, 0.7), hyp("b", 0.8, 0.05, 0.3)
     mean = 0.7 * 0.6 + 0.3 * 0.8                                   # 0.66
     variance = 0.7 * (0.04 ** 2 + (0.6 - mean) ** 2) + 0.3 * (0.05 ** 2 + (0.8 - mean) ** 2)
-    assert _averaged(a, [a, b]) == pytest.approx((mean, variance ** 0.5))
-    sure = hyp("a", 0.6, 0.04, 1.0)
-    assert _averaged(sure, [sure, hyp("b", 0.8, 0.05, 0.0)]) == pytest.approx((0.6, 0.04))
+    eps, sigma, note = _averaged(a, [a, b], rules)
+    assert (eps, sigma) == pytest.approx((mean, variance ** 0.5))
+    assert note == ["ε and σ averaged over the plausible hypotheses (a 0.70, b 0.30)"]
+    # a clear choice keeps its own ε and σ: a 5 % hypothesis pinned at the end of the range
+    # with a σ that says nothing must not widen the interval (it did: ε = 0.59 ± 2.13)
+    sure, edge = hyp("a", 0.55, 0.06, 0.95), hyp("b", 1.2, 4.68, 0.05)
+    assert _averaged(sure, [sure, edge], rules) == (0.55, 0.06, [])
+    # below the plausibility floor (1 − 0.9) a hypothesis does not enter the average
+    c = hyp("c", 1.2, 4.68, 0.05)
+    eps, sigma, _ = _averaged(hyp("a", 0.6, 0.04, 0.65), [hyp("a", 0.6, 0.04, 0.65),
+                                                          hyp("b", 0.8, 0.05, 0.3), c], rules)
+    mean = (0.65 * 0.6 + 0.3 * 0.8) / 0.95
+    assert eps == pytest.approx(mean) and sigma < 0.2
 
 
 def test_paule_mandel_scatter_by_hand():
@@ -239,3 +250,11 @@ def test_paule_mandel_scatter_by_hand():
     # residuals the σ alone explain: no scatter beyond them, only the curve's error
     small = residual / 10
     assert extra_scatter(small, sigma, 2) == pytest.approx(np.sqrt(2 / 6 * 0.01 ** 2))
+
+
+def test_a_probability_is_printed_rounded_down():
+    from damper_report.assessment.hypotheses import shown_probability
+
+    assert shown_probability(0.897933) == 0.89     # below min_probability 0.9: never "0.90"
+    assert shown_probability(0.9) == 0.9 and shown_probability(0.29) == 0.29
+    assert shown_probability(1.0) == 1.0 and shown_probability(0.004) == 0.0

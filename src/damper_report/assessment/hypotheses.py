@@ -378,18 +378,40 @@ def _eligible(results: Sequence[HypothesisResult], rules: RuleSet,
     return None
 
 
-def _averaged(chosen: HypothesisResult, results: Sequence[HypothesisResult]
-              ) -> tuple[float, float | None]:
-    """ε and σ averaged over the hypotheses by their probabilities (law of total variance:
-    σ² = Σ P (σ_h² + (ε_h − ε̄)²)), so that an uncertain choice widens σ; the chosen
-    hypothesis' own ε and σ under the paper method (no probabilities)."""
-    weighted = [h for h in results if h.probability and h.mean is not None and h.std is not None]
-    if chosen.probability is None or not weighted:
-        return chosen.mean, chosen.std
+def shown_probability(p: float) -> float:
+    """``p`` rounded down to two decimals, as the reports print it: a printed 0.90 is never
+    below 0.9 (a reader compares it with ``decision.min_probability``)."""
+    return math.floor(p * 100 + 1e-9) / 100
+
+
+def _odds(hypotheses: Sequence[HypothesisResult]) -> str:
+    return ", ".join(f"{h.name} {shown_probability(h.probability):.2f}" for h in hypotheses)
+
+
+def _plausible(results: Sequence[HypothesisResult], rules: RuleSet) -> list[HypothesisResult]:
+    """The hypotheses with a probability of at least 1 − ``decision.min_probability``."""
+    floor = 1.0 - rules.decision.min_probability
+    return [h for h in results if (h.probability or 0.0) >= floor]
+
+
+def _averaged(chosen: HypothesisResult, results: Sequence[HypothesisResult], rules: RuleSet
+              ) -> tuple[float, float | None, list[str]]:
+    """ε, σ and a note. The chosen hypothesis' own ε and σ when its probability reaches
+    ``decision.min_probability`` (and under the paper method: no probabilities); otherwise
+    averaged over the plausible hypotheses by their probabilities (law of total variance:
+    σ² = Σ P (σ_h² + (ε_h − ε̄)²)), so that an uncertain choice widens σ. Hypotheses below
+    the plausibility floor are left out: their ε may sit at the end of the range with a σ
+    that says nothing (the likelihood is flat there)."""
+    if chosen.probability is None or chosen.probability >= rules.decision.min_probability:
+        return chosen.mean, chosen.std, []
+    weighted = [h for h in _plausible(results, rules) if h.mean is not None and h.std is not None]
+    if len(weighted) < 2:
+        return chosen.mean, chosen.std, []
     total = sum(h.probability for h in weighted)
     mean = sum(h.probability * h.mean for h in weighted) / total
     variance = sum(h.probability * (h.std ** 2 + (h.mean - mean) ** 2) for h in weighted) / total
-    return mean, math.sqrt(variance)
+    return mean, math.sqrt(variance), [f"ε and σ averaged over the plausible hypotheses "
+                                       f"({_odds(weighted)})"]
 
 
 def _verdict_check(name: str, eps: float, sigma: float | None, rules: RuleSet) -> str | None:
@@ -413,11 +435,9 @@ def _named_dampers(chosen: HypothesisResult, results: Sequence[HypothesisResult]
     ``decision.min_probability`` — those of every hypothesis above the complement."""
     if chosen.probability is None or chosen.probability >= rules.decision.min_probability:
         return chosen.dampers, []
-    floor = 1.0 - rules.decision.min_probability
-    plausible = [h for h in results if (h.probability or 0.0) >= floor]
+    plausible = _plausible(results, rules)
     dampers = tuple(sorted({d for h in plausible for d in h.dampers}))
-    odds = ", ".join(f"{h.name} {h.probability:.2f}" for h in plausible)
-    return dampers, [f"which dampers are worn is uncertain ({odds}): "
+    return dampers, [f"which dampers are worn is uncertain ({_odds(plausible)}): "
                      f"{', '.join(f'δ{d}' for d in dampers)} named"]
 
 
@@ -466,7 +486,8 @@ def assess(
         warnings += more
     eps = sigma = None
     if chosen is not None:
-        eps, sigma = _averaged(chosen, results)
+        eps, sigma, more = _averaged(chosen, results, rules)
+        warnings += more
         reason = _verdict_check(chosen.name, eps, sigma, rules)
         chosen = None if reason is not None else chosen
     absent = [f"{m} {why.get(m, 'not identified')}" for m in rules.identification.modes

@@ -8,7 +8,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from ..assessment.actions import SEVERITIES, Action
-from ..assessment.hypotheses import Assessment, Check, Estimate, HypothesisResult
+from ..assessment.hypotheses import (Assessment, Check, Estimate, HypothesisResult,
+                                     shown_probability)
 from .template import Template
 
 if TYPE_CHECKING:  # for annotations only: the fleet's words load no analysis
@@ -140,7 +141,8 @@ def summary_rows(a: Assessment, t: Template) -> list[tuple[str, list[str]]]:
         (tx.likelihood_sigma, [num(h.std) for h in a.hypotheses]),
         (tx.chi2, ["—" if f is None or f.epsilon is None else f"{t.number(f.chi2, '.1f')} / {f.dof}"
                    for f in fits]),
-        (tx.probability, [num(h.probability) for h in a.hypotheses]),
+        (tx.probability, [num(None if h.probability is None else shown_probability(h.probability))
+                          for h in a.hypotheses]),
     ]
 
 

@@ -65,6 +65,7 @@ words:
   "{what:m}.{parameter:w} = {value}, expected {expected} (χ² {chi2})": "{what} {parameter} = {value}, expected {expected} (χ² {chi2})"
   "{hypothesis:h}: ε from {what:m}.{parameter:w} = {value} is {epsilon}, outside [0, 1]": "{hypothesis}: ε from {what} {parameter} = {value} is {epsilon}, outside [0, 1]"
   "which dampers are worn is uncertain ({odds}): {dampers} named": "which dampers are worn is uncertain ({odds}): {dampers} named"
+  "ε and σ averaged over the plausible hypotheses ({odds})": "ε and σ averaged over the plausible hypotheses ({odds})"
   "{mode:m} hardly excited at {speed} km/h (geometric filter {factor} < {limit} at {f} Hz): not used": "{mode} hardly excited at {speed} km/h (geometric filter {factor} < {limit} at {f} Hz): not used"
   "{mode:m} weakly excited at {speed} km/h (geometric filter {factor} < {limit} at {f} Hz)": "{mode} weakly excited at {speed} km/h (geometric filter {factor} < {limit} at {f} Hz)"
   "ε = {eps} under {hypothesis:h} is outside the range these rules hold for ({range}): these rules were not calibrated for this vehicle; run calibrate for it": "ε = {eps} under {hypothesis} is outside the range these rules hold for ({range}): these rules were not calibrated for this vehicle; run calibrate for it"
