@@ -62,8 +62,24 @@ def test_burst_sets_running_maxima_and_fails_the_basic_method():
     # the MTVV ratio needs no weight; the filter's ring at the burst edges adds up to 1 %
     assert r.mtvv_ratio == pytest.approx((b / a) / np.sqrt(1 + 99 * 10 / 600), rel=1e-2)
     assert not r.basic_method_valid
-    mtvv = next(c for c in r.checks if c.name == "MTVV")
-    assert (mtvv.grade, mtvv.severity) == ("must be reported", "info")
+    checks = {c.name: c for c in r.checks}
+    assert (checks["MTVV"].grade, checks["MTVV"].severity) == ("above limit", "info")
+    # each condition is graded on its own limit; the a_w note names those exceeded
+    for name, ratio, limit in (("VDV", r.vdv_ratio, 1.75), ("crest factor", r.crest_factor, 9)):
+        assert checks[name].grade == ("above limit" if ratio > limit else "within limit")
+    aw = next(c for c in r.checks if c.name.startswith("a_w"))
+    assert aw.note.startswith("basic r.m.s. method not sufficient (")
+    assert f"MTVV/a_w {r.mtvv_ratio:.2f} > 1.5" in aw.note
+    assert aw.note.endswith("): report MTVV and VDV with a_w")
+
+
+def test_a_steady_record_grades_each_iso_condition_within_its_limit():
+    r = comfort_indices(sine(8.0, 0.1, 600.0), FS, RULES)
+    assert r.basic_method_valid
+    grades = {c.name: c.grade for c in r.checks}
+    assert grades["MTVV"] == grades["VDV"] == grades["crest factor"] == "within limit"
+    aw = next(c for c in r.checks if c.name.startswith("a_w"))
+    assert aw.note.startswith("basic r.m.s. method valid")
 
 
 def test_nmv_is_the_95th_percentile_of_5s_blocks_per_section():

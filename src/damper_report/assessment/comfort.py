@@ -431,14 +431,28 @@ def _graded(
     )
 
 
+def _iso_limit(name: str, value: float, unit: str, clause: str, above: bool, limits: str,
+               note: str) -> ComfortCheck:
+    """One of the three conditions of the ISO 2631-1 basic r.m.s. method (``limits``); when
+    ``above`` it, the basic method alone is not sufficient."""
+    return ComfortCheck(name=name, value=value, unit=unit,
+                        grade="above limit" if above else "within limit",
+                        severity="info" if above else "ok",
+                        standard=f"ISO 2631-1:1997 {clause}", limits=limits, note=note)
+
+
 def _checks(v: dict[str, Any], nmv_note: str, rules: ComfortRules) -> tuple[ComfortCheck, ...]:
     """The graded checks of the indices ``v`` (the fields of a ``ComfortResult``)."""
     ms2, running = "m/s²", f"{rules.window_s:g}-s running r.m.s. of Wb-weighted a_z"
     cc_std = "EN 12299:2009 continuous comfort"
     iso = "ISO 2631-4, Wb" if v["aw_weighting"] == "Wb_iso2631_4" else "ISO 2631-1, Wk"
-    required = not v["basic_method_valid"]
-    needed, needed_severity = ("must be reported", "info") if required else ("optional", "ok")
-    crest_high = v["crest_factor"] > CREST_LIMIT
+    over_limits = [text for text, over in (
+        (f"crest factor {v['crest_factor']:.1f} > {CREST_LIMIT:g}",
+         v["crest_factor"] > CREST_LIMIT),
+        (f"MTVV/a_w {v['mtvv_ratio']:.2f} > {MTVV_RATIO_LIMIT:g}",
+         v["mtvv_ratio"] > MTVV_RATIO_LIMIT),
+        (f"VDV/(a_w·T^¼) {v['vdv_ratio']:.2f} > {VDV_RATIO_LIMIT:g}",
+         v["vdv_ratio"] > VDV_RATIO_LIMIT)) if over]
     lo, hi = rules.bending_band_hz
     over = v["bending_share"] > rules.bending_share_limit
     peak = v["bending_peak_hz"]
@@ -462,39 +476,20 @@ def _checks(v: dict[str, Any], nmv_note: str, rules: ComfortRules) -> tuple[Comf
         ),
         _graded(
             f"a_w ({iso})", v["aw"], ms2, rules.iso_scale, f"ISO 2631 weighted r.m.s. ({iso})",
-            f"crest factor {v['crest_factor']:.1f}; basic r.m.s. method "
-            + ("not sufficient: MTVV and VDV are required" if required else "valid"),
+            "basic r.m.s. method valid (crest factor, MTVV and VDV ratios within their limits)"
+            if not over_limits else
+            f"basic r.m.s. method not sufficient ({'; '.join(over_limits)}): report MTVV and "
+            "VDV with a_w",
         ),
-        ComfortCheck(
-            name="crest factor",
-            value=v["crest_factor"],
-            unit="",
-            grade="above limit" if crest_high else "within limit",
-            severity="info" if crest_high else "ok",
-            standard="ISO 2631-1:1997 §6.3",
-            limits=f"≤ {CREST_LIMIT:g}: basic r.m.s. method valid",
-            note="peak / r.m.s. of the weighted a_z",
-        ),
-        ComfortCheck(
-            name="MTVV",
-            value=v["mtvv"],
-            unit=ms2,
-            grade=needed,
-            severity=needed_severity,
-            standard="ISO 2631-1:1997 §6.3.1",
-            limits=f"MTVV/a_w > {MTVV_RATIO_LIMIT:g}: report MTVV",
-            note=f"largest {MTVV_WINDOW_S:g}-s running r.m.s.; MTVV/a_w = {v['mtvv_ratio']:.2f}",
-        ),
-        ComfortCheck(
-            name="VDV",
-            value=v["vdv"],
-            unit="m/s^1.75",
-            grade=needed,
-            severity=needed_severity,
-            standard="ISO 2631-1:1997 §6.3.2",
-            limits=f"VDV/(a_w·T^¼) > {VDV_RATIO_LIMIT:g}: report VDV",
-            note=f"over T = {v['duration_s']:.0f} s; VDV/(a_w·T^¼) = {v['vdv_ratio']:.2f}",
-        ),
+        _iso_limit("crest factor", v["crest_factor"], "", "§6.3",
+                   v["crest_factor"] > CREST_LIMIT, f"crest factor ≤ {CREST_LIMIT:g}",
+                   "peak / r.m.s. of the weighted a_z"),
+        _iso_limit("MTVV", v["mtvv"], ms2, "§6.3.1", v["mtvv_ratio"] > MTVV_RATIO_LIMIT,
+                   f"MTVV/a_w ≤ {MTVV_RATIO_LIMIT:g}",
+                   f"largest {MTVV_WINDOW_S:g}-s running r.m.s.; MTVV/a_w = {v['mtvv_ratio']:.2f}"),
+        _iso_limit("VDV", v["vdv"], "m/s^1.75", "§6.3.2", v["vdv_ratio"] > VDV_RATIO_LIMIT,
+                   f"VDV/(a_w·T^¼) ≤ {VDV_RATIO_LIMIT:g}",
+                   f"over T = {v['duration_s']:.0f} s; VDV/(a_w·T^¼) = {v['vdv_ratio']:.2f}"),
         ComfortCheck(
             name=f"Wb share {lo:g}–{hi:g} Hz",
             value=100.0 * v["bending_share"],

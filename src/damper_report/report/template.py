@@ -502,7 +502,7 @@ class Template(_Model):
             return self.mode_names[text]
         if text in self.hypothesis_symbols:
             return self.hypothesis_symbols[text]
-        return self.say(text)
+        return self.say_within(text)
 
     def _numbers(self, text: str) -> str:
         """``text`` with its decimal numbers in the template's format."""
