@@ -258,3 +258,13 @@ def test_a_probability_is_printed_rounded_down():
     assert shown_probability(0.897933) == 0.89     # below min_probability 0.9: never "0.90"
     assert shown_probability(0.9) == 0.9 and shown_probability(0.29) == 0.29
     assert shown_probability(1.0) == 1.0 and shown_probability(0.004) == 0.0
+
+
+def test_a_parameter_not_measured_is_not_said_to_lack_its_sigma():
+    rules = load_rules("sample-vehicle")
+    observed = {"bounce": ModalValues(1.52, 0.037, None), "pitch": ModalValues(2.22, 0.036, None)}
+    a = assess(observed, rules)
+    assert a.state == "inconclusive"
+    assert "bounce.frequency" in a.inconclusive_reason and "measured without the standard " \
+        "uncertainty" in a.inconclusive_reason
+    assert "ratio" not in a.inconclusive_reason.partition(" measured without")[0]

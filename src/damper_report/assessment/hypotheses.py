@@ -359,12 +359,16 @@ def _eligible(results: Sequence[HypothesisResult], rules: RuleSet,
         if any(h.n for h in results):
             return None
         without = sorted({m for h in results for m in h.missing
-                          if m.partition(".")[0] in observed})
+                          if (mode := observed.get(m.partition(".")[0])) is not None
+                          and mode.parameter(m.partition(".")[2]) is not None})
         if without:
             return (f"no model could be evaluated: {', '.join(without)} measured without the "
                     f"standard uncertainty the likelihood method needs (identification."
                     f"uncertainty, or σ given with assess --mode)")
-        return "no model could be evaluated: no mode of the rules was measured"
+        if not observed:
+            return "no model could be evaluated: no mode of the rules was measured"
+        return ("no model could be evaluated: none of the parameters the models need was "
+                f"measured ({', '.join(sorted({m for h in results for m in h.missing}))})")
     enough = [h for h in results if h.n >= decision.min_estimates]
     if not enough:
         most = max(h.n for h in results)
