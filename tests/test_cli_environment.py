@@ -13,6 +13,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 import damper_report
 
 SRC = str(Path(damper_report.__file__).resolve().parent.parent)
@@ -136,3 +138,17 @@ def test_ctrl_c_swallowed_by_a_library_still_exits_non_zero(tmp_path, worn_trip_
     swallow = "try:\n        time.sleep(30)\n    except KeyboardInterrupt:\n        pass"
     proc, out = _interrupted(tmp_path, worn_trip_csv, swallow)
     assert proc.returncode == 130
+
+
+@pytest.mark.parametrize(("suffix", "module", "needs"), [
+    (".mf4", "asammdf", 'MDF4 (.mf4) files needs asammdf: pip install "damper-report[mdf]"'),
+    (".tdms", "nptdms", 'TDMS (.tdms) files needs npTDMS: pip install "damper-report[tdms]"')])
+def test_simulate_to_a_format_whose_extra_is_missing(tmp_path, suffix, module, needs):
+    patch = (f"sys.modules[{module!r}] = None\n"  # the import fails as when not installed
+             "import damper_report.simulate.trip as trip\n"
+             "trip.simulate_trip = None")           # and no simulation may start
+    out = tmp_path / f"x{suffix}"
+    proc = run("simulate", "-o", out, "--minutes", "3", patch=patch)
+    assert proc.returncode == 2
+    assert one_line(proc) == f"damper-report: {out}: writing {needs}"
+    assert not out.exists()

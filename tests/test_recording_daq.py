@@ -4,6 +4,7 @@ line for every file that cannot be used."""
 
 from __future__ import annotations
 
+import re
 import sys
 
 import numpy as np
@@ -110,6 +111,8 @@ def test_a_missing_extra_says_what_to_install(tmp_path, monkeypatch, suffix, mod
     with pytest.raises(InputError) as err:
         load_recording(path, SHORT)
     assert str(err.value).endswith(install) and "\n" not in str(err.value)
+    with pytest.raises(InputError, match="writing .* needs .*" + re.escape(install)):
+        save_recording(Recording(NAMES, ROLES, signals(), FS_HZ), path)
 
 
 def test_a_tdms_channel_without_a_sample_rate_is_one_line(tmp_path):

@@ -360,9 +360,11 @@ def simulate(
     """Simulate a trip of the vertical vehicle model over a random track and write it as a
     recording that analyse reads, with the simulated truth in its metadata."""
     from .recording import save_recording
+    from .recording.save import check_saveable
     from .simulate.trip import simulate_trip, states_for
     from .simulate.vehiclefile import load_vehicle
 
+    check_saveable(output)  # before the simulation: a file type it cannot write stops at once
     if profile not in ("constant", "service"):
         raise InputError(f"--profile {profile!r}: expected constant or service")
 

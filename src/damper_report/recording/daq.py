@@ -10,8 +10,10 @@ train bus, is interpolated linearly onto it. A "row" in a message is a sample (1
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -38,10 +40,26 @@ class Channel:
     times: Callable[[int, int], np.ndarray]
 
 
-def missing_extra(path, fmt: str, package: str, extra: str) -> InputError:
-    """The one line for a format whose reader is not installed."""
-    return InputError(f"{path}: reading {fmt} files needs {package}: "
+EXTRAS = {".mf4": ("MDF4 (.mf4)", "asammdf", "asammdf", "mdf"),
+          ".tdms": ("TDMS (.tdms)", "npTDMS", "nptdms", "tdms")}
+"""The formats whose library is an extra, by suffix: (format, package, module, extra)."""
+
+
+def missing_extra(path: str | Path, doing: str = "reading") -> InputError:
+    """The one line for a format whose library (an extra) is not installed."""
+    fmt, package, _, extra = EXTRAS[Path(path).suffix.lower()]
+    return InputError(f"{path}: {doing} {fmt} files needs {package}: "
                       f"pip install \"damper-report[{extra}]\"")
+
+
+def require_extra(path: str | Path, doing: str) -> None:
+    """``missing_extra`` when the format of ``path`` needs an extra that is not installed."""
+    suffix = Path(path).suffix.lower()
+    if suffix in EXTRAS:
+        try:
+            importlib.import_module(EXTRAS[suffix][2])
+        except ImportError:
+            raise missing_extra(path, doing) from None
 
 
 def channel_table(where: str, channels: Sequence[Channel],

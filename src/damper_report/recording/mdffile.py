@@ -23,7 +23,7 @@ def read_mdf(path: Path) -> Table:
     try:
         from asammdf import MDF
     except ImportError:
-        raise missing_extra(path, "MDF4 (.mf4)", "asammdf", "mdf") from None
+        raise missing_extra(path) from None
     where = str(path)
     try:
         mdf = MDF(str(path))

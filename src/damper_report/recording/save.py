@@ -12,6 +12,7 @@ import numpy as np
 
 from ..atomic import atomic_path, write_text
 from ..errors import InputError
+from .daq import require_extra
 from .daqsave import save_daq
 from .tables import DAQ_READERS, SUFFIXES
 from .xlsxfile import META_SHEET
@@ -31,10 +32,8 @@ def save_recording(recording: Recording, path: str | Path, digits: int = 10) -> 
     workbook keeps full precision.
     """
     path = Path(path)
+    check_saveable(path)
     suffix = path.suffix.lower()
-    if suffix not in SUFFIXES:
-        raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected "
-                         f"{', '.join(SUFFIXES)}")
     if suffix in DAQ_READERS:
         return save_daq(recording, path, _meta_items(recording))
     import pandas as pd
@@ -52,6 +51,15 @@ def save_recording(recording: Recording, path: str | Path, digits: int = 10) -> 
     else:
         with atomic_path(path) as tmp:
             tmp.write_bytes(_xlsx_bytes(frame, meta))
+
+
+def check_saveable(path: Path) -> None:
+    """InputError unless ``save_recording`` can write ``path``: a file type it knows, whose
+    library (an extra for MDF4 and TDMS) is installed."""
+    if path.suffix.lower() not in SUFFIXES:
+        raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected "
+                         f"{', '.join(SUFFIXES)}")
+    require_extra(path, "writing")
 
 
 def _meta_items(recording: Recording) -> list[tuple[str, str | float]]:

@@ -19,7 +19,7 @@ def read_tdms(path: Path) -> Table:
     try:
         from nptdms import TdmsFile
     except ImportError:
-        raise missing_extra(path, "TDMS (.tdms)", "npTDMS", "tdms") from None
+        raise missing_extra(path) from None
     where = str(path)
     try:
         tdms = TdmsFile.open(str(path))
