@@ -62,3 +62,21 @@ def test_analyse_without_out_says_that_reports_need_it(tmp_path):
     assert "no report written: give --out DIR" in result.stderr
     with_out = _run("analyse", "samples/trip.csv", "--out", str(tmp_path))
     assert "no report written" not in with_out.stderr
+
+
+@pytest.mark.parametrize("command", ["identify", "analyse", "simulate", "fleet"])
+def test_help_names_every_recording_type(command):
+    from damper_report.filetypes import RECORDING_SUFFIXES
+
+    text = " ".join(CliRunner().invoke(app, [command, "--help"]).output.split())
+    assert all(suffix in text for suffix in RECORDING_SUFFIXES), text
+    assert ".csv or .xlsx" not in text and ".xlsx or .csv" not in text
+
+
+def test_the_readme_names_every_recording_type_where_it_lists_them():
+    from damper_report.filetypes import RECORDING_SUFFIXES
+
+    readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
+    for where in ("finds every trip under the folder", "written as a recording that `analyse` reads"):
+        listed = readme[readme.index(where):][:200]
+        assert all(f"`{suffix}`" in listed for suffix in RECORDING_SUFFIXES), listed

@@ -20,6 +20,7 @@ from typing import Annotated, Optional
 import typer
 
 from .errors import DamperReportError, InputError, failure_reason
+from .filetypes import RECORDING_TYPES
 
 def _argument_help(self, ctx) -> None:
     """No type after an argument's name in ``--help``: its metavar (``TRIP...``, ``DIR``)
@@ -165,7 +166,7 @@ def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[st
 
 @app.command()
 def identify(
-    trip: Annotated[Path, typer.Argument(metavar="TRIP", help="Recording (.csv or .xlsx).")],
+    trip: Annotated[Path, typer.Argument(metavar="TRIP", help=f"Recording ({RECORDING_TYPES}).")],
     rules: RulesOpt = None,
     json_out: JsonOpt = False,
     band: Annotated[
@@ -321,8 +322,8 @@ def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) 
 
 @app.command()
 def simulate(
-    output: Annotated[Path, typer.Option("-o", "--output", metavar="FILE", help="Recording to write: .xlsx or "
-                                         ".csv.")],
+    output: Annotated[Path, typer.Option("-o", "--output", metavar="FILE", help="Recording to write, of the "
+                                         f"type its suffix names: {RECORDING_TYPES}.")],
     vehicle: Annotated[Optional[Path], typer.Option(
         "--vehicle", metavar="FILE", help="Vehicle file (YAML). Default: the packaged paper vehicle.")] = None,
     state: Annotated[str, typer.Option(
@@ -534,7 +535,7 @@ def calibrate(
 
 @app.command()
 def analyse(
-    trips: Annotated[list[Path], typer.Argument(metavar="TRIP...", help="Recordings (.csv or .xlsx).")],
+    trips: Annotated[list[Path], typer.Argument(metavar="TRIP...", help=f"Recordings ({RECORDING_TYPES}).")],
     rules: TripRulesOpt = None,
     rules_dir: RulesDirOpt = None,
     any_vehicle: AnyVehicleOpt = False,
@@ -609,8 +610,9 @@ def analyse(
 
 @app.command()
 def fleet(
-    folder: Annotated[Path, typer.Argument(metavar="DIR", help="Folder of trips (.csv, .xlsx), searched "
-                                           "recursively; hidden and ~$ lock files skipped.")],
+    folder: Annotated[Path, typer.Argument(metavar="DIR", help=f"Folder of trips ({RECORDING_TYPES}), "
+                                           "searched recursively; hidden and ~$ lock files "
+                                           "skipped.")],
     out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Write fleet-<month>.pdf, .xlsx and .json "
                                       "(and the store, by default) here.")],
     month: Annotated[Optional[str], typer.Option(

@@ -1,7 +1,8 @@
 """A recorded trip: signals, sample rate and trip metadata; loading, checking and saving of
-``.csv`` and ``.xlsx`` recordings.
+recordings (``.csv``, ``.xlsx`` and the data-acquisition formats of ``daq``: every suffix of
+``filetypes.RECORDING_SUFFIXES``).
 
-File layout (what :func:`load_recording` reads and :func:`save_recording` writes):
+CSV and workbook layout (what :func:`load_recording` reads and :func:`save_recording` writes):
 
 - a header row of column names, optionally with a unit suffix (``carbody_lead [g]``,
   ``bogie_lead (m/s2)``, ``time [s]``), then one row per sample;

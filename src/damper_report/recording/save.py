@@ -14,7 +14,7 @@ from ..atomic import atomic_path, write_text
 from ..errors import InputError
 from .daq import require_extra
 from .daqsave import save_daq
-from .tables import DAQ_READERS, SUFFIXES
+from ..filetypes import DAQ_READERS, RECORDING_SUFFIXES, RECORDING_TYPES
 from .xlsxfile import META_SHEET
 from .values import Recording
 
@@ -56,9 +56,8 @@ def save_recording(recording: Recording, path: str | Path, digits: int = 10) -> 
 def check_saveable(path: Path) -> None:
     """InputError unless ``save_recording`` can write ``path``: a file type it knows, whose
     library (an extra for MDF4 and TDMS) is installed."""
-    if path.suffix.lower() not in SUFFIXES:
-        raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected "
-                         f"{', '.join(SUFFIXES)}")
+    if path.suffix.lower() not in RECORDING_SUFFIXES:
+        raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected {RECORDING_TYPES}")
     require_extra(path, "writing")
 
 

@@ -11,13 +11,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
+from ..filetypes import DAQ_READERS, RECORDING_TYPES
 from .cells import Reader
 
-DAQ_READERS = {".mf4": (".mdffile", "read_mdf"), ".tdms": (".tdmsfile", "read_tdms"),
-               ".parquet": (".parquetfile", "read_parquet")}
-"""Readers of the data-acquisition formats, by file suffix (MDF4 and TDMS need an extra)."""
-SUFFIXES = (".csv", ".xlsx", *DAQ_READERS)
-"""Every recording file type the tool reads."""
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
 """Control characters (tab excepted): they cannot be written to a workbook or a PDF."""
 
@@ -38,7 +34,8 @@ class Table:
 
 
 def read_table(path: Path, sheet: str | None) -> Table:
-    """The table of a ``.csv`` or ``.xlsx`` recording; InputError when it is no such file."""
+    """The table of a recording (``filetypes.RECORDING_SUFFIXES``); InputError when it is no
+    such file."""
     try:
         mode = path.stat().st_mode
     except FileNotFoundError:
@@ -46,10 +43,10 @@ def read_table(path: Path, sheet: str | None) -> Table:
     except OSError as exc:
         raise InputError(f"{path}: cannot read the file ({exc.strerror or exc})") from None
     if stat.S_ISDIR(mode):
-        raise InputError(f"{path}: is a folder; expected a recording (.csv or .xlsx) — for a "
-                         "folder of trips use 'damper-report fleet'")
+        raise InputError(f"{path}: is a folder; expected a recording ({RECORDING_TYPES}) — for "
+                         "a folder of trips use 'damper-report fleet'")
     if not stat.S_ISREG(mode):
-        raise InputError(f"{path}: not a regular file; expected a recording (.csv or .xlsx)")
+        raise InputError(f"{path}: not a regular file; expected a recording ({RECORDING_TYPES})")
     suffix = path.suffix.lower()
     try:
         if suffix == ".csv":
@@ -62,11 +59,10 @@ def read_table(path: Path, sheet: str | None) -> Table:
             return read_xlsx(path, sheet)
         if suffix in DAQ_READERS:
             module, name = DAQ_READERS[suffix]
-            return getattr(importlib.import_module(module, __package__), name)(path)
+            return getattr(importlib.import_module(f".{module}", __package__), name)(path)
     except PermissionError as exc:
         raise InputError(f"{path}: cannot read the file ({exc.strerror})") from None
-    raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected "
-                     f"{', '.join(SUFFIXES)}")
+    raise InputError(f"{path}: unsupported file type '{path.suffix}'; expected {RECORDING_TYPES}")
 
 
 def check_text(text: str, what: str) -> str:
