@@ -412,6 +412,15 @@ def _forms(items: list[str] | None) -> dict[str, tuple[str, ...]]:
     return out
 
 
+def _recordings(folder: Path, exclude: tuple[Path, ...]) -> list[Path]:
+    """The recordings of ``calibrate --recordings``, found as ``fleet`` finds trips (but not
+    the files ``exclude``), named below ``folder`` as given."""
+    from .fleet.discovery import find_trips
+
+    root = folder.resolve()
+    return [folder / path.relative_to(root) for path in find_trips(folder, exclude)]
+
+
 def _progress_bar(label: str):
     """A rich progress callback on a terminal (stderr), None when piped."""
     if not sys.stderr.isatty():
@@ -447,8 +456,9 @@ def calibrate(
         "--vehicle", metavar="FILE", help="Vehicle file (YAML) for the virtual test. Default: the packaged "
         "paper vehicle.")] = None,
     recordings: Annotated[Optional[Path], typer.Option(
-        "--recordings", metavar="DIR", help="Folder of recordings whose metadata give the damper states "
-        "(hypothesis + epsilon, or damper_states).")] = None,
+        "--recordings", metavar="DIR", help=f"Folder of recordings ({RECORDING_TYPES}, searched "
+        "recursively as by fleet) whose metadata give the damper states (hypothesis + "
+        "epsilon, or damper_states).")] = None,
     table: Annotated[Optional[Path], typer.Option(
         "--table", metavar="FILE", help="Modal table (.csv/.xlsx) laid out like the paper's Table 2.")] = None,
     rules: Annotated[Optional[Path], typer.Option(
@@ -481,8 +491,9 @@ def calibrate(
     json_out: JsonOpt = False,
 ) -> None:
     """The paper's virtual test (or recordings, or a table) → regression fits → a rule file."""
-    from .calibrate import (VirtualTest, calibrate as run_calibrate, check_base, read_table,
-                            recordings_table, virtual_table, write_calibration)
+    from .calibrate import (CalibrationFiles, VirtualTest, calibrate as run_calibrate,
+                            check_base, read_table, recordings_table, virtual_table,
+                            write_calibration)
     from .calibrate.summary import fit_warnings, fits_dict, fits_text
     from .simulate.vehiclefile import DEFAULT_VEHICLE, load_vehicle, packaged_vehicle
 
@@ -498,9 +509,8 @@ def calibrate(
         if table is not None:
             modal, source, inputs, label = read_table(table, tuple(base.hypotheses)), "table", (str(table),), table.stem
         elif recordings is not None:
-            if not recordings.is_dir():
-                raise InputError(f"--recordings {recordings}: not a folder")
-            paths = sorted(p for p in recordings.iterdir() if p.suffix.lower() in (".csv", ".xlsx"))
+            own = CalibrationFiles.beside(output)  # a table of an earlier run is no recording
+            paths = _recordings(recordings, (own.table_csv, own.table_xlsx))
             found = recordings_table(paths, base, workers, progress)
             modal, named = found.table, found.vehicles
             speed_kmh = found.speeds_kmh[0] if len(found.speeds_kmh) == 1 else None

@@ -2,6 +2,7 @@
 --vehicle``."""
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -70,10 +71,13 @@ def test_validate_against_the_vehicle():
 
 
 def test_recordings_with_known_states(tmp_path):
+    """Found as fleet finds trips: in subfolders, of every recording type."""
     vehicle = load_vehicle()
-    for eps, seed in ((0.2, 11), (0.5, 12), (0.8, 13), (1.0, 14)):
+    for eps, seed, name in ((0.2, 11, "a/zeta1.csv"), (0.5, 12, "b/zeta1.parquet"),
+                            (0.8, 13, "b/c/zeta1.csv"), (1.0, 14, "zeta1.csv")):
         rec = simulate_trip(vehicle, states_for("zeta1", eps), minutes=5, seed=seed)
-        save_recording(rec, tmp_path / f"zeta1_{eps}.csv", digits=7)
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        save_recording(rec, tmp_path / name, digits=7)
     out = tmp_path / "rec.yaml"
     result = CliRunner().invoke(app, ["calibrate", "--recordings", str(tmp_path), "-o", str(out)])
     table = read_table(out.with_suffix(".table.csv"))
@@ -82,6 +86,19 @@ def test_recordings_with_known_states(tmp_path):
     assert {r.hypothesis for r in table.rows if r.epsilon == 1.0} == {"zeta1", "zeta2", "zeta3"}
     # only zeta1 was recorded at several states: the others cannot be calibrated
     assert "zeta2 was identified at 1 damper state" in str(result.exception)
+
+
+def test_recordings_are_searched_in_subfolders_but_not_the_own_table(tmp_path):
+    rec = simulate_trip(load_vehicle(), states_for("zeta1", 1.0), minutes=3)
+    (tmp_path / "car").mkdir()
+    save_recording(replace(rec, meta=TripMeta()), tmp_path / "car" / "trip.parquet")
+    (tmp_path / "rec.table.csv").write_text("not a recording\n")  # an earlier run's table
+    result = CliRunner().invoke(app, ["calibrate", "--recordings", str(tmp_path), "-o",
+                                      str(tmp_path / "rec.yaml")])
+    assert isinstance(result.exception, InputError)
+    assert str(result.exception) == (
+        f"{tmp_path / 'car' / 'trip.parquet'}: metadata has neither 'hypothesis' + 'epsilon' nor "
+        "'damper_states' (the known damper states a calibration needs)")
 
 
 def test_known_states_from_metadata():

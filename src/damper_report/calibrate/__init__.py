@@ -43,10 +43,18 @@ class Calibration:
 
 @dataclass(frozen=True)
 class CalibrationFiles:
+    """The files of a calibration: the rules and, beside them, the table and the report."""
+
     rules: Path
     table_csv: Path
     table_xlsx: Path
     report_pdf: Path
+
+    @classmethod
+    def beside(cls, rules: Path) -> CalibrationFiles:
+        """The files of the calibration whose rule file is ``rules``."""
+        return cls(rules, rules.with_suffix(".table.csv"), rules.with_suffix(".table.xlsx"),
+                   rules.with_suffix(".report.pdf"))
 
 
 def check_base(base: RuleSet) -> None:
@@ -100,8 +108,7 @@ def write_calibration(calibration: Calibration, base: RuleSet, out: Path, name: 
     from ..atomic import write_text
 
     out = Path(out)
-    files = CalibrationFiles(out, out.with_suffix(".table.csv"), out.with_suffix(".table.xlsx"),
-                             out.with_suffix(".report.pdf"))
+    files = CalibrationFiles.beside(out)
     write_table(calibration.table, files.table_csv, files.table_xlsx)
     write_report(calibration.table, calibration.fits, files.report_pdf,
                  f"{name}: regression models ε(x) per hypothesis ({calibration.provenance.source})")

@@ -15,6 +15,7 @@ import numpy as np
 from ..analysis import TripResult, analyse, load_trip
 from ..assessment.ruleset import RuleSet
 from ..errors import InputError
+from ..filetypes import RECORDING_TYPES
 from ..recording import Recording
 from ..simulate.trip import simulate_trip
 from ..simulate.vehicle import Vehicle, check_states
@@ -174,7 +175,8 @@ def recordings_table(paths: Sequence[Path], rules: RuleSet, workers: int = 1,
                      progress: Progress | None = None) -> RecordingsTable:
     """The modal table of recordings with known damper states (see ``known_states``)."""
     if not paths:
-        raise InputError("calibrate --recordings: no .csv or .xlsx recordings found")
+        raise InputError(f"calibrate --recordings: no recordings ({RECORDING_TYPES}) found in the "
+                         "folder or its subfolders")
     found = _run([(Path(p), rules) for p in paths], _observe_file, workers, progress)
     rows, runs = [], {}
     for states, values, _, _ in found:
