@@ -660,7 +660,7 @@ def fleet(
 
     from .atomic import output_folder, write_all
     from .fleet import check_month, fleet_month, fleet_settings, fleet_to_dict, run_fleet
-    from .fleet.shown import latest_month, relative_month, relative_rows
+    from .fleet.shown import check_month_has_trips, latest_month, relative_month, relative_rows
     from .fleet.trends import most_used_rules
     from .report.fleet import render_fleet_reports
     from .report.template import load_template
@@ -685,6 +685,7 @@ def fleet(
         if month is None:
             raise InputError(f"{folder}: no trip with a date; give --month YYYY-MM")
         typer.echo(f"month {month}: the latest of the trips in {folder}", err=True)
+    check_month_has_trips(report.store, month, folder)  # no empty report
 
     def rules_for(row):
         return choice.by_sha(json.loads(row.trip_json)["rules"]["sha256"])

@@ -97,6 +97,34 @@ def test_ranking_is_worst_first_and_prognosis_points_the_right_way(first_run):
     assert new["previous_month"] is None and new["delta_epsilon"] is None
 
 
+def test_a_month_without_trips_writes_no_report(first_run, fleet_dir, rules_file, tmp_path,
+                                               count_analyses):
+    store = tmp_path / "fleet.db"
+    shutil.copy(first_run[1] / "fleet.db", store)
+    out = tmp_path / "out"
+    result = CliRunner().invoke(app, ["fleet", str(fleet_dir), "--month", "2025-01", "--workers",
+                                      "1", "--rules", str(rules_file), "--out", str(out),
+                                      "--store", str(store)])
+    assert isinstance(result.exception, InputError) and result.exception.exit_code == 2
+    assert str(result.exception) == (f"{fleet_dir}: no trips in 2025-01; months found: "
+                                     "2026-09, 2026-10, 2026-11")
+    assert count_analyses == [] and list(out.iterdir()) == []
+
+
+def test_the_months_found_are_named_briefly():
+    from types import SimpleNamespace
+
+    from damper_report.fleet.shown import check_month_has_trips
+
+    rows = [SimpleNamespace(month=m) for m in (None, *(f"2026-{i:02d}" for i in range(1, 13)))]
+    check_month_has_trips(rows, "2026-05", Path("f"))
+    with pytest.raises(InputError, match=r"^f: no trips in 2025-01; months found: 2026-01, "
+                                         r"2026-02, …, 2026-11, 2026-12$"):
+        check_month_has_trips(rows, "2025-01", Path("f"))
+    with pytest.raises(InputError, match="^f: no trips in 2025-01; no trip has a date$"):
+        check_month_has_trips(rows[:1], "2025-01", Path("f"))
+
+
 def test_second_run_reuses_the_store(first_run, fleet_dir, rules, count_analyses):
     out = first_run[1]
     before = _rows(out)

@@ -7,6 +7,7 @@ from collections.abc import Iterable
 from dataclasses import replace
 from pathlib import Path
 
+from ..errors import InputError
 from .store import TripRow
 from .trends import FleetMonth
 
@@ -43,3 +44,14 @@ def relative_rows(rows: Iterable[TripRow], root: Path) -> list[TripRow]:
 def latest_month(rows: Iterable[TripRow]) -> str | None:
     """The latest month (``YYYY-MM``) of any dated trip, or None."""
     return max((r.month for r in rows if r.month), default=None)
+
+
+def check_month_has_trips(rows: Iterable[TripRow], month: str, folder: Path) -> None:
+    """InputError unless a dated trip of the store ``rows`` falls in ``month``, naming the
+    months that have some (the first and last two of more than six)."""
+    months = sorted({r.month for r in rows if r.month})
+    if month in months:
+        return
+    shown = months if len(months) <= 6 else [*months[:2], "…", *months[-2:]]
+    found = f"months found: {', '.join(shown)}" if months else "no trip has a date"
+    raise InputError(f"{folder}: no trips in {month}; {found}")
