@@ -91,3 +91,18 @@ def test_one_carbody_channel_says_what_it_cannot_tell(vehicle, rules):
     assert result.identification.mode("bounce") and result.identification.mode("pitch")
     assert any(w.startswith("carbody_trail not recorded") for w in result.warnings)
     assert not any("not recorded" in w for w in analyse(rec, rules).warnings)
+
+
+def test_an_interpolated_empty_cell_is_a_warning_of_the_trip(worn_trip_csv, rules, tmp_path):
+    from damper_report.analysis import analyse_file
+
+    lines = worn_trip_csv.read_text(encoding="utf-8").splitlines()
+    header = next(i for i, line in enumerate(lines) if not line.startswith("#"))
+    cells = lines[header + 500].split(",")
+    cells[1] = ""
+    lines[header + 500] = ",".join(cells)
+    path = tmp_path / "gap.csv"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    warning = f"column 'carbody_lead': 1 empty cell interpolated linearly (row {header + 501})"
+    assert warning in trip_to_dict(analyse_file(path, rules))["warnings"]
+    assert warning not in analyse_file(worn_trip_csv, rules).warnings

@@ -214,3 +214,8 @@ def test_short_gaps_are_interpolated_linearly(tmp_path):
         [b[199] + (b[202] - b[199]) / 3, b[199] + 2 * (b[202] - b[199]) / 3], rel=4 * F32)
     np.testing.assert_array_equal(np.delete(loaded.data, [100, 200, 201], 0),
                                   np.delete(data, [100, 200, 201], 0).astype(np.float32))
+    assert loaded.notes == ("column 'carbody_trail': 1 empty cell interpolated linearly (row 102)",
+                            "column 'bogie_lead': 2 empty cells interpolated linearly (the first "
+                            "at row 202)")
+    assert load_recording(write_csv(tmp_path / "full.csv", ["time", *NAMES], rows_of(data)),
+                          LoadSettings(min_duration_s=10.0)).notes == ()

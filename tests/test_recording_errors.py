@@ -109,6 +109,23 @@ def test_non_numeric_workbook_cell_names_sheet_row_and_column(tmp_path):
     assert "sheet 'data': column 'axlebox_lead', row 6: expected a number, found '#N/A!'" in text
 
 
+@pytest.mark.parametrize("text", ["n/a", "NA", "NaN", "nan", "null", "None", "-", "abc"])
+@pytest.mark.parametrize("write", [write_csv, write_xlsx], ids=["csv", "xlsx"])
+def test_a_text_for_a_missing_value_is_no_number(tmp_path, write, text):
+    """Only an empty cell is a missing value (README): a text is refused however it reads."""
+    rows = rows_of(signals())
+    rows[100][2] = text
+    path = write(tmp_path / f"n{'.csv' if write is write_csv else '.xlsx'}", HEADER, rows)
+    assert f"column 'carbody_trail', row 102: expected a number, found {text!r}" in message(path)
+
+
+def test_a_nan_text_in_the_time_column_is_no_number(tmp_path):
+    rows = rows_of(signals())
+    rows[7][0] = "NaN"
+    path = write_csv(tmp_path / "t.csv", HEADER, rows)
+    assert "column 'time', row 9: expected a number, found 'NaN'" in message(path)
+
+
 def test_ragged_csv_row_names_the_line(tmp_path):
     rows = rows_of(signals())
     rows[3].append(1.0)

@@ -332,7 +332,7 @@ def analyse(recording: Recording, rules: RuleSet, refuse: str | None = None) -> 
     found, by_mode = _mode_stretches(found, steady, first, rules)
     ident = _pooled_identification(recording, rules, steady, first, by_mode)
     factors, warnings, refused = _excitation(by_mode, ident, rules)
-    warnings += _level_warnings(recording, rules)
+    warnings = [*recording.notes, *warnings, *_level_warnings(recording, rules)]
     settings = ident.settings
     observed = {name: values for name, values
                 in observed_from_identification(ident, settings.shape_channels).items()

@@ -88,7 +88,9 @@ def warned(worn_trip_csv):
                 "which dampers are worn is uncertain (zeta2 0.55, zeta3 0.45): δ1, δ2, δ3, δ4 named",
                 "zeta3: ε from pitch.frequency = 2.219 Hz is 1.06, outside [0, 1]")
     return replace(result, assessment=replace(a, warnings=warnings), warnings=(
-        *result.warnings, "bounce weakly excited at 60 km/h (geometric filter 0.41 < 0.5 at 1.52 Hz)"))
+        *result.warnings, "bounce weakly excited at 60 km/h (geometric filter 0.41 < 0.5 at 1.52 Hz)",
+        "column 'carbody_lead': 1 empty cell interpolated linearly (row 118)",
+        "column 'speed [km/h]': 7 empty cells interpolated linearly (the first at row 2004)"))
 
 
 @pytest.mark.parametrize("which", ["trip", "inconclusive_trip", "warned"])

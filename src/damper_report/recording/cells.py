@@ -1,6 +1,7 @@
 """Cells → numbers: the columns of a recording filled block by block into preallocated arrays
 (signals float32, time float64), with the first cell of each column that is no number, or no
-finite one, kept for the message."""
+finite one, kept for the message. Only an empty cell is a missing value (NaN in the arrays);
+a text such as ``NaN``, ``NA`` or ``n/a`` is no number, like ``abc``."""
 
 from __future__ import annotations
 
@@ -12,8 +13,6 @@ import numpy as np
 
 from ..errors import InputError
 
-MISSING = frozenset({"", "nan", "na", "n/a", "null", "none"})
-"""Cell texts read as an empty cell (case-insensitive)."""
 MAX_ROWS = 100_000_000
 """Most data rows a recording may have (about 28 h at 1 kHz)."""
 F32_MAX = float(np.finfo(np.float32).max)
@@ -158,7 +157,8 @@ def python_floats(cells: Sequence[object], decimal: str = ".") -> tuple[np.ndarr
 
 
 def _number(cell: object, decimal: str) -> float | None:
-    """A cell's number (NaN when empty, inf beyond the float range), None when not one."""
+    """A cell's number (NaN when empty, inf beyond the float range), None when not one (a
+    text spelling NaN included)."""
     if cell is None:
         return np.nan
     if isinstance(cell, bool) or not isinstance(cell, int | float | str):
@@ -169,12 +169,13 @@ def _number(cell: object, decimal: str) -> float | None:
         except OverflowError:
             return np.inf
     text = cell.strip()
-    if text.casefold() in MISSING:
+    if not text:
         return np.nan
     try:
-        return float(text.replace(decimal, ".") if decimal != "." else text)
+        value = float(text.replace(decimal, ".") if decimal != "." else text)
     except ValueError:
         return None
+    return None if np.isnan(value) else value
 
 
 def cell_text(value: object) -> str:

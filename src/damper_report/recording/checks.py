@@ -67,11 +67,12 @@ def _sample_rate(where: str, time: _Column | None, t: Time | None, row: Rows,
     return fs
 
 
-def _fill_gaps(where: str, x: np.ndarray, row: Rows, fs: float, max_gap_s: float) -> None:
-    """Linearly interpolate, in place, NaN runs up to ``max_gap_s`` (s) inside the record;
-    reject others. ``where`` names the file and column."""
+def _fill_gaps(where: str, x: np.ndarray, row: Rows, fs: float, max_gap_s: float) -> str | None:
+    """Linearly interpolate, in place, NaN runs (empty cells) up to ``max_gap_s`` (s) inside
+    the record; reject others. ``where`` names the file and column. Returns what was
+    interpolated (how many cells, from which row), None when nothing was."""
     if _first(x, np.isnan) is None:
-        return
+        return None
     missing = np.isnan(x)
     if missing.all():
         raise InputError(f"{where}: no values")
@@ -88,6 +89,10 @@ def _fill_gaps(where: str, x: np.ndarray, row: Rows, fs: float, max_gap_s: float
                 f" gaps up to {max_gap_s:g} s are interpolated"
             )
     x[missing] = np.interp(np.flatnonzero(missing), np.flatnonzero(~missing), x[~missing])
+    count, first = int(np.count_nonzero(missing)), row(int(starts[0]))
+    if count == 1:
+        return f"1 empty cell interpolated linearly (row {first})"
+    return f"{count} empty cells interpolated linearly (the first at row {first})"
 
 
 def _check_range(where: str, x: np.ndarray, row: Rows, limit: float) -> None:

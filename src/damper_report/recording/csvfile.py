@@ -18,14 +18,13 @@ import pyarrow.compute as pc
 import pyarrow.csv as pa_csv
 
 from ..errors import InputError, excerpt
-from .cells import MISSING, Data, Filler, python_floats
+from .cells import Data, Filler, python_floats
 from .tables import Table, check_text
 
 MAX_LINE_BYTES = 1 << 20
 """Longest metadata or header line (bytes)."""
 BLOCK_BYTES = 1 << 20
 """Bytes parsed at a time; also the longest data line."""
-_NULLS = sorted({v for m in MISSING for v in (m, m.upper(), m.title())} | {"NaN"})
 _BOMS = {b"\xff\xfe": "UTF-16", b"\xfe\xff": "UTF-16"}
 
 
@@ -107,7 +106,7 @@ def _read_columns(path: Path, offset: int, header_line: int, sep: str, decimal: 
                                         use_threads=False),
         parse_options=pa_csv.ParseOptions(delimiter=sep, invalid_row_handler=invalid),
         convert_options=pa_csv.ConvertOptions(
-            include_columns=[names[c] for c in wanted], null_values=_NULLS,
+            include_columns=[names[c] for c in wanted], null_values=[""],
             column_types={names[c]: pa.string() for c in wanted}, strings_can_be_null=True,
             quoted_strings_can_be_null=True, check_utf8=False))
     with pa.OSFile(str(path)) as handle, _quiet_unraisable():  # native reads
@@ -139,14 +138,18 @@ def _quiet_unraisable() -> Iterator[None]:
 
 
 def _floats(cells: pa.Array, decimal: str) -> tuple[np.ndarray, tuple[int, str] | None]:
-    """A block of one column as float64 (NaN where empty); the first cell that is no number."""
+    """A block of one column as float64 (NaN where empty); the first cell that is no number
+    (a text that pyarrow reads as NaN, ``nan`` or ``NaN``, is none)."""
     try:
         text = pc.utf8_trim_whitespace(cells)
         if decimal != ".":
             text = pc.replace_substring(text, decimal, ".")
-        return pc.cast(text, pa.float64()).to_numpy(zero_copy_only=False), None
+        values = pc.cast(text, pa.float64()).to_numpy(zero_copy_only=False)
     except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
         return python_floats(_texts(cells), decimal)
+    if np.count_nonzero(np.isnan(values)) > cells.null_count:
+        return python_floats(_texts(cells), decimal)
+    return values, None
 
 
 def _texts(cells: pa.Array) -> list[str | None]:

@@ -91,13 +91,21 @@ def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSetti
                       lambda: _not_found(table, settings.time_column,
                                          "time, s; or give sample_rate_hz in the metadata", "time"))
     default_unit = meta.units or _unit(settings.units, "settings 'units'")
+    notes = []
+
+    def fill_gaps(column: _Column, x: np.ndarray) -> None:
+        note = _fill_gaps(f"{table.where}: column '{column.name}'", x, data.row, fs,
+                          settings.max_gap_s)
+        if note is not None:
+            notes.append(f"column '{column.name}': {note}")
+
     for j, (_, _, column) in enumerate(chosen):
         unit = default_unit
         if column.unit:
             unit = _unit(column.unit, f"{table.where}: column '{column.name}'")
         where = f"{table.where}: column '{column.name}'"
         x = signals[:, j]
-        _fill_gaps(where, x, data.row, fs, settings.max_gap_s)
+        fill_gaps(column, x)
         x *= _UNIT_FACTORS[unit]
         _check_range(where, x, data.row, settings.max_abs_m_s2)
     speed = None
@@ -105,7 +113,7 @@ def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSetti
         where = f"{table.where}: column '{column.name}'"
         x = data.signals[:, len(candidates)]
         factor = unit_factor(role, column.unit, where)
-        _fill_gaps(where, x, data.row, fs, settings.max_gap_s)
+        fill_gaps(column, x)
         speed = speed_kmh(role, x, factor, fs, where, data.row)
     recording = Recording(
         channels=tuple(name for name, _, _ in chosen),
@@ -114,6 +122,7 @@ def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSetti
         fs_hz=fs,
         meta=meta.trip,
         speed_kmh=speed,
+        notes=tuple(notes),
     )
     _check(recording, table.where, settings)
     return recording

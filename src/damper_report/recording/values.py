@@ -46,6 +46,8 @@ class Recording:
     speed_kmh: np.ndarray | None = None
     """Vehicle speed per sample (km/h), from a speed or distance column; None when the file
     has neither (``meta.speed_kmh``, a constant speed, may then apply)."""
+    notes: tuple[str, ...] = ()
+    """What reading the file changed that the results should say (empty cells interpolated)."""
 
     @property
     def duration_s(self) -> float:
@@ -94,7 +96,8 @@ class LoadSettings:
     units: str = "m/s2"
     """Units of the signals when the file does not say: ``m/s2`` or ``g``."""
     max_gap_s: float = 0.0
-    """NaN gaps up to this length (s) are linearly interpolated; longer ones are rejected."""
+    """Gaps (runs of empty cells) up to this length (s) are linearly interpolated; longer ones
+    are rejected."""
     band_hz: tuple[float, float] = (0.5, 3.0)
     """Band of interest: the sample rate must be at least ``min_fs_factor`` × the upper edge."""
     min_fs_factor: float = 4.0
