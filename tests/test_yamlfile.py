@@ -110,7 +110,7 @@ def test_confined_extends_stays_in_the_allowed_folders(tmp_path):
     folder = tmp_path / "templates"
     folder.mkdir()
     (folder / "base.yaml").write_text("a: 1\n", encoding="utf-8")
-    for ref in ("../secret.yaml", str(outside)):
+    for ref in ("../secret.yaml", "../secret", str(outside), str(outside.with_suffix(""))):
         child = folder / "child.yaml"
         child.write_text(f"extends: {ref}\nb: 2\n", encoding="utf-8")
         with pytest.raises(InputError) as caught:

@@ -246,8 +246,9 @@ def load_yaml_extending(
     confine: bool = False,
 ) -> tuple[Any, LineMap]:
     """``load_yaml`` plus ``extends: parent.yaml``: the parent (found relative to the child's
-    folder, then in each folder of ``search``) is loaded first and the child merged over it —
-    mappings merge recursively, lists and scalars replace. Chains are followed (at most
+    folder, then in each folder of ``search``; its ``.yaml`` may be left out, as in
+    ``extends: sample-vehicle``) is loaded first and the child merged over it — mappings
+    merge recursively, lists and scalars replace. Chains are followed (at most
     ``MAX_EXTENDS``); a cycle is an error. The ``extends`` key does not appear in the result.
 
     With ``confine`` a parent must lie inside the folder of ``path`` or of one of ``search``
@@ -275,8 +276,9 @@ def _load_chain(
     if not isinstance(parent_ref, str) or not parent_ref:
         raise error_cls(f"{where}: expected a file name, got {excerpt(parent_ref)}")
     folders = (path.parent, *search)
+    names = (parent_ref,) if parent_ref.endswith(".yaml") else (parent_ref, f"{parent_ref}.yaml")
     try:
-        parent = next((f / parent_ref for f in folders if (f / parent_ref).is_file()), None)
+        parent = next((f / n for f in folders for n in names if (f / n).is_file()), None)
     except (OSError, ValueError):  # a name with a NUL byte, or too long for the system
         parent = None
     if parent is None:

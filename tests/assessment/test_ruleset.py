@@ -62,6 +62,18 @@ def test_references_by_name(tmp_path):
         rules.oma_settings(["carbody_lead"])
 
 
+@pytest.mark.parametrize("parent", ["sample-vehicle", "sample-vehicle.yaml"])
+def test_extends_names_a_packaged_rule_set_as_rules_does(tmp_path, parent):
+    rules = load_rules(_write(tmp_path, "r.yaml", f"extends: {parent}\nname: child\n"))
+    assert rules.name == "child"
+    assert rules.vehicles == load_rules("sample-vehicle").vehicles
+
+
+def test_extends_without_yaml_takes_the_file_beside_first(tmp_path):
+    _write(tmp_path, "sample-vehicle.yaml", "extends: default\nname: beside\n")
+    assert load_rules(_write(tmp_path, "r.yaml", "extends: sample-vehicle\n")).name == "beside"
+
+
 def test_load_settings(default):
     s = default.load_settings()
     assert [(c.name, c.column, c.role, c.required) for c in s.channels] == [
