@@ -137,6 +137,18 @@ def test_analyse_writes_three_files_and_a_batch_goes_on(tmp_path, worn_trip_csv)
     assert d["status"] == "ok" and abs(d["assessment"]["epsilon"] - 0.6) < 0.1
 
 
+def test_analyse_json_of_a_batch_names_the_trips_that_failed(tmp_path, worn_trip_csv):
+    empty = tmp_path / "empty.csv"
+    empty.write_text("")
+    proc = run("analyse", worn_trip_csv, empty, "--rules", "sample-vehicle", "--json")
+    assert proc.returncode == 2
+    d = json.loads(proc.stdout)
+    assert [t["meta"]["source"] for t in d["trips"]] == [str(worn_trip_csv)]
+    assert d["failures"] == [{"path": str(empty),
+                              "reason": f"{empty}: file is empty (no header row of column names)"}]
+    assert f"damper-report: {d['failures'][0]['reason']}" in proc.stderr
+
+
 def test_unknown_mode_nan_and_zero_ema_are_refused():
     proc = run("assess", "--mode", "bounc=1.53,2.9", "--mode", "pitch=2.18,2.2")
     assert proc.returncode == 2 and "no mode of that name" in one_line_error(proc)

@@ -582,7 +582,7 @@ def analyse(
                              "would overwrite each other (analyse them into separate folders)")
         output_folder(out)
     worst = 0
-    results = []
+    results, failures = [], []
     bar, progress = _stage_bar()
     for trip in trips:
         try:
@@ -599,6 +599,7 @@ def analyse(
             reason = failure_reason(exc)
             typer.echo(f"damper-report: {reason if str(trip) in reason else f'{trip}: {reason}'}",
                        err=True)
+            failures.append({"path": str(trip), "reason": reason})
             worst = max(worst, getattr(exc, "exit_code", 2))
             continue
         results.append(result)
@@ -610,7 +611,7 @@ def analyse(
             worst = max(worst, 1)
     if json_out:
         payload = [trip_to_dict(r) for r in results]
-        _emit_json(payload[0] if len(trips) == 1 else {"trips": payload})
+        _emit_json(payload[0] if len(trips) == 1 else {"trips": payload, "failures": failures})
     if out is None and results:
         typer.echo("no report written: give --out DIR for the PDF, workbook and JSON of each "
                    "trip", err=True)
