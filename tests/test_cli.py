@@ -149,6 +149,16 @@ def test_analyse_json_of_a_batch_names_the_trips_that_failed(tmp_path, worn_trip
     assert f"damper-report: {d['failures'][0]['reason']}" in proc.stderr
 
 
+def test_an_unknown_track_lists_the_names_as_the_command_line_spells_them(tmp_path):
+    proc = run("simulate", "-o", tmp_path / "x.csv", "--track", "erri-mid")
+    assert proc.returncode == 2
+    assert one_line_error(proc) == ("damper-report: --track 'erri-mid': unknown track spectrum; "
+                                    "expected one of erri-low, erri-high, fra1, fra2, fra3, fra4, "
+                                    "fra5, fra6")
+    assert run("simulate", "-o", tmp_path / "x.csv", "--track", "erri_high", "--minutes", "2"
+               ).returncode == 0  # the simulator's own spelling still works
+
+
 def test_unknown_mode_nan_and_zero_ema_are_refused():
     proc = run("assess", "--mode", "bounc=1.53,2.9", "--mode", "pitch=2.18,2.2")
     assert proc.returncode == 2 and "no mode of that name" in one_line_error(proc)

@@ -308,6 +308,18 @@ def rules_validate(
                    "for it (left out by calibration): not validated")
 
 
+def _track(name: str) -> str:
+    """The track spectrum of ``--track`` as the simulator names it (``erri-low`` →
+    ``erri_low``); InputError listing the names as the command line spells them."""
+    from .simulate.track import SPECTRA
+
+    key = name.replace("-", "_")
+    if key not in SPECTRA:
+        raise InputError(f"--track {name!r}: unknown track spectrum; expected one of "
+                         f"{', '.join(k.replace('_', '-') for k in SPECTRA)}")
+    return key
+
+
 def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) -> list[Path]:
     """The reports and ``<stem>.json``, all rendered first and written together, the JSON
     last: a failure leaves none of them new."""
@@ -384,12 +396,12 @@ def simulate(
             tuple(_parse_pairs([f"x={cruise}"], "--cruise", 2)["x"]), acceleration, braking,
             dwell)
         recording = simulate_service(load_vehicle(vehicle), states, line,
-                                     track=track.replace("-", "_"), minutes=minutes, fs_hz=fs,
+                                     track=_track(track), minutes=minutes, fs_hz=fs,
                                      seed=seed, noise_rms=noise, car=car, datetime=when)
         running = f"service, stations every {station_spacing} m, cruise {cruise} km/h"
     else:
         recording = simulate_trip(load_vehicle(vehicle), states, speed_kmh=speed,
-                                  track=track.replace("-", "_"), minutes=minutes, fs_hz=fs,
+                                  track=_track(track), minutes=minutes, fs_hz=fs,
                                   seed=seed, noise_rms=noise, car=car, datetime=when)
         running = f"{speed:g} km/h"
     save_recording(recording, output)
@@ -492,8 +504,8 @@ def calibrate(
 ) -> None:
     """The paper's virtual test (or recordings, or a table) → regression fits → a rule file."""
     from .calibrate import (CalibrationFiles, VirtualTest, calibrate as run_calibrate,
-                            check_base, read_table, recordings_table, virtual_table,
-                            write_calibration)
+                            check_base, check_test, read_table, recordings_table,
+                            virtual_table, write_calibration)
     from .calibrate.summary import fit_warnings, fits_dict, fits_text
     from .simulate.vehiclefile import DEFAULT_VEHICLE, load_vehicle, packaged_vehicle
 
@@ -503,8 +515,14 @@ def calibrate(
     check_base(base)
     forms = _forms(form)
     steps = _parse_pairs([f"epsilons={epsilons}"], "--epsilons", len(epsilons.split(",")))
-    bar, progress = _progress_bar("calibrate")
     test, named, speed_kmh = None, (), None
+    if table is None and recordings is None:  # the virtual test: its options checked first
+        test = check_test(VirtualTest(
+            speeds_kmh=tuple(_parse_pairs([f"speeds={speeds}"], "--speeds",
+                                          len(speeds.split(",")))["speeds"]),
+            track=_track(track), seeds=tuple(range(1, seeds + 1)), minutes=minutes,
+            epsilons=tuple(steps["epsilons"])), base)
+    bar, progress = _progress_bar("calibrate")
     with bar or contextlib.nullcontext():
         if table is not None:
             modal, source, inputs, label = read_table(table, tuple(base.hypotheses)), "table", (str(table),), table.stem
@@ -519,11 +537,6 @@ def calibrate(
         else:
             vehicle_path = vehicle or packaged_vehicle(DEFAULT_VEHICLE)
             model = load_vehicle(vehicle_path)
-            test = VirtualTest(speeds_kmh=tuple(_parse_pairs([f"speeds={speeds}"], "--speeds",
-                                                             len(speeds.split(",")))["speeds"]),
-                               track=track.replace("-", "_"),
-                               seeds=tuple(range(1, seeds + 1)), minutes=minutes,
-                               epsilons=tuple(steps["epsilons"]))
             modal = virtual_table(model, base, test, workers, progress)
             source, inputs, label, named = "vehicle", (str(vehicle_path),), model.name, (model.name,)
     result = run_calibrate(modal, base, source, inputs, test, date, forms, speed_kmh)

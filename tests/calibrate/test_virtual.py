@@ -70,6 +70,26 @@ def test_validate_against_the_vehicle():
     assert "EMA (Hz)             1.47   2.10" in text
 
 
+@pytest.mark.parametrize(("args", "message"), [
+    (["--epsilons", "0.5"], "--epsilons 0.5: 1 damper state(s); a calibration needs at least 3"),
+    (["--epsilons", "0.5,0.5,1"], "--epsilons 0.5,0.5,1: 2 damper state(s); a calibration needs"),
+    (["--epsilons", "-0.1,0.5,1"], "--epsilons -0.1,0.5,1: -0.1 is below 0"),
+    (["--speeds", "0,80"], "--speeds 0,80: expected speeds above 0 km/h"),
+    (["--minutes", "1"], "--minutes 1: shorter than the 120 s a trip needs"),
+    (["--track", "erri-mid"], "--track 'erri-mid': unknown track spectrum; expected one of "
+                              "erri-low, erri-high, fra1"),
+])
+def test_virtual_test_options_are_checked_before_any_simulation(tmp_path, monkeypatch, args,
+                                                                message):
+    import damper_report.calibrate as calibrate
+
+    monkeypatch.setattr(calibrate, "virtual_table", None)  # a simulation would fail otherwise
+    result = CliRunner().invoke(app, ["calibrate", *args, "-o", str(tmp_path / "r.yaml")])
+    assert isinstance(result.exception, InputError), result.exception
+    assert str(result.exception).startswith(message) and "\n" not in str(result.exception)
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_recordings_with_known_states(tmp_path):
     """Found as fleet finds trips: in subfolders, of every recording type."""
     vehicle = load_vehicle()

@@ -17,8 +17,8 @@ from ..atomic import content_sha256
 from ..assessment.ruleset import Provenance, RuleSet, load_rules
 from ..simulate.vehicle import Vehicle, eigen_modes
 from ..errors import InputError
-from .cases import (EPSILONS, RecordingsTable, VirtualTest, hypothesis_states, recordings_table,
-                    virtual_table)
+from .cases import (EPSILONS, RecordingsTable, VirtualTest, check_test, hypothesis_states,
+                    recordings_table, virtual_table)
 from .figure import write_report
 from .fitting import ModelFit, best_fit, complete_parameters, fit_table
 from .rulefile import fit_records, rules_yaml
@@ -27,7 +27,8 @@ from .table import ModalTable, read_table, write_table
 __all__ = [
     "EPSILONS", "Calibration", "CalibrationFiles", "ModalTable", "ModelFit", "RecordingsTable",
     "VirtualTest",
-    "best_fit", "calibrate", "dampers_removed_frequencies", "hypothesis_states", "read_table",
+    "best_fit", "calibrate", "check_test", "dampers_removed_frequencies", "hypothesis_states",
+    "read_table",
     "recordings_table", "virtual_table", "write_calibration",
 ]
 

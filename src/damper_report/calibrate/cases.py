@@ -19,7 +19,7 @@ from ..filetypes import RECORDING_TYPES
 from ..recording import Recording
 from ..simulate.trip import simulate_trip
 from ..simulate.vehicle import Vehicle, check_states
-from .fitting import PARAMETERS
+from .fitting import FEWEST_STATES, PARAMETERS
 from .table import Key, ModalTable, Row, make_table
 
 EPSILONS = tuple(round(0.1 * i, 1) for i in range(1, 11))
@@ -40,6 +40,28 @@ class VirtualTest:
     seeds: tuple[int, ...] = (1, 2, 3)
     minutes: float = 10.0
     epsilons: tuple[float, ...] = EPSILONS
+
+
+def check_test(test: VirtualTest, rules: RuleSet) -> VirtualTest:
+    """``test`` if it can calibrate ``rules`` (InputError naming the option otherwise, before
+    any simulation): at least ``FEWEST_STATES`` distinct damper states ε ≥ 0, speeds above 0,
+    trips no shorter than the rules' ``recording.min_duration_s``."""
+    states = sorted(set(test.epsilons))
+    given = ",".join(f"{e:g}" for e in test.epsilons)
+    if len(states) < FEWEST_STATES:
+        raise InputError(f"--epsilons {given}: {len(states)} damper state(s); a calibration needs "
+                         f"at least {FEWEST_STATES}, e.g. 0.4,0.7,1.0")
+    if states[0] < 0:
+        raise InputError(f"--epsilons {given}: {states[0]:g} is below 0; expected damper states "
+                         "ε ≥ 0 (1 = nominal)")
+    if min(test.speeds_kmh) <= 0:
+        raise InputError(f"--speeds {','.join(f'{v:g}' for v in test.speeds_kmh)}: expected "
+                         "speeds above 0 km/h")
+    shortest = rules.recording.min_duration_s
+    if test.minutes * 60 < shortest:
+        raise InputError(f"--minutes {test.minutes:g}: shorter than the {shortest:g} s a trip "
+                         f"needs (recording.min_duration_s of {rules.name!r})")
+    return test
 
 
 def hypothesis_states(rules: RuleSet, hypothesis: str, epsilon: float) -> tuple[float, ...]:

@@ -32,6 +32,8 @@ from .scatter import extra_scatter, rms_sigma
 from .table import Key, ModalTable
 
 PARAMETERS = ("frequency", "damping", "ratio")
+FEWEST_STATES = 3
+"""A model needs its hypothesis identified at this many distinct damper states at least."""
 
 
 @dataclass(frozen=True)
@@ -240,9 +242,10 @@ def _fit_one(table: ModalTable, hypothesis: str, key: Key, forms: Sequence[str],
              min_r: float, expect_k: float, trend_p: float = 0.001) -> ModelFit:
     x, eps, sigma = table.series(hypothesis, key)
     mode, parameter = key
-    if np.unique(eps).size < 3:
+    if np.unique(eps).size < FEWEST_STATES:
         return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
-                        f"identified at {np.unique(eps).size} damper states; at least 3 needed",
+                        f"identified at {np.unique(eps).size} damper states; at least "
+                        f"{FEWEST_STATES} needed",
                         x, eps, sigma)
     if tuple(forms) == ("forward",):
         return _fit_forward_one(hypothesis, key, x, eps, sigma, trend_p, expect_k)

@@ -14,7 +14,7 @@ import yaml
 from ..assessment.regression import Forward, Polynomial
 from ..assessment.ruleset import ExpectationRule, FitRecord, Provenance, RuleSet, packaged_rules_dir
 from ..errors import InconclusiveError
-from .fitting import ModelFit
+from .fitting import FEWEST_STATES, ModelFit
 
 
 def _number(value: float) -> float:
@@ -92,10 +92,11 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
     for hyp_name in base.hypotheses:
         states = max((np.unique(f.epsilon).size for f in fits if f.hypothesis == hyp_name),
                      default=0)
-        if states < 3:
+        if states < FEWEST_STATES:
             raise InconclusiveError(
                 f"calibration: hypothesis {hyp_name} was identified at {states} damper "
-                f"state(s); at least 3 are needed (record or simulate it at more states)")
+                f"state(s); at least {FEWEST_STATES} are needed (record or simulate it at more "
+                "states)")
     hypotheses = {}
     for hyp_name, hyp in base.hypotheses.items():
         models = [model_entry(f) for f in fits if f.hypothesis == hyp_name and f.used]
