@@ -190,3 +190,9 @@ def test_same_input_gives_byte_identical_json_across_processes(worn_trip_csv):
     second = run("analyse", worn_trip_csv, "--rules", "sample-vehicle", "--json")
     assert first.returncode == 0, first.stderr
     assert first.stdout == second.stdout and json.loads(first.stdout)["status"] == "ok"
+
+
+def test_simulate_says_the_service_ranges_as_people_write_them(tmp_path):
+    proc = run("simulate", "--profile", "service", "--minutes", "2", "-o", tmp_path / "s.csv")
+    assert proc.returncode == 0, proc.stderr
+    assert "service, stations 1000–2000 m apart, cruise 60–80 km/h on erri-low" in proc.stderr

@@ -308,6 +308,12 @@ def rules_validate(
                    "for it (left out by calibration): not validated")
 
 
+def _span(bounds: tuple[float, float]) -> str:
+    """A range as people write it: ``1000–2000``, or ``1500`` when both bounds are equal."""
+    low, high = bounds
+    return f"{low:g}" if low == high else f"{low:g}–{high:g}"
+
+
 def _track(name: str) -> str:
     """The track spectrum of ``--track`` as the simulator names it (``erri-low`` →
     ``erri_low``); InputError listing the names as the command line spells them."""
@@ -398,7 +404,8 @@ def simulate(
         recording = simulate_service(load_vehicle(vehicle), states, line,
                                      track=_track(track), minutes=minutes, fs_hz=fs,
                                      seed=seed, noise_rms=noise, car=car, datetime=when)
-        running = f"service, stations every {station_spacing} m, cruise {cruise} km/h"
+        running = (f"service, stations {_span(line.station_spacing_m)} m apart, cruise "
+                   f"{_span(line.cruise_kmh)} km/h")
     else:
         recording = simulate_trip(load_vehicle(vehicle), states, speed_kmh=speed,
                                   track=_track(track), minutes=minutes, fs_hz=fs,

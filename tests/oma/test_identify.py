@@ -145,3 +145,11 @@ def test_non_finite_data_names_row_and_channel(five_minutes):
     data[123, 2] = np.nan
     with pytest.raises(InputError, match="row 123, channel 2"):
         identify(data, 100.0)
+
+
+def test_a_derived_order_without_modes_says_so_not_zero_modes():
+    noise = np.random.default_rng(1).standard_normal((300 * 20, 2))
+    ident = identify(noise, 20.0, band=(1.0, 2.0))
+    assert not ident.modes
+    notes = " ".join(ident.notes)
+    assert "no mode up to it, nor up to order" in notes and "0 mode" not in notes

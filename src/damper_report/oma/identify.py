@@ -181,10 +181,17 @@ def _grown(irf: np.ndarray, fs: float, s: OmaSettings, most: int
         before = pick_modes(tuple(p for p in fit[0] if p.order <= lower),
                             replace(s, order_max=lower))[0]
         if derive.same_modes([m.frequency_hz for m in before], found, s.freq_tol):
-            return grown, fit, (f"order_max {top} (derived): the {len(found)} mode(s) did not "
-                                f"change from order {lower}")
+            return grown, fit, f"order_max {top} (derived): {_unchanged(len(found), lower)}"
     return grown, fit, (f"order_max {top} (derived): the modes still changed, the impulse "
                         f"responses support no higher order (limit {derive.ORDER_LIMIT})")
+
+
+def _unchanged(n_modes: int, lower: int) -> str:
+    """Why the order grown stopped: the modes found the same up to order ``lower``."""
+    if n_modes == 0:
+        return f"no mode up to it, nor up to order {lower}"
+    what = "the mode" if n_modes == 1 else f"the {n_modes} modes"
+    return f"{what} did not change from order {lower}"
 
 
 def _sums(y: list[np.ndarray], n_lags: int, s: OmaSettings, blocks: int) -> CorrelationSums:
