@@ -137,6 +137,28 @@ def test_analyse_writes_three_files_and_a_batch_goes_on(tmp_path, worn_trip_csv)
     assert d["status"] == "ok" and abs(d["assessment"]["epsilon"] - 0.6) < 0.1
 
 
+def test_analyse_json_of_a_batch_names_the_trips_that_failed(tmp_path, worn_trip_csv):
+    empty = tmp_path / "empty.csv"
+    empty.write_text("")
+    proc = run("analyse", worn_trip_csv, empty, "--rules", "sample-vehicle", "--json")
+    assert proc.returncode == 2
+    d = json.loads(proc.stdout)
+    assert [t["meta"]["source"] for t in d["trips"]] == [str(worn_trip_csv)]
+    assert d["failures"] == [{"path": str(empty),
+                              "reason": f"{empty}: file is empty (no header row of column names)"}]
+    assert f"damper-report: {d['failures'][0]['reason']}" in proc.stderr
+
+
+def test_an_unknown_track_lists_the_names_as_the_command_line_spells_them(tmp_path):
+    proc = run("simulate", "-o", tmp_path / "x.csv", "--track", "erri-mid")
+    assert proc.returncode == 2
+    assert one_line_error(proc) == ("damper-report: --track 'erri-mid': unknown track spectrum; "
+                                    "expected one of erri-low, erri-high, fra1, fra2, fra3, fra4, "
+                                    "fra5, fra6")
+    assert run("simulate", "-o", tmp_path / "x.csv", "--track", "erri_high", "--minutes", "2"
+               ).returncode == 0  # the simulator's own spelling still works
+
+
 def test_unknown_mode_nan_and_zero_ema_are_refused():
     proc = run("assess", "--mode", "bounc=1.53,2.9", "--mode", "pitch=2.18,2.2")
     assert proc.returncode == 2 and "no mode of that name" in one_line_error(proc)
@@ -168,3 +190,9 @@ def test_same_input_gives_byte_identical_json_across_processes(worn_trip_csv):
     second = run("analyse", worn_trip_csv, "--rules", "sample-vehicle", "--json")
     assert first.returncode == 0, first.stderr
     assert first.stdout == second.stdout and json.loads(first.stdout)["status"] == "ok"
+
+
+def test_simulate_says_the_service_ranges_as_people_write_them(tmp_path):
+    proc = run("simulate", "--profile", "service", "--minutes", "2", "-o", tmp_path / "s.csv")
+    assert proc.returncode == 0, proc.stderr
+    assert "service, stations 1000–2000 m apart, cruise 60–80 km/h on erri-low" in proc.stderr

@@ -20,6 +20,7 @@ from typing import Annotated, Optional
 import typer
 
 from .errors import DamperReportError, InputError, failure_reason
+from .filetypes import RECORDING_TYPES
 
 def _argument_help(self, ctx) -> None:
     """No type after an argument's name in ``--help``: its metavar (``TRIP...``, ``DIR``)
@@ -165,7 +166,7 @@ def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[st
 
 @app.command()
 def identify(
-    trip: Annotated[Path, typer.Argument(metavar="TRIP", help="Recording (.csv or .xlsx).")],
+    trip: Annotated[Path, typer.Argument(metavar="TRIP", help=f"Recording ({RECORDING_TYPES}).")],
     rules: RulesOpt = None,
     json_out: JsonOpt = False,
     band: Annotated[
@@ -307,6 +308,24 @@ def rules_validate(
                    "for it (left out by calibration): not validated")
 
 
+def _span(bounds: tuple[float, float]) -> str:
+    """A range as people write it: ``1000–2000``, or ``1500`` when both bounds are equal."""
+    low, high = bounds
+    return f"{low:g}" if low == high else f"{low:g}–{high:g}"
+
+
+def _track(name: str) -> str:
+    """The track spectrum of ``--track`` as the simulator names it (``erri-low`` →
+    ``erri_low``); InputError listing the names as the command line spells them."""
+    from .simulate.track import SPECTRA
+
+    key = name.replace("-", "_")
+    if key not in SPECTRA:
+        raise InputError(f"--track {name!r}: unknown track spectrum; expected one of "
+                         f"{', '.join(k.replace('_', '-') for k in SPECTRA)}")
+    return key
+
+
 def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) -> list[Path]:
     """The reports and ``<stem>.json``, all rendered first and written together, the JSON
     last: a failure leaves none of them new."""
@@ -321,8 +340,8 @@ def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) 
 
 @app.command()
 def simulate(
-    output: Annotated[Path, typer.Option("-o", "--output", metavar="FILE", help="Recording to write: .xlsx or "
-                                         ".csv.")],
+    output: Annotated[Path, typer.Option("-o", "--output", metavar="FILE", help="Recording to write, of the "
+                                         f"type its suffix names: {RECORDING_TYPES}.")],
     vehicle: Annotated[Optional[Path], typer.Option(
         "--vehicle", metavar="FILE", help="Vehicle file (YAML). Default: the packaged paper vehicle.")] = None,
     state: Annotated[str, typer.Option(
@@ -360,9 +379,11 @@ def simulate(
     """Simulate a trip of the vertical vehicle model over a random track and write it as a
     recording that analyse reads, with the simulated truth in its metadata."""
     from .recording import save_recording
+    from .recording.save import check_saveable
     from .simulate.trip import simulate_trip, states_for
     from .simulate.vehiclefile import load_vehicle
 
+    check_saveable(output)  # before the simulation: a file type it cannot write stops at once
     if profile not in ("constant", "service"):
         raise InputError(f"--profile {profile!r}: expected constant or service")
 
@@ -381,12 +402,13 @@ def simulate(
             tuple(_parse_pairs([f"x={cruise}"], "--cruise", 2)["x"]), acceleration, braking,
             dwell)
         recording = simulate_service(load_vehicle(vehicle), states, line,
-                                     track=track.replace("-", "_"), minutes=minutes, fs_hz=fs,
+                                     track=_track(track), minutes=minutes, fs_hz=fs,
                                      seed=seed, noise_rms=noise, car=car, datetime=when)
-        running = f"service, stations every {station_spacing} m, cruise {cruise} km/h"
+        running = (f"service, stations {_span(line.station_spacing_m)} m apart, cruise "
+                   f"{_span(line.cruise_kmh)} km/h")
     else:
         recording = simulate_trip(load_vehicle(vehicle), states, speed_kmh=speed,
-                                  track=track.replace("-", "_"), minutes=minutes, fs_hz=fs,
+                                  track=_track(track), minutes=minutes, fs_hz=fs,
                                   seed=seed, noise_rms=noise, car=car, datetime=when)
         running = f"{speed:g} km/h"
     save_recording(recording, output)
@@ -407,6 +429,15 @@ def _forms(items: list[str] | None) -> dict[str, tuple[str, ...]]:
                              f"frequency, damping or ratio and FORM one of {', '.join(FORMS)}")
         out[parameter] = names
     return out
+
+
+def _recordings(folder: Path, exclude: tuple[Path, ...]) -> list[Path]:
+    """The recordings of ``calibrate --recordings``, found as ``fleet`` finds trips (but not
+    the files ``exclude``), named below ``folder`` as given."""
+    from .fleet.discovery import find_trips
+
+    root = folder.resolve()
+    return [folder / path.relative_to(root) for path in find_trips(folder, exclude)]
 
 
 def _progress_bar(label: str):
@@ -444,8 +475,9 @@ def calibrate(
         "--vehicle", metavar="FILE", help="Vehicle file (YAML) for the virtual test. Default: the packaged "
         "paper vehicle.")] = None,
     recordings: Annotated[Optional[Path], typer.Option(
-        "--recordings", metavar="DIR", help="Folder of recordings whose metadata give the damper states "
-        "(hypothesis + epsilon, or damper_states).")] = None,
+        "--recordings", metavar="DIR", help=f"Folder of recordings ({RECORDING_TYPES}, searched "
+        "recursively as by fleet) whose metadata give the damper states (hypothesis + "
+        "epsilon, or damper_states).")] = None,
     table: Annotated[Optional[Path], typer.Option(
         "--table", metavar="FILE", help="Modal table (.csv/.xlsx) laid out like the paper's Table 2.")] = None,
     rules: Annotated[Optional[Path], typer.Option(
@@ -478,8 +510,9 @@ def calibrate(
     json_out: JsonOpt = False,
 ) -> None:
     """The paper's virtual test (or recordings, or a table) → regression fits → a rule file."""
-    from .calibrate import (VirtualTest, calibrate as run_calibrate, check_base, read_table,
-                            recordings_table, virtual_table, write_calibration)
+    from .calibrate import (CalibrationFiles, VirtualTest, calibrate as run_calibrate,
+                            check_base, check_test, read_table, recordings_table,
+                            virtual_table, write_calibration)
     from .calibrate.summary import fit_warnings, fits_dict, fits_text
     from .simulate.vehiclefile import DEFAULT_VEHICLE, load_vehicle, packaged_vehicle
 
@@ -489,15 +522,20 @@ def calibrate(
     check_base(base)
     forms = _forms(form)
     steps = _parse_pairs([f"epsilons={epsilons}"], "--epsilons", len(epsilons.split(",")))
-    bar, progress = _progress_bar("calibrate")
     test, named, speed_kmh = None, (), None
+    if table is None and recordings is None:  # the virtual test: its options checked first
+        test = check_test(VirtualTest(
+            speeds_kmh=tuple(_parse_pairs([f"speeds={speeds}"], "--speeds",
+                                          len(speeds.split(",")))["speeds"]),
+            track=_track(track), seeds=tuple(range(1, seeds + 1)), minutes=minutes,
+            epsilons=tuple(steps["epsilons"])), base)
+    bar, progress = _progress_bar("calibrate")
     with bar or contextlib.nullcontext():
         if table is not None:
             modal, source, inputs, label = read_table(table, tuple(base.hypotheses)), "table", (str(table),), table.stem
         elif recordings is not None:
-            if not recordings.is_dir():
-                raise InputError(f"--recordings {recordings}: not a folder")
-            paths = sorted(p for p in recordings.iterdir() if p.suffix.lower() in (".csv", ".xlsx"))
+            own = CalibrationFiles.beside(output)  # a table of an earlier run is no recording
+            paths = _recordings(recordings, (own.table_csv, own.table_xlsx))
             found = recordings_table(paths, base, workers, progress)
             modal, named = found.table, found.vehicles
             speed_kmh = found.speeds_kmh[0] if len(found.speeds_kmh) == 1 else None
@@ -506,11 +544,6 @@ def calibrate(
         else:
             vehicle_path = vehicle or packaged_vehicle(DEFAULT_VEHICLE)
             model = load_vehicle(vehicle_path)
-            test = VirtualTest(speeds_kmh=tuple(_parse_pairs([f"speeds={speeds}"], "--speeds",
-                                                             len(speeds.split(",")))["speeds"]),
-                               track=track.replace("-", "_"),
-                               seeds=tuple(range(1, seeds + 1)), minutes=minutes,
-                               epsilons=tuple(steps["epsilons"]))
             modal = virtual_table(model, base, test, workers, progress)
             source, inputs, label, named = "vehicle", (str(vehicle_path),), model.name, (model.name,)
     result = run_calibrate(modal, base, source, inputs, test, date, forms, speed_kmh)
@@ -532,7 +565,7 @@ def calibrate(
 
 @app.command()
 def analyse(
-    trips: Annotated[list[Path], typer.Argument(metavar="TRIP...", help="Recordings (.csv or .xlsx).")],
+    trips: Annotated[list[Path], typer.Argument(metavar="TRIP...", help=f"Recordings ({RECORDING_TYPES}).")],
     rules: TripRulesOpt = None,
     rules_dir: RulesDirOpt = None,
     any_vehicle: AnyVehicleOpt = False,
@@ -569,7 +602,7 @@ def analyse(
                              "would overwrite each other (analyse them into separate folders)")
         output_folder(out)
     worst = 0
-    results = []
+    results, failures = [], []
     bar, progress = _stage_bar()
     for trip in trips:
         try:
@@ -586,6 +619,7 @@ def analyse(
             reason = failure_reason(exc)
             typer.echo(f"damper-report: {reason if str(trip) in reason else f'{trip}: {reason}'}",
                        err=True)
+            failures.append({"path": str(trip), "reason": reason})
             worst = max(worst, getattr(exc, "exit_code", 2))
             continue
         results.append(result)
@@ -597,7 +631,7 @@ def analyse(
             worst = max(worst, 1)
     if json_out:
         payload = [trip_to_dict(r) for r in results]
-        _emit_json(payload[0] if len(trips) == 1 else {"trips": payload})
+        _emit_json(payload[0] if len(trips) == 1 else {"trips": payload, "failures": failures})
     if out is None and results:
         typer.echo("no report written: give --out DIR for the PDF, workbook and JSON of each "
                    "trip", err=True)
@@ -607,8 +641,9 @@ def analyse(
 
 @app.command()
 def fleet(
-    folder: Annotated[Path, typer.Argument(metavar="DIR", help="Folder of trips (.csv, .xlsx), searched "
-                                           "recursively; hidden and ~$ lock files skipped.")],
+    folder: Annotated[Path, typer.Argument(metavar="DIR", help=f"Folder of trips ({RECORDING_TYPES}), "
+                                           "searched recursively; hidden and ~$ lock files "
+                                           "skipped.")],
     out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Write fleet-<month>.pdf, .xlsx and .json "
                                       "(and the store, by default) here.")],
     month: Annotated[Optional[str], typer.Option(
@@ -646,7 +681,7 @@ def fleet(
 
     from .atomic import output_folder, write_all
     from .fleet import check_month, fleet_month, fleet_settings, fleet_to_dict, run_fleet
-    from .fleet.shown import latest_month, relative_month, relative_rows
+    from .fleet.shown import check_month_has_trips, latest_month, relative_month, relative_rows
     from .fleet.trends import most_used_rules
     from .report.fleet import render_fleet_reports
     from .report.template import load_template
@@ -671,6 +706,7 @@ def fleet(
         if month is None:
             raise InputError(f"{folder}: no trip with a date; give --month YYYY-MM")
         typer.echo(f"month {month}: the latest of the trips in {folder}", err=True)
+    check_month_has_trips(report.store, month, folder)  # no empty report
 
     def rules_for(row):
         return choice.by_sha(json.loads(row.trip_json)["rules"]["sha256"])

@@ -2,6 +2,7 @@
 --vehicle``."""
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -69,11 +70,34 @@ def test_validate_against_the_vehicle():
     assert "EMA (Hz)             1.47   2.10" in text
 
 
+@pytest.mark.parametrize(("args", "message"), [
+    (["--epsilons", "0.5"], "--epsilons 0.5: 1 damper state(s); a calibration needs at least 3"),
+    (["--epsilons", "0.5,0.5,1"], "--epsilons 0.5,0.5,1: 2 damper state(s); a calibration needs"),
+    (["--epsilons", "-0.1,0.5,1"], "--epsilons -0.1,0.5,1: -0.1 is below 0"),
+    (["--speeds", "0,80"], "--speeds 0,80: expected speeds above 0 km/h"),
+    (["--minutes", "1"], "--minutes 1: shorter than the 120 s a trip needs"),
+    (["--track", "erri-mid"], "--track 'erri-mid': unknown track spectrum; expected one of "
+                              "erri-low, erri-high, fra1"),
+])
+def test_virtual_test_options_are_checked_before_any_simulation(tmp_path, monkeypatch, args,
+                                                                message):
+    import damper_report.calibrate as calibrate
+
+    monkeypatch.setattr(calibrate, "virtual_table", None)  # a simulation would fail otherwise
+    result = CliRunner().invoke(app, ["calibrate", *args, "-o", str(tmp_path / "r.yaml")])
+    assert isinstance(result.exception, InputError), result.exception
+    assert str(result.exception).startswith(message) and "\n" not in str(result.exception)
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_recordings_with_known_states(tmp_path):
+    """Found as fleet finds trips: in subfolders, of every recording type."""
     vehicle = load_vehicle()
-    for eps, seed in ((0.2, 11), (0.5, 12), (0.8, 13), (1.0, 14)):
+    for eps, seed, name in ((0.2, 11, "a/zeta1.csv"), (0.5, 12, "b/zeta1.parquet"),
+                            (0.8, 13, "b/c/zeta1.csv"), (1.0, 14, "zeta1.csv")):
         rec = simulate_trip(vehicle, states_for("zeta1", eps), minutes=5, seed=seed)
-        save_recording(rec, tmp_path / f"zeta1_{eps}.csv", digits=7)
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        save_recording(rec, tmp_path / name, digits=7)
     out = tmp_path / "rec.yaml"
     result = CliRunner().invoke(app, ["calibrate", "--recordings", str(tmp_path), "-o", str(out)])
     table = read_table(out.with_suffix(".table.csv"))
@@ -82,6 +106,19 @@ def test_recordings_with_known_states(tmp_path):
     assert {r.hypothesis for r in table.rows if r.epsilon == 1.0} == {"zeta1", "zeta2", "zeta3"}
     # only zeta1 was recorded at several states: the others cannot be calibrated
     assert "zeta2 was identified at 1 damper state" in str(result.exception)
+
+
+def test_recordings_are_searched_in_subfolders_but_not_the_own_table(tmp_path):
+    rec = simulate_trip(load_vehicle(), states_for("zeta1", 1.0), minutes=3)
+    (tmp_path / "car").mkdir()
+    save_recording(replace(rec, meta=TripMeta()), tmp_path / "car" / "trip.parquet")
+    (tmp_path / "rec.table.csv").write_text("not a recording\n")  # an earlier run's table
+    result = CliRunner().invoke(app, ["calibrate", "--recordings", str(tmp_path), "-o",
+                                      str(tmp_path / "rec.yaml")])
+    assert isinstance(result.exception, InputError)
+    assert str(result.exception) == (
+        f"{tmp_path / 'car' / 'trip.parquet'}: metadata has neither 'hypothesis' + 'epsilon' nor "
+        "'damper_states' (the known damper states a calibration needs)")
 
 
 def test_known_states_from_metadata():

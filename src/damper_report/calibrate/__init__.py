@@ -17,8 +17,8 @@ from ..atomic import content_sha256
 from ..assessment.ruleset import Provenance, RuleSet, load_rules
 from ..simulate.vehicle import Vehicle, eigen_modes
 from ..errors import InputError
-from .cases import (EPSILONS, RecordingsTable, VirtualTest, hypothesis_states, recordings_table,
-                    virtual_table)
+from .cases import (EPSILONS, RecordingsTable, VirtualTest, check_test, hypothesis_states,
+                    recordings_table, virtual_table)
 from .figure import write_report
 from .fitting import ModelFit, best_fit, complete_parameters, fit_table
 from .rulefile import fit_records, rules_yaml
@@ -27,7 +27,8 @@ from .table import ModalTable, read_table, write_table
 __all__ = [
     "EPSILONS", "Calibration", "CalibrationFiles", "ModalTable", "ModelFit", "RecordingsTable",
     "VirtualTest",
-    "best_fit", "calibrate", "dampers_removed_frequencies", "hypothesis_states", "read_table",
+    "best_fit", "calibrate", "check_test", "dampers_removed_frequencies", "hypothesis_states",
+    "read_table",
     "recordings_table", "virtual_table", "write_calibration",
 ]
 
@@ -43,10 +44,18 @@ class Calibration:
 
 @dataclass(frozen=True)
 class CalibrationFiles:
+    """The files of a calibration: the rules and, beside them, the table and the report."""
+
     rules: Path
     table_csv: Path
     table_xlsx: Path
     report_pdf: Path
+
+    @classmethod
+    def beside(cls, rules: Path) -> CalibrationFiles:
+        """The files of the calibration whose rule file is ``rules``."""
+        return cls(rules, rules.with_suffix(".table.csv"), rules.with_suffix(".table.xlsx"),
+                   rules.with_suffix(".report.pdf"))
 
 
 def check_base(base: RuleSet) -> None:
@@ -100,8 +109,7 @@ def write_calibration(calibration: Calibration, base: RuleSet, out: Path, name: 
     from ..atomic import write_text
 
     out = Path(out)
-    files = CalibrationFiles(out, out.with_suffix(".table.csv"), out.with_suffix(".table.xlsx"),
-                             out.with_suffix(".report.pdf"))
+    files = CalibrationFiles.beside(out)
     write_table(calibration.table, files.table_csv, files.table_xlsx)
     write_report(calibration.table, calibration.fits, files.report_pdf,
                  f"{name}: regression models ε(x) per hypothesis ({calibration.provenance.source})")
