@@ -41,6 +41,18 @@ def test_assess_reproduces_table4_as_json():
     assert round(d["k"] * d["sigma"], 2) == 0.09 and round(d["confidence"], 4) == 0.9545
 
 
+def test_assess_takes_the_amplitude_ratio_with_its_sigma():
+    proc = run("assess", "--rules", "sample-vehicle", "--json",
+               "--mode", "bounce=1.518,3.74,0.006,0.21,0.982,0.010",
+               "--mode", "pitch=2.219,3.68,0.009,0.54,1.002,0.012")
+    assert proc.returncode == 0, proc.stderr
+    d = json.loads(proc.stdout)
+    assert d["selected"] == "zeta1" and 0.45 < d["epsilon"] < 0.7
+    assert d["warnings"] == []          # the ratio models and expectations were all evaluated
+    bad = run("assess", "--rules", "sample-vehicle", "--mode", "bounce=1.5,3,0.1")
+    assert bad.returncode == 2 and "NAME=HZ,PCT,σHZ,σPCT,RATIO,σRATIO" in one_line_error(bad)
+
+
 def test_rules_validate_prints_table3():
     proc = run("rules", "validate", "--ema", "bounce=1.47", "--ema", "pitch=2.10")
     assert proc.returncode == 0, proc.stderr

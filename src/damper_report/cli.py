@@ -209,10 +209,12 @@ def identify(
 def assess(
     mode: Annotated[
         list[str],
-        typer.Option("--mode", metavar="NAME=HZ,PCT[,σHZ,σPCT]", help="Identified mode NAME=FREQUENCY_HZ,DAMPING_PCT, e.g. "
-                     "bounce=1.53,2.90, or with their standard uncertainties "
-                     "NAME=HZ,PCT,SIGMA_HZ,SIGMA_PCT (rules with the likelihood method). "
-                     "Repeatable."),
+        typer.Option("--mode", metavar="NAME=HZ,PCT[,σHZ,σPCT[,RATIO,σRATIO]]",
+                     help="Identified mode NAME=FREQUENCY_HZ,DAMPING_PCT, e.g. bounce=1.53,2.90; "
+                     "with their standard uncertainties NAME=HZ,PCT,SIGMA_HZ,SIGMA_PCT (rules "
+                     "with the likelihood method); and the front/rear amplitude ratio with its σ "
+                     "NAME=HZ,PCT,SIGMA_HZ,SIGMA_PCT,RATIO,SIGMA_RATIO (calibrated rules tell ζ2 "
+                     "from ζ3 by it). Repeatable."),
     ],
     rules: RulesOpt = None,
     json_out: JsonOpt = False,
@@ -222,12 +224,17 @@ def assess(
     from .report.text import assessment_text
 
     ruleset = _rules(rules)
-    with_sigma = [m for m in mode if m.count(",") == 3]
-    observed = {name: ModalValues(frequency_hz=f, damping_ratio=d / 100.0)
-                for name, (f, d) in _parse_pairs([m for m in mode if m not in with_sigma],
-                                                 "--mode", 2).items()}
-    observed |= {name: ModalValues(f, d / 100.0, None, sf, sd / 100.0)
-                 for name, (f, d, sf, sd) in _parse_pairs(with_sigma, "--mode", 4).items()}
+    wrong = [m for m in mode if m.count(",") + 1 not in (2, 4, 6)]
+    if wrong:
+        raise InputError(f"--mode {wrong[0]!r}: expected NAME=HZ,PCT, NAME=HZ,PCT,σHZ,σPCT or "
+                         "NAME=HZ,PCT,σHZ,σPCT,RATIO,σRATIO")
+    observed = {}
+    for count in (2, 4, 6):
+        items = [m for m in mode if m.count(",") == count - 1]
+        for name, values in _parse_pairs(items, "--mode", count).items():
+            f, pct, sf, spct, ratio, sr = [*values, *[None] * (6 - count)]
+            observed[name] = ModalValues(f, pct / 100.0, ratio, sf,
+                                         None if spct is None else spct / 100.0, sr)
     unknown = sorted(set(observed) - set(ruleset.identification.modes))
     if unknown:
         raise InputError(f"--mode {unknown[0]}: the rules {ruleset.name!r} have no mode of that "
