@@ -59,6 +59,9 @@ def test_lsce_recovers_exact_poles_and_shapes_from_free_decays():
     np.testing.assert_allclose(poles.damping_ratio, damps, rtol=1e-6)
     for m in range(2):
         assert mac(poles.shapes[m], shapes[:, m]) == pytest.approx(1.0, abs=1e-10)
+        # the residue matrix φ φ_refᵀ: its singular value is |φ| |φ_ref|
+        assert np.linalg.norm(poles.shapes[m]) == pytest.approx(
+            np.linalg.norm(shapes[:, m]) * np.linalg.norm(shapes[:2, m]), rel=1e-8)
 
 
 def _poles(order, f, d, shapes):

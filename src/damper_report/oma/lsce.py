@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import linalg
 from numpy.lib.stride_tricks import sliding_window_view
 
 
@@ -60,38 +61,50 @@ def regression(irf: np.ndarray, dt_s: float, max_order: int) -> Regression:
     return Regression(h, (n_ch, n_ref), dt_s, gram)
 
 
-def all_poles(reg: Regression, order: int) -> np.ndarray:
-    """Every continuous-time pole ``s_r`` (rad/s) of the recurrence of ``order`` terms."""
+def _roots(reg: Regression, order: int) -> np.ndarray:
+    """The discrete poles ``z_r`` of the recurrence of ``order`` terms (the roots of a real
+    polynomial: real, or in exactly conjugate pairs)."""
     g = reg.gram
     beta = np.linalg.solve(g[:order, :order], -g[:order, order])
-    z = np.roots(np.concatenate(([1.0], beta[::-1])))
-    return np.log(z.astype(complex)) / reg.dt_s
+    return np.roots(np.concatenate(([1.0], beta[::-1]))).astype(complex)
 
 
-def _shapes(reg: Regression, s: np.ndarray, keep: np.ndarray) -> np.ndarray:
-    """Residues of all decaying poles fitted together on the first ``RESIDUE_LAGS`` lags
-    (growing poles would only blow up the Vandermonde matrix); for the kept poles the shape is
-    the dominant left singular vector of the (channel × reference) residue matrix, scaled by
-    its singular value."""
-    basis = s.real <= 0
+def _upper_residues(reg: Regression, z: np.ndarray) -> np.ndarray:
+    """Residues (n_upper, n_responses) of the poles ``z`` with ``Im z > 0``, from all decaying
+    poles fitted together on the first ``RESIDUE_LAGS`` lags (growing poles would only blow
+    up the Vandermonde matrix). The impulse responses are real, so a conjugate pair enters as
+    the two real columns Re zᵏ, Im zᵏ, whose coefficients (a, b) give the residue
+    (a − i b)/2: the complex fit at a quarter of its cost."""
     n = min(reg.irf.shape[0], RESIDUE_LAGS)
-    vandermonde = np.exp(s[basis][None, :] * np.arange(n)[:, None] * reg.dt_s)
-    residues, *_ = np.linalg.lstsq(vandermonde, reg.irf[:n].astype(complex), rcond=None)
-    matrices = residues[keep[basis]].reshape(-1, *reg.layout)
-    u, sv, _ = np.linalg.svd(matrices)
-    return u[:, :, 0] * sv[:, :1]
+    decaying = np.abs(z) <= 1
+    upper, real = z[decaying & (z.imag > 0)], z[decaying & (z.imag == 0)].real
+    k = np.arange(n)[:, None]
+    powers = upper[None, :] ** k
+    basis = np.concatenate([powers.real, powers.imag, real[None, :] ** k], axis=1)
+    coef = linalg.lstsq(basis, reg.irf[:n], lapack_driver="gelsy", check_finite=False)[0]
+    residues = np.zeros((int((z.imag > 0).sum()), reg.irf.shape[1]), complex)
+    residues[decaying[z.imag > 0]] = (coef[:upper.size] - 1j * coef[upper.size:2 * upper.size]
+                                      ) / 2
+    return residues
 
 
 def physical_poles(reg: Regression, order: int, band_hz: tuple[float, float],
                    max_damping_ratio: float) -> Poles:
     """Poles of ``order`` with positive frequency inside ``band_hz`` (Hz) and
-    ``0 < ξ < max_damping_ratio``, with their shapes."""
-    s = all_poles(reg, order)
+    ``0 < ξ < max_damping_ratio``, with their shapes: the dominant left singular vector of
+    each pole's (channel × reference) residue matrix, scaled by its singular value."""
+    z = _roots(reg, order)
+    s = np.log(z[z.imag > 0]) / reg.dt_s      # a negative real root would lie at Nyquist
     magnitude = np.abs(s)
     freq = magnitude / (2 * np.pi)
     damping = -s.real / np.where(magnitude > 0, magnitude, 1.0)
-    keep = ((s.imag > 0) & (freq >= band_hz[0]) & (freq <= band_hz[1])
+    keep = ((freq >= band_hz[0]) & (freq <= band_hz[1])
             & (damping > 0) & (damping < max_damping_ratio))
-    shapes = _shapes(reg, s, keep) if keep.any() else np.empty((0, reg.layout[0]), complex)
+    if keep.any():
+        matrices = _upper_residues(reg, z)[keep].reshape(-1, *reg.layout)
+        u, sv, _ = np.linalg.svd(matrices)
+        shapes = u[:, :, 0] * sv[:, :1]
+    else:
+        shapes = np.empty((0, reg.layout[0]), complex)
     order_idx = np.argsort(freq[keep])
     return Poles(order, freq[keep][order_idx], damping[keep][order_idx], shapes[order_idx])
