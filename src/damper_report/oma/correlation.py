@@ -22,6 +22,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 from scipy import fft
 
 from damper_report.errors import InputError
@@ -55,22 +56,37 @@ def block_edges(n_samples: int, blocks: int) -> np.ndarray:
     return np.round(np.linspace(0, n_samples, blocks + 1)).astype(int)
 
 
+CHUNK_LAGS = 4
+"""The sums run over chunks of this many times the lags (overlap-add, exact): short FFTs,
+whose products are summed before one short inverse FFT per channel pair."""
+GROUP_SAMPLES = 2**15
+"""Chunks are transformed this many samples at a time (bounded memory)."""
+
+
 def _block_sums(x: np.ndarray, w: np.ndarray, n_lags: int, edges: np.ndarray) -> np.ndarray:
-    """``Σ_{t in block} x_i(t + k) w_j(t)`` for k = 0 … n_lags−1 and every block, each by one
-    zero-padded FFT (exact; x is zero beyond the record). One channel and reference pair at
-    a time, so that memory holds the spectra of the block's channels and one product, never
-    the whole channel × reference cross-spectrum."""
+    """``Σ_{t in block} x_i(t + k) w_j(t)`` for k = 0 … n_lags−1 and every block (exact; x is
+    zero beyond the record). Each block is cut into chunks of ``CHUNK_LAGS`` × n_lags
+    samples of w; the chunk's x runs n_lags further, and with an FFT longer than both the
+    circular correlation of the two is the chunk's share of the sum at every lag."""
     n = x.shape[0]
+    chunk = CHUNK_LAGS * n_lags
+    nfft = fft.next_fast_len(chunk + n_lags, real=True)
+    group = max(1, GROUP_SAMPLES // chunk) * chunk
     out = np.empty((edges.size - 1, n_lags, x.shape[1], w.shape[1]))
     for b, (t0, t1) in enumerate(zip(edges[:-1], edges[1:])):
-        nfft = fft.next_fast_len(int(t1 - t0) + n_lags, real=True)
-        xf = np.empty((nfft // 2 + 1, x.shape[1]), complex, order="F")
-        for i in range(x.shape[1]):
-            xf[:, i] = fft.rfft(x[t0:min(n, t1 + n_lags), i], nfft)
-        for j in range(w.shape[1]):
-            wf = np.conj(fft.rfft(w[t0:t1, j], nfft))
-            for i in range(x.shape[1]):
-                out[b, :, i, j] = fft.irfft(xf[:, i] * wf, nfft)[:n_lags]
+        acc = np.zeros((nfft // 2 + 1, x.shape[1], w.shape[1]), complex)
+        for g0 in range(t0, t1, group):
+            g1 = min(t1, g0 + group)
+            m = -(-(g1 - g0) // chunk)
+            xs = np.zeros((m * chunk + n_lags, x.shape[1]))
+            part = x[g0:min(n, g1 + n_lags)]
+            xs[:part.shape[0]] = part
+            ws = np.zeros((m * chunk, w.shape[1]))
+            ws[:g1 - g0] = w[g0:g1]
+            xf = fft.rfft(sliding_window_view(xs, chunk + n_lags, axis=0)[::chunk], nfft)
+            wf = fft.rfft(ws.reshape(m, chunk, -1), nfft, axis=1)
+            acc += np.matmul(xf.transpose(2, 1, 0), wf.conj().transpose(1, 0, 2))
+        out[b] = fft.irfft(acc, nfft, axis=0)[:n_lags]
     return out
 
 

@@ -32,7 +32,7 @@ def cross_spectra(x: np.ndarray | Sequence[np.ndarray], fs_hz: float, nperseg: i
         for k in range(0, starts.size, SEGMENTS_AT_ONCE):
             idx = starts[k:k + SEGMENTS_AT_ONCE, None] + np.arange(nperseg)[None, :]
             spec = fft.rfft(part[idx] * window[None, :, None], axis=1)    # (segments, f, ch)
-            out += np.einsum("sfi,sfj->fij", spec.conj(), spec)
+            out += np.matmul(spec.conj().transpose(1, 2, 0), spec.transpose(1, 0, 2))
     out *= 2.0 / (fs_hz * (window**2).sum() * count)
     out[0] /= 2.0
     if nperseg % 2 == 0:
