@@ -59,7 +59,7 @@ def block_edges(n_samples: int, blocks: int) -> np.ndarray:
 CHUNK_LAGS = 4
 """The sums run over chunks of this many times the lags (overlap-add, exact): short FFTs,
 whose products are summed before one short inverse FFT per channel pair."""
-GROUP_SAMPLES = 2**15
+GROUP_SAMPLES = 2**12
 """Chunks are transformed this many samples at a time (bounded memory)."""
 
 

@@ -78,9 +78,9 @@ def _upper_residues(reg: Regression, z: np.ndarray) -> np.ndarray:
     n = min(reg.irf.shape[0], RESIDUE_LAGS)
     decaying = np.abs(z) <= 1
     upper, real = z[decaying & (z.imag > 0)], z[decaying & (z.imag == 0)].real
-    k = np.arange(n)[:, None]
-    powers = upper[None, :] ** k
-    basis = np.concatenate([powers.real, powers.imag, real[None, :] ** k], axis=1)
+    powers = np.vander(upper, n, increasing=True).T
+    basis = np.concatenate([powers.real, powers.imag, np.vander(real, n, increasing=True).T],
+                           axis=1)
     coef = linalg.lstsq(basis, reg.irf[:n], lapack_driver="gelsy", check_finite=False)[0]
     residues = np.zeros((int((z.imag > 0).sum()), reg.irf.shape[1]), complex)
     residues[decaying[z.imag > 0]] = (coef[:upper.size] - 1j * coef[upper.size:2 * upper.size]

@@ -134,10 +134,11 @@ def _modes_among(groups: list[list[Pole]], settings: OmaSettings) -> list[bool]:
 
 
 def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[list[Pole]],
-                    taken: dict[int, str], modes: list[Mode], ok: list[bool],
+                    taken: dict[int, str], modes: list[Mode | None], ok: list[bool],
                     settings: OmaSettings) -> str:
     """Why no cluster could be taken for ``target``, in words for an engineer."""
-    inside = [k for k, m in enumerate(modes) if target.low_hz <= m.frequency_hz <= target.high_hz]
+    inside = [k for k, g in enumerate(groups)
+              if target.low_hz <= np.median([p.frequency_hz for p in g]) <= target.high_hz]
     big = [k for k in inside if ok[k]]
     if big and all(k in taken for k in big):
         m = modes[big[0]]
@@ -197,13 +198,13 @@ def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
     in the given order, the free cluster inside its band whose shape agrees, with the most
     poles and then the least relative frequency spread. Modes sorted by frequency."""
     groups = clusters(poles, settings)
-    modes = [mode_of(g) for g in groups]
     ok = _modes_among(groups, settings)
+    modes = [mode_of(g) if k else None for g, k in zip(groups, ok)]
     taken: dict[int, str] = {}
     missing: list[Missing] = []
     for target in settings.targets:
         candidates = [k for k, m in enumerate(modes)
-                      if k not in taken and ok[k]
+                      if m is not None and k not in taken
                       and target.low_hz <= m.frequency_hz <= target.high_hz
                       and _shape_ok(m, target, _shape_positions(settings))]
         if candidates:
@@ -215,5 +216,5 @@ def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
             missing.append(Missing(target.name, target.low_hz, target.high_hz,
                                    _missing_reason(target, poles, groups, taken, modes, ok,
                                                    settings)))
-    named = [replace(m, name=taken.get(k)) for k, m in enumerate(modes) if ok[k]]
+    named = [replace(m, name=taken.get(k)) for k, m in enumerate(modes) if m is not None]
     return tuple(sorted(named, key=lambda m: m.frequency_hz)), tuple(missing)
