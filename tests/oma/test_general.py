@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from damper_report.oma import OmaSettings, identification_to_dict, identify
-from damper_report.oma.derive import order_steps, split_band
+from damper_report.oma.derive import estimate_pairs, order_steps, split_band
 from damper_report.oma.stabilisation import _modes_among
 from damper_report.oma.values import Pole
 from damper_report.simulate.mdof import simulate_modes
@@ -72,8 +72,33 @@ def test_derived_settings_are_resolved_noted_and_reproduce_the_result(wide, wide
     assert [m.frequency_hz for m in again.modes] == [m.frequency_hz for m in wide_ident.modes]
     d = identification_to_dict(wide_ident)
     assert d["settings"]["sub_bands"][0].keys() == {"band_hz", "core_hz", "irf_length_s",
-                                                    "order_max"}
+                                                    "order_max", "estimate_length_s"}
     assert d["no_mode_reason"] is None
+
+
+def test_estimate_pairs_take_the_nearest_estimate_unless_two_modes_share_it():
+    assert estimate_pairs([1.0, 2.0, 3.0], [2.01, 0.995, 3.5], 0.01) == [1, 0, None]
+    # a close pair the estimation fit did not resolve keeps its own values
+    assert estimate_pairs([1.48, 1.495], [1.49], 0.01) == [None, None]
+    assert estimate_pairs([1.0], [], 0.01) == [None]
+
+
+def test_the_estimation_window_is_noted_reproduced_and_closer_to_the_truth(wide, wide_ident):
+    """Half the detection window (3.5 of 7 periods of each sub-band's lower edge): the modes
+    it resolves take its values, and their damping is nearer the truth than with the
+    detection window alone (the tail of a correlation function is estimation noise)."""
+    for sub in wide_ident.settings.sub_bands:
+        assert sub.estimate_length_s == pytest.approx(3.5 / sub.band_hz[0], rel=5e-3)
+    assert all("estimate_length_s" in n for n in wide_ident.notes)
+    alone = identify(wide.data, wide.fs_hz, band=(0.5, 12.0), estimate_cycles=0)
+    assert all(b.estimate_length_s is None for b in alone.settings.sub_bands)
+
+    def damping_error(ident):
+        found = sorted(ident.modes, key=lambda m: m.frequency_hz)
+        assert len(found) == 8
+        return np.mean([abs(m.damping_ratio / xi - 1) for m, xi in zip(found, WIDE_XI)])
+
+    assert damping_error(wide_ident) < damping_error(alone)
 
 
 def test_peak_memory_stays_within_three_times_the_input(wide):

@@ -77,3 +77,15 @@ def same_modes(a: Sequence[float], b: Sequence[float], tol: float) -> bool:
     if len(a) != len(b):
         return False
     return all(abs(x / y - 1) <= tol for x, y in zip(sorted(a), sorted(b)))
+
+
+def estimate_pairs(modes_hz: Sequence[float], estimates_hz: Sequence[float], tol: float
+                   ) -> list[int | None]:
+    """For each mode (Hz), the index of the nearest estimate (Hz) within relative ``tol``,
+    or None when there is none or when that estimate is the nearest of another mode too
+    (two close modes the estimation fit did not resolve)."""
+    nearest = []
+    for f in modes_hz:
+        near = [k for k, e in enumerate(estimates_hz) if abs(e / f - 1) <= tol]
+        nearest.append(min(near, key=lambda k: abs(estimates_hz[k] / f - 1)) if near else None)
+    return [k if k is not None and nearest.count(k) == 1 else None for k in nearest]

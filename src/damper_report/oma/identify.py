@@ -65,6 +65,9 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings,
         raise InputError(f"irf_length_s = {s.irf_length_s} s, irf_cycles = {s.irf_cycles:g} and "
                          f"irf_start_s = {s.irf_start_s:g} s: expected a length and cycles > 0 "
                          "and a start >= 0")
+    if not (s.estimate_cycles >= 0 and (s.estimate_length_s is None or s.estimate_length_s > 0)):
+        raise InputError(f"estimate_cycles = {s.estimate_cycles:g}, estimate_length_s = "
+                         f"{s.estimate_length_s}: expected cycles >= 0 and a length > 0")
     if not s.sub_band_ratio > 1:
         raise InputError(f"sub_band_ratio = {s.sub_band_ratio:g}: expected a ratio above 1")
     for sub in s.sub_bands or ():
@@ -229,7 +232,8 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
     window is ``irf_cycles`` periods of the band's lower edge (at most a tenth of the
     record); when every mode found then decays within ``derive.DECAY_TIMES`` decay times of
     a shorter window, the band is fitted again with that one (the tail beyond it is
-    estimation noise)."""
+    estimation noise). Last, the modes found are estimated again over the estimation window
+    (``estimate_length_s``, derived from ``estimate_cycles``) when that is shorter."""
     ys, fs = decimated_segments(x, fs_hz, segments, s.band_hz[1], s.oversampling, s.decimate)
     duration = sum(b - a for a, b in segments) / fs_hz
     n_samples = sum(y.shape[0] for y in ys)
@@ -247,17 +251,42 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
     s = replace(s, uncertainty_blocks=blocks)
     sums = _sums(ys, start + n_lags, s, max(blocks, 1))
     fit = _fit_sums(sums, start, fs, s, x.shape[1])
-    if not derived:
-        return replace(fit, notes=(*fit.notes, *block_notes)), ys
-    slowest = derive.slowest(fit.modes)
-    if slowest is not None:
-        shorter = derive.decay_window_s(*slowest)
-        if shorter * derive.REFIT < length:
-            fit = _fit_sums(sums, start, fs, replace(s, irf_length_s=shorter), x.shape[1])
-            note = (f"{derive.DECAY_TIMES:g} decay times of the slowest mode found with "
-                    f"{length:g} s ({slowest[0]:.4g} Hz, {100 * slowest[1]:.3g} %)")
-    return replace(fit, notes=(f"irf_length_s {fit.settings.irf_length_s:g} s (derived): "
-                               f"{note}", *fit.notes, *block_notes)), ys
+    notes = fit.notes
+    if derived:
+        slowest = derive.slowest(fit.modes)
+        if slowest is not None:
+            shorter = derive.decay_window_s(*slowest)
+            if shorter * derive.REFIT < length:
+                fit = _fit_sums(sums, start, fs, replace(s, irf_length_s=shorter), x.shape[1])
+                note = (f"{derive.DECAY_TIMES:g} decay times of the slowest mode found with "
+                        f"{length:g} s ({slowest[0]:.4g} Hz, {100 * slowest[1]:.3g} %)")
+        notes = (f"irf_length_s {fit.settings.irf_length_s:g} s (derived): {note}", *fit.notes)
+    estimate = s.estimate_length_s
+    if estimate is None and derived and s.estimate_cycles:
+        estimate = derive.irf_length_s(s.band_hz[0], s.estimate_cycles)
+    if estimate is not None and estimate < fit.settings.irf_length_s:
+        why = "" if s.estimate_length_s is not None else \
+            f" (derived: {s.estimate_cycles:g} periods of {s.band_hz[0]:.4g} Hz)"
+        fit, note = _estimated(fit, sums, start, estimate, why, x.shape[1])
+        notes = (*notes, note)
+    return replace(fit, notes=(*notes, *block_notes)), ys
+
+
+def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str,
+               n_channels: int) -> tuple[_Fit, str]:
+    """``fit`` with each mode that a second fit over ``length_s`` s (at the same orders) finds
+    too (``derive.estimate_pairs``) taken from that fit, named as before; and a note."""
+    s = replace(fit.settings, irf_length_s=length_s)
+    est = _fit_sums(sums, start, fit.fs_hz, s, n_channels)
+    pairs = derive.estimate_pairs([m.frequency_hz for m in fit.modes],
+                                  [m.frequency_hz for m in est.modes], s.freq_tol)
+    modes = tuple(m if k is None else replace(est.modes[k], name=m.name)
+                  for m, k in zip(fit.modes, pairs))
+    taken = sum(k is not None for k in pairs)
+    note = "; ".join((f"estimate_length_s {length_s:g} s{why}: {taken} of {len(modes)} "
+                      "mode(s) from this shorter window", *est.notes))
+    return replace(fit, modes=modes, settings=replace(fit.settings,
+                                                      estimate_length_s=length_s)), note
 
 
 def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, n_lags: int,
@@ -293,14 +322,16 @@ def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, 
         targets = tuple(t for t in s.targets
                         if sub.core_hz[0] <= (t.low_hz + t.high_hz) / 2 <= sub.core_hz[1])
         fit, y = _fit(x, fs_hz, replace(s, band_hz=sub.band_hz, irf_length_s=sub.irf_length_s,
-                                        order_max=sub.order_max, targets=targets,
-                                        sub_bands=None), segments)
+                                        order_max=sub.order_max,
+                                        estimate_length_s=sub.estimate_length_s,
+                                        targets=targets, sub_bands=None), segments)
         if sub is subs[-1]:
             spectrum = _spectrum(y, fit.fs_hz, s.band_hz)
         del y
         fits.append(fit)
         resolved.append(replace(sub, irf_length_s=fit.settings.irf_length_s,
-                                order_max=fit.settings.order_max))
+                                order_max=fit.settings.order_max,
+                                estimate_length_s=fit.settings.estimate_length_s))
     return fits, spectrum, tuple(resolved)
 
 

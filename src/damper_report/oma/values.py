@@ -37,13 +37,15 @@ class ModeTarget:
 @dataclass(frozen=True)
 class SubBand:
     """One fit of a split band: LSCE fitted in ``band_hz``, its modes kept in ``core_hz``
-    (Hz; the cores tile the whole band), with an IRF window of ``irf_length_s`` (s) and model
-    orders up to ``order_max`` (``None`` = derived, as for the whole band)."""
+    (Hz; the cores tile the whole band), with an IRF window of ``irf_length_s`` (s), model
+    orders up to ``order_max`` and an estimation window of ``estimate_length_s`` (s;
+    ``None`` = derived, as ``OmaSettings`` says for the whole band)."""
 
     band_hz: tuple[float, float]
     core_hz: tuple[float, float]
     irf_length_s: float | None = None
     order_max: int | None = None
+    estimate_length_s: float | None = None
 
 
 @dataclass(frozen=True)
@@ -66,6 +68,16 @@ class OmaSettings:
     the car-body rules set 4 s, about 1.5 decay times of their modes)."""
     irf_cycles: float = 7.0
     """Periods of the lower band edge in a derived IRF window."""
+    estimate_cycles: float = 3.5
+    """With a derived IRF window, the (sub-)band is fitted a second time with a window of this
+    many periods of its lower edge, at the model orders of the first fit; a mode of the first
+    fit that the second one finds too (one mode within ``freq_tol``) takes its values from
+    it. The shorter window holds less of the correlation functions' estimation noise, the
+    longer one resolves close modes (benchmarks/README.md). 0 = no second fit."""
+    estimate_length_s: float | None = None
+    """Window of that estimation fit (s), from ``irf_start_s``; ``None`` = ``estimate_cycles``
+    periods with a derived IRF window, no estimation fit with an explicit one. Used only when
+    shorter than the IRF window."""
     irf_start_s: float = 0.0
     """First lag fitted by LSCE (s). A correlation function is a free decay only at lags beyond
     the memory of the excitation: 0 for independent white forces, at least the largest delay
