@@ -66,7 +66,9 @@ def _roots(reg: Regression, order: int) -> np.ndarray:
     polynomial: real, or in exactly conjugate pairs)."""
     g = reg.gram
     beta = np.linalg.solve(g[:order, :order], -g[:order, order])
-    return np.roots(np.concatenate(([1.0], beta[::-1]))).astype(complex)
+    companion = np.diag(np.ones(order - 1), -1)
+    companion[0] = -beta[::-1]
+    return np.linalg.eigvals(companion).astype(complex)
 
 
 def _upper_residues(reg: Regression, z: np.ndarray) -> np.ndarray:

@@ -74,13 +74,11 @@ def mode_of(group: list[Pole]) -> Mode:
     shape = normalised mean of the phase-aligned, unit-norm pole shapes."""
     freq = np.array([p.frequency_hz for p in group])
     damp = np.array([p.damping_ratio for p in group])
-    ref = group[int(np.argmin(np.abs(freq - np.median(freq))))].shape
-    aligned = []
-    for p in group:
-        c = np.vdot(p.shape, ref)
-        aligned.append(p.shape * (c / abs(c)) / np.linalg.norm(p.shape))
+    shapes = np.array([p.shape for p in group])
+    c = shapes.conj() @ shapes[int(np.argmin(np.abs(freq - np.median(freq))))]
+    aligned = shapes * (c / np.abs(c) / np.linalg.norm(shapes, axis=1))[:, None]
     return Mode(None, float(np.median(freq)), float(np.median(damp)), float(freq.std()),
-                float(damp.std()), normalise_shape(np.mean(aligned, axis=0)), tuple(group))
+                float(damp.std()), normalise_shape(aligned.mean(axis=0)), tuple(group))
 
 
 def phase_deg(shape: np.ndarray, channels: tuple[int, int]) -> float:
