@@ -11,7 +11,7 @@ from damper_report.errors import InputError
 from damper_report.oma import derive
 from damper_report.oma.correlation import CorrelationSums, next_sums, random_decrement_sums
 from damper_report.oma.lsce import physical_poles, regression
-from damper_report.oma.preprocess import decimated_segments
+from damper_report.oma.preprocess import decimated_segments, detrend
 from damper_report.oma.spectrum import first_singular_value
 from damper_report.oma.stabilisation import coded_poles, no_mode_reason, pick_modes
 from damper_report.oma.uncertainty import with_replicates
@@ -225,16 +225,17 @@ def _check_length(duration: float, n_samples: int, n_lags: int, s: OmaSettings) 
                          f"irf_length_s = {window:g} s: at least {4 * window:g} s expected")
 
 
-def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int, int], ...]
-         ) -> tuple[_Fit, list[np.ndarray]]:
+def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int, int], ...],
+         detrended: bool = False) -> tuple[_Fit, list[np.ndarray]]:
     """Identification of one band of the ``segments`` of ``x``, each detrended and decimated
-    to the band; returns the fit (settings resolved) and the decimated segments. A derived
+    to the band (``x`` already detrended when ``detrended``); returns the fit (settings resolved) and the decimated segments. A derived
     window is ``irf_cycles`` periods of the band's lower edge (at most a tenth of the
     record); when every mode found then decays within ``derive.DECAY_TIMES`` decay times of
     a shorter window, the band is fitted again with that one (the tail beyond it is
     estimation noise). Last, the modes found are estimated again over the estimation window
     (``estimate_length_s``, derived from ``estimate_cycles``) when that is shorter."""
-    ys, fs = decimated_segments(x, fs_hz, segments, s.band_hz[1], s.oversampling, s.decimate)
+    ys, fs = decimated_segments(x, fs_hz, segments, s.band_hz[1], s.oversampling, s.decimate,
+                                detrended)
     duration = sum(b - a for a, b in segments) / fs_hz
     n_samples = sum(y.shape[0] for y in ys)
     derived = s.irf_length_s is None
@@ -315,8 +316,12 @@ def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, 
               ) -> tuple[list[_Fit], tuple[np.ndarray, np.ndarray], tuple[SubBand, ...]]:
     """Each sub-band fitted with its own window, orders and decimation, one after the other
     (one decimated record in memory at a time); the targets go to the sub-band whose core
-    holds their band's centre. Returns the fits, the background spectrum of the whole band
-    (from the highest sub-band's data) and the sub-bands resolved."""
+    holds their band's centre. A whole record is detrended once for all of them. Returns the
+    fits, the background spectrum of the whole band (from the highest sub-band's data) and
+    the sub-bands resolved."""
+    whole = segments == ((0, x.shape[0]),)
+    if whole:
+        x = detrend(x)
     fits, resolved = [], []
     for sub in subs:
         targets = tuple(t for t in s.targets
@@ -324,7 +329,7 @@ def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, 
         fit, y = _fit(x, fs_hz, replace(s, band_hz=sub.band_hz, irf_length_s=sub.irf_length_s,
                                         order_max=sub.order_max,
                                         estimate_length_s=sub.estimate_length_s,
-                                        targets=targets, sub_bands=None), segments)
+                                        targets=targets, sub_bands=None), segments, whole)
         if sub is subs[-1]:
             spectrum = _spectrum(y, fit.fs_hz, s.band_hz)
         del y

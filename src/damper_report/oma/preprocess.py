@@ -60,20 +60,22 @@ def decimated(x: np.ndarray, fs_hz: float, high_hz: float, oversampling: float,
 
 
 def decimated_segments(data: np.ndarray, fs_hz: float, segments: Sequence[tuple[int, int]],
-                       high_hz: float, oversampling: float, decimate: bool = True
-                       ) -> tuple[list[np.ndarray], float]:
-    """Each segment ``(start, stop)`` (samples) of ``data`` in float64, detrended and
-    ``decimated``, one at a time (memory follows the longest segment, not the record); and
-    the rate (Hz). The anti-alias filter runs over up to its half length of the record on
-    either side of a segment, which is then cut away, so that a segment's ends carry no
-    filter transient where the record goes on."""
+                       high_hz: float, oversampling: float, decimate: bool = True,
+                       detrended: bool = False) -> tuple[list[np.ndarray], float]:
+    """Each segment ``(start, stop)`` (samples) of ``data`` in float64, detrended (unless
+    ``detrended`` says that ``data`` already is) and ``decimated``, one at a time (memory
+    follows the longest segment, not the record); and the rate (Hz). The anti-alias filter
+    runs over up to its half length of the record on either side of a segment, which is
+    then cut away, so that a segment's ends carry no filter transient where the record goes
+    on."""
     q = decimation_factor(fs_hz, high_hz, oversampling) if decimate else 1
     reach = 0 if q == 1 else math.ceil(anti_alias_fir(q, fs_hz, high_hz).size / 2 / q)
     out, rate = [], fs_hz / q
     for start, stop in segments:
         before = min(reach, start // q)
         end = min(data.shape[0], stop + reach * q)
-        y, rate = decimated(detrend(data[start - before * q:end]), fs_hz, high_hz,
+        span = data[start - before * q:end]
+        y, rate = decimated(span if detrended else detrend(span), fs_hz, high_hz,
                             oversampling, decimate)
         out.append(y[before:before + -(-(stop - start) // q)])
     return out, rate
