@@ -105,6 +105,7 @@ class StretchRules(_Frozen):
 class IrfRules(_Frozen):
     method: Literal["next", "rd"] = "next"
     length_s: float = Field(4.0, gt=0)
+    estimate_length_s: float | None = Field(None, gt=0)
     start_s: float = Field(1.0, ge=0)
     references: tuple[str, ...] | None = None
     responses: tuple[str, ...] | None = None
@@ -506,6 +507,7 @@ class RuleSet(_Frozen):
             oversampling=ident.oversampling,
             irf_method=ident.irf.method,
             irf_length_s=ident.irf.length_s,
+            estimate_length_s=ident.irf.estimate_length_s,
             irf_start_s=ident.irf.start_s,
             references=None if refs is None else tuple(index[r] for r in refs),
             responses=tuple(responses) or None,

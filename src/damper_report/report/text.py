@@ -27,18 +27,24 @@ def _table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
+def _estimate(length_s: float | None) -> str:
+    return "" if length_s is None else f" (estimated over {length_s:g} s)"
+
+
 def _oma_settings_lines(ident: Identification) -> list[str]:
     """The band, the fits (one line per sub-band of a split band) and the notes."""
     s = ident.settings
     head = f"OMA-LSCE ({s.irf_method}) in {s.band_hz[0]:g}-{s.band_hz[1]:g} Hz"
     if s.sub_bands is None:
         lines = [f"{head} at {ident.fs_hz:.4g} Hz, IRF {s.irf_length_s:g} s from "
-                 f"{s.irf_start_s:g} s, orders {s.order_min}-{s.order_max}"]
+                 f"{s.irf_start_s:g} s{_estimate(s.estimate_length_s)}, orders "
+                 f"{s.order_min}-{s.order_max}"]
     else:
         lines = [f"{head} in {len(s.sub_bands)} overlapping sub-bands:"]
         lines += [f"  fit {b.band_hz[0]:.3g}-{b.band_hz[1]:.3g} Hz, modes kept in "
-                  f"{b.core_hz[0]:.3g}-{b.core_hz[1]:.3g} Hz: IRF {b.irf_length_s:g} s, orders "
-                  f"{s.order_min}-{b.order_max}" for b in s.sub_bands]
+                  f"{b.core_hz[0]:.3g}-{b.core_hz[1]:.3g} Hz: IRF {b.irf_length_s:g} s"
+                  f"{_estimate(b.estimate_length_s)}, orders {s.order_min}-{b.order_max}"
+                  for b in s.sub_bands]
     return lines + [f"note: {n}" for n in ident.notes]
 
 

@@ -62,6 +62,8 @@ identification:
                          #   + excitation.half_wheelbase_m)/speed when that is later (1.71 s at 40 km/h)
     length_s: 4          # length of the fitted window (s) from start_s: about 1.5 decay times
                          #   1/(ξω) of the car-body modes; longer tails add noise, bias damping low
+    estimate_length_s: null  # a shorter window (s) whose fit re-estimates the modes it also finds;
+                         #   null = none (the car-body window is already short)
     references: null     # reference channels (names); null = every channel
     responses: [carbody_lead, carbody_trail]  # channels whose correlations LSCE fits (those recorded;
                          #   none recorded = every channel). Axle box and bogie carry the track input,
