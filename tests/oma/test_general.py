@@ -113,6 +113,22 @@ def test_peak_memory_stays_within_three_times_the_input(wide):
     assert peak <= 3 * wide.data.nbytes
 
 
+def test_an_explicit_estimation_window_gives_the_modes_of_that_window(five_minutes):
+    ident = identify(five_minutes.data, 100.0, irf_length_s=8.0, estimate_length_s=4.0,
+                     order_max=40)
+    assert ident.settings.estimate_length_s == 4.0
+    assert ident.notes[0].startswith("estimate_length_s 4 s: 3 of 3 mode(s)")
+    short = identify(five_minutes.data, 100.0, irf_length_s=4.0, order_max=40)
+    for m, e in zip(ident.modes, short.modes):
+        assert m.frequency_hz == pytest.approx(e.frequency_hz, rel=1e-9)
+        assert m.damping_ratio == pytest.approx(e.damping_ratio, rel=1e-9)
+    none = identify(five_minutes.data, 100.0, irf_length_s=8.0, estimate_length_s=0.1,
+                    order_max=40)
+    assert "not used" in none.notes[0]
+    alone = identify(five_minutes.data, 100.0, irf_length_s=8.0, order_max=40)
+    assert [m.damping_ratio for m in none.modes] == [m.damping_ratio for m in alone.modes]
+
+
 def test_explicit_settings_win(five_minutes):
     ident = identify(five_minutes.data, 100.0, irf_length_s=4.0, order_max=40)
     assert ident.settings.sub_bands is None and ident.notes == ()

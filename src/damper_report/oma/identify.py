@@ -276,9 +276,13 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
 def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str,
                n_channels: int) -> tuple[_Fit, str]:
     """``fit`` with each mode that a second fit over ``length_s`` s (at the same orders) finds
-    too (``derive.estimate_pairs``) taken from that fit, named as before; and a note."""
+    too (``derive.estimate_pairs``) taken from that fit, named as before; and a note. A
+    window too short for any model order leaves ``fit`` as it is."""
     s = replace(fit.settings, irf_length_s=length_s)
-    est = _fit_sums(sums, start, fit.fs_hz, s, n_channels)
+    try:
+        est = _fit_sums(sums, start, fit.fs_hz, s, n_channels)
+    except InputError as too_short:
+        return fit, f"estimate_length_s {length_s:g} s{why} not used: {too_short}"
     pairs = derive.estimate_pairs([m.frequency_hz for m in fit.modes],
                                   [m.frequency_hz for m in est.modes], s.freq_tol)
     modes = tuple(m if k is None else replace(est.modes[k], name=m.name)
