@@ -23,31 +23,33 @@ def normalise_shape(shape: np.ndarray) -> np.ndarray:
     return shape / shape[np.argmax(np.abs(shape))]
 
 
-def _code(pole_f: float, pole_d: float, shape: np.ndarray, prev: Poles,
-          settings: OmaSettings) -> str:
-    """Stability code of one pole against the nearest (in frequency) pole of ``prev``."""
+CODES = {(True, True): "s", (False, True): "v", (True, False): "d", (False, False): "f"}
+"""Code of a frequency-stable pole by (damping stable, shape stable)."""
+
+
+def _codes(cur: Poles, prev: Poles, settings: OmaSettings) -> list[str]:
+    """Stability code of each pole of ``cur`` against the nearest (in frequency) pole of
+    ``prev``."""
     if prev.frequency_hz.size == 0:
-        return "o"
-    k = int(np.argmin(np.abs(prev.frequency_hz - pole_f)))
-    freq_ok = abs(pole_f - prev.frequency_hz[k]) <= settings.freq_tol * prev.frequency_hz[k]
-    if not freq_ok:
-        return "o"
-    damp_ok = abs(pole_d - prev.damping_ratio[k]) <= settings.damping_tol * prev.damping_ratio[k]
-    shape_ok = mac(shape, prev.shapes[k]) >= settings.mac_min
-    return {(True, True): "s", (False, True): "v", (True, False): "d"}.get(
-        (damp_ok, shape_ok), "f")
+        return ["o"] * cur.frequency_hz.size
+    k = np.argmin(np.abs(prev.frequency_hz[None, :] - cur.frequency_hz[:, None]), axis=1)
+    f0, d0, shape0 = prev.frequency_hz[k], prev.damping_ratio[k], prev.shapes[k]
+    freq_ok = np.abs(cur.frequency_hz - f0) <= settings.freq_tol * f0
+    damp_ok = np.abs(cur.damping_ratio - d0) <= settings.damping_tol * d0
+    macs = np.abs(np.sum(cur.shapes.conj() * shape0, axis=1)) ** 2 / (
+        np.sum(np.abs(cur.shapes) ** 2, axis=1) * np.sum(np.abs(shape0) ** 2, axis=1))
+    return [CODES[bool(d), bool(m)] if f else "o"
+            for f, d, m in zip(freq_ok, damp_ok, macs >= settings.mac_min)]
 
 
 def coded_poles(per_order: list[Poles], settings: OmaSettings) -> tuple[Pole, ...]:
     """Every physical pole of every order, coded against the order before it (the first
     order's poles are ``o``)."""
     empty = Poles(0, np.empty(0), np.empty(0), np.empty((0, 0), complex))
-    out: list[Pole] = []
-    for prev, cur in zip([empty, *per_order[:-1]], per_order):
-        for f, d, shape in zip(cur.frequency_hz, cur.damping_ratio, cur.shapes):
-            out.append(Pole(cur.order, float(f), float(d), shape,
-                            _code(f, d, shape, prev, settings)))
-    return tuple(out)
+    return tuple(Pole(cur.order, float(f), float(d), shape, code)
+                 for prev, cur in zip([empty, *per_order[:-1]], per_order)
+                 for f, d, shape, code in zip(cur.frequency_hz, cur.damping_ratio, cur.shapes,
+                                              _codes(cur, prev, settings)))
 
 
 def clusters(poles: tuple[Pole, ...], settings: OmaSettings) -> list[list[Pole]]:
@@ -58,15 +60,20 @@ def clusters(poles: tuple[Pole, ...], settings: OmaSettings) -> list[list[Pole]]
     if len(stable) < 2:
         return [stable] if stable else []
     freq = np.array([p.frequency_hz for p in stable])
-    unit = np.array([p.shape / np.linalg.norm(p.shape) for p in stable])
+    unit = np.array([p.shape for p in stable])
+    unit /= np.linalg.norm(unit, axis=1, keepdims=True)
     mac_matrix = np.abs(unit.conj() @ unit.T) ** 2
     df = np.abs(freq[:, None] - freq[None, :]) / np.minimum(freq[:, None], freq[None, :])
     dist = np.maximum(df / settings.freq_tol, (1.0 - mac_matrix) / (1.0 - settings.mac_min))
     np.fill_diagonal(dist, 0.0)
     labels = hierarchy.fcluster(hierarchy.linkage(squareform(dist, checks=False), "average"), 1.0,
                                 criterion="distance")
-    groups = [[p for p, lab in zip(stable, labels) if lab == k] for k in np.unique(labels)]
-    return sorted(groups, key=lambda g: (-len(g), np.median([p.frequency_hz for p in g])))
+    order = np.argsort(labels, kind="stable")
+    cuts = np.flatnonzero(np.diff(labels[order])) + 1
+    parts = np.split(order, cuts)
+    middle = [np.median(freq[part]) for part in parts]
+    rank = sorted(range(len(parts)), key=lambda k: (-parts[k].size, middle[k]))
+    return [[stable[i] for i in parts[k]] for k in rank]
 
 
 def mode_of(group: list[Pole]) -> Mode:
