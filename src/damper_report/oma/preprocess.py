@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 
@@ -29,17 +30,20 @@ def detrend(x: np.ndarray) -> np.ndarray:
     return x
 
 
+@lru_cache(maxsize=32)
 def anti_alias_fir(q: int, fs_hz: float, high_hz: float) -> np.ndarray:
     """Linear-phase Kaiser FIR for decimation by ``q``: flat up to ``high_hz``, ``STOPBAND_DB``
-    down from ``fs/q − high_hz``, the lowest frequency that folds back into the band."""
+    down from ``fs/q − high_hz``, the lowest frequency that folds back into the band
+    (designed once per rate and band: read-only)."""
     from scipy import signal  # on first use: the settings load without the filter library
 
     nyquist = fs_hz / 2
     low_edge, stop_edge = high_hz, fs_hz / q - high_hz
     numtaps, beta = signal.kaiserord(STOPBAND_DB, (stop_edge - low_edge) / nyquist)
     numtaps += 1 - numtaps % 2                                   # odd: integer delay
-    return signal.firwin(numtaps, (low_edge + stop_edge) / 2, window=("kaiser", beta),
-                         fs=fs_hz)
+    fir = signal.firwin(numtaps, (low_edge + stop_edge) / 2, window=("kaiser", beta), fs=fs_hz)
+    fir.flags.writeable = False
+    return fir
 
 
 def decimated(x: np.ndarray, fs_hz: float, high_hz: float, oversampling: float,
