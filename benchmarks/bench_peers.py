@@ -13,8 +13,9 @@ the peers get the record already decimated by ``oma.preprocess`` (not timed) and
 from the band's lower edge, ``ceil(fs / (2 f_low))`` (at most 100; the usual rule: the
 Hankel matrix spans half a period of the slowest mode), orders 4–80 step 2. Scoring
 (``scoring.py``): true and found modes paired one to one within 3 %; a second mode near a true
-one is spurious. Timing: the WIDE system at 10/20/40/60 min, best of 3 in one process;
-memory: tracemalloc peak of one call over the input's size."""
+one is spurious. Timing: the WIDE system at 10/20/40/60 min, best of ``REPEAT`` calls of each
+method in one process, interleaved; memory: tracemalloc peak of one call over the input's
+size."""
 
 from __future__ import annotations
 
@@ -40,6 +41,8 @@ from scoring import score
 ORDERS = range(4, 82, 2)
 MAX_BLOCK_ROWS = 100
 HOLD_OUT = range(100, 105)
+REPEAT = 7
+"""Timing: best of this many calls of each method (the machine is shared)."""
 
 
 def quiet(call, *args, **kwargs):
@@ -150,8 +153,9 @@ def speed() -> None:
     for minutes in (10, 20, 40, 60):
         (case,) = synthetic(WIDE, [7], minutes=minutes)
         y, fs = preprocess(case.data, case.fs_hz, case.band_hz[1], 4.0)
-        t_lsce = min(run(lsce, case, True)[1] for _ in range(3))
-        t_koma = min(run(koma_covssi, case, False)[1] for _ in range(3))
+        times = [(run(lsce, case, True)[1], run(koma_covssi, case, False)[1])
+                 for _ in range(REPEAT)]
+        t_lsce, t_koma = (min(t) for t in zip(*times))
         m_lsce = _peak_mib(lambda: lsce(case.data, case.fs_hz, case.band_hz))
         m_koma = _peak_mib(lambda: koma_covssi(y, fs, case.band_hz))
         size = case.data.nbytes / 2**20
