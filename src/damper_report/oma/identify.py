@@ -227,13 +227,14 @@ def _check_length(duration: float, n_samples: int, n_lags: int, s: OmaSettings) 
 
 def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int, int], ...],
          detrended: bool = False) -> tuple[_Fit, list[np.ndarray]]:
-    """Identification of one band of the ``segments`` of ``x``, each detrended and decimated
-    to the band (``x`` already detrended when ``detrended``); returns the fit (settings resolved) and the decimated segments. A derived
-    window is ``irf_cycles`` periods of the band's lower edge (at most a tenth of the
-    record); when every mode found then decays within ``derive.DECAY_TIMES`` decay times of
-    a shorter window, the band is fitted again with that one (the tail beyond it is
-    estimation noise). Last, the modes found are estimated again over the estimation window
-    (``estimate_length_s``, derived from ``estimate_cycles``) when that is shorter."""
+    """Identification of one band of the ``segments`` of ``x``, each detrended (unless
+    ``detrended``) and decimated to the band; returns the fit (settings resolved) and the
+    decimated segments. A derived window is ``irf_cycles`` periods of the band's lower edge
+    (at most a tenth of the record); when every mode found then decays within
+    ``derive.DECAY_TIMES`` decay times of a shorter window, the band is fitted again with
+    that one (the tail beyond it is estimation noise). Last, the modes found are estimated
+    again over the estimation window (``estimate_length_s``, derived from
+    ``estimate_cycles``) when that is shorter."""
     ys, fs = decimated_segments(x, fs_hz, segments, s.band_hz[1], s.oversampling, s.decimate,
                                 detrended)
     duration = sum(b - a for a, b in segments) / fs_hz
@@ -265,7 +266,7 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
     estimate = s.estimate_length_s
     if estimate is None and derived and s.estimate_cycles:
         estimate = derive.irf_length_s(s.band_hz[0], s.estimate_cycles)
-    if estimate is not None and estimate < fit.settings.irf_length_s:
+    if fit.modes and estimate is not None and estimate < fit.settings.irf_length_s:
         why = "" if s.estimate_length_s is not None else \
             f" (derived: {s.estimate_cycles:g} periods of {s.band_hz[0]:.4g} Hz)"
         fit, note = _estimated(fit, sums, start, estimate, why, x.shape[1])
