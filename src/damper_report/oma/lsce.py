@@ -13,8 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import linalg
 from numpy.lib.stride_tricks import sliding_window_view
+from scipy import linalg
 
 
 RESIDUE_LAGS = 256
