@@ -11,7 +11,7 @@ from damper_report.errors import InputError
 from damper_report.oma import derive
 from damper_report.oma.correlation import CorrelationSums, next_sums, random_decrement_sums
 from damper_report.oma.lsce import physical_poles, regression
-from damper_report.oma.preprocess import decimated_segments
+from damper_report.oma.preprocess import decimated_segments, detrend
 from damper_report.oma.spectrum import first_singular_value
 from damper_report.oma.stabilisation import coded_poles, no_mode_reason, pick_modes
 from damper_report.oma.uncertainty import with_replicates
@@ -65,6 +65,9 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings,
         raise InputError(f"irf_length_s = {s.irf_length_s} s, irf_cycles = {s.irf_cycles:g} and "
                          f"irf_start_s = {s.irf_start_s:g} s: expected a length and cycles > 0 "
                          "and a start >= 0")
+    if not (s.estimate_cycles >= 0 and (s.estimate_length_s is None or s.estimate_length_s > 0)):
+        raise InputError(f"estimate_cycles = {s.estimate_cycles:g}, estimate_length_s = "
+                         f"{s.estimate_length_s}: expected cycles >= 0 and a length > 0")
     if not s.sub_band_ratio > 1:
         raise InputError(f"sub_band_ratio = {s.sub_band_ratio:g}: expected a ratio above 1")
     for sub in s.sub_bands or ():
@@ -229,15 +232,18 @@ def _check_length(duration: float, n_samples: int, n_lags: int, s: OmaSettings) 
                          f"irf_length_s = {window:g} s: at least {4 * window:g} s expected")
 
 
-def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int, int], ...]
-         ) -> tuple[_Fit, list[np.ndarray]]:
-    """Identification of one band of the ``segments`` of ``x``, each detrended and decimated
-    to the band; returns the fit (settings resolved) and the decimated segments. A derived
-    window is ``irf_cycles`` periods of the band's lower edge (at most a tenth of the
-    record); when every mode found then decays within ``derive.DECAY_TIMES`` decay times of
-    a shorter window, the band is fitted again with that one (the tail beyond it is
-    estimation noise)."""
-    ys, fs = decimated_segments(x, fs_hz, segments, s.band_hz[1], s.oversampling, s.decimate)
+def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int, int], ...],
+         detrended: bool = False) -> tuple[_Fit, list[np.ndarray]]:
+    """Identification of one band of the ``segments`` of ``x``, each detrended (unless
+    ``detrended``) and decimated to the band; returns the fit (settings resolved) and the
+    decimated segments. A derived window is ``irf_cycles`` periods of the band's lower edge
+    (at most a tenth of the record); when every mode found then decays within
+    ``derive.DECAY_TIMES`` decay times of a shorter window, the band is fitted again with
+    that one (the tail beyond it is estimation noise). Last, the modes found are estimated
+    again over the estimation window (``estimate_length_s``, derived from
+    ``estimate_cycles``) when that is shorter."""
+    ys, fs = decimated_segments(x, fs_hz, segments, s.band_hz[1], s.oversampling, s.decimate,
+                                detrended)
     duration = sum(b - a for a, b in segments) / fs_hz
     n_samples = sum(y.shape[0] for y in ys)
     derived = s.irf_length_s is None
@@ -254,17 +260,46 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
     s = replace(s, uncertainty_blocks=blocks)
     sums = _sums(ys, start + n_lags, s, max(blocks, 1))
     fit = _fit_sums(sums, start, fs, s, x.shape[1])
-    if not derived:
-        return replace(fit, notes=(*fit.notes, *block_notes)), ys
-    slowest = derive.slowest(fit.modes)
-    if slowest is not None:
-        shorter = derive.decay_window_s(*slowest)
-        if shorter * derive.REFIT < length:
-            fit = _fit_sums(sums, start, fs, replace(s, irf_length_s=shorter), x.shape[1])
-            note = (f"{derive.DECAY_TIMES:g} decay times of the slowest mode found with "
-                    f"{length:g} s ({slowest[0]:.4g} Hz, {100 * slowest[1]:.3g} %)")
-    return replace(fit, notes=(f"irf_length_s {fit.settings.irf_length_s:g} s (derived): "
-                               f"{note}", *fit.notes, *block_notes)), ys
+    notes = fit.notes
+    if derived:
+        slowest = derive.slowest(fit.modes)
+        if slowest is not None:
+            shorter = derive.decay_window_s(*slowest)
+            if shorter * derive.REFIT < length:
+                fit = _fit_sums(sums, start, fs, replace(s, irf_length_s=shorter), x.shape[1])
+                note = (f"{derive.DECAY_TIMES:g} decay times of the slowest mode found with "
+                        f"{length:g} s ({slowest[0]:.4g} Hz, {100 * slowest[1]:.3g} %)")
+        notes = (f"irf_length_s {fit.settings.irf_length_s:g} s (derived): {note}", *fit.notes)
+    estimate = s.estimate_length_s
+    if estimate is None and derived and s.estimate_cycles:
+        estimate = derive.irf_length_s(s.band_hz[0], s.estimate_cycles)
+    if fit.modes and estimate is not None and estimate < fit.settings.irf_length_s:
+        why = "" if s.estimate_length_s is not None else \
+            f" (derived: {s.estimate_cycles:g} periods of {s.band_hz[0]:.4g} Hz)"
+        fit, note = _estimated(fit, sums, start, estimate, why, x.shape[1])
+        notes = (*notes, note)
+    return replace(fit, notes=(*notes, *block_notes)), ys
+
+
+def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str,
+               n_channels: int) -> tuple[_Fit, str]:
+    """``fit`` with each mode that a second fit over ``length_s`` s (at the same orders) finds
+    too (``derive.estimate_pairs``) taken from that fit, named as before; and a note. A
+    window too short for any model order leaves ``fit`` as it is."""
+    s = replace(fit.settings, irf_length_s=length_s)
+    try:
+        est = _fit_sums(sums, start, fit.fs_hz, s, n_channels)
+    except InputError as too_short:
+        return fit, f"estimate_length_s {length_s:g} s{why} not used: {too_short}"
+    pairs = derive.estimate_pairs([m.frequency_hz for m in fit.modes],
+                                  [m.frequency_hz for m in est.modes], s.freq_tol)
+    modes = tuple(m if k is None else replace(est.modes[k], name=m.name)
+                  for m, k in zip(fit.modes, pairs))
+    taken = sum(k is not None for k in pairs)
+    note = "; ".join((f"estimate_length_s {length_s:g} s{why}: {taken} of {len(modes)} "
+                      "mode(s) from this shorter window", *est.notes))
+    return replace(fit, modes=modes, settings=replace(fit.settings,
+                                                      estimate_length_s=length_s)), note
 
 
 def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, n_lags: int,
@@ -293,21 +328,27 @@ def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, 
               ) -> tuple[list[_Fit], tuple[np.ndarray, np.ndarray], tuple[SubBand, ...]]:
     """Each sub-band fitted with its own window, orders and decimation, one after the other
     (one decimated record in memory at a time); the targets go to the sub-band whose core
-    holds their band's centre. Returns the fits, the background spectrum of the whole band
-    (from the highest sub-band's data) and the sub-bands resolved."""
+    holds their band's centre. A whole record is detrended once for all of them. Returns the
+    fits, the background spectrum of the whole band (from the highest sub-band's data) and
+    the sub-bands resolved."""
+    whole = segments == ((0, x.shape[0]),)
+    if whole:
+        x = detrend(x)
     fits, resolved = [], []
     for sub in subs:
         targets = tuple(t for t in s.targets
                         if sub.core_hz[0] <= (t.low_hz + t.high_hz) / 2 <= sub.core_hz[1])
         fit, y = _fit(x, fs_hz, replace(s, band_hz=sub.band_hz, irf_length_s=sub.irf_length_s,
-                                        order_max=sub.order_max, targets=targets,
-                                        sub_bands=None), segments)
+                                        order_max=sub.order_max,
+                                        estimate_length_s=sub.estimate_length_s,
+                                        targets=targets, sub_bands=None), segments, whole)
         if sub is subs[-1]:
             spectrum = _spectrum(y, fit.fs_hz, s.band_hz)
         del y
         fits.append(fit)
         resolved.append(replace(sub, irf_length_s=fit.settings.irf_length_s,
-                                order_max=fit.settings.order_max))
+                                order_max=fit.settings.order_max,
+                                estimate_length_s=fit.settings.estimate_length_s))
     return fits, spectrum, tuple(resolved)
 
 

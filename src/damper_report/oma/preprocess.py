@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 
@@ -29,17 +30,20 @@ def detrend(x: np.ndarray) -> np.ndarray:
     return x
 
 
+@lru_cache(maxsize=32)
 def anti_alias_fir(q: int, fs_hz: float, high_hz: float) -> np.ndarray:
     """Linear-phase Kaiser FIR for decimation by ``q``: flat up to ``high_hz``, ``STOPBAND_DB``
-    down from ``fs/q − high_hz``, the lowest frequency that folds back into the band."""
+    down from ``fs/q − high_hz``, the lowest frequency that folds back into the band
+    (designed once per rate and band: read-only)."""
     from scipy import signal  # on first use: the settings load without the filter library
 
     nyquist = fs_hz / 2
     low_edge, stop_edge = high_hz, fs_hz / q - high_hz
     numtaps, beta = signal.kaiserord(STOPBAND_DB, (stop_edge - low_edge) / nyquist)
     numtaps += 1 - numtaps % 2                                   # odd: integer delay
-    return signal.firwin(numtaps, (low_edge + stop_edge) / 2, window=("kaiser", beta),
-                         fs=fs_hz)
+    fir = signal.firwin(numtaps, (low_edge + stop_edge) / 2, window=("kaiser", beta), fs=fs_hz)
+    fir.flags.writeable = False
+    return fir
 
 
 def decimated(x: np.ndarray, fs_hz: float, high_hz: float, oversampling: float,
@@ -60,20 +64,22 @@ def decimated(x: np.ndarray, fs_hz: float, high_hz: float, oversampling: float,
 
 
 def decimated_segments(data: np.ndarray, fs_hz: float, segments: Sequence[tuple[int, int]],
-                       high_hz: float, oversampling: float, decimate: bool = True
-                       ) -> tuple[list[np.ndarray], float]:
-    """Each segment ``(start, stop)`` (samples) of ``data`` in float64, detrended and
-    ``decimated``, one at a time (memory follows the longest segment, not the record); and
-    the rate (Hz). The anti-alias filter runs over up to its half length of the record on
-    either side of a segment, which is then cut away, so that a segment's ends carry no
-    filter transient where the record goes on."""
+                       high_hz: float, oversampling: float, decimate: bool = True,
+                       detrended: bool = False) -> tuple[list[np.ndarray], float]:
+    """Each segment ``(start, stop)`` (samples) of ``data`` in float64, detrended (unless
+    ``detrended`` says that ``data`` already is) and ``decimated``, one at a time (memory
+    follows the longest segment, not the record); and the rate (Hz). The anti-alias filter
+    runs over up to its half length of the record on either side of a segment, which is
+    then cut away, so that a segment's ends carry no filter transient where the record goes
+    on."""
     q = decimation_factor(fs_hz, high_hz, oversampling) if decimate else 1
     reach = 0 if q == 1 else math.ceil(anti_alias_fir(q, fs_hz, high_hz).size / 2 / q)
     out, rate = [], fs_hz / q
     for start, stop in segments:
         before = min(reach, start // q)
         end = min(data.shape[0], stop + reach * q)
-        y, rate = decimated(detrend(data[start - before * q:end]), fs_hz, high_hz,
+        span = data[start - before * q:end]
+        y, rate = decimated(span if detrended else detrend(span), fs_hz, high_hz,
                             oversampling, decimate)
         out.append(y[before:before + -(-(stop - start) // q)])
     return out, rate

@@ -23,31 +23,33 @@ def normalise_shape(shape: np.ndarray) -> np.ndarray:
     return shape / shape[np.argmax(np.abs(shape))]
 
 
-def _code(pole_f: float, pole_d: float, shape: np.ndarray, prev: Poles,
-          settings: OmaSettings) -> str:
-    """Stability code of one pole against the nearest (in frequency) pole of ``prev``."""
+CODES = {(True, True): "s", (False, True): "v", (True, False): "d", (False, False): "f"}
+"""Code of a frequency-stable pole by (damping stable, shape stable)."""
+
+
+def _codes(cur: Poles, prev: Poles, settings: OmaSettings) -> list[str]:
+    """Stability code of each pole of ``cur`` against the nearest (in frequency) pole of
+    ``prev``."""
     if prev.frequency_hz.size == 0:
-        return "o"
-    k = int(np.argmin(np.abs(prev.frequency_hz - pole_f)))
-    freq_ok = abs(pole_f - prev.frequency_hz[k]) <= settings.freq_tol * prev.frequency_hz[k]
-    if not freq_ok:
-        return "o"
-    damp_ok = abs(pole_d - prev.damping_ratio[k]) <= settings.damping_tol * prev.damping_ratio[k]
-    shape_ok = mac(shape, prev.shapes[k]) >= settings.mac_min
-    return {(True, True): "s", (False, True): "v", (True, False): "d"}.get(
-        (damp_ok, shape_ok), "f")
+        return ["o"] * cur.frequency_hz.size
+    k = np.argmin(np.abs(prev.frequency_hz[None, :] - cur.frequency_hz[:, None]), axis=1)
+    f0, d0, shape0 = prev.frequency_hz[k], prev.damping_ratio[k], prev.shapes[k]
+    freq_ok = np.abs(cur.frequency_hz - f0) <= settings.freq_tol * f0
+    damp_ok = np.abs(cur.damping_ratio - d0) <= settings.damping_tol * d0
+    macs = np.abs(np.sum(cur.shapes.conj() * shape0, axis=1)) ** 2 / (
+        np.sum(np.abs(cur.shapes) ** 2, axis=1) * np.sum(np.abs(shape0) ** 2, axis=1))
+    return [CODES[bool(d), bool(m)] if f else "o"
+            for f, d, m in zip(freq_ok, damp_ok, macs >= settings.mac_min)]
 
 
 def coded_poles(per_order: list[Poles], settings: OmaSettings) -> tuple[Pole, ...]:
     """Every physical pole of every order, coded against the order before it (the first
     order's poles are ``o``)."""
     empty = Poles(0, np.empty(0), np.empty(0), np.empty((0, 0), complex))
-    out: list[Pole] = []
-    for prev, cur in zip([empty, *per_order[:-1]], per_order):
-        for f, d, shape in zip(cur.frequency_hz, cur.damping_ratio, cur.shapes):
-            out.append(Pole(cur.order, float(f), float(d), shape,
-                            _code(f, d, shape, prev, settings)))
-    return tuple(out)
+    return tuple(Pole(cur.order, float(f), float(d), shape, code)
+                 for prev, cur in zip([empty, *per_order[:-1]], per_order)
+                 for f, d, shape, code in zip(cur.frequency_hz, cur.damping_ratio, cur.shapes,
+                                              _codes(cur, prev, settings)))
 
 
 def clusters(poles: tuple[Pole, ...], settings: OmaSettings) -> list[list[Pole]]:
@@ -58,15 +60,20 @@ def clusters(poles: tuple[Pole, ...], settings: OmaSettings) -> list[list[Pole]]
     if len(stable) < 2:
         return [stable] if stable else []
     freq = np.array([p.frequency_hz for p in stable])
-    unit = np.array([p.shape / np.linalg.norm(p.shape) for p in stable])
+    unit = np.array([p.shape for p in stable])
+    unit /= np.linalg.norm(unit, axis=1, keepdims=True)
     mac_matrix = np.abs(unit.conj() @ unit.T) ** 2
     df = np.abs(freq[:, None] - freq[None, :]) / np.minimum(freq[:, None], freq[None, :])
     dist = np.maximum(df / settings.freq_tol, (1.0 - mac_matrix) / (1.0 - settings.mac_min))
     np.fill_diagonal(dist, 0.0)
     labels = hierarchy.fcluster(hierarchy.linkage(squareform(dist, checks=False), "average"), 1.0,
                                 criterion="distance")
-    groups = [[p for p, lab in zip(stable, labels) if lab == k] for k in np.unique(labels)]
-    return sorted(groups, key=lambda g: (-len(g), np.median([p.frequency_hz for p in g])))
+    order = np.argsort(labels, kind="stable")
+    cuts = np.flatnonzero(np.diff(labels[order])) + 1
+    parts = np.split(order, cuts)
+    middle = [np.median(freq[part]) for part in parts]
+    rank = sorted(range(len(parts)), key=lambda k: (-parts[k].size, middle[k]))
+    return [[stable[i] for i in parts[k]] for k in rank]
 
 
 def mode_of(group: list[Pole]) -> Mode:
@@ -74,13 +81,11 @@ def mode_of(group: list[Pole]) -> Mode:
     shape = normalised mean of the phase-aligned, unit-norm pole shapes."""
     freq = np.array([p.frequency_hz for p in group])
     damp = np.array([p.damping_ratio for p in group])
-    ref = group[int(np.argmin(np.abs(freq - np.median(freq))))].shape
-    aligned = []
-    for p in group:
-        c = np.vdot(p.shape, ref)
-        aligned.append(p.shape * (c / abs(c)) / np.linalg.norm(p.shape))
+    shapes = np.array([p.shape for p in group])
+    c = shapes.conj() @ shapes[int(np.argmin(np.abs(freq - np.median(freq))))]
+    aligned = shapes * (c / np.abs(c) / np.linalg.norm(shapes, axis=1))[:, None]
     return Mode(None, float(np.median(freq)), float(np.median(damp)), float(freq.std()),
-                float(damp.std()), normalise_shape(np.mean(aligned, axis=0)), tuple(group))
+                float(damp.std()), normalise_shape(aligned.mean(axis=0)), tuple(group))
 
 
 def phase_deg(shape: np.ndarray, channels: tuple[int, int]) -> float:
@@ -134,10 +139,11 @@ def _modes_among(groups: list[list[Pole]], settings: OmaSettings) -> list[bool]:
 
 
 def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[list[Pole]],
-                    taken: dict[int, str], modes: list[Mode], ok: list[bool],
+                    taken: dict[int, str], modes: list[Mode | None], ok: list[bool],
                     settings: OmaSettings) -> str:
     """Why no cluster could be taken for ``target``, in words for an engineer."""
-    inside = [k for k, m in enumerate(modes) if target.low_hz <= m.frequency_hz <= target.high_hz]
+    inside = [k for k, g in enumerate(groups)
+              if target.low_hz <= np.median([p.frequency_hz for p in g]) <= target.high_hz]
     big = [k for k in inside if ok[k]]
     if big and all(k in taken for k in big):
         m = modes[big[0]]
@@ -197,13 +203,13 @@ def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
     in the given order, the free cluster inside its band whose shape agrees, with the most
     poles and then the least relative frequency spread. Modes sorted by frequency."""
     groups = clusters(poles, settings)
-    modes = [mode_of(g) for g in groups]
     ok = _modes_among(groups, settings)
+    modes = [mode_of(g) if k else None for g, k in zip(groups, ok)]
     taken: dict[int, str] = {}
     missing: list[Missing] = []
     for target in settings.targets:
         candidates = [k for k, m in enumerate(modes)
-                      if k not in taken and ok[k]
+                      if m is not None and k not in taken
                       and target.low_hz <= m.frequency_hz <= target.high_hz
                       and _shape_ok(m, target, _shape_positions(settings))]
         if candidates:
@@ -215,5 +221,5 @@ def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
             missing.append(Missing(target.name, target.low_hz, target.high_hz,
                                    _missing_reason(target, poles, groups, taken, modes, ok,
                                                    settings)))
-    named = [replace(m, name=taken.get(k)) for k, m in enumerate(modes) if ok[k]]
+    named = [replace(m, name=taken.get(k)) for k, m in enumerate(modes) if m is not None]
     return tuple(sorted(named, key=lambda m: m.frequency_hz)), tuple(missing)
