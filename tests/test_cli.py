@@ -63,7 +63,8 @@ def test_rules_validate_prints_table3():
 def test_bad_mode_argument_is_one_line_and_exit_2():
     proc = run("assess", "--mode", "bounce=1.53")
     assert proc.returncode == 2
-    assert "--mode 'bounce=1.53': expected NAME=HZ,PCT, NAME=HZ,PCT,σHZ,σPCT or " in one_line_error(proc)
+    assert "--mode 'bounce=1.53': expected NAME=HZ,PCT, NAME=HZ,PCT,σHZ,σPCT or " \
+        in one_line_error(proc)
 
 
 def test_missing_file_is_one_line_and_exit_2(tmp_path):
