@@ -46,3 +46,15 @@ def inconclusive_trip() -> TripResult:
     result = _trip([0.8, 2.8], [0.03, 0.03], seed=2)
     assert not result.conclusive
     return result
+
+
+@pytest.fixture(scope="session")
+def sample_trip() -> TripResult:
+    """The README's sample trip under the sample vehicle's rules (method likelihood, with
+    expectations)."""
+    from pathlib import Path
+
+    from damper_report.analysis import analyse_file
+
+    root = Path(__file__).resolve().parents[2]
+    return analyse_file(root / "samples" / "trip.xlsx", load_rules("sample-vehicle"))

@@ -10,9 +10,8 @@ import pytest
 from openpyxl import load_workbook
 from pypdf import PdfReader
 
-from damper_report.report import excel
+from damper_report.report import excel, write_trip_reports
 from damper_report.analysis import trip_to_dict
-from damper_report.report import write_trip_reports
 from damper_report.report.template import load_template
 
 SHEETS = ["Summary", "Modes", "Poles", "Hypotheses", "Comfort", "Channels", "Settings"]
@@ -127,9 +126,11 @@ def test_workbook_values_equal_json(written):
                             pct(m["damping_ratio"]), pct(m["damping_spread"]))
     hyps = d["assessment"]["hypotheses"]
     rows = {r[0]: r for r in wb["Hypotheses"].iter_rows(min_row=2, values_only=True)}
-    # after mode, parameter, value and its σ: per hypothesis the ε column and its σ column
-    assert excel_equal(rows["Mean X̄"][4::2], [h["mean"] for h in hyps.values()])
-    assert excel_equal(rows["Mean X̄"][5::2], [h["std"] for h in hyps.values()])
+    # after mode, parameter, value and its σ: a block of columns per hypothesis, its first
+    # holding the summary rows
+    assert excel_equal(rows["Mean X̄ (ε₁₀)"][4::excel.BLOCK], [h["mean"] for h in hyps.values()])
+    assert excel_equal(rows["Standard deviation σ (ε₁₀)"][4::excel.BLOCK],
+                       [h["std"] for h in hyps.values()])
     channels = [r for r in wb["Channels"].iter_rows(min_row=2, values_only=True)]
     assert [r[4] for r in channels] == [c["rms"] for c in d["recording"]["channels"]]
     summary = {r[0]: r[1] for r in wb["Summary"].iter_rows(min_row=3, values_only=True)}
@@ -199,3 +200,30 @@ def test_table4_groups_each_modes_rows_under_its_name(worn_trip_csv, tmp_path):
     table = first_page[first_page.index("Modal shape"):]
     assert table.count("bounce φ2") == 1 and table.count("pitch φ4") == 1
     assert table.index("bounce φ2") < table.index("pitch φ4")
+
+
+def test_hypotheses_sheet_holds_the_pdf_table_as_numbers(sample_trip, tmp_path):
+    """Rows in the PDF's order; every measured value with its σ; an expectation's expected
+    value, σ and χ² share as numbers in its own columns, not in the ε ones."""
+    write_trip_reports(sample_trip, tmp_path, "s", pdf=False)
+    ws = load_workbook(tmp_path / "s.xlsx")["Hypotheses"]
+    t = load_template()
+    a = sample_trip.assessment
+    params = excel.parameter_rows(a)
+    rows = list(ws.iter_rows(min_row=2, max_row=1 + len(params), values_only=True))
+    assert [(r[0], r[1]) for r in rows] == [(t.mode_name(p.mode), excel.parameter_label(p.parameter, t))
+                                            for p in params]
+    assert all(isinstance(r[3], float) for r in rows)
+    header = [c.value for c in ws[1]]
+    checks = 0
+    for row, p in zip(rows, params):
+        for i, cell in enumerate(p.cells):
+            block = row[4 + excel.BLOCK * i: 4 + excel.BLOCK * (i + 1)]
+            if isinstance(cell, excel.Check):
+                checks += 1
+                assert block[:2] == (None, None)
+                assert block[2:] == pytest.approx((cell.expected, cell.sigma, cell.chi2), rel=1e-5)
+            else:
+                assert block[0] == pytest.approx(cell.epsilon, rel=1e-5) and block[2:] == (None,) * 3
+    assert checks >= 3
+    assert "σ (ε₁₀)" in header[5] and t.texts.expected in header[6] and t.texts.chi2_share in header[8]

@@ -10,7 +10,7 @@ from openpyxl import load_workbook
 from pypdf import PdfReader
 
 from damper_report.assessment.hypotheses import Check
-from damper_report.report import write_trip_reports
+from damper_report.report import excel, write_trip_reports
 from damper_report.report.template import load_template
 from damper_report.report.text import assessment_text
 
@@ -39,7 +39,7 @@ def test_refused_hypothesis_is_marked_in_pdf_workbook_and_text(trip, tmp_path):
     assert "bounce φ2 amplitude ratio lead/trail = 1.24 outside the expected 1.008 ± 0.035" in text
     rows = {r[0]: r for r in load_workbook(tmp_path / "r.xlsx")["Hypotheses"].iter_rows(values_only=True)}
     names = [h.name for h in result.assessment.hypotheses]
-    cells = rows[t.expectation][4::2]                 # the ε column of each hypothesis
+    cells = rows[t.expectation][4::excel.BLOCK]       # the first column of each hypothesis
     assert cells[names.index("zeta1")].startswith("refused: bounce φ2 amplitude ratio lead/trail = 1.24")
     assert all(c == "—" for n, c in zip(names, cells) if n != "zeta1")
     lines = assessment_text(result.assessment).splitlines()

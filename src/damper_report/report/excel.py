@@ -17,6 +17,7 @@ from openpyxl.chart import Reference, ScatterChart, Series
 from openpyxl.styles import Alignment, Font
 
 from ..analysis import TripResult, trip_to_dict
+from ..assessment.hypotheses import Assessment, Check, Estimate
 from ..jsonable import rounded
 from .appendix import identification_settings
 from .plots import CODES
@@ -25,7 +26,7 @@ from .stretches import stretches_sheet
 from .template import Template
 from .words import (
     action_text, expectation_text, hypothesis_words, inconclusive_reasons, meta_rows,
-    parameter_label, verdict_text, worn_text,
+    parameter_label, parameter_rows, verdict_text, worn_text,
 )
 
 PERCENT = 100.0
@@ -135,58 +136,80 @@ def _poles(wb: Workbook, d: dict, t: Template) -> None:
     ws.add_chart(chart, "F2")
 
 
-def _hypotheses(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
-    """Table 4 of the seed paper: a row per measured (mode, parameter) with its value and
-    the trip's σ, then per hypothesis the estimate ε and its σ (or the expected value, ≈),
-    then the hypotheses' summary rows; the selected hypothesis' columns highlighted."""
-    tx, a = t.texts, d["assessment"]
-    hyps = a["hypotheses"]
-    names = list(hyps)
-    found: dict[tuple[str, str], tuple] = {}
-    for h in hyps.values():
-        for e in h["estimates"]:
-            found.setdefault((e["mode"], e["parameter"]), (e["value"], e["value_sigma"]))
-        for c in h["expectations"]:
-            if c["measured"] is not None:
-                found.setdefault((c["mode"], c["parameter"]), (c["measured"], None))
-    header = [tx.modal_shape, tx.parameter, tx.value, "σ"] + [
-        head for n in names for head in (f"{t.hypothesis_symbol(n)}: ε (ε10)", "σ (ε10)")]
-    rows = []
-    for (mode, parameter), (value, sigma) in found.items():
-        cells: list[Any] = []
-        for n in names:
-            est = next((e for e in hyps[n]["estimates"]
-                        if (e["mode"], e["parameter"]) == (mode, parameter)), None)
-            exp = next((c for c in hyps[n]["expectations"]
-                        if (c["mode"], c["parameter"]) == (mode, parameter)), None)
-            cells += ([est["epsilon"], est["epsilon_sigma"]] if est else
-                      [f"≈ {exp['expected']:.4g}", exp["sigma"]] if exp else [None, None])
-        rows.append([t.mode_name(mode), parameter_label(parameter, t), value, sigma, *cells])
-    fits = [hyps[n]["fit"] or {} for n in names]
-    if a["method"] == "likelihood":
-        summary = [(tx.likelihood_epsilon, [hyps[n]["mean"] for n in names],
-                    [hyps[n]["std"] for n in names]),
-                   (tx.chi2, [f.get("chi2") for f in fits], [f.get("dof") for f in fits]),
-                   (tx.probability, [f.get("probability") for f in fits], [None] * len(names))]
-    else:
-        summary = [(tx.mean, [hyps[n]["mean"] for n in names], [hyps[n]["std"] for n in names]),
-                   (tx.estimates, [hyps[n]["n"] for n in names], [None] * len(names)),
-                   (tx.expectation, [expectation_text(h, t) for h in r.assessment.hypotheses],
-                    [None] * len(names))]
-    rows += [[label, "", "", ""] + [x for pair in zip(first, second) for x in pair]
-             for label, first, second in summary]
-    rows.append([tx.hypothesis, "", "", ""] + [x for n in names
-                                               for x in (hypothesis_words(r.assessment, n, t), "")])
-    formats = {2: F4, 3: F4, **{4 + i: F3 for i in range(2 * len(names))}}
-    ws = sheet(wb, tx.sheets.hypotheses, header, rows, t, formats=formats,
-               widths=[16, 28, 10, 9] + [20, 9] * len(names))
-    selected = a["selected"]
-    if selected is not None:
-        col = 5 + 2 * names.index(selected)
-        for column in (col, col + 1):
+BLOCK = 5
+"""Columns per hypothesis in the Hypotheses sheet: ε, its σ, the expected value, its σ and
+its χ² share."""
+
+
+def _num(x: float | None) -> float | None:
+    """A number as the JSON has it (6 significant digits; None when unknown or not finite)."""
+    return None if x is None else rounded(x)
+
+
+def _hypothesis_cells(cell: Estimate | Check | None) -> list[float | None]:
+    """One row's cells of one hypothesis: an estimate's ε and σ, or an expectation's expected
+    value, its σ (in the parameter's unit) and its χ² share."""
+    if isinstance(cell, Estimate):
+        return [_num(cell.epsilon), _num(cell.sigma), None, None, None]
+    if isinstance(cell, Check):
+        return [None, None, _num(cell.expected), _num(cell.sigma), _num(cell.chi2)]
+    return [None] * BLOCK
+
+
+def _hypothesis_summary(a: Assessment, t: Template) -> list[tuple[str, list[Any]]]:
+    """The rows under the hypothesis table, a value per hypothesis: the likelihood fit's ε,
+    σ, χ², degrees of freedom and relative probability, or the paper's mean, σ, number of
+    estimates and expectation check."""
+    tx, hyps = t.texts, a.hypotheses
+    if a.method != "likelihood":
+        rows = [(f"{tx.mean} (ε₁₀)", [_num(h.mean) for h in hyps]),
+                (f"{tx.std} (ε₁₀)", [_num(h.std) for h in hyps]),
+                (tx.estimates, [len(h.estimates) for h in hyps])]
+        if any(h.checks for h in hyps):
+            rows.append((tx.expectation, [expectation_text(h, t) for h in hyps]))
+        return rows
+    fits = [h.fit for h in hyps]
+    return [(f"{tx.likelihood_epsilon} (ε₁₀)", [_num(h.mean) for h in hyps]),
+            (f"{tx.likelihood_sigma} (ε₁₀)", [_num(h.std) for h in hyps]),
+            ("χ²", [None if f is None or f.epsilon is None else _num(f.chi2) for f in fits]),
+            (tx.dof, [None if f is None or f.epsilon is None else f.dof for f in fits]),
+            (tx.probability, [_num(h.probability) for h in hyps])]
+
+
+def _hypotheses(wb: Workbook, r: TripResult, t: Template) -> None:
+    """The PDF's hypothesis table (Table 4 of the seed paper), rows in its order: per
+    measured (mode, parameter) its value and the trip's σ, then per hypothesis the estimate ε
+    and its σ, or the expected value, its σ and its χ² share; below, under the hypotheses'
+    symbols, their summary rows. The selected hypothesis' columns highlighted."""
+    tx, a = t.texts, r.assessment
+    names = [h.name for h in a.hypotheses]
+    unit = tx.parameter_unit
+    header = [tx.modal_shape, tx.parameter, f"{tx.value} ({unit})", f"σ ({unit})"]
+    for n in names:
+        symbol = t.hypothesis_symbol(n)
+        header += [f"{symbol}: ε (ε₁₀)", f"{symbol}: σ (ε₁₀)", f"{symbol}: {tx.expected} ({unit})",
+                   f"{symbol}: σ {tx.expected} ({unit})", f"{symbol}: {tx.chi2_share}"]
+    rows: list[list[Any]] = []
+    for p in parameter_rows(a):
+        rows.append([t.mode_name(p.mode), parameter_label(p.parameter, t), _num(p.value),
+                     _num(p.sigma)] + [x for c in p.cells for x in _hypothesis_cells(c)])
+    pad = [None] * (BLOCK - 1)
+    summary = [[label, None, None, None] + [x for v in values for x in (v, *pad)]
+               for label, values in _hypothesis_summary(a, t)]
+    symbols = [None, None, None, None] + [x for n in names for x in (t.hypothesis_symbol(n), *pad)]
+    words = [tx.hypothesis, None, None, None] + [
+        x for n in names for x in (hypothesis_words(a, n, t), *pad)]
+    formats = {2: F4, 3: F4, **{4 + i: F3 for i in range(BLOCK * len(names))}}
+    ws = sheet(wb, tx.sheets.hypotheses, header, [*rows, [], symbols, *summary, words], t,
+               formats=formats, widths=[16, 28, 12, 12] + [11] * BLOCK * len(names))
+    for cell in ws[len(rows) + 3]:
+        cell.font = Font(bold=True)
+    if a.selected is not None:
+        first = 5 + BLOCK * names.index(a.selected)
+        for column in range(first, first + BLOCK):
             for (cell,) in ws.iter_rows(min_row=1, min_col=column, max_col=column):
                 cell.fill = fill(t.colours.highlight)
-        ws.cell(1, col).value = f"{ws.cell(1, col).value} ({tx.selected})"
+        ws.cell(1, first).value = f"{ws.cell(1, first).value} ({tx.selected})"
     for row in ws.iter_rows(min_row=ws.max_row - 1):
         for cell in row:
             cell.alignment = Alignment(wrap_text=True, vertical="top")
@@ -248,7 +271,7 @@ def trip_workbook(r: TripResult, t: Template) -> Workbook:
     _summary(wb, r, d, t)
     _modes(wb, d, t)
     _poles(wb, d, t)
-    _hypotheses(wb, r, d, t)
+    _hypotheses(wb, r, t)
     _comfort(wb, d, t)
     _channels(wb, d, t)
     stretches_sheet(wb, r, d, t)

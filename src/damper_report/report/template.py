@@ -278,6 +278,13 @@ class Texts(_Model):
     likelihood_sigma: str
     chi2: str
     probability: str
+    dof: str
+    expected: str
+    """Head of the workbook's columns of a hypothesis' expected values."""
+    chi2_share: str
+    """Head of the workbook's columns of an expectation's share of the hypothesis' χ²."""
+    parameter_unit: str
+    """The unit of a workbook column whose rows are in their parameter's unit."""
     codes: CodeTexts
     severity: SeverityTexts
     sheets: SheetNames

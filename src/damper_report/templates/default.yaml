@@ -169,6 +169,10 @@ texts:
   likelihood_sigma: "σ of ε"
   chi2: "χ² / degrees of freedom"
   probability: "Relative probability"
+  dof: "degrees of freedom"
+  expected: "expected"
+  chi2_share: "χ² share"
+  parameter_unit: "unit of the parameter"
   codes:
     s: "stable"
     v: "frequency and shape stable"

@@ -247,6 +247,10 @@ texts:
   likelihood_sigma: "σ de ε"
   chi2: "χ² / grados de libertad"
   probability: "Probabilidad relativa"
+  dof: "grados de libertad"
+  expected: "esperado"
+  chi2_share: "parte de χ²"
+  parameter_unit: "unidad del parámetro"
   codes:
     s: "estable"
     v: "frecuencia y forma estables"
