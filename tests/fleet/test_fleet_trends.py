@@ -161,3 +161,25 @@ def test_a_change_within_the_month_is_not_pooled_away():
     steady = [trip(2, 0.7), trip(9, 0.7), trip(16, 0.7)]
     (same,) = fleet_month(steady, "2026-11", rules_for=lambda row: rules).ranking
     assert same.trips == 3 and not any("disagree" in w for w in same.warnings)
+
+
+def test_plausible_hypotheses_when_the_worn_pair_is_uncertain():
+    from damper_report.assessment.hypotheses import Assessment, HypothesisResult
+    from damper_report.assessment.ruleset import load_rules
+    from damper_report.fleet.trends import plausible_hypotheses
+
+    def hyp(name, dampers, p):
+        return HypothesisResult(name, name, dampers, (), 0.9, 0.1, 0, (), (), probability=p)
+
+    def verdict(*probabilities, state="worn"):
+        hyps = tuple(hyp(n, d, p) for n, d, p in zip(
+            ("zeta1", "zeta2", "zeta3"), ((1, 2, 3, 4), (1, 2), (3, 4)), probabilities))
+        best = max(hyps, key=lambda h: h.probability).name
+        return Assessment("likelihood", hyps, best, 0.9, 0.7, 1.1, 0.1, 2.0, 0.9545, state,
+                          (1, 2, 3, 4), (), None, ())
+
+    rules = load_rules()   # decision.min_probability 0.9: plausible from 0.1
+    assert plausible_hypotheses(verdict(0.24, 0.40, 0.36), rules) == ("zeta2", "zeta3", "zeta1")
+    assert plausible_hypotheses(verdict(0.57, 0.08, 0.35), rules) == ("zeta1", "zeta3")
+    assert plausible_hypotheses(verdict(0.95, 0.03, 0.02), rules) == ()
+    assert plausible_hypotheses(verdict(0.24, 0.40, 0.36, state="not_worn"), rules) == ()

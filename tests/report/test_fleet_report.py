@@ -5,6 +5,7 @@ at 0.5 (replace), car C has no verdict, and one trip could not be read."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from datetime import date, timedelta
 
 import pytest
@@ -161,3 +162,51 @@ def test_no_half_file_after_a_failure(month, tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         write_fleet_reports(month, tmp_path, pdf=False)
     assert list(tmp_path.iterdir()) == []
+
+
+def _uncertain(month):
+    """``month`` with car A's worn dampers uncertain between ζ2 and ζ1 (a warning says so)
+    and its action decided on an interval reaching below the inspect threshold."""
+    a = month.ranking[1]
+    assert a.car == "A"
+    worry = "which dampers are worn is uncertain (zeta2 0.55, zeta1 0.45): δ1, δ2, δ3, δ4 named"
+    a = replace(a, hypothesis="zeta2", plausible=("zeta2", "zeta1"), dampers=(1, 2, 3, 4),
+                state="worn", warnings=(worry,), band="ok", severity="warning",
+                action="plan_inspection")
+    return replace(month, ranking=(month.ranking[0], a, *month.ranking[2:])), worry
+
+
+def test_uncertain_dampers_and_warnings_are_shown(month, tmp_path):
+    shown, worry = _uncertain(month)
+    t = load_template()
+    write_fleet_reports(shown, tmp_path, trips=ROWS)
+    pdf = " ".join(" ".join(p.extract_text() for p in PdfReader(
+        tmp_path / f"fleet-{MONTH}.pdf").pages).split())
+    assert "uncertain — ζ2, ζ1: dampers δ1, δ2, δ3, δ4 named" in pdf
+    assert "* V A: which dampers are worn is uncertain" in pdf
+    ws = load_workbook(tmp_path / f"fleet-{MONTH}.xlsx")[t.fleet.sheets.ranking]
+    header = [c.value for c in ws[1]]
+    row = next(r for r in ws.iter_rows(min_row=2, values_only=True) if r[2] == "A")
+    assert row[header.index(t.texts.warnings)] == t.say(worry)
+    assert row[header.index(t.fleet.hypothesis)].startswith("uncertain — ζ2, ζ1")
+
+
+def test_epsilon_is_coloured_like_the_action_not_the_band(month):
+    from damper_report.report import fleet_excel, fleet_pdf
+    from damper_report.report.layout import Styles, text_width
+
+    shown, _ = _uncertain(month)
+    t = load_template()
+    table = next(f for f in fleet_pdf._ranking(shown, {}, t, Styles(t), text_width(t))
+                 if hasattr(f, "_cellvalues"))
+    assert t.colours.severity.warning in table._cellvalues[2][3].text
+    ws = fleet_excel.fleet_workbook(shown, t)[t.fleet.sheets.ranking]
+    assert ws.cell(3, 5).font.color.rgb.endswith(t.colours.severity.warning.lstrip("#").upper())
+
+
+def test_not_worn_car_says_so(month):
+    from damper_report.report.fleet_words import rank_hypothesis
+
+    t = load_template()
+    assert rank_hypothesis(replace(month.ranking[1], state="not_worn", hypothesis=None), {}, t) \
+        == t.texts.no_worn

@@ -107,6 +107,11 @@ class CarRank:
     reason: str | None = None
     """Why there is no verdict, or None."""
     warnings: tuple[str, ...] = ()
+    dampers: tuple[int, ...] = ()
+    """The worn dampers the verdict names (every plausible hypothesis' when uncertain)."""
+    plausible: tuple[str, ...] = ()
+    """When which dampers are worn is uncertain: every hypothesis still plausible, the most
+    probable first (``hypothesis`` is the first); empty when the worn pair is certain."""
 
 
 @dataclass(frozen=True)
@@ -316,12 +321,25 @@ def _from_verdict(v: MonthVerdict) -> CarRank:
     s = fleet_settings(v.rules)
     a, top = v.assessment, most_severe(v.assessment.actions)
     eps = None if a.epsilon is None else round(a.epsilon, s.digits)
-    named = a.state == "worn" and a.dampers == a.hypothesis(a.selected).dampers
+    worn = a.selected if a.state == "worn" else None
     return CarRank(v.latest.vehicle, v.latest.car, v.latest.path, v.latest.datetime, a.epsilon,
-                   a.epsilon_low, a.epsilon_high, a.sigma, a.selected if named else None,
+                   a.epsilon_low, a.epsilon_high, a.sigma, worn,
                    None if top is None else top.action, None if top is None else top.severity,
                    _band(eps, s), None, None, a.state, v.trips, a.inconclusive_reason,
-                   (*a.warnings, *v.warnings))
+                   (*a.warnings, *v.warnings), a.dampers if worn else (),
+                   plausible_hypotheses(a, v.rules))
+
+
+def plausible_hypotheses(a: Assessment, rules: RuleSet) -> tuple[str, ...]:
+    """The hypotheses whose dampers the verdict names when the worn pair is uncertain (the
+    selected one below ``decision.min_probability``: every one with at least the
+    complement), the most probable first; empty when the pair is certain or none is worn."""
+    chosen = a.hypothesis(a.selected) if a.state == "worn" else None
+    least = rules.decision.min_probability
+    if chosen is None or chosen.probability is None or chosen.probability >= least:
+        return ()
+    found = [h for h in a.hypotheses if (h.probability or 0.0) >= 1.0 - least]
+    return tuple(h.name for h in sorted(found, key=lambda h: -(h.probability or 0.0)))
 
 
 def _from_latest(car_rows: Sequence[TripRow], s: FleetSettings) -> CarRank:

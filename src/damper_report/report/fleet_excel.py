@@ -22,6 +22,7 @@ from ..fleet.trends import FleetMonth, fleet_to_dict
 from ..jsonable import rounded
 from .fleet_words import (
     RULE_KEYS, Descriptions, action_name, month_trips, prognosis_text, rank_hypothesis,
+    rank_warnings,
 )
 from .sheets import DATETIME, F3, argb, sheet, title_row
 from .template import Template
@@ -53,12 +54,12 @@ def _summary(wb: Workbook, d: dict, t: Template) -> None:
 
 
 def _chart(ws, n: int, t: Template) -> None:
-    """Bars of ε per car (column E) with error bars to ε − kσ and ε + kσ (helper columns R, S
-    as formulas of columns E-G)."""
-    ws["R1"], ws["S1"] = "ε + kσ − ε (chart)", "ε − (ε − kσ) (chart)"
+    """Bars of ε per car (column E) with error bars to ε − kσ and ε + kσ (helper columns T, U
+    as formulas of columns E-G, right of the table)."""
+    ws["T1"], ws["U1"] = "ε + kσ − ε (chart)", "ε − (ε − kσ) (chart)"
     for row in range(2, n + 2):
-        ws[f"R{row}"] = f'=IF(ISNUMBER(G{row}),G{row}-E{row},"")'
-        ws[f"S{row}"] = f'=IF(ISNUMBER(F{row}),E{row}-F{row},"")'
+        ws[f"T{row}"] = f'=IF(ISNUMBER(G{row}),G{row}-E{row},"")'
+        ws[f"U{row}"] = f'=IF(ISNUMBER(F{row}),E{row}-F{row},"")'
     chart = BarChart()
     chart.type = "col"
     chart.title = t.fleet.section_chart
@@ -74,8 +75,8 @@ def _chart(ws, n: int, t: Template) -> None:
     series.graphicalProperties.solidFill = argb(t.colours.primary)
     series.errBars = ErrorBars(
         errDir="y", errBarType="both", errValType="cust", noEndCap=False,
-        plus=NumDataSource(numRef=NumRef(f=f"'{ws.title}'!$R$2:$R${n + 1}")),
-        minus=NumDataSource(numRef=NumRef(f=f"'{ws.title}'!$S$2:$S${n + 1}")))
+        plus=NumDataSource(numRef=NumRef(f=f"'{ws.title}'!$T$2:$T${n + 1}")),
+        minus=NumDataSource(numRef=NumRef(f=f"'{ws.title}'!$U$2:$U${n + 1}")))
     ws.add_chart(chart, "B" + str(n + 4))
 
 
@@ -83,18 +84,20 @@ def _ranking(wb: Workbook, month: FleetMonth, d: dict, known: Descriptions, t: T
     f = t.fleet
     header = [f.rank, f.vehicle, f.car, f.latest_trip, f.epsilon, "ε − kσ (ε₁₀)", "ε + kσ (ε₁₀)",
               f.sigma, f"{f.hypothesis} (id)", f.hypothesis, f"{f.action} (id)", f.action, f.severity, f.band,
-              f.change, f.previous_month, f.file]
+              f.change, f.previous_month, f.file, t.texts.warnings]
     rows = [[i, r["vehicle"], r["car"], _datetime(r["datetime"]), r["epsilon"], r["epsilon_low"],
              r["epsilon_high"], r["sigma"], r["hypothesis"], rank_hypothesis(rank, known, t),
              r["action"], action_name(r["action"], t),
              None if r["severity"] is None else getattr(t.texts.severity, r["severity"]),
-             getattr(f.bands, r["band"]), r["delta_epsilon"], r["previous_month"], r["path"]]
+             getattr(f.bands, r["band"]), r["delta_epsilon"], r["previous_month"], r["path"],
+             rank_warnings(rank, t) or None]
             for i, (r, rank) in enumerate(zip(d["ranking"], month.ranking), start=1)]
     ws = sheet(wb, f.sheets.ranking, header, rows, t, formats={3: DATETIME, 4: F3, 5: F3, 6: F3, 7: F3, 14: "+0.000;-0.000;0.000"},
-               widths=[5, 10, 8, 20, 9, 12, 12, 9, 10, 40, 18, 26, 11, 12, 11, 12, 60], autofilter=True)
+               widths=[5, 10, 8, 20, 9, 12, 12, 9, 10, 40, 18, 26, 11, 12, 11, 12, 60, 90], autofilter=True)
     for row, r in enumerate(d["ranking"], start=2):
         if r["severity"] is not None:
-            ws.cell(row, 12).font = Font(bold=True, color=argb(getattr(t.colours.severity, r["severity"])))
+            font = Font(bold=True, color=argb(getattr(t.colours.severity, r["severity"])))
+            ws.cell(row, 5).font = ws.cell(row, 12).font = font
     if rows:
         _chart(ws, len(rows), t)
 

@@ -17,7 +17,7 @@ from ..fleet.trends import FleetMonth
 from . import fleet_plots
 from .fleet_words import (
     RULE_KEYS, Descriptions, action_name, car_name, change_text, interval_text, number, prognosis_text,
-    rank_hypothesis, severity_colour, severity_name, summary_rows, trip_time,
+    rank_hypothesis, rank_warnings, severity_colour, severity_name, summary_rows, trip_time,
 )
 from .layout import Styles, build, coloured, figure, header, para, table, text_width
 from .template import Template
@@ -56,20 +56,22 @@ def _summary(month: FleetMonth, t: Template, st: Styles, width: float) -> list[F
 
 def _ranking(month: FleetMonth, known: Descriptions, t: Template, st: Styles,
              width: float) -> list[Flowable]:
-    f, sev = t.fleet, t.colours.severity
-    band_colour = {"replace": sev.alarm, "inspect": sev.warning, "ok": sev.ok,
-                   "unknown": sev.inconclusive}
+    """The ranking table, ε and action in the colour of the action's severity (decided on
+    the interval); a car with warnings marked ``*``, its warnings listed under the table."""
+    f = t.fleet
     rows: list[list] = [[f.rank, f.car, f.latest_trip, f.epsilon, f.interval, f.hypothesis,
                          f.action, f.change]]
     for i, r in enumerate(month.ranking, start=1):
-        action = (coloured(action_name(r.action, t), severity_colour(r.severity, t), st.cell)
-                  if r.action else para("—", st.cell))
-        rows.append([str(i), car_name(r.vehicle, r.car), trip_time(r.datetime),
-                     coloured(number(r.epsilon, t), band_colour[r.band], st.cell), interval_text(r, t),
-                     rank_hypothesis(r, known, t), action, change_text(r, t)])
+        colour = severity_colour(r.severity, t)
+        action = coloured(action_name(r.action, t), colour, st.cell) if r.action else para("—", st.cell)
+        rows.append([str(i), car_name(r.vehicle, r.car) + (" *" if r.warnings else ""),
+                     trip_time(r.datetime), coloured(number(r.epsilon, t), colour, st.cell),
+                     interval_text(r, t), rank_hypothesis(r, known, t), action, change_text(r, t)])
     fractions = (0.05, 0.1, 0.13, 0.075, 0.115, 0.2, 0.2, 0.13)
+    notes = [para(f"* {car_name(r.vehicle, r.car)}: {rank_warnings(r, t)}", st.small)
+             for r in month.ranking if r.warnings]
     return [para(f.section_ranking, st.h2), para(f.text_ranking, st.small),
-            table(rows, t, st, widths=[x * width for x in fractions])]
+            table(rows, t, st, widths=[x * width for x in fractions]), Spacer(1, 3), *notes]
 
 
 def _trends(month: FleetMonth, t: Template, st: Styles, width: float) -> list[Flowable]:

@@ -10,7 +10,7 @@ from collections.abc import Iterable, Mapping
 from ..fleet.store import TripRow
 from ..fleet.trends import CarRank, FleetMonth, Prognosis
 from .template import Template
-from .words import hypothesis_label
+from .words import dampers_text, hypothesis_label
 
 RULE_KEYS = {"replace_below": "thresholds.replace", "inspect_below": "thresholds.inspect",
              "min_months": "prognosis.min_months", "k": "decision.k",
@@ -46,10 +46,22 @@ def car_name(vehicle: str, car: str) -> str:
 
 
 def rank_hypothesis(rank: CarRank, known: Descriptions, t: Template) -> str:
-    """The car's hypothesis in words (template words, else the rule file's), ``—`` without."""
+    """The car's hypothesis in words (template words, else the rule file's); when which
+    dampers are worn is uncertain, every plausible hypothesis and the dampers named; "no worn
+    dampers" when none is worn; ``—`` without a verdict."""
+    if rank.state == "not_worn":
+        return t.texts.no_worn
     if rank.hypothesis is None:
         return "—"
+    if rank.plausible:
+        return t.fill(t.fleet.uncertain, dampers=dampers_text(rank.dampers),
+                      hypotheses=", ".join(t.hypothesis_symbol(h) for h in rank.plausible))
     return hypothesis_label(rank.hypothesis, known.get((rank.path, rank.hypothesis)), t)
+
+
+def rank_warnings(rank: CarRank, t: Template) -> str:
+    """The car's warnings in the template's words, in one line (empty without)."""
+    return "; ".join(t.say(w) for w in dict.fromkeys(rank.warnings))
 
 
 def action_name(action: str | None, t: Template) -> str:

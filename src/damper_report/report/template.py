@@ -359,6 +359,9 @@ class FleetTexts(_Model):
     prognosis: str
     crossing: Annotated[str, placeholders(threshold=0.6, date="2027-03-01", low="2027-01-01",
                                           high="2027-06-01", k=2.0)]
+    uncertain: Annotated[str, placeholders(hypotheses="ζ1, ζ3", dampers="δ1, δ2")]
+    """The hypothesis of a car whose worn dampers are uncertain: {hypotheses} (every
+    plausible one, the most probable first), {dampers} (those named)."""
     not_enough_history: Annotated[str, placeholders(months=1, needed=3)]
     no_falling_trend: Annotated[str, placeholders(slope=-0.1, spread=0.05)]
     crossed: Annotated[str, placeholders(threshold=0.6)]

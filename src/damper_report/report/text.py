@@ -156,8 +156,10 @@ def fleet_text(month: FleetMonth) -> str:
                  f"{_fmt(rank.delta_epsilon, '+.2f')} since {rank.previous_month}")
         trend = trends[(rank.vehicle, rank.car)].prognosis.message
         name = " ".join(part for part in (rank.vehicle, rank.car) if part)
+        worn = (f"uncertain ({'/'.join(rank.plausible)})" if rank.plausible else
+                "no worn dampers" if rank.state == "not_worn" else rank.hypothesis or "-")
         lines.append(f"  {name}: ε {_fmt(rank.epsilon)} ({_fmt(rank.epsilon_low)}-"
-                     f"{_fmt(rank.epsilon_high)}) {rank.hypothesis or '-'} "
+                     f"{_fmt(rank.epsilon_high)}) {worn} "
                      f"{rank.action or '-'} [{delta}]; {trend}")
     lines += [f"  failed: {f.reason}" for f in month.failures]
     lines += [f"  undated {path}: in no month" for path in month.undated]
