@@ -172,3 +172,25 @@ def test_rules_whose_modes_have_no_shape_rule_pool_every_steady_stretch(tmp_path
     result = analyse(day, load_rules(path))
     assert all(s.reason != "excitation" and not s.weak for s in result.stretches)
     assert result.excitation == ()
+
+
+def test_the_reports_say_which_fit_the_diagram_shows_and_each_fits_settings(result, rules):
+    """Bounce and pitch fitted over different stretches: the diagram's note names its fit,
+    the other mode's, and the appendix gives each fit's irf.start_s."""
+    from damper_report.report.appendix import identification_settings
+    from damper_report.report.words import diagram_notes
+
+    assert len(result.fits) == 2 and sum(f.diagram for f in result.fits) == 1
+    t = load_template("default")
+    shown = next(f for f in result.fits if f.diagram)
+    notes = diagram_notes(result, t)
+    assert notes[0].startswith(f"This diagram is the fit for {t.mode_name(shown.modes[0])}: "
+                               f"its {shown.stretches} steady stretches")
+    other = next(f for f in result.fits if not f.diagram)
+    assert notes[1].startswith(f"{t.mode_name(other.modes[0])}: from its own fit over the "
+                               f"{other.stretches} steady stretches")
+    starts = {s.key: s.value for s in identification_settings(result, "rate", t.mode_name)
+              if s.key.startswith("identification.irf.start_s")}
+    assert starts == {f"identification.irf.start_s ({t.mode_name(f.modes[0])})": f.settings.irf_start_s
+                      for f in result.fits}
+    assert len(set(starts.values())) == 2

@@ -26,6 +26,7 @@ from .assessment.rulebook import RuleChoice
 from .assessment.ruleset import RuleSet
 from .jsonable import plain
 from .oma import Identification, identify
+from .oma.values import OmaSettings
 from .oma.serialize import identification_to_dict
 from .recording import Recording, TripMeta, with_channel_overrides
 from .recording.load import table_recording
@@ -58,6 +59,19 @@ class Spectra:
     psd: np.ndarray
 
 
+@dataclass(frozen=True)
+class ModeFit:
+    """One identification of a service trip whose modes are fitted over different stretches:
+    the named ``modes`` taken from it, its ``stretches`` (count, total s) and ``settings``;
+    ``diagram``: the fit the stabilisation diagram and the settings appendix show."""
+
+    modes: tuple[str, ...]
+    stretches: int
+    duration_s: float
+    settings: OmaSettings
+    diagram: bool
+
+
 @dataclass(frozen=True, eq=False)
 class TripResult:
     """Everything known about one analysed trip; the reports only show what is here."""
@@ -85,6 +99,9 @@ class TripResult:
     speed_profile: tuple[np.ndarray, np.ndarray] | None = None
     """Time (s) and speed (km/h, mean over each step) of a recording with a speed channel,
     at most ``PROFILE_POINTS`` points."""
+    fits: tuple[ModeFit, ...] = ()
+    """The identifications the named modes come from, when they differ (empty: one fit,
+    over every steady stretch, for all)."""
 
     @property
     def inconclusive_reason(self) -> str | None:
@@ -202,15 +219,16 @@ def _mode_stretches(found: tuple[Stretch, ...], steady: tuple[Stretch, ...],
 
 def _pooled_identification(recording: Recording, rules: RuleSet, steady: tuple[Stretch, ...],
                            first: Identification, by_mode: dict[str, tuple[Stretch, ...]]
-                           ) -> Identification:
+                           ) -> tuple[Identification, tuple[ModeFit, ...]]:
     """Each named mode from the identification over its own stretches (``first`` is the one
     over every steady stretch); the diagram, the settings and the unnamed modes of the
-    longest of those, and a note per mode taken from another."""
+    longest of those, and a note per mode taken from another; with the fits when they
+    differ (see ``ModeFit``)."""
     sets = {}
     for name, used in by_mode.items():
         sets.setdefault(tuple(s.start for s in used), (used, []))[1].append(name)
     if all(used == steady for used, _ in sets.values()):
-        return first
+        return first, ()
     fits = {key: (first if used == steady else identify_recording(recording, rules, used=used),
                   used, names) for key, (used, names) in sets.items()}
     main, main_used, _ = max(fits.values(), key=lambda v: sum(s.duration_s for s in v[1]))
@@ -222,8 +240,10 @@ def _pooled_identification(recording: Recording, rules: RuleSet, steady: tuple[S
     notes = [f"{', '.join(names)}: from the {len(used)} steady stretches that excite it "
              f"({sum(s.duration_s for s in used):.0f} s), fit from {fit.settings.irf_start_s:g} s"
              for fit, used, names in fits.values()]
+    shown = tuple(ModeFit(tuple(names), len(used), sum(s.duration_s for s in used), fit.settings,
+                          fit is main) for fit, used, names in fits.values())
     return replace(main, modes=tuple(sorted(modes, key=lambda m: m.frequency_hz)),
-                   missing=tuple(missing), notes=(*main.notes, *notes))
+                   missing=tuple(missing), notes=(*main.notes, *notes)), shown
 
 
 def _channel_stats(recording: Recording) -> tuple[ChannelStats, ...]:
@@ -330,7 +350,7 @@ def analyse(recording: Recording, rules: RuleSet, refuse: str | None = None) -> 
     found, steady = steady_stretches(recording, rules)
     first = identify_recording(recording, rules, used=steady)
     found, by_mode = _mode_stretches(found, steady, first, rules)
-    ident = _pooled_identification(recording, rules, steady, first, by_mode)
+    ident, fits = _pooled_identification(recording, rules, steady, first, by_mode)
     factors, warnings, refused = _excitation(by_mode, ident, rules)
     warnings += _level_warnings(recording, rules)
     settings = ident.settings
@@ -355,7 +375,7 @@ def analyse(recording: Recording, rules: RuleSet, refuse: str | None = None) -> 
         assessment=assessment, comfort=comfort, excitation=factors,
         observed=tuple(observed.items()), refused=refuse, rules_name=rules.name,
         rules_sha256=rules.sha256, tool_version=__version__, warnings=tuple(warnings),
-        stretches=found, speed_profile=_speed_profile(recording),
+        stretches=found, speed_profile=_speed_profile(recording), fits=fits,
     )
 
 

@@ -5,9 +5,11 @@ starts no earlier than the track delay; the highest model order is what the lags
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 
-from ..analysis import TripResult
+from ..analysis import ModeFit, TripResult
+from ..oma.values import OmaSettings
 
 Value = float | int | str | bool | tuple[float, float] | tuple[str, ...] | None
 """A setting's value: a number, a word, yes/no, a band (Hz) or channel names; ``None`` =
@@ -23,11 +25,32 @@ class Setting:
     unit: str = ""
 
 
-def identification_settings(r: TripResult, rate_label: str) -> list[Setting]:
+def identification_settings(r: TripResult, rate_label: str,
+                            mode_name: Callable[[str], str] = str) -> list[Setting]:
     """Every identification setting of the trip, in rule-file keys and units, and last the
-    sample rate the identification ran at (Hz, after decimation) under ``rate_label``."""
-    s = r.identification.settings
+    sample rate the identification ran at (Hz, after decimation) under ``rate_label``. When
+    the named modes come from fits over different stretches (``TripResult.fits``), a setting
+    that differs between them is given once per fit, its key followed by the fit's modes
+    (``mode_name`` words them)."""
     names = [c.name for c in r.channels]
+    rows = _settings_rows(r.identification.settings, names)
+    if r.fits:
+        per_fit = [(f, _settings_rows(f.settings, names)) for f in r.fits]
+        rows = [row for i, row in enumerate(rows) for row in _split(row, i, per_fit, mode_name)]
+    return rows + [Setting(rate_label, r.identification.fs_hz, "Hz")]
+
+
+def _split(row: Setting, i: int, per_fit: list[tuple[ModeFit, list[Setting]]],
+           mode_name: Callable[[str], str]) -> list[Setting]:
+    """``row`` (the ``i``-th setting), or one row per fit when the fits differ on it."""
+    if all(rows[i].value == row.value for _, rows in per_fit):
+        return [row]
+    return [replace(rows[i], key=f"{row.key} ({', '.join(map(mode_name, f.modes))})")
+            for f, rows in per_fit]
+
+
+def _settings_rows(s: OmaSettings, names: list[str]) -> list[Setting]:
+    """The settings ``s`` of one identification under the rule file's keys and units."""
 
     def channels(indices) -> tuple[str, ...] | None:
         return None if indices is None else tuple(names[i] for i in indices)
@@ -64,7 +87,6 @@ def identification_settings(r: TripResult, rate_label: str) -> list[Setting]:
         Setting("identification.uncertainty.min_found_pct", 100 * s.min_replicates, "%"),
         Setting("column_reach", s.column_reach),
         Setting("min_energy", s.min_energy),
-        Setting(rate_label, r.identification.fs_hz, "Hz"),
     ]
     return rows
 

@@ -257,7 +257,7 @@ def _settings(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
     rule set and the tool."""
     tx = t.texts
     rows: list[list[Any]] = [[s.key, _setting_value(s.value, t), s.unit]
-                             for s in identification_settings(r, tx.identification_rate)]
+                             for s in identification_settings(r, tx.identification_rate, t.mode_name)]
     rows += [[tx.rules, d["rules"]["name"], ""], ["SHA-256", d["rules"]["sha256"], ""],
              [tx.tool_version, d["tool_version"], ""], ["schema", d["schema"], ""]]
     sheet(wb, tx.sheets.settings, [tx.setting, tx.value, tx.unit], rows, t, widths=[44, 70, 8])

@@ -22,7 +22,7 @@ from .layout import (
 )
 from .template import Template
 from .words import (
-    action_text, cell_text, comfort_summary, expectation_text, hypothesis_words,
+    action_text, cell_text, comfort_summary, diagram_notes, expectation_text, hypothesis_words,
     inconclusive_reasons, meta_rows, parameter_label, parameter_rows, summary_rows, value_text,
     verdict_severity, verdict_text, worn_text,
 )
@@ -176,7 +176,7 @@ def _settings(r: TripResult, t: Template, st: Styles, width: float) -> list[Flow
     tx = t.texts
     shown = [(s.key, setting_text(s, lambda v: t.number(v, "g"), tx.word_yes, tx.word_no,
                                   tx.all_channels))
-             for s in identification_settings(r, tx.identification_rate)]
+             for s in identification_settings(r, tx.identification_rate, t.mode_name)]
     half = (len(shown) + 1) // 2
     left, right = shown[:half], shown[half:] + [("", "")] * (2 * half - len(shown))
     rows = [[tx.setting, tx.value, tx.setting, tx.value]]
@@ -196,6 +196,7 @@ def trip_pdf(r: TripResult, t: Template) -> bytes:
         _verdict_box(r, t, st, width), Spacer(1, 10),
         _meta_table(r, t, st, width), *_warnings(r, t, st), KeepTogether(_hypotheses(r, t, st, width)),
         KeepTogether([para(t.texts.section_diagram, st.h2), para(t.texts.text_diagram, st.intro),
+                      *(para(note, st.intro) for note in diagram_notes(r, t)),
                       figure(plots.stabilisation_figure(ident, t), width, t)]),
         *_modes(r, t, st), CondPageBreak(9 * cm),
         KeepTogether([para(t.texts.section_spectra, st.h2), para(t.texts.text_spectra, st.intro),

@@ -198,6 +198,11 @@ class Texts(_Model):
     warnings: str
     section_diagram: str
     text_diagram: str
+    diagram_fit: Annotated[str, placeholders(modes="bounce φ2", n=10, seconds=524.0, start=1.07)]
+    """Under the diagram of a trip whose modes come from different stretches: the fit the
+    diagram shows, its {modes}, {n} steady stretches of {seconds} s, IRF from {start} s."""
+    other_fit: Annotated[str, placeholders(modes="pitch φ4", n=6, seconds=305.0, start=1.0)]
+    """A mode from another fit (its line is from that fit, its poles are not shown)."""
     section_spectra: str
     text_spectra: str
     section_modes: str

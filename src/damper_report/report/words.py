@@ -239,3 +239,14 @@ def parameter_label(parameter: str, t: Template) -> str:
 def parameter_name(parameter: str, t: Template) -> str:
     """The parameter's label without its unit (``Ω``, ``ξ``, ``amplitude ratio lead/trail``)."""
     return parameter_label(parameter, t).split(" (")[0]
+
+
+def diagram_notes(r: TripResult, t: Template) -> list[str]:
+    """Under the stabilisation diagram, when the named modes come from fits over different
+    stretches: which fit the diagram shows, and where each other mode comes from."""
+    def fill(text: str, fit) -> str:
+        return t.fill(text, modes=", ".join(map(t.mode_name, fit.modes)), n=fit.stretches,
+                      seconds=fit.duration_s, start=fit.settings.irf_start_s)
+
+    return [fill(t.texts.diagram_fit if f.diagram else t.texts.other_fit, f)
+            for f in sorted(r.fits, key=lambda f: not f.diagram)]

@@ -101,6 +101,8 @@ texts:
   warnings: "Warnings"
   section_diagram: "Stabilisation diagram"
   text_diagram: "Poles of the LSCE model for every model order. A vertical column of stable poles (s) marks a physical mode; the shaded bands are where the rule set looks for each mode, the dashed lines the modes picked. Grey curve: background spectrum (right axis, logarithmic)."
+  diagram_fit: "This diagram is the fit for {modes}: its {n} steady stretches ({seconds:.0f} s), IRF from {start:g} s; the appendix gives its settings."
+  other_fit: "{modes}: from its own fit over the {n} steady stretches that excite it ({seconds:.0f} s), IRF from {start:g} s — its dashed line is that fit's mode, its poles are not shown."
   section_spectra: "Spectra of the channels"
   text_spectra: "Welch auto-spectra of every recorded channel; the shaded bands are the mode bands."
   section_modes: "Identified modes"

@@ -179,6 +179,8 @@ texts:
   warnings: "Advertencias"
   section_diagram: "Diagrama de estabilización"
   text_diagram: "Polos del modelo LSCE para cada orden del modelo. Una columna vertical de polos estables (s) indica un modo físico; las bandas sombreadas son donde el conjunto de reglas busca cada modo y las líneas discontinuas los modos elegidos. Curva gris: espectro de fondo (eje derecho, logarítmico)."
+  diagram_fit: "Este diagrama es el ajuste de {modes}: sus {n} tramos estables ({seconds:.0f} s), IRF desde {start:g} s; el apéndice da sus parámetros."
+  other_fit: "{modes}: de su propio ajuste sobre los {n} tramos estables que lo excitan ({seconds:.0f} s), IRF desde {start:g} s; su línea discontinua es el modo de ese ajuste, sus polos no se muestran."
   section_spectra: "Espectros de los canales"
   text_spectra: "Autoespectros de Welch de cada canal registrado; las bandas sombreadas son las bandas de los modos."
   section_modes: "Modos identificados"
