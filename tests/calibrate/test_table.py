@@ -90,3 +90,15 @@ def test_a_hypothesis_left_with_one_model_is_warned_about(tmp_path):
     assert json.loads(result.stdout)["warnings"] == warnings
     forward = calibrate(read_table(TABLE2, tuple(base.hypotheses)), base, "table", (str(TABLE2),))
     assert fit_warnings(forward.fits, tuple(base.hypotheses)) == []  # two models or more each
+
+
+def test_table_workbook_holds_six_significant_digits(tmp_path):
+    from openpyxl import load_workbook
+
+    from damper_report.calibrate.table import Row, make_table
+
+    noisy = make_table([Row("zeta1", 0.1, 0, {("bounce", "frequency"): 1.474980632184036},
+                            {("bounce", "frequency"): 0.003484568576195888})])
+    write_table(noisy, tmp_path / "t.csv", tmp_path / "t.xlsx")
+    row = [c.value for c in load_workbook(tmp_path / "t.xlsx")["table2"][2]]
+    assert row == [0.1, 0, 1.47498, 0.00348457]

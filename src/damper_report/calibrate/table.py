@@ -21,6 +21,7 @@ import pandas as pd
 
 from ..atomic import write_bytes, write_text
 from ..errors import InputError
+from ..jsonable import DIGITS, rounded
 
 QUANTITIES = {"frequency": "frequency_hz", "damping": "damping_pct", "ratio": "ratio"}
 """Model parameter → column suffix (the rule file's units: Hz, %, ratio)."""
@@ -95,12 +96,14 @@ def table_frame(table: ModalTable) -> pd.DataFrame:
 
 
 def write_table(table: ModalTable, csv_path: Path, xlsx_path: Path) -> None:
-    """The table as CSV and as an Excel sheet ``table2`` (both written atomically)."""
+    """The table as CSV and as an Excel sheet ``table2`` (both written atomically), every
+    value to ``jsonable.DIGITS`` significant digits as in the other workbooks."""
     frame = table_frame(table)
-    write_text(csv_path, frame.to_csv(index=False, float_format="%.6g", lineterminator="\n"))
+    write_text(csv_path, frame.to_csv(index=False, float_format=f"%.{DIGITS}g", lineterminator="\n"))
+    values = frame.map(lambda x: rounded(x) if isinstance(x, float) else x)
     buffer = io.BytesIO()
     with pd.ExcelWriter(buffer, engine="openpyxl") as writer:
-        frame.to_excel(writer, sheet_name="table2", index=False)
+        values.to_excel(writer, sheet_name="table2", index=False)
     write_bytes(xlsx_path, buffer.getvalue())
 
 
