@@ -102,3 +102,17 @@ def test_table_workbook_holds_six_significant_digits(tmp_path):
     write_table(noisy, tmp_path / "t.csv", tmp_path / "t.xlsx")
     row = [c.value for c in load_workbook(tmp_path / "t.xlsx")["table2"][2]]
     assert row == [0.1, 0, 1.47498, 0.00348457]
+
+
+def test_report_title_says_what_is_plotted_and_bands_stop_at_zero():
+    from damper_report.calibrate.figure import band, report_title
+
+    base = load_rules()
+    table = read_table(TABLE2, tuple(base.hypotheses))
+    forward = calibrate(table, base, "table", (str(TABLE2),)).fits
+    paper = calibrate(table, base, "table", (str(TABLE2),), forms=PAPER_FORMS).fits
+    assert "fitted models x(ε) —" in report_title("t", forward, "table")
+    assert "ε(x)" in report_title("t", paper, "table") and "x(ε)" not in report_title("t", paper, "table")
+    assert report_title("t", forward, "vehicle").endswith("from the virtual test of the vehicle model")
+    assert band(2.874, 7.1) == (0.0, pytest.approx(9.974))
+    assert band(1.0, 0.025) == (0.975, 1.025)

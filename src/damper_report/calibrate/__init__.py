@@ -19,7 +19,7 @@ from ..simulate.vehicle import Vehicle, eigen_modes
 from ..errors import InputError
 from .cases import (EPSILONS, RecordingsTable, VirtualTest, hypothesis_states, recordings_table,
                     virtual_table)
-from .figure import write_report
+from .figure import report_title, write_report
 from .fitting import ModelFit, best_fit, complete_parameters, fit_table
 from .rulefile import fit_records, rules_yaml
 from .table import ModalTable, read_table, write_table
@@ -104,7 +104,7 @@ def write_calibration(calibration: Calibration, base: RuleSet, out: Path, name: 
                              out.with_suffix(".report.pdf"))
     write_table(calibration.table, files.table_csv, files.table_xlsx)
     write_report(calibration.table, calibration.fits, files.report_pdf,
-                 f"{name}: regression models ε(x) per hypothesis ({calibration.provenance.source})")
+                 report_title(name, calibration.fits, calibration.provenance.source))
     write_text(out, rules_yaml(base, calibration.fits, calibration.provenance, name, vehicle,
                                vehicles, out.parent))
     return load_rules(out), files

@@ -13,12 +13,37 @@ from .fitting import ModelFit
 from .table import ModalTable
 
 _LABELS = {"frequency": "Ω (Hz)", "damping": "ξ (%)", "ratio": "lead/trail amplitude"}
+SOURCES = {"vehicle": "the virtual test of the vehicle model", "table": "a modal table",
+           "recordings": "recordings of known damper states"}
+"""What a calibration was made from (``provenance.source``), for the report's title."""
+LOWEST = 0.0
+"""Physical lower bound of every parameter (frequency, damping, amplitude ratio)."""
+CAPTION = ("Points: identified runs. Solid line: a model the rules use; dashed: a fit left out "
+           "(no significant trend, or |R| below calibration.min_r). Shaded band: the value a "
+           "hypothesis expects instead of a left-out fit (mean ± tolerance), clipped at 0.")
+
+
+def report_title(name: str, fits: Sequence[ModelFit], source: str) -> str:
+    """The title by what is plotted: the modal parameters x against ε with the models, x(ε)
+    for ``forward`` fits, ε(x) for the paper's forms; and what the calibration was made
+    from."""
+    forms = {f.form for f in fits if f.fit is not None}
+    kinds = [kind for kind, present in (("x(ε)", "forward" in forms),
+                                        ("ε(x)", bool(forms - {"forward"}))) if present]
+    models = f", fitted models {' and '.join(kinds)}" if kinds else ""
+    return (f"{name}: modal parameters x against damper state ε per hypothesis{models} — "
+            f"from {SOURCES.get(source, source)}")
+
+
+def band(value: float, tolerance: float) -> tuple[float, float]:
+    """An expectation's shaded band, value ± tolerance, not below the physical bound."""
+    return max(value - tolerance, LOWEST), value + tolerance
 
 
 def write_report(table: ModalTable, fits: Sequence[ModelFit], path: Path, title: str) -> None:
-    """A one-page PDF: identified value against ε (points) and the fitted ε(x) (solid when
+    """A one-page PDF: identified value against ε (points) and the fitted model (solid when
     the rules use it, dashed when it is left out), with R in the legend; a shaded band for
-    a left-out steady fit's expectation (value ± tolerance)."""
+    a left-out steady fit's expectation (``band``); the caption says so."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -37,14 +62,14 @@ def write_report(table: ModalTable, fits: Sequence[ModelFit], path: Path, title:
                 ax.plot(f.epsilon, f.x, "o", ms=3, color=colour, alpha=0.6)
                 if f.expected is not None:
                     value, tolerance, _ = f.expected
-                    ax.axhspan(value - tolerance, value + tolerance, color=colour, alpha=0.15,
+                    ax.axhspan(*band(value, tolerance), color=colour, alpha=0.15,
                                label=f"{f.hypothesis} expects {value:.4g} ± {tolerance:.2g}")
                 if f.fit is None or f.x.size == 0:
                     continue
                 grid = np.linspace(f.x.min(), f.x.max(), 100)
                 eps = np.array([f.fit.curve.evaluate(v) for v in grid])
                 ax.plot(eps, grid, "-" if f.used else "--", color=colour,
-                        label=f"{f.hypothesis} {f.form} R {f.r:.3f}")
+                        label=f"{f.hypothesis} {f.form} R {f.r:.3f}" + ("" if f.used else " (left out)"))
             ax.set_title(f"{mode} {parameter}", fontsize=9)
             ax.set_xlabel("damper state ε", fontsize=8)
             ax.set_ylabel(_LABELS[parameter], fontsize=8)
@@ -54,7 +79,8 @@ def write_report(table: ModalTable, fits: Sequence[ModelFit], path: Path, title:
             if ax.get_legend_handles_labels()[0]:
                 ax.legend(fontsize=6)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    fig.text(0.5, 0.005, CAPTION, ha="center", va="bottom", fontsize=7, wrap=True)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format="pdf", metadata={"CreationDate": None, "ModDate": None})
     plt.close(fig)
