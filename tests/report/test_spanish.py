@@ -123,3 +123,38 @@ def test_spanish_numbers_have_decimal_commas_and_stay_numbers_in_the_workbook(tr
     assert summary["Duración del registro (s)"] == trip.duration_s
     assert summary["Fecha y hora"].isoformat() == trip.meta.datetime
     assert isinstance(summary["ε (ε₁₀)"], float)
+
+
+@pytest.fixture(scope="module")
+def service():
+    """The README's service trip (a speed channel: steady stretches, a mode per fit)."""
+    from pathlib import Path
+
+    return analyse_file(Path(__file__).resolve().parents[2] / "samples" / "service.parquet",
+                        load_rules("sample-vehicle"))
+
+
+def test_spanish_service_trip_reads_as_spanish(service, tmp_path):
+    write_trip_reports(service, tmp_path, "es", template="es")
+    text = " ".join(" ".join(_pdf_lines(tmp_path / "es.pdf")).split())
+    steady = next(s for s in service.stretches if s.used)
+    low, high = f"{steady.min_speed_kmh:.1f}", f"{steady.max_speed_kmh:.1f}"
+    assert f"{low}–{high}".replace(".", ",") in text and f"{low}–{high}" not in text
+    assert f"{steady.start_s:.1f}".replace(".", ",") in text
+    assert "con el coche parado" in text
+    assert not re.search(r"φ\d, \w+ φ\d apenas excitado\b", text)
+    assert "en fase" in text and "en contrafase" in text and "NExT" in text
+    assert "in_phase" not in text and "out_of_phase" not in text
+    assert "no confortable" not in text and "poco confortable" not in text
+    assert load_template("es").say("uncomfortable") == "incómodo"
+    ws = load_workbook(tmp_path / "es.xlsx")["Tramos"]
+    header = [c.value for c in ws[1]]
+    assert all(header) and not any(h.startswith(("min ", "max ")) for h in header)
+    assert _english(_cells(tmp_path / "es.xlsx"), _data(service)) == {}
+
+
+def test_english_stretches_sheet_names_every_column(service, tmp_path):
+    write_trip_reports(service, tmp_path, "en", pdf=False)
+    t = load_template().texts.stretches
+    header = [c.value for c in load_workbook(tmp_path / "en.xlsx")[t.sheet][1]]
+    assert header == [t.start, t.length, t.mean_speed, t.min_speed, t.max_speed, t.status, t.why]

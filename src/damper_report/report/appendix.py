@@ -91,9 +91,11 @@ def _settings_rows(s: OmaSettings, names: list[str]) -> list[Setting]:
     return rows
 
 
-def setting_text(setting: Setting, number, yes: str, no: str, every: str) -> str:
+def setting_text(setting: Setting, number, yes: str, no: str, every: str,
+                 say: Callable[[str], str] = str) -> str:
     """A setting's value as the report writes it, with its unit; ``number(value)`` writes a
-    number, ``yes``/``no`` a switch and ``every`` a list of channels left to the default."""
+    number, ``yes``/``no`` a switch, ``every`` a list of channels left to the default and
+    ``say`` a word of the rule file (``in_phase``, ``next``)."""
     value, unit = setting.value, f" {setting.unit}" if setting.unit else ""
     if isinstance(value, bool):
         return yes if value else no
@@ -105,5 +107,5 @@ def setting_text(setting: Setting, number, yes: str, no: str, every: str) -> str
         return ", ".join(value) or "—"
     if isinstance(value, float):
         return f"{number(value)}{unit}"
-    return f"{value}{unit}"
+    return f"{say(value) if isinstance(value, str) else value}{unit}"
 

@@ -239,7 +239,8 @@ def _channels(wb: Workbook, d: dict, t: Template) -> None:
 
 
 def _setting_value(value: Any, t: Template) -> Any:
-    """A setting as a cell: numbers stay numbers, a band is ``low–high``, channels a list."""
+    """A setting as a cell: numbers stay numbers, a band is ``low–high``, channels a list,
+    a word of the rule file in the template's words."""
     tx = t.texts
     if isinstance(value, bool):
         return tx.word_yes if value else tx.word_no
@@ -249,6 +250,8 @@ def _setting_value(value: Any, t: Template) -> Any:
         return f"{t.number(value[0], 'g')}–{t.number(value[1], 'g')}"
     if isinstance(value, tuple):
         return ", ".join(value)
+    if isinstance(value, str):
+        return t.say(value)
     return rounded(value) if isinstance(value, float) else value
 
 

@@ -175,7 +175,7 @@ def _settings(r: TripResult, t: Template, st: Styles, width: float) -> list[Flow
     then the rule set."""
     tx = t.texts
     shown = [(s.key, setting_text(s, lambda v: t.number(v, "g"), tx.word_yes, tx.word_no,
-                                  tx.all_channels))
+                                  tx.all_channels, t.say))
              for s in identification_settings(r, tx.identification_rate, t.mode_name)]
     half = (len(shown) + 1) // 2
     left, right = shown[:half], shown[half:] + [("", "")] * (2 * half - len(shown))

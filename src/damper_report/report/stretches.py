@@ -30,18 +30,17 @@ def reason_text(s: Stretch, t: Template) -> str:
     """Why a stretch was not used, or the modes a used one was not used for ('' if none)."""
     tx = t.texts.stretches
     if s.reason == "excitation":
-        return tx.reasons.excitation.format(modes=_modes(s.weak, t))
+        return t.fill(tx.reasons.excitation, modes=_modes(s.weak, t))
     if s.reason is not None:
         return getattr(tx.reasons, s.reason)
-    return tx.weak.format(modes=_modes(s.weak, t)) if s.weak else ""
+    return t.fill(tx.weak, modes=_modes(s.weak, t)) if s.weak else ""
 
 
 def summary_text(r: TripResult, t: Template) -> str:
     used = [s for s in r.stretches if s.used]
     steady = [s for s in r.stretches if s.used or s.reason == "excitation"]
-    return t.texts.stretches.summary.format(used=len(used), steady=len(steady),
-                                            used_s=sum(s.duration_s for s in used),
-                                            total_s=r.duration_s)
+    return t.fill(t.texts.stretches.summary, used=len(used), steady=len(steady),
+                  used_s=sum(s.duration_s for s in used), total_s=r.duration_s)
 
 
 def speed_figure(r: TripResult, t: Template) -> Chart:
@@ -58,8 +57,8 @@ def speed_figure(r: TripResult, t: Template) -> Chart:
     return Chart((panel,), height=110, font_size=t.font_size - 1.5, text=t.colours.text)
 
 
-def _speed_range(s: Stretch) -> str:
-    return f"{s.min_speed_kmh:.1f}–{s.max_speed_kmh:.1f}"
+def _speed_range(s: Stretch, t: Template) -> str:
+    return f"{t.number(s.min_speed_kmh, '.1f')}–{t.number(s.max_speed_kmh, '.1f')}"
 
 
 def others_text(r: TripResult, t: Template) -> str:
@@ -69,7 +68,7 @@ def others_text(r: TripResult, t: Template) -> str:
     if not counts:
         return ""
     reasons = t.texts.stretches.reasons
-    return t.texts.stretches.others.format(counts=", ".join(
+    return t.fill(t.texts.stretches.others, counts=", ".join(
         f"{n} {getattr(reasons, reason)}" for reason, n in sorted(
             counts.items(), key=lambda item: REASONS.index(item[0]))))
 
@@ -85,8 +84,9 @@ def pdf_section(r: TripResult, t: Template, st: Styles, width: float) -> list[Fl
         return []
     tx = t.texts.stretches
     rows: list[list[Any]] = [[tx.start, tx.length, tx.mean_speed, tx.speed_range, tx.status, ""]]
-    rows += [[f"{s.start_s:.1f}", f"{s.duration_s:.1f}", f"{s.mean_speed_kmh:.1f}",
-              _speed_range(s), tx.used if s.used else tx.refused, reason_text(s, t)]
+    n = t.number
+    rows += [[n(s.start_s, ".1f"), n(s.duration_s, ".1f"), n(s.mean_speed_kmh, ".1f"),
+              _speed_range(s, t), tx.used if s.used else tx.refused, reason_text(s, t)]
              for s in r.stretches if _steady(s)]
     widths = [1.7 * cm, 1.7 * cm, 2.3 * cm, 2.7 * cm, 1.8 * cm, None]
     others = others_text(r, t)
@@ -105,8 +105,8 @@ def stretches_sheet(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
     rows = [[x["start_s"], x["duration_s"], x["mean_speed_kmh"], x["min_speed_kmh"],
              x["max_speed_kmh"], tx.used if x["used"] else tx.refused, reason_text(s, t)]
             for x, s in zip(d["stretches"], r.stretches)]
-    ws = sheet(wb, tx.sheet, [tx.start, tx.length, tx.mean_speed, f"min {tx.speed_range}",
-                              f"max {tx.speed_range}", tx.status, ""], rows, t,
+    ws = sheet(wb, tx.sheet, [tx.start, tx.length, tx.mean_speed, tx.min_speed, tx.max_speed,
+                              tx.status, tx.why], rows, t,
                formats={0: F2, 1: F2, 2: F2, 3: F2, 4: F2}, widths=[11, 11, 14, 14, 14, 10, 60],
                autofilter=True)
     ws.append([])

@@ -150,6 +150,10 @@ class StretchTexts(_Model):
     length: str
     mean_speed: str
     speed_range: str
+    min_speed: str
+    max_speed: str
+    why: str
+    """Head of the workbook's column of why a stretch was not used (or for which modes)."""
     status: str
     used: str
     refused: str
