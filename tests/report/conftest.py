@@ -58,3 +58,14 @@ def sample_trip() -> TripResult:
 
     root = Path(__file__).resolve().parents[2]
     return analyse_file(root / "samples" / "trip.xlsx", load_rules("sample-vehicle"))
+
+
+@pytest.fixture(scope="session")
+def service_trip() -> TripResult:
+    """The README's service trip (a speed channel, no speed in its metadata)."""
+    from pathlib import Path
+
+    from damper_report.analysis import analyse_file
+
+    root = Path(__file__).resolve().parents[2]
+    return analyse_file(root / "samples" / "service.parquet", load_rules("sample-vehicle"))

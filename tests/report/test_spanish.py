@@ -125,16 +125,8 @@ def test_spanish_numbers_have_decimal_commas_and_stay_numbers_in_the_workbook(tr
     assert isinstance(summary["ε (ε₁₀)"], float)
 
 
-@pytest.fixture(scope="module")
-def service():
-    """The README's service trip (a speed channel: steady stretches, a mode per fit)."""
-    from pathlib import Path
-
-    return analyse_file(Path(__file__).resolve().parents[2] / "samples" / "service.parquet",
-                        load_rules("sample-vehicle"))
-
-
-def test_spanish_service_trip_reads_as_spanish(service, tmp_path):
+def test_spanish_service_trip_reads_as_spanish(service_trip, tmp_path):
+    service = service_trip
     write_trip_reports(service, tmp_path, "es", template="es")
     text = " ".join(" ".join(_pdf_lines(tmp_path / "es.pdf")).split())
     steady = next(s for s in service.stretches if s.used)
@@ -153,8 +145,8 @@ def test_spanish_service_trip_reads_as_spanish(service, tmp_path):
     assert _english(_cells(tmp_path / "es.xlsx"), _data(service)) == {}
 
 
-def test_english_stretches_sheet_names_every_column(service, tmp_path):
-    write_trip_reports(service, tmp_path, "en", pdf=False)
+def test_english_stretches_sheet_names_every_column(service_trip, tmp_path):
+    write_trip_reports(service_trip, tmp_path, "en", pdf=False)
     t = load_template().texts.stretches
     header = [c.value for c in load_workbook(tmp_path / "en.xlsx")[t.sheet][1]]
     assert header == [t.start, t.length, t.mean_speed, t.min_speed, t.max_speed, t.status, t.why]

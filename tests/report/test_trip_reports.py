@@ -52,7 +52,7 @@ def test_pdf_first_page_shows_verdict_hypothesis_and_trip(written, trip):
     assert f"ε = {a.epsilon:.2f} ε₁₀ ± {a.k * a.sigma:.2f} (95.45 %)" in first
     description = a.hypothesis(a.selected).description
     assert description in first
-    for fact in ("MAN-07", "M1", "2024-03-05T08:12:00", "80 km/h", "AW0", "trip_0305.xlsx",
+    for fact in ("MAN-07", "M1", "2024-03-05 08:12", "80 km/h", "AW0", "trip_0305.xlsx",
                  trip.rules_sha256[:12], trip.tool_version):
         assert fact in first
     assert all(x.message in first for x in a.actions)
@@ -197,7 +197,7 @@ def test_table4_groups_each_modes_rows_under_its_name(worn_trip_csv, tmp_path):
                for j in range(i + 1, len(modes)) for k in range(j + 1, len(modes)))
     (path,) = write_trip_reports(analyse_file(worn_trip_csv, rules), tmp_path, "t", excel=False)
     first_page = _texts(path)[0]
-    table = first_page[first_page.index("Modal shape"):]
+    table = first_page[first_page.index("Modal shape"):first_page.index("Bounce φ2, pitch φ4:")]
     assert table.count("bounce φ2") == 1 and table.count("pitch φ4") == 1
     assert table.index("bounce φ2") < table.index("pitch φ4")
 
@@ -227,3 +227,24 @@ def test_hypotheses_sheet_holds_the_pdf_table_as_numbers(sample_trip, tmp_path):
                 assert block[0] == pytest.approx(cell.epsilon, rel=1e-5) and block[2:] == (None,) * 3
     assert checks >= 3
     assert "σ (ε₁₀)" in header[5] and t.texts.expected in header[6] and t.texts.chi2_share in header[8]
+
+
+def test_first_page_is_readable_for_a_service_trip(service_trip, tmp_path):
+    """A readable date-time; the speed of a trip with a speed channel is that of its used
+    stretches; the mode names and the excitation factor explained; the diagram's background
+    axis with its unit."""
+    from damper_report.report import plots
+
+    t = load_template()
+    write_trip_reports(service_trip, tmp_path, "s")
+    pages = [" ".join(p.split()) for p in _texts(tmp_path / "s.pdf")]
+    used = [s for s in service_trip.stretches if s.used]
+    speed = f"{min(s.min_speed_kmh for s in used):.0f}–{max(s.max_speed_kmh for s in used):.0f} km/h"
+    assert f"Speed {speed} (the steady stretches used)" in pages[0]
+    assert "2026-11-06 07:00" in pages[0] and "2026-11-06T07:00" not in " ".join(pages)
+    assert t.texts.mode_names_note in pages[0]
+    assert t.texts.modes_note in " ".join(pages)
+    assert "(m/s²)²/Hz" in plots.stabilisation_figure(service_trip.identification, t).panels[0].right.label
+    summary = {r[0]: r[1] for r in load_workbook(tmp_path / "s.xlsx")["Summary"].iter_rows(
+        min_row=3, values_only=True)}
+    assert summary["Speed"].startswith(speed)

@@ -51,10 +51,11 @@ def _summary(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
     """The trip's facts (speed, record length and date as numbers and a date) and the
     verdict."""
     tx, a, m = t.texts, d["assessment"], d["meta"]
-    facts = {tx.speed: (f"{tx.speed} (km/h)", m["speed_kmh"]),
-             tx.datetime: (tx.datetime, _when(m["datetime"])),
+    facts = {tx.datetime: (tx.datetime, _when(m["datetime"])),
              tx.duration: (f"{tx.duration} (s)", d["recording"]["duration_s"]),
              tx.sample_rate: (f"{tx.sample_rate} (Hz)", d["recording"]["fs_hz"])}
+    if m["speed_kmh"] is not None:   # else the speed range of the stretches used, as text
+        facts[tx.speed] = (f"{tx.speed} (km/h)", m["speed_kmh"])
     rows: list[list[Any]] = [list(facts.get(label, (label, value))) for label, value in meta_rows(r, t)]
     rows += [
         [tx.verdict, verdict_text(r.assessment, t)],

@@ -17,10 +17,11 @@ from ..fleet.trends import FleetMonth
 from . import fleet_plots
 from .fleet_words import (
     RULE_KEYS, Descriptions, action_name, car_name, change_text, interval_text, number, prognosis_text,
-    rank_hypothesis, rank_warnings, severity_colour, severity_name, summary_rows, trip_time,
+    rank_hypothesis, rank_warnings, severity_colour, severity_name, summary_rows,
 )
 from .layout import Styles, build, coloured, figure, header, para, table, text_width
 from .template import Template
+from .words import trip_time
 
 
 def _tiles(month: FleetMonth, t: Template, st: Styles, width: float) -> Table:

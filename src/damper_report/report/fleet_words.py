@@ -4,7 +4,6 @@ and workbook so that both say the same. Formatting only; every number comes from
 from __future__ import annotations
 
 import json
-from datetime import datetime
 from collections.abc import Iterable, Mapping
 
 from ..fleet.store import TripRow
@@ -102,16 +101,6 @@ def prognosis_text(p: Prognosis, month: FleetMonth, t: Template) -> str:
     return t.fill(f.crossing, threshold=p.threshold, date=p.date or f.no_date,
                              low=p.date_low or "—", high=p.date_high or f.no_date,
                              k=month.settings.k)
-
-
-def trip_time(text: str | None) -> str:
-    """``2026-11-23 11:00`` of an ISO 8601 date-time (as given when it is not one), ``—``."""
-    if not text:
-        return "—"
-    try:
-        return datetime.fromisoformat(text).strftime("%Y-%m-%d %H:%M")
-    except ValueError:
-        return text
 
 
 def number(value: float | None, t: Template, spec: str = ".2f") -> str:

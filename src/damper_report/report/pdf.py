@@ -23,8 +23,8 @@ from .layout import (
 from .template import Template
 from .words import (
     action_text, cell_text, comfort_summary, diagram_notes, expectation_text, hypothesis_words,
-    inconclusive_reasons, meta_rows, parameter_label, parameter_rows, summary_rows, value_text,
-    verdict_severity, verdict_text, worn_text,
+    inconclusive_reasons, meta_rows, parameter_label, parameter_rows, summary_rows, trip_time,
+    value_text, verdict_severity, verdict_text, worn_text,
 )
 
 
@@ -90,7 +90,8 @@ def _modes(r: TripResult, t: Template, st: Styles) -> list[Flowable]:
         rows.append([t.mode_name(m.name), n(m.frequency_hz, ".3f"), n(m.frequency_spread_hz, ".3f"),
                      n(100 * m.damping_ratio, ".2f"), n(100 * m.damping_spread, ".2f"), m.n_poles,
                      f"{min(m.orders)}–{max(m.orders)}", "—" if factor is None else n(factor, ".2f")])
-    out: list[Flowable] = [para(tx.section_modes, st.h2), para(tx.text_modes, st.intro), table(rows, t, st)]
+    out: list[Flowable] = [para(tx.section_modes, st.h2), para(tx.text_modes, st.intro), table(rows, t, st),
+                           para(tx.modes_note, st.small)]
     if r.identification.missing:
         missing = [[tx.mode, f"{tx.band} (Hz)", tx.reason]] + [
             [t.mode_name(m.name), f"{n(m.low_hz, 'g')}–{n(m.high_hz, 'g')}", t.say(m.reason)]
@@ -136,7 +137,8 @@ def _hypotheses(r: TripResult, t: Template, st: Styles, width: float) -> list[Fl
     flagged = any(e.out_of_range for h in a.hypotheses for e in h.estimates)
     return [para(tx.section_hypotheses, st.h2), para(intro, st.intro),
             table(rows, t, st, widths=widths, header_rows=2, extra=extra), Spacer(1, 4),
-            *([para(tx.out_of_range, st.small)] if flagged else []), *described]
+            *([para(tx.out_of_range, st.small)] if flagged else []), para(tx.mode_names_note, st.small),
+            *described]
 
 
 def _check_cell(h: HypothesisResult, t: Template, st: Styles) -> Paragraph:
@@ -207,5 +209,6 @@ def trip_pdf(r: TripResult, t: Template) -> bytes:
     ]
     return build(story, t, title=t.texts.title,
                  subject=" ".join(x for x in (r.meta.vehicle, r.meta.car) if x),
-                 footer=" · ".join(x for x in (t.organisation, r.meta.vehicle, r.meta.car, r.meta.datetime) if x),
+                 footer=" · ".join(x for x in (t.organisation, r.meta.vehicle, r.meta.car,
+                                               r.meta.datetime and trip_time(r.meta.datetime)) if x),
                  creator=f"damper-report {r.tool_version}")

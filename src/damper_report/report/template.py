@@ -260,6 +260,12 @@ class Texts(_Model):
     """Page number in the footer: {page} {pages}."""
     key: str
     excitation: str
+    modes_note: str
+    """Under the modes table: what the excitation factor means."""
+    mode_names_note: str
+    """Under the hypothesis table: what the mode names (bounce φ2, pitch φ4) mean."""
+    speed_used: Annotated[str, placeholders(low=60.0, high=80.0)]
+    """The speed of a trip with a speed channel: the range of its used stretches (km/h)."""
     param_frequency: str
     param_damping: str
     param_ratio: str

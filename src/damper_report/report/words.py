@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from datetime import datetime
 from typing import TYPE_CHECKING
 
 from ..assessment.actions import SEVERITIES, Action
@@ -208,6 +209,31 @@ def comfort_summary(c: ComfortResult | None, t: Template) -> str:
     return f"{getattr(t.texts.severity, worst(x.severity for x in c.checks))} — " + "; ".join(parts)
 
 
+def trip_time(text: str | None) -> str:
+    """``2026-11-23 11:00`` of an ISO 8601 date-time (seconds and UTC offset when it has
+    them; as given when it is not one), ``—`` without."""
+    if not text:
+        return "—"
+    try:
+        when = datetime.fromisoformat(text)
+    except ValueError:
+        return text
+    shown = when.strftime("%Y-%m-%d %H:%M" + (":%S" if when.second else ""))
+    return shown + ("" if when.utcoffset() is None else when.strftime(" UTC%z"))
+
+
+def speed_text(r: TripResult, t: Template) -> str | None:
+    """The trip's speed: the metadata's, else the range of the steady stretches used (a
+    recording with a speed channel); None when neither is known."""
+    if r.meta.speed_kmh is not None:
+        return f"{t.number(r.meta.speed_kmh, 'g')} km/h"
+    used = [s for s in r.stretches if s.used] if r.speed_profile is not None else []
+    if not used:
+        return None
+    return t.fill(t.texts.speed_used, low=min(s.min_speed_kmh for s in used),
+                  high=max(s.max_speed_kmh for s in used))
+
+
 def meta_rows(r: TripResult, t: Template) -> list[tuple[str, str]]:
     """Label and value of every trip fact shown on the first page."""
     m, texts = r.meta, t.texts
@@ -218,8 +244,8 @@ def meta_rows(r: TripResult, t: Template) -> list[tuple[str, str]]:
     return [
         (texts.vehicle, given(m.vehicle)),
         (texts.car, given(m.car)),
-        (texts.datetime, given(m.datetime)),
-        (texts.speed, given(None if m.speed_kmh is None else t.number(m.speed_kmh, "g"), " km/h")),
+        (texts.datetime, given(m.datetime and trip_time(m.datetime))),
+        (texts.speed, given(speed_text(r, t))),
         (texts.load, given(m.load)),
         (texts.section, given(m.section)),
         (texts.direction, given(m.direction)),
