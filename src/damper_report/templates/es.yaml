@@ -60,11 +60,6 @@ words:
   fairly uncomfortable: "bastante incómodo"
   extremely uncomfortable: "extremadamente incómodo"
   within limit: "dentro del límite"
-  # valores de los parámetros de identificación (apéndice)
-  in_phase: "en fase"
-  out_of_phase: "en contrafase"
-  next: "NExT (excitación natural)"
-  rd: "decremento aleatorio"
   above limit: "por encima del límite"
   must be reported: "debe informarse"
   optional: "opcional"
@@ -155,6 +150,11 @@ words:
   "stable column at {f} Hz ({n:n} poles) has a phase of {phase}° between channels {i:n} and {j:n}; in phase expected": "la columna estable a {f} Hz ({n} polos) tiene un desfase de {phase}° entre los canales {i} y {j}; se esperaba en fase"
   "stable column at {f} Hz ({n:n} poles) has a phase of {phase}° between channels {i:n} and {j:n}; out of phase expected": "la columna estable a {f} Hz ({n} polos) tiene un desfase de {phase}° entre los canales {i} y {j}; se esperaba en contrafase"
   "the only stable column in {band} Hz ({f} Hz) was already taken for '{mode:m}'": "la única columna estable en {band} Hz ({f} Hz) ya se había asignado a '{mode}'"
+  # valores de los parámetros de identificación (apéndice)
+  in_phase: "en fase"
+  out_of_phase: "en contrafase"
+  next: "NExT (excitación natural)"
+  rd: "decremento aleatorio"
 
 texts:
   title: "Amortiguadores verticales secundarios — informe de viaje"
