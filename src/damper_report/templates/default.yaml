@@ -125,7 +125,7 @@ texts:
   value: "Value"
   spread: "Spread"
   damping: "Damping ratio"
-  n_poles: "Poles in its column (s, v)"
+  n_poles: "Poles (s, v)"
   orders: "Orders"
   code: "Code"
   mean: "Mean X̄"
