@@ -194,3 +194,5 @@ def test_the_reports_say_which_fit_the_diagram_shows_and_each_fits_settings(resu
     assert starts == {f"identification.irf.start_s ({t.mode_name(f.modes[0])})": f.settings.irf_start_s
                       for f in result.fits}
     assert len(set(starts.values())) == 2
+    poles = openpyxl.load_workbook(io.BytesIO(excel.trip_xlsx(result, t)))["Poles"]
+    assert [poles.cell(2 + excel.CHART_ROWS + i, 6).value for i in range(2)] == notes

@@ -25,7 +25,7 @@ from .sheets import DATETIME, F2, F3, F4, argb, fill, sheet, title_row
 from .stretches import stretches_sheet
 from .template import Template
 from .words import (
-    action_text, expectation_text, hypothesis_words, inconclusive_reasons, meta_rows,
+    action_text, diagram_notes, expectation_text, hypothesis_words, inconclusive_reasons, meta_rows,
     parameter_label, parameter_rows, verdict_text, worn_text,
 )
 
@@ -101,9 +101,14 @@ def _modes(wb: Workbook, d: dict, t: Template) -> None:
             ws.append([t.mode_name(m["name"]), m["low_hz"], m["high_hz"], t.say(m["reason"])])
 
 
-def _poles(wb: Workbook, d: dict, t: Template) -> None:
+CHART_ROWS = 23
+"""Rows the Poles sheet's chart covers from row 2: the diagram's notes start below it."""
+
+
+def _poles(wb: Workbook, r: TripResult, d: dict, t: Template) -> None:
     """Every pole, grouped by stability code (s v d f o) so that each code is one series of
-    the chart; order and frequency within a code."""
+    the chart; order and frequency within a code; under the chart, which fit it shows when
+    the modes come from different stretches (``diagram_notes``)."""
     tx = t.texts
     poles = sorted(d["identification"]["poles"],
                    key=lambda p: (CODES.index(p["code"]), p["order"], p["frequency_hz"]))
@@ -135,6 +140,8 @@ def _poles(wb: Workbook, d: dict, t: Template) -> None:
         chart.series.append(series)
         start += n
     ws.add_chart(chart, "F2")
+    for i, note in enumerate(diagram_notes(r, t)):
+        ws.cell(2 + CHART_ROWS + i, 6, note)
 
 
 BLOCK = 5
@@ -274,7 +281,7 @@ def trip_workbook(r: TripResult, t: Template) -> Workbook:
     wb.remove(wb.active)
     _summary(wb, r, d, t)
     _modes(wb, d, t)
-    _poles(wb, d, t)
+    _poles(wb, r, d, t)
     _hypotheses(wb, r, t)
     _comfort(wb, d, t)
     _channels(wb, d, t)
