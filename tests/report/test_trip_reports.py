@@ -248,3 +248,13 @@ def test_first_page_is_readable_for_a_service_trip(service_trip, tmp_path):
     summary = {r[0]: r[1] for r in load_workbook(tmp_path / "s.xlsx")["Summary"].iter_rows(
         min_row=3, values_only=True)}
     assert summary["Speed"].startswith(speed)
+
+
+@pytest.mark.parametrize("text, shown", [
+    ("2026-11-05T08:30:00", "2026-11-05 08:30"), ("2026-11-05T08:30:15", "2026-11-05 08:30:15"),
+    ("2026-11-05T08:30:00+01:00", "2026-11-05 08:30 UTC+0100"), ("5 Nov, morning", "5 Nov, morning"),
+    (None, "—")])
+def test_trip_time_is_readable(text, shown):
+    from damper_report.report.words import trip_time
+
+    assert trip_time(text) == shown

@@ -1,8 +1,9 @@
 """The trip workbook (openpyxl): Summary, Modes, Poles (with a native scatter chart of the
 stabilisation diagram), Hypotheses, Comfort, Channels, Settings.
 
-Every number is taken from the trip's JSON form (``analysis.trip_to_dict``), so the workbook
-and the JSON always agree. Damping ratios are shown in % (JSON fraction × 100), which the
+Every number is taken from the trip's JSON form (``analysis.trip_to_dict``), or for the
+Hypotheses sheet (laid out as the PDF's table) from the same assessment rounded as the JSON
+rounds it, so the workbook and the JSON always agree. Damping ratios are shown in % (JSON fraction × 100), which the
 headers say; everything else is as in the JSON.
 """
 
