@@ -150,6 +150,10 @@ class StretchTexts(_Model):
     length: str
     mean_speed: str
     speed_range: str
+    min_speed: str
+    max_speed: str
+    why: str
+    """Head of the workbook's column of why a stretch was not used (or for which modes)."""
     status: str
     used: str
     refused: str
@@ -198,6 +202,11 @@ class Texts(_Model):
     warnings: str
     section_diagram: str
     text_diagram: str
+    diagram_fit: Annotated[str, placeholders(modes="bounce φ2", n=10, seconds=524.0, start=1.07)]
+    """Under the diagram of a trip whose modes come from different stretches: the fit the
+    diagram shows, its {modes}, {n} steady stretches of {seconds} s, IRF from {start} s."""
+    other_fit: Annotated[str, placeholders(modes="pitch φ4", n=6, seconds=305.0, start=1.0)]
+    """A mode from another fit (its line is from that fit, its poles are not shown)."""
     section_spectra: str
     text_spectra: str
     section_modes: str
@@ -251,6 +260,12 @@ class Texts(_Model):
     """Page number in the footer: {page} {pages}."""
     key: str
     excitation: str
+    modes_note: str
+    """Under the modes table: what the excitation factor means."""
+    mode_names_note: str
+    """Under the hypothesis table: what the mode names (bounce φ2, pitch φ4) mean."""
+    speed_used: Annotated[str, placeholders(low=60.0, high=80.0)]
+    """The speed of a trip with a speed channel: the range of its used stretches (km/h)."""
     param_frequency: str
     param_damping: str
     param_ratio: str
@@ -278,6 +293,13 @@ class Texts(_Model):
     likelihood_sigma: str
     chi2: str
     probability: str
+    dof: str
+    expected: str
+    """Head of the workbook's columns of a hypothesis' expected values."""
+    chi2_share: str
+    """Head of the workbook's columns of an expectation's share of the hypothesis' χ²."""
+    parameter_unit: str
+    """The unit of a workbook column whose rows are in their parameter's unit."""
     codes: CodeTexts
     severity: SeverityTexts
     sheets: SheetNames
@@ -352,6 +374,9 @@ class FleetTexts(_Model):
     prognosis: str
     crossing: Annotated[str, placeholders(threshold=0.6, date="2027-03-01", low="2027-01-01",
                                           high="2027-06-01", k=2.0)]
+    uncertain: Annotated[str, placeholders(hypotheses="ζ1, ζ3", dampers="δ1, δ2")]
+    """The hypothesis of a car whose worn dampers are uncertain: {hypotheses} (every
+    plausible one, the most probable first), {dampers} (those named)."""
     not_enough_history: Annotated[str, placeholders(months=1, needed=3)]
     no_falling_trend: Annotated[str, placeholders(slope=-0.1, spread=0.05)]
     crossed: Annotated[str, placeholders(threshold=0.6)]
