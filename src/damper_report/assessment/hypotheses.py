@@ -392,7 +392,13 @@ def _odds(hypotheses: Sequence[HypothesisResult]) -> str:
     return ", ".join(f"{h.name} {shown_probability(h.probability):.2f}" for h in hypotheses)
 
 
-def _plausible(results: Sequence[HypothesisResult], rules: RuleSet) -> list[HypothesisResult]:
+def clear_choice(chosen: HypothesisResult, rules: RuleSet) -> bool:
+    """Whether ``chosen`` stands alone: its probability reaches ``decision.min_probability``
+    (or the method gives none)."""
+    return chosen.probability is None or chosen.probability >= rules.decision.min_probability
+
+
+def plausible(results: Sequence[HypothesisResult], rules: RuleSet) -> list[HypothesisResult]:
     """The hypotheses with a probability of at least 1 − ``decision.min_probability``."""
     floor = 1.0 - rules.decision.min_probability
     return [h for h in results if (h.probability or 0.0) >= floor]
@@ -406,9 +412,9 @@ def _averaged(chosen: HypothesisResult, results: Sequence[HypothesisResult], rul
     σ² = Σ P (σ_h² + (ε_h − ε̄)²)), so that an uncertain choice widens σ. Hypotheses below
     the plausibility floor are left out: their ε may sit at the end of the range with a σ
     that says nothing (the likelihood is flat there)."""
-    if chosen.probability is None or chosen.probability >= rules.decision.min_probability:
+    if clear_choice(chosen, rules):
         return chosen.mean, chosen.std, []
-    weighted = [h for h in _plausible(results, rules) if h.mean is not None and h.std is not None]
+    weighted = [h for h in plausible(results, rules) if h.mean is not None and h.std is not None]
     if len(weighted) < 2:
         return chosen.mean, chosen.std, []
     total = sum(h.probability for h in weighted)
@@ -437,11 +443,11 @@ def _named_dampers(chosen: HypothesisResult, results: Sequence[HypothesisResult]
                    rules: RuleSet) -> tuple[tuple[int, ...], list[str]]:
     """The dampers to name: the chosen hypothesis', or — when its probability is below
     ``decision.min_probability`` — those of every hypothesis above the complement."""
-    if chosen.probability is None or chosen.probability >= rules.decision.min_probability:
+    if clear_choice(chosen, rules):
         return chosen.dampers, []
-    plausible = _plausible(results, rules)
-    dampers = tuple(sorted({d for h in plausible for d in h.dampers}))
-    return dampers, [f"which dampers are worn is uncertain ({_odds(plausible)}): "
+    candidates = plausible(results, rules)
+    dampers = tuple(sorted({d for h in candidates for d in h.dampers}))
+    return dampers, [f"which dampers are worn is uncertain ({_odds(candidates)}): "
                      f"{', '.join(f'δ{d}' for d in dampers)} named"]
 
 

@@ -26,7 +26,8 @@ import numpy as np
 
 from ..analysis import JSON_SCHEMA as TRIP_SCHEMA
 from ..assessment.actions import EXTRA_NAMES, SEVERITIES, most_severe
-from ..assessment.hypotheses import Assessment, ModalValues, assess
+from ..assessment.hypotheses import (Assessment, ModalValues, assess, clear_choice,
+                                     plausible)
 from ..assessment.pooling import pool_observed
 from ..assessment.ruleset import RuleSet
 from ..errors import InputError
@@ -335,10 +336,9 @@ def plausible_hypotheses(a: Assessment, rules: RuleSet) -> tuple[str, ...]:
     selected one below ``decision.min_probability``: every one with at least the
     complement), the most probable first; empty when the pair is certain or none is worn."""
     chosen = a.hypothesis(a.selected) if a.state == "worn" else None
-    least = rules.decision.min_probability
-    if chosen is None or chosen.probability is None or chosen.probability >= least:
+    if chosen is None or clear_choice(chosen, rules):
         return ()
-    found = [h for h in a.hypotheses if (h.probability or 0.0) >= 1.0 - least]
+    found = plausible(a.hypotheses, rules)
     return tuple(h.name for h in sorted(found, key=lambda h: -(h.probability or 0.0)))
 
 
