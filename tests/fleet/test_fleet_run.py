@@ -64,6 +64,14 @@ def test_run_finishes_and_reports_both_failures_with_their_reasons(first_run, fl
     assert payload["summary"]["failed"] == 2
 
 
+def test_another_version_of_the_program_analyses_again(rules, monkeypatch):
+    import damper_report
+
+    key = store_key(rules)
+    monkeypatch.setattr(damper_report, "__version__", "99.0.0")
+    assert store_key(rules) != key
+
+
 def test_store_holds_every_trip_found_and_nothing_else(first_run, fleet_dir, rules):
     rows = _rows(first_run[1])
     found = {Path(r.path).relative_to(fleet_dir).as_posix() for r in rows}

@@ -210,12 +210,14 @@ def _job(path: Path, rules: RuleChoice) -> Job | TripRow:
 
 
 def store_key(rules: RuleSet | RuleChoice) -> str:
-    """What a stored trip was analysed under (its row's ``rules_sha256``): the rule choice and
-    the trip JSON's schema, so that a store written by a version with another schema is
-    analysed again."""
+    """What a stored trip was analysed under (its row's ``rules_sha256``): the rule choice, the
+    trip JSON's schema and the program's version, so that a store written by another version
+    (whose analysis may differ) is analysed again."""
+    from .. import __version__
     from ..analysis import JSON_SCHEMA  # on use: a re-run over a full store loads no analysis
 
-    return hashlib.sha256(f"{_choice(rules).sha256}\n{JSON_SCHEMA}".encode()).hexdigest()
+    key = f"{_choice(rules).sha256}\n{JSON_SCHEMA}\n{__version__}"
+    return hashlib.sha256(key.encode()).hexdigest()
 
 
 def _choice(rules: RuleSet | RuleChoice) -> RuleChoice:
