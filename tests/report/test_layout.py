@@ -53,6 +53,7 @@ def test_appendix_in_the_rule_files_keys_and_units(trip, tmp_path):
     appendix = text[text.index(load_template().texts.section_settings):]
     for shown in ("identification.band_hz 0.5–3 Hz", "identification.max_damping_pct 20 %",
                   "identification.irf.responses carbody_lead, carbody_trail",
-                  "identification.irf.references every channel", "identification.decimate yes"):
+                  "identification.irf.references every channel", "identification.decimate yes",
+                  "identification.irf.estimate_length_s —"):   # no estimation fit: not "every"
         assert shown in " ".join(appendix.split()), shown
     assert not re.search(r"\((?:\d|'s')|True|False|None", appendix)  # no program values

@@ -62,7 +62,8 @@ def _settings_rows(s: OmaSettings, names: list[str]) -> list[Setting]:
         Setting("identification.irf.method", s.irf_method),
         Setting("identification.irf.start_s", s.irf_start_s, "s"),
         Setting("identification.irf.length_s", s.irf_length_s, "s"),
-        Setting("identification.irf.estimate_length_s", s.estimate_length_s, "s"),
+        Setting("identification.irf.estimate_length_s",   # None: no estimation fit ("—")
+                () if s.estimate_length_s is None else s.estimate_length_s, "s"),
         Setting("identification.irf.references", channels(s.references)),
         Setting("identification.irf.responses", channels(s.responses)),
         Setting("identification.irf.rd_trigger_std", s.rd_trigger_std, "σ"),
