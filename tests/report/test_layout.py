@@ -57,3 +57,16 @@ def test_appendix_in_the_rule_files_keys_and_units(trip, tmp_path):
                   "identification.irf.estimate_length_s —"):   # no estimation fit: not "every"
         assert shown in " ".join(appendix.split()), shown
     assert not re.search(r"\((?:\d|'s')|True|False|None", appendix)  # no program values
+
+
+def test_a_comfort_limit_exceeded_shows_the_figure_behind_it(trip, tmp_path):
+    from damper_report.assessment.comfort import ComfortCheck
+
+    above = ComfortCheck("MTVV", 0.447, "m/s²", "above limit", "info", "ISO 2631-1:1997 §6.3.1",
+                         "MTVV/a_w ≤ 1.5", "largest 1-s running r.m.s.; MTVV/a_w = 2.32")
+    within = replace(above, name="VDV", grade="within limit", severity="ok", note="not shown")
+    comfort = replace(trip.comfort, checks=(above, within))
+    write_trip_reports(replace(trip, comfort=comfort), tmp_path, "r", excel=False)
+    text = " ".join(" ".join(p) for p in _pages(tmp_path / "r.pdf"))
+    assert "• MTVV: largest 1-s running r.m.s.; MTVV/a_w = 2.32" in text
+    assert "not shown" not in text

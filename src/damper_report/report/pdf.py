@@ -158,7 +158,9 @@ def _comfort(r: TripResult, t: Template, st: Styles, width: float) -> list[Flowa
         grade = coloured(t.say(c.grade), getattr(t.colours.severity, c.severity), st.cell)
         rows.append([t.say(c.name), t.number(c.value, ".3g"), c.unit, grade, t.say_within(c.limits)])
     widths = [0.17 * width, 0.09 * width, None, 0.18 * width, 0.49 * width]
-    notes = [para(f"• {t.say(n)}", st.small) for n in r.comfort.notes]
+    flagged = [f"{t.say(c.name)}: {t.say(c.note)}" for c in r.comfort.checks
+               if c.grade == "above limit" and c.note]     # the figure behind the limit
+    notes = [para(f"• {text}", st.small) for text in (*flagged, *map(t.say, r.comfort.notes))]
     return [para(tx.section_comfort, st.h2), table(rows, t, st, widths=widths), Spacer(1, 3), *notes]
 
 
