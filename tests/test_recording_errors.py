@@ -182,6 +182,16 @@ def test_sample_rate_too_low_for_the_band(tmp_path):
     assert "sample rate 10 Hz is too low for the band up to 3 Hz; at least 12 Hz" in text
 
 
+def test_a_rate_exactly_at_the_bound_from_time_stamps_is_enough(tmp_path):
+    from damper_report.recording.load import load_recording
+
+    fs = 12.0                           # 4 × the band's 3 Hz, time written to 10 digits as
+    data = signals(n=int(150 * fs), fs=fs)   # a logger does: the rate reads 11.9999999… Hz
+    rows = [[float(f"{t:.10g}"), *rest] for t, *rest in rows_of(data, fs=fs)]
+    path = write_csv(tmp_path / "e.csv", HEADER, rows)
+    assert load_recording(path).fs_hz == pytest.approx(fs)
+
+
 def test_record_too_short_says_both_lengths(tmp_path):
     path = write_csv(tmp_path / "s.csv", HEADER, rows_of(signals()))
     assert "record is 20.0 s long; at least 120 s is needed" in message(path, LoadSettings())

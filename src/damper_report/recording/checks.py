@@ -115,7 +115,7 @@ def _std(x: np.ndarray) -> float:
 def _check(recording: Recording, where: str, settings: LoadSettings) -> None:
     """Sample rate, length, flat and clipped channels."""
     needed_fs = settings.min_fs_factor * settings.band_hz[1]
-    if recording.fs_hz < needed_fs:
+    if recording.fs_hz < needed_fs * (1 - 1e-6):   # a rate from time stamps: 11.999999 is 12
         raise InputError(
             f"{where}: sample rate {recording.fs_hz:g} Hz is too low for the band up to"
             f" {settings.band_hz[1]:g} Hz; at least {needed_fs:g} Hz is needed"
