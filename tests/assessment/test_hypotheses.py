@@ -78,6 +78,15 @@ def test_missing_mode_evaluates_what_is_there(rules):
     assert a.selected is not None
 
 
+def test_estimates_that_agree_to_the_digit_warn_that_sigma_0_is_no_uncertainty(rules):
+    a = assess({"bounce": PAPER["bounce"]}, rules)     # ζ1: 0.70 and 0.70
+    assert round(a.k * a.sigma, 2) == 0
+    assert "zeta1: its 2 estimates agree to the digit, so the paper's σ (their spread) is 0; " \
+           "it is not a statistical uncertainty of ε" in a.warnings
+    full = assess(PAPER, rules)                        # Table 4: σ 0.04, no such warning
+    assert not any("agree to the digit" in w for w in full.warnings)
+
+
 def test_too_few_estimates_is_inconclusive(tmp_path):
     rules = _extending(tmp_path, "decision: {min_estimates: 3}\n")
     a = assess({"bounce": PAPER["bounce"]}, rules)

@@ -498,6 +498,11 @@ def assess(
     if chosen is not None:
         eps, sigma, more = _averaged(chosen, results, rules)
         warnings += more
+        if decision.method == "paper" and sigma is not None \
+                and round(decision.k * sigma, decision.digits) == 0:
+            warnings.append(f"{chosen.name}: its {chosen.n} estimates agree to the digit, so the "
+                            "paper's σ (their spread) is 0; it is not a statistical uncertainty "
+                            "of ε")
         reason = _verdict_check(chosen.name, eps, sigma, rules)
         chosen = None if reason is not None else chosen
     absent = [f"{m} {why.get(m, 'not identified')}" for m in rules.identification.modes

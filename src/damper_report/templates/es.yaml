@@ -126,6 +126,7 @@ words:
   "{hypothesis:h}: ε from {what:m}.{parameter:w} = {value} is {epsilon}, outside [0, 1]": "{hypothesis}: ε de {what} {parameter} = {value} es {epsilon}, fuera de [0, 1]"
   "which dampers are worn is uncertain ({odds}): {dampers} named": "no es seguro qué amortiguadores están desgastados ({odds}): se señalan {dampers}"
   "ε and σ averaged over the plausible hypotheses ({odds})": "ε y σ promediados sobre las hipótesis plausibles ({odds})"
+  "{hypothesis:h}: its {n:n} estimates agree to the digit, so the paper's σ (their spread) is 0; it is not a statistical uncertainty of ε": "{hypothesis}: sus {n} estimaciones coinciden al dígito, así que la σ del artículo (su dispersión) es 0; no es una incertidumbre estadística de ε"
   "hypotheses {names} tie on σ = {sigma}; chose {hypothesis:h} (first)": "las hipótesis {names} empatan en σ = {sigma}; se eligió {hypothesis} (la primera)"
   "hypotheses {names} tie on σ = {sigma}": "las hipótesis {names} empatan en σ = {sigma}"
   "{mode:m} hardly excited at {speed} km/h (geometric filter {factor} < {limit} at {f} Hz): not used": "{mode} apenas excitado a {speed} km/h (filtro geométrico {factor} < {limit} a {f} Hz): no usado"
