@@ -268,3 +268,13 @@ def test_a_parameter_not_measured_is_not_said_to_lack_its_sigma():
     assert "bounce.frequency" in a.inconclusive_reason and "measured without the standard " \
         "uncertainty" in a.inconclusive_reason
     assert "ratio" not in a.inconclusive_reason.partition(" measured without")[0]
+
+
+def test_an_averaged_interval_too_wide_does_not_say_under_one_hypothesis():
+    rules = load_rules("sample-vehicle")
+    a = assess({"bounce": ModalValues(1.52, 0.037, None, 0.005, 0.004),
+                "pitch": ModalValues(2.22, 0.035, None, 0.01, 0.005)}, rules)
+    assert a.state == "inconclusive"
+    assert "(averaged over the plausible hypotheses): the interval is wider" in \
+        a.inconclusive_reason
+    assert any(w.startswith("ε and σ averaged over the plausible hypotheses") for w in a.warnings)

@@ -424,8 +424,10 @@ def _averaged(chosen: HypothesisResult, results: Sequence[HypothesisResult], rul
                                        f"({_odds(weighted)})"]
 
 
-def _verdict_check(name: str, eps: float, sigma: float | None, rules: RuleSet) -> str | None:
-    """Why a chosen hypothesis still gives no verdict (range, width), or None."""
+def _verdict_check(name: str, eps: float, sigma: float | None, rules: RuleSet,
+                   averaged: bool = False) -> str | None:
+    """Why a chosen hypothesis (or the ``averaged`` plausible ones) still gives no verdict
+    (range, width), or None."""
     low, high = rules.decision.epsilon_range
     if not low <= eps <= high:
         return _outside(name, eps, rules)
@@ -433,7 +435,8 @@ def _verdict_check(name: str, eps: float, sigma: float | None, rules: RuleSet) -
         return f"no σ of ε under {name}: no model constrains ε"
     width = 2 * rules.decision.k * sigma
     if width > rules.decision.max_width:
-        return (f"ε = {eps:.2f} ± {rules.decision.k * sigma:.2f} under {name}: the interval is "
+        where = "(averaged over the plausible hypotheses)" if averaged else f"under {name}"
+        return (f"ε = {eps:.2f} ± {rules.decision.k * sigma:.2f} {where}: the interval is "
                 f"wider than decision.max_width {rules.decision.max_width:g}; too uncertain to "
                 f"decide — record a longer trip or pool more trips")
     return None
@@ -503,7 +506,7 @@ def assess(
             warnings.append(f"{chosen.name}: its {chosen.n} estimates agree to the digit, so the "
                             "paper's σ (their spread) is 0; it is not a statistical uncertainty "
                             "of ε")
-        reason = _verdict_check(chosen.name, eps, sigma, rules)
+        reason = _verdict_check(chosen.name, eps, sigma, rules, averaged=bool(more))
         chosen = None if reason is not None else chosen
     absent = [f"{m} {why.get(m, 'not identified')}" for m in rules.identification.modes
               if m not in observed]
