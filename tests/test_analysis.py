@@ -106,3 +106,20 @@ def test_an_interpolated_empty_cell_is_a_warning_of_the_trip(worn_trip_csv, rule
     warning = f"column 'carbody_lead': 1 empty cell interpolated linearly (row {header + 501})"
     assert warning in trip_to_dict(analyse_file(path, rules))["warnings"]
     assert warning not in analyse_file(worn_trip_csv, rules).warnings
+
+
+def test_a_mode_measured_outside_the_calibrated_speeds_is_warned(rules):
+    from damper_report.analysis import _speed_warnings, calibrated_speeds
+    from damper_report.recording.stretches import Stretch
+
+    assert calibrated_speeds(rules) == (70.0, 90.0)            # the sample rules' virtual test
+
+    def at(kmh):
+        return Stretch(0, 100, 0.0, 60.0, kmh, kmh - 2, kmh + 2, None)
+
+    warned = _speed_warnings({"bounce": (at(40.0), at(49.0)), "pitch": (at(80.0),)},
+                             {"bounce", "pitch"}, rules)
+    assert warned == ["bounce measured at 40–49 km/h, outside the speeds these rules were "
+                      "calibrated at (70–90 km/h): its models are extrapolated; calibrate "
+                      "--speeds to cover it"]
+    assert _speed_warnings({"bounce": (at(75.0),)}, {"bounce"}, load_rules()) == []  # no record

@@ -311,6 +311,32 @@ def _excitation(by_mode: dict[str, tuple[Stretch, ...]], ident: Identification,
     return tuple(factors), warnings, refused
 
 
+def calibrated_speeds(rules: RuleSet) -> tuple[float, float] | None:
+    """The lowest and highest speed (km/h) the rules were calibrated at, when they say."""
+    p = rules.provenance
+    speeds = () if p is None else (p.speeds_kmh or ((p.speed_kmh,) if p.speed_kmh else ()))
+    return (min(speeds), max(speeds)) if speeds else None
+
+
+def _speed_warnings(by_mode: dict[str, tuple[Stretch, ...]], measured: set[str],
+                    rules: RuleSet) -> list[str]:
+    """A measured mode whose stretches ran outside the calibrated speeds: its models are
+    extrapolated there."""
+    span = calibrated_speeds(rules)
+    if span is None:
+        return []
+    out = []
+    for name in sorted(measured):
+        speeds = [s.mean_speed_kmh for s in by_mode.get(name, ()) if s.mean_speed_kmh]
+        if speeds and (min(speeds) < span[0] or max(speeds) > span[1]):
+            at = f"{speeds[0]:.0f} km/h" if len(speeds) == 1 else \
+                f"{min(speeds):.0f}–{max(speeds):.0f} km/h"
+            out.append(f"{name} measured at {at}, outside the speeds these rules were "
+                       f"calibrated at ({span[0]:g}–{span[1]:g} km/h): its models are "
+                       "extrapolated; calibrate --speeds to cover it")
+    return out
+
+
 def _speed_profile(recording: Recording) -> tuple[np.ndarray, np.ndarray] | None:
     """Time (s, step starts) and mean speed (km/h) per step of at least 1 s."""
     speed = recording.speed_kmh
@@ -352,7 +378,8 @@ def analyse(recording: Recording, rules: RuleSet, refuse: str | None = None) -> 
     found, by_mode = _mode_stretches(found, steady, first, rules)
     ident, fits = _pooled_identification(recording, rules, steady, first, by_mode)
     factors, warnings, refused = _excitation(by_mode, ident, rules)
-    warnings = [*recording.notes, *warnings, *_level_warnings(recording, rules)]
+    warnings = [*recording.notes, *warnings, *_speed_warnings(by_mode, set(ident.named), rules),
+                *_level_warnings(recording, rules)]
     settings = ident.settings
     observed = {name: values for name, values
                 in observed_from_identification(ident, settings.shape_channels).items()
