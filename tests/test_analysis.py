@@ -123,3 +123,5 @@ def test_a_mode_measured_outside_the_calibrated_speeds_is_warned(rules):
                       "calibrated at (70–90 km/h): its models are extrapolated; calibrate "
                       "--speeds to cover it"]
     assert _speed_warnings({"bounce": (at(75.0),)}, {"bounce"}, load_rules()) == []  # no record
+    tolerance = rules.stretches.speed_tolerance_kmh              # within it: the same speed
+    assert _speed_warnings({"bounce": (at(70.0 - tolerance),)}, {"bounce"}, rules) == []

@@ -320,15 +320,17 @@ def calibrated_speeds(rules: RuleSet) -> tuple[float, float] | None:
 
 def _speed_warnings(by_mode: dict[str, tuple[Stretch, ...]], measured: set[str],
                     rules: RuleSet) -> list[str]:
-    """A measured mode whose stretches ran outside the calibrated speeds: its models are
-    extrapolated there."""
+    """A measured mode whose stretches ran outside the calibrated speeds, by more than the
+    rule file's steady-speed tolerance (``stretches.speed_tolerance_kmh``: closer is the same
+    speed): its models are extrapolated there."""
     span = calibrated_speeds(rules)
     if span is None:
         return []
+    tolerance = rules.stretches.speed_tolerance_kmh
     out = []
     for name in sorted(measured):
         speeds = [s.mean_speed_kmh for s in by_mode.get(name, ()) if s.mean_speed_kmh]
-        if speeds and (min(speeds) < span[0] or max(speeds) > span[1]):
+        if speeds and (min(speeds) < span[0] - tolerance or max(speeds) > span[1] + tolerance):
             at = f"{speeds[0]:.0f} km/h" if len(speeds) == 1 else \
                 f"{min(speeds):.0f}–{max(speeds):.0f} km/h"
             out.append(f"{name} measured at {at}, outside the speeds these rules were "
