@@ -708,12 +708,18 @@ def fleet(
                            scheduler=scheduler, retry_failed=retry_failed, exclude=own,
                            progress=lambda done, total: bar.update(task, completed=done,
                                                                    total=total))
-    if month is None:
-        month = latest_month(report.rows)
+    failed = [r for r in report.rows if r.status == "failed"]
+    try:
         if month is None:
-            raise InputError(f"{folder}: no trip with a date; give --month YYYY-MM")
-        typer.echo(f"month {month}: the latest of the trips in {folder}", err=True)
-    check_month_has_trips(report.store, month, folder)  # no empty report
+            month = latest_month(report.rows)
+            if month is None:
+                raise InputError(f"{folder}: no trip with a date; give --month YYYY-MM")
+            typer.echo(f"month {month}: the latest of the trips in {folder}", err=True)
+        check_month_has_trips(report.store, month, folder)  # no empty report
+    except InputError:
+        for row in failed:       # why there is nothing to report: each failed trip's reason
+            typer.echo(f"damper-report: failed: {row.reason}", err=True)
+        raise
 
     def rules_for(row):
         return choice.by_sha(json.loads(row.trip_json)["rules"]["sha256"])

@@ -119,6 +119,20 @@ def test_a_month_without_trips_writes_no_report(first_run, fleet_dir, rules_file
     assert count_analyses == [] and list(out.iterdir()) == []
 
 
+def test_a_fleet_whose_every_trip_fails_lists_each_failure(tmp_path, rules_file):
+    folder = tmp_path / "trips"
+    folder.mkdir()
+    (folder / "a.xlsx").write_text("x")
+    (folder / "b.csv").write_text("x\n")
+    result = CliRunner().invoke(app, ["fleet", str(folder), "--workers", "1", "--rules",
+                                      str(rules_file), "--out", str(tmp_path / "out")])
+    assert isinstance(result.exception, InputError)
+    assert str(result.exception) == f"{folder}: no trip with a date; give --month YYYY-MM"
+    failures = [line for line in result.stderr.splitlines() if "failed:" in line]
+    assert len(failures) == 2 and "a.xlsx: not a valid .xlsx workbook" in failures[0]
+    assert "b.csv: no data rows below the header" in failures[1]
+
+
 def test_the_months_found_are_named_briefly():
     from types import SimpleNamespace
 
