@@ -152,6 +152,16 @@ def test_channel_overrides_map_file_columns_to_canonical_names(tmp_path):
     np.testing.assert_array_equal(loaded.data, data.astype(np.float32))
 
 
+def test_an_override_may_name_the_column_with_its_unit_as_the_file_lists_it(tmp_path):
+    data = signals()
+    header = ["t [s]", "AccFront [m/s2]", "AccRear [m/s2]", "Acc3 [m/s2]", "Acc4 [m/s2]"]
+    path = write_csv(tmp_path / "raw.csv", header, rows_of(data))
+    settings = with_channel_overrides(
+        SHORT, ["time=t [s]", "carbody=AccFront [m/s2]", "carbody=AccRear", "bogie=Acc3 [m/s2]",
+                "axlebox_lead=Acc4 [m/s2]"])
+    assert load_recording(path, settings).channels == NAMES
+
+
 def test_override_of_an_optional_channel_makes_it_required():
     settings = with_channel_overrides(LoadSettings(), ["carbody_trail=AccRear"])
     spec = settings.channels[1]

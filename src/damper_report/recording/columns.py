@@ -31,7 +31,8 @@ def _columns(table: Table) -> dict[str, list[_Column]]:
 
 
 def _find(table: Table, columns: dict[str, list[_Column]], name: str, what: str) -> _Column | None:
-    matches = columns.get(name.casefold(), [])
+    """The column called ``name``, with or without its unit suffix (``t [s]`` or ``t``)."""
+    matches = columns.get(_HEADER.match(name)["name"].casefold(), [])
     if len(matches) > 1:
         raise InputError(f"{table.where}: column '{name}' ({what}) appears {len(matches)} times")
     return matches[0] if matches else None
