@@ -87,6 +87,13 @@ def test_estimates_that_agree_to_the_digit_warn_that_sigma_0_is_no_uncertainty(r
     assert not any("agree to the digit" in w for w in full.warnings)
 
 
+def test_rules_refused_for_the_car_are_not_evaluated(rules):
+    a = assess(PAPER, rules, refuse="no rule set was made for vehicle 'XYZ-9'")
+    assert a.state == "inconclusive" and a.hypotheses == () and a.selected is None
+    assert a.inconclusive_reason.startswith("no rule set was made for vehicle 'XYZ-9'")
+    assert not any("outside [0, 1]" in w or "not evaluated" in w for w in a.warnings)
+
+
 def test_too_few_estimates_is_inconclusive(tmp_path):
     rules = _extending(tmp_path, "decision: {min_estimates: 3}\n")
     a = assess({"bounce": PAPER["bounce"]}, rules)

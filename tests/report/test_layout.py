@@ -70,3 +70,14 @@ def test_a_comfort_limit_exceeded_shows_the_figure_behind_it(trip, tmp_path):
     text = " ".join(" ".join(p) for p in _pages(tmp_path / "r.pdf"))
     assert "• MTVV: largest 1-s running r.m.s.; MTVV/a_w = 2.32" in text
     assert "not shown" not in text
+
+
+def test_a_trip_whose_rules_were_refused_has_no_hypothesis_table(trip, tmp_path):
+    from damper_report.assessment.hypotheses import assess
+    from damper_report.assessment.ruleset import load_rules
+
+    refused = assess({}, load_rules(), refuse="no rule set was made for vehicle 'XYZ-9'")
+    write_trip_reports(replace(trip, assessment=refused), tmp_path, "r")
+    text = " ".join(" ".join(p) for p in _pages(tmp_path / "r.pdf"))
+    assert "no rule set was made for vehicle 'XYZ-9'" in text
+    assert load_template().texts.section_hypotheses not in text

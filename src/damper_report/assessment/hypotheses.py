@@ -486,7 +486,8 @@ def assess(
     decision = rules.decision
     why = unavailable or {}
     build = _likelihood_result if decision.method == "likelihood" else _paper_result
-    results = tuple(build(name, rules, observed) for name in rules.hypotheses)
+    # refused: rules never meant for this car are not evaluated (no table, no warnings of theirs)
+    results = () if refuse else tuple(build(name, rules, observed) for name in rules.hypotheses)
     warnings = _warnings(results, rules, observed, why)
     reason = refuse or _eligible(results, rules, observed)
     chosen = None

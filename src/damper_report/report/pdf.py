@@ -107,6 +107,8 @@ def _hypotheses(r: TripResult, t: Template, st: Styles, width: float) -> list[Fl
     highlighted."""
     a, tx = r.assessment, t.texts
     names = [h.name for h in a.hypotheses]
+    if not names:   # rules refused for this car: nothing was evaluated (page 1 says why)
+        return []
     params = parameter_rows(a)
     head = [[tx.modal_shape, tx.parameter, "", tx.epsilon_head] + [""] * (len(names) - 1),
             ["", "", tx.value] + [t.hypothesis_symbol(n) for n in names]]

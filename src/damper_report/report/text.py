@@ -82,7 +82,7 @@ def assessment_text(a: Assessment, t: Template | None = None) -> str:
     rows = [[f"{p.mode} {p.parameter} ({p.unit or '-'})", value_text(p, t),
              *[cell_text(c, t) for c in p.cells]] for p in params]
     rows += [[label, "", *cells] for label, cells in summary_rows(a, t)]
-    lines = [_table(["mode parameter", "value", *names], rows)]
+    lines = [_table(["mode parameter", "value", *names], rows)] if names else []
     if any(e.out_of_range for h in a.hypotheses for e in h.estimates):
         lines.append("* outside [0, 1]")
     lines.append("")
