@@ -46,8 +46,9 @@ def epsilon_figure(month: FleetMonth, t: Template) -> Chart:
                                    [r.epsilon_high for r in with_verdict])
     items: list = _thresholds(month, t)
     for x, rank in enumerate(ranked):
-        if rank.epsilon is None:
-            items.append(Label(x, month.settings.replace_below, "—", t.colours.muted))
+        if rank.epsilon is None:    # at the foot of the axis, in words: not read as a value
+            items.append(Label(x, y_low + 0.05 * (y_high - y_low), t.fleet.bands.unknown,
+                               t.colours.muted))
         else:
             items.append(ErrorBar(x, rank.epsilon, rank.epsilon_low, rank.epsilon_high,
                                   severity_colour(rank.severity, t)))

@@ -59,8 +59,10 @@ def rank_hypothesis(rank: CarRank, known: Descriptions, t: Template) -> str:
 
 
 def rank_warnings(rank: CarRank, t: Template) -> str:
-    """The car's warnings in the template's words, in one line (empty without)."""
-    return "; ".join(t.say(w) for w in dict.fromkeys(rank.warnings))
+    """Why the car has no verdict, or — with one — its warnings, in the template's words, in
+    one line (empty without)."""
+    said = [rank.reason] if rank.epsilon is None and rank.reason else rank.warnings
+    return "; ".join(t.say(w) for w in dict.fromkeys(said))
 
 
 def action_name(action: str | None, t: Template) -> str:
