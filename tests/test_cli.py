@@ -209,3 +209,16 @@ def test_simulate_says_the_service_ranges_as_people_write_them(tmp_path):
     proc = run("simulate", "--profile", "service", "--minutes", "2", "-o", tmp_path / "s.csv")
     assert proc.returncode == 0, proc.stderr
     assert "service, stations 1000–2000 m apart, cruise 60–80 km/h on erri-low" in proc.stderr
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--datetime", "2026-13-01"], "--datetime '2026-13-01': expected an ISO 8601 date-time"),
+    (["--speed", "600"], "--speed 600: expected a speed above 0 and at most 500 km/h"),
+    (["--minutes", "0"], "--minutes 0: expected a duration above 0"),
+    (["--state", "0.5,0.5,1,1", "--hypothesis", "zeta3"],
+     "--hypothesis zeta3: it says which dampers a single --state degrades"),
+])
+def test_simulate_options_are_checked_in_the_options_words(tmp_path, args, says):
+    proc = run("simulate", "-o", tmp_path / "s.csv", *args)
+    assert proc.returncode == 2 and says in one_line_error(proc)
+    assert not (tmp_path / "s.csv").exists()

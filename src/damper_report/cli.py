@@ -345,6 +345,27 @@ def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) 
     return write_all([*reports, (out / f"{stem}.json", text.encode("utf-8"))])
 
 
+def _check_simulation(when: str, speed: float, minutes: float, fs: float, noise: float) -> None:
+    """One line for a simulate option the recording could not carry."""
+    from datetime import datetime
+
+    from .recording.speed import MAX_SPEED_KMH
+
+    try:
+        datetime.fromisoformat(when)
+    except ValueError:
+        raise InputError(f"--datetime {when!r}: expected an ISO 8601 date-time, e.g. "
+                         "2026-11-02T08:00:00") from None
+    for option, value, ok, expected in (
+            ("--speed", speed, 0 < speed <= MAX_SPEED_KMH, f"a speed above 0 and at most "
+                                                            f"{MAX_SPEED_KMH:g} km/h"),
+            ("--minutes", minutes, minutes > 0, "a duration above 0"),
+            ("--fs", fs, fs > 0, "a sample rate above 0"),
+            ("--noise", noise, noise >= 0, "a noise r.m.s. of at least 0")):
+        if not (math.isfinite(value) and ok):
+            raise InputError(f"{option} {value:g}: expected {expected}")
+
+
 @app.command()
 def simulate(
     output: Annotated[Path, typer.Option("-o", "--output", metavar="FILE", help="Recording to write, of the "
@@ -354,9 +375,9 @@ def simulate(
     state: Annotated[str, typer.Option(
         "--state", metavar="ε|ε1,ε2,ε3,ε4", help="Damper state ε (fraction of nominal) of the degraded dampers, or four "
         "values ε1,ε2,ε3,ε4 (δ1, δ2 leading; δ3, δ4 trailing).")] = "1.0",
-    hypothesis: Annotated[str, typer.Option(
-        "--hypothesis", metavar="NAME", help="Which dampers a single --state degrades: zeta1 (all four), zeta2 "
-        "(leading two), zeta3 (trailing two).")] = "zeta1",
+    hypothesis: Annotated[Optional[str], typer.Option(
+        "--hypothesis", metavar="NAME", help="Which dampers a single --state degrades: zeta1 (all four, the "
+        "default), zeta2 (leading two), zeta3 (trailing two).")] = None,
     minutes: Annotated[float, typer.Option("--minutes", metavar="MIN", help="Duration (min).")] = 10.0,
     speed: Annotated[float, typer.Option("--speed", metavar="KM/H", help="Speed (km/h).")] = 80.0,
     track: Annotated[str, typer.Option(
@@ -394,11 +415,15 @@ def simulate(
     if profile not in ("constant", "service"):
         raise InputError(f"--profile {profile!r}: expected constant or service")
 
+    _check_simulation(when, speed, minutes, fs, noise)
     values = _parse_pairs([f"state={state}"], "--state", len(state.split(",")))["state"]
     if len(values) == 4:
+        if hypothesis is not None:
+            raise InputError(f"--hypothesis {hypothesis}: it says which dampers a single --state "
+                             "degrades; four values already give each damper's state")
         states = tuple(values)
     elif len(values) == 1:
-        states = states_for(hypothesis, values[0])
+        states = states_for(hypothesis or "zeta1", values[0])
     else:
         raise InputError(f"--state {state!r}: expected one value or four (ε1,ε2,ε3,ε4)")
     if profile == "service":
