@@ -19,7 +19,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .errors import DamperReportError, InputError, failure_reason
+from .errors import DamperReportError, InconclusiveError, InputError, failure_reason
 from .filetypes import RECORDING_TYPES
 
 def _argument_help(self, ctx) -> None:
@@ -579,8 +579,15 @@ def calibrate(
             modal = virtual_table(model, base, test, workers, progress)
             source, inputs, label, named = "vehicle", (str(vehicle_path),), model.name, (model.name,)
     result = run_calibrate(modal, base, source, inputs, test, date, forms, speed_kmh)
-    new_rules, files = write_calibration(result, base, output, name or output.stem, label,
-                                         tuple(for_vehicle or named))
+    try:
+        new_rules, files = write_calibration(result, base, output, name or output.stem, label,
+                                             tuple(for_vehicle or named))
+    except InconclusiveError:   # no rules: what was measured and fitted still says why
+        shown = CalibrationFiles.beside(output)
+        for path in (shown.table_csv, shown.table_xlsx, shown.report_pdf):
+            typer.echo(f"wrote {path}", err=True)
+        typer.echo(fits_text(result.fits, base.calibration.min_r))
+        raise
     for path in (files.table_csv, files.table_xlsx, files.report_pdf, files.rules):
         typer.echo(f"wrote {path}", err=True)
     warnings = fit_warnings(result.fits, tuple(base.hypotheses))

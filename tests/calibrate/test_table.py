@@ -116,3 +116,15 @@ def test_report_title_says_what_is_plotted_and_bands_stop_at_zero():
     assert report_title("t", forward, "vehicle").endswith("from the virtual test of the vehicle model")
     assert band(2.874, 7.1) == (0.0, pytest.approx(9.974))
     assert band(1.0, 0.025) == (0.975, 1.025)
+
+
+def test_a_calibration_without_rules_still_shows_its_fits_and_files(tmp_path):
+    sample = Path(__file__).parents[2] / "samples" / "calibration" / "sample-vehicle.table.csv"
+    lines = sample.read_text(encoding="utf-8").splitlines()
+    small = tmp_path / "one-state.csv"
+    small.write_text("\n".join(lines[:4]) + "\n", encoding="utf-8")     # ε = 0.1 only
+    out = tmp_path / "r.yaml"
+    result = CliRunner().invoke(app, ["calibrate", "--table", str(small), "-o", str(out)])
+    assert result.exit_code == 1 and not out.exists()
+    assert "identified at 1 damper states; at least 3 needed" in result.stdout
+    assert f"wrote {tmp_path / 'r.report.pdf'}" in result.stderr
