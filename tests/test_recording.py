@@ -211,6 +211,17 @@ def test_all_channels_takes_every_numeric_column_with_file_names(tmp_path):
     np.testing.assert_allclose(loaded.data[:, 1], data[:, 1] * G_MS2, rtol=2 * F32)
 
 
+def test_general_oma_reads_any_quantity_without_railway_limits(tmp_path):
+    from damper_report.analysis import load_trip
+    from damper_report.assessment.ruleset import load_rules
+
+    data = signals(n=600, channels=2) * 1e5                    # 12 s at 50 Hz, in mm, large
+    path = write_csv(tmp_path / "mm.csv", ["time", "x1 [mm]", "x2 [mm]"], rows_of(data))
+    loaded = load_trip(path, load_rules(), all_channels=True, band_hz=(5.0, 20.0))
+    assert loaded.channels == ("x1", "x2")                     # 12 s, 20 Hz of 25: still read
+    np.testing.assert_allclose(loaded.data, data, rtol=2 * F32)  # as in the file
+
+
 def test_short_gaps_are_interpolated_linearly(tmp_path):
     data = signals()
     rows = rows_of(data)

@@ -12,7 +12,7 @@ from ..errors import InputError, excerpt
 from .cells import Data
 from .checks import _check, _check_range, _fill_gaps, _sample_rate
 from .columns import _Column, _columns, _find, _not_found
-from .metadata import _UNIT_FACTORS, _parse_meta, _unit
+from .metadata import _UNIT_FACTORS, _parse_meta, _unit, acceleration_unit
 from .speed import MOTION_ROLES, speed_kmh, unit_factor
 from .tables import Table, read_table
 from .values import LoadSettings, Recording
@@ -100,12 +100,13 @@ def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSetti
             notes.append(f"column '{column.name}': {note}")
 
     for j, (_, _, column) in enumerate(chosen):
-        unit = default_unit
-        if column.unit:
-            unit = _unit(column.unit, f"{table.where}: column '{column.name}'")
         where = f"{table.where}: column '{column.name}'"
         x = signals[:, j]
         fill_gaps(column, x)
+        if settings.all_channels:   # general OMA: any quantity; an acceleration in m/s²
+            x *= _UNIT_FACTORS.get(acceleration_unit(column.unit) or default_unit, 1.0)
+            continue
+        unit = _unit(column.unit, where) if column.unit else default_unit
         x *= _UNIT_FACTORS[unit]
         _check_range(where, x, data.row, settings.max_abs_m_s2)
     speed = None

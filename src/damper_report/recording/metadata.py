@@ -76,8 +76,13 @@ def _meta_number(known: dict[str, object], key: str, where: str) -> float | None
         raise InputError(f"{where}: metadata '{key}' is {excerpt(value)}; expected a number") from None
 
 
+def acceleration_unit(text: str | None) -> str | None:
+    """``m/s2`` or ``g`` for a label naming one of them, else None."""
+    return None if text is None else _UNIT_ALIASES.get(text.strip().replace(" ", "").casefold())
+
+
 def _unit(text: str, what: str) -> str:
-    unit = _UNIT_ALIASES.get(text.strip().replace(" ", "").casefold())
+    unit = acceleration_unit(text)
     if unit is None:
         raise InputError(f"{what}: unknown unit {excerpt(text)}; expected m/s2 or g")
     return unit

@@ -88,7 +88,8 @@ km, differentiated): at most one of these two is read, the speed when both are t
 @dataclass(frozen=True)
 class LoadSettings:
     """How to read and check a recording (the ``channels`` and ``recording`` parts of a rule
-    file). ``all_channels`` takes every numeric column instead of ``channels`` (general OMA)."""
+    file). ``all_channels`` takes every numeric column instead of ``channels`` (general OMA:
+    any quantity, each signal in its file's unit, no acceleration range check)."""
 
     channels: tuple[ChannelSpec, ...] = DEFAULT_CHANNELS
     time_column: str = "time"
