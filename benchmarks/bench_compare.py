@@ -15,9 +15,6 @@ their accuracy is an upper bound of what they would do in service."""
 
 from __future__ import annotations
 
-import contextlib
-import io
-import logging
 import time
 from functools import partial
 
@@ -34,6 +31,7 @@ from damper_report.assessment.ruleset import load_rules
 from damper_report.oma import identify
 from damper_report.oma.preprocess import preprocess
 from damper_report.simulate.mdof import simulate_modes
+from quiet import quiet
 
 BAND_HZ = (0.5, 3.0)
 PYOMA_PRESETS = ("Magalhaes", "Reynders", "Neu", "Kvaale", "Dederichs", "hdbscan", "affinity",
@@ -55,16 +53,6 @@ def decimated(data, fs_hz):
 
 def in_band(modes):
     return [(f, z) for f, z in modes if BAND_HZ[0] <= f <= BAND_HZ[1]]
-
-
-def quiet(call, *args, **kwargs):
-    """``call`` with stdout/stderr (progress bars) and library logging swallowed."""
-    logging.disable(logging.WARNING)
-    with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()):
-        try:
-            return call(*args, **kwargs)
-        finally:
-            logging.disable(logging.NOTSET)
 
 
 def lsce_modes(data, fs_hz, settings, hints):

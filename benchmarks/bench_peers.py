@@ -19,9 +19,6 @@ size."""
 
 from __future__ import annotations
 
-import contextlib
-import io
-import logging
 import math
 import sys
 import time
@@ -36,6 +33,7 @@ from pyoma2.setup.single import SingleSetup
 from cases import LOW, WIDE, shared, synthetic
 from damper_report.oma import identify
 from damper_report.oma.preprocess import preprocess
+from quiet import quiet
 from scoring import score
 
 ORDERS = range(4, 82, 2)
@@ -43,16 +41,6 @@ MAX_BLOCK_ROWS = 100
 HOLD_OUT = range(100, 105)
 REPEAT = 7
 """Timing: best of this many calls of each method (the machine is shared)."""
-
-
-def quiet(call, *args, **kwargs):
-    """``call`` with stdout/stderr (progress bars) and library logging swallowed."""
-    logging.disable(logging.WARNING)
-    with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()):
-        try:
-            return call(*args, **kwargs)
-        finally:
-            logging.disable(logging.NOTSET)
 
 
 def block_rows(fs: float, band) -> int:
