@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy import linalg
+from scipy.linalg import lapack
 
 
 RESIDUE_LAGS = 256
@@ -83,11 +84,36 @@ def _upper_residues(reg: Regression, z: np.ndarray) -> np.ndarray:
     powers = np.vander(upper, n, increasing=True).T
     basis = np.concatenate([powers.real, powers.imag, np.vander(real, n, increasing=True).T],
                            axis=1)
-    coef = linalg.lstsq(basis, reg.irf[:n], lapack_driver="gelsy", check_finite=False)[0]
+    coef = _least_squares(basis, reg.irf[:n])
     residues = np.zeros((int((z.imag > 0).sum()), reg.irf.shape[1]), complex)
     residues[decaying[z.imag > 0]] = (coef[:upper.size] - 1j * coef[upper.size:2 * upper.size]
                                       ) / 2
     return residues
+
+
+def _least_squares(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Least-squares (minimum-norm when underdetermined) solution of ``a x = b`` by LAPACK's QR with column pivoting, ``gelsy``, with ``scipy.linalg.lstsq``'s default
+    ``cond``: called directly, since at the size of one model order lstsq's own checks cost
+    a third of the call."""
+    m, n = a.shape
+    if n == 0:
+        return np.zeros((0, b.shape[1]))
+    gelsy, gelsy_lwork = lapack.get_lapack_funcs(("gelsy", "gelsy_lwork"), (a, b))
+    cond = np.finfo(a.dtype).eps
+    if m < n:                      # gelsy returns x in b's place: room for n rows
+        b = np.vstack([b, np.zeros((n - m, b.shape[1]))])
+    work, _ = gelsy_lwork(m, n, b.shape[1], cond)
+    _, x, _, _, info = gelsy(a, b, np.zeros((n, 1), np.int32), cond, int(work), False, False)
+    if info < 0:
+        raise ValueError(f"illegal value in argument {-info} of gelsy")
+    return x[:n]
+
+
+def _dominant(matrices: np.ndarray) -> np.ndarray:
+    """Dominant left singular vector of each (rows × columns) matrix, scaled by its singular
+    value: the top eigenvector of ``M Mᴴ`` times the root of its eigenvalue."""
+    values, vectors = np.linalg.eigh(matrices @ matrices.conj().transpose(0, 2, 1))
+    return vectors[:, :, -1] * np.sqrt(np.maximum(values[:, -1:], 0.0))
 
 
 def physical_poles(reg: Regression, order: int, band_hz: tuple[float, float],
@@ -104,8 +130,7 @@ def physical_poles(reg: Regression, order: int, band_hz: tuple[float, float],
             & (damping > 0) & (damping < max_damping_ratio))
     if keep.any():
         matrices = _upper_residues(reg, z)[keep].reshape(-1, *reg.layout)
-        u, sv, _ = np.linalg.svd(matrices)
-        shapes = u[:, :, 0] * sv[:, :1]
+        shapes = _dominant(matrices)
     else:
         shapes = np.empty((0, reg.layout[0]), complex)
     order_idx = np.argsort(freq[keep])

@@ -131,7 +131,8 @@ def _modes_among(groups: list[list[Pole]], settings: OmaSettings) -> list[bool]:
     floor = settings.min_energy * max(energy, default=0.0)
     ok = [k and e >= floor for k, e in zip(ok, energy)]
     # one mode per frequency tolerance: a column split in two keeps its larger part
-    freq = [float(np.median([p.frequency_hz for p in g])) for g in groups]
+    freq = [float(np.median([p.frequency_hz for p in g])) if k else 0.0
+            for g, k in zip(groups, ok)]
     for k in range(len(groups)):           # groups come largest first
         ok[k] = ok[k] and not any(ok[j] and abs(freq[k] / freq[j] - 1) <= settings.freq_tol
                                   for j in range(k))
