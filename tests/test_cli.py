@@ -131,6 +131,14 @@ def test_identify_as_a_general_oma_tool(tmp_path):
     text = run("identify", path, "--channels", "all", "--band", "4", "14")
     assert text.returncode == 0 and "(derived)" in text.stdout
     assert not any(word in text.stdout for word in ("bounce", "pitch", "not identified"))
+    # modes numbered by frequency, then their shapes under the channel names
+    rows = [line.split() for line in text.stdout.splitlines()]
+    assert [r[0] for r in rows if len(r) == 7 and r[0].isdigit()] == ["1", "2"]
+    shapes = text.stdout.split("mode shapes")[1].splitlines()
+    assert shapes[1].split() == ["mode", "s1", "s2", "s3"]
+    first = [float(v) for v in shapes[3].split()[1:]]     # 6 Hz: shape (1, 0.6, −0.4)
+    assert first == [pytest.approx(1.0, abs=0.02), pytest.approx(0.6, abs=0.05),
+                     pytest.approx(-0.4, abs=0.05)]
     # a band without a mode is a result: the reason on stdout, exit code 1
     empty = run("identify", path, "--channels", "all", "--band", "15", "25")
     assert empty.returncode == 1, empty.stderr

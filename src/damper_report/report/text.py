@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ..oma.stabilisation import normalise_shape
 from .template import Template, load_template
 from .words import cell_text, dampers_text, parameter_rows, summary_rows, value_text
 
@@ -48,24 +49,54 @@ def _oma_settings_lines(ident: Identification) -> list[str]:
     return lines + [f"note: {n}" for n in ident.notes]
 
 
+def _labels(modes) -> list[str]:
+    """Each mode's name, or its number among the unnamed ones (1, 2, … by frequency)."""
+    numbers = iter(range(1, len(modes) + 1))
+    return [m.name or str(next(numbers)) for m in modes]
+
+
+def _shape_cell(phi: complex) -> str:
+    """A normalised shape entry as a signed magnitude: + within ±90° of the largest entry's
+    phase, − beyond."""
+    return f"{abs(phi) if phi.real >= 0 else -abs(phi):+.2f}"
+
+
+def _shape_table(modes, labels: list[str], names: list[str]) -> list[str]:
+    """The mode shapes, one row per mode, one column per channel (max |φ| = 1)."""
+    rows = [[label, *(_shape_cell(c) for c in normalise_shape(m.shape))]
+            for m, label in zip(modes, labels)]
+    return ["", "mode shapes (max |φ| = 1; − = opposite phase to the largest entry):",
+            _table(["mode", *names], rows)]
+
+
 def identification_text(ident: Identification, recording: Recording | None = None) -> str:
-    """The settings used, every mode found in the band (the named ones first) and the named
-    ones not found; when no mode was found, why."""
+    """The settings used, every mode found in the band (the named ones first, the others
+    numbered by frequency) and the named ones not found; when no mode was found, why. In
+    general use (no mode named) the mode shapes follow, with the channel names of
+    ``recording``."""
     head = []
     if recording is not None:
         head.append(f"{recording.meta.source or 'recording'}: {len(recording.channels)} channels "
                     f"({', '.join(recording.channels)}), {recording.duration_s:.0f} s at "
                     f"{recording.fs_hz:g} Hz")
     head += _oma_settings_lines(ident)
-    rows = [[m.name or "-", f"{m.frequency_hz:.4f}", f"±{m.frequency_spread_hz:.4f}",
+    modes = sorted(ident.modes, key=lambda m: (m.name is None, m.frequency_hz))
+    labels = _labels(modes)
+    rows = [[label, f"{m.frequency_hz:.4f}", f"±{m.frequency_spread_hz:.4f}",
              f"{100 * m.damping_ratio:.2f}", f"±{100 * m.damping_spread:.2f}", str(m.n_poles),
-             f"{min(m.orders)}-{max(m.orders)}"]
-            for m in sorted(ident.modes, key=lambda m: (m.name is None, m.frequency_hz))]
-    body = _table(["mode", "frequency Hz", "spread", "damping %", "spread", "poles", "orders"],
-                  rows) if rows else f"no stable mode in the band: {ident.no_mode_reason}"
+             f"{min(m.orders)}-{max(m.orders)}"] for m, label in zip(modes, labels)]
+    body = [_table(["mode", "frequency Hz", "spread", "damping %", "spread", "poles", "orders"],
+                   rows) if rows else f"no stable mode in the band: {ident.no_mode_reason}"]
+    if modes and not ident.settings.targets:
+        names = [str(i) for i in range(modes[0].shape.size)]
+        if recording is not None:
+            names = list(recording.channels)
+            if ident.settings.responses is not None:  # shapes have entries for responses only
+                names = [names[i] for i in ident.settings.responses]
+        body += _shape_table(modes, labels, names)
     missing = [f"not identified: {m.name} ({m.low_hz:g}-{m.high_hz:g} Hz): {m.reason}"
                for m in ident.missing]
-    return "\n".join([*head, "", body, *missing])
+    return "\n".join([*head, "", *body, *missing])
 
 
 def _fmt(value: float | None, spec: str = ".2f") -> str:
