@@ -222,6 +222,18 @@ def test_general_oma_reads_any_quantity_without_railway_limits(tmp_path):
     np.testing.assert_allclose(loaded.data, data, rtol=2 * F32)  # as in the file
 
 
+def test_general_oma_leaves_out_a_constant_column_with_a_note(tmp_path):
+    data = signals(channels=2)
+    rows = [[*r, 0.5] for r in rows_of(data)]                  # a dead sensor reading 0.5
+    path = write_csv(tmp_path / "dead.csv", ["time", "A", "B", "dead"], rows)
+    loaded = load_recording(path, LoadSettings(all_channels=True, min_duration_s=10.0))
+    assert loaded.channels == ("A", "B") and loaded.data.shape[1] == 2
+    assert loaded.notes == ("column 'dead' is constant (every sample 0.5): left out",)
+    only = write_csv(tmp_path / "only.csv", ["time", "dead"], [[r[0], 0.0] for r in rows])
+    with pytest.raises(InputError, match="every signal column is constant"):
+        load_recording(only, LoadSettings(all_channels=True, min_duration_s=10.0))
+
+
 def test_short_gaps_are_interpolated_linearly(tmp_path):
     data = signals()
     rows = rows_of(data)

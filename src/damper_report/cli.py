@@ -198,7 +198,8 @@ def identify(
     else:
         ident = identify_recording(recording, ruleset, band_hz=band)
     if json_out:
-        _emit_json(identification_to_dict(ident, recording.channels))
+        out = identification_to_dict(ident, recording.channels)
+        _emit_json({**out, "notes": [*recording.notes, *out["notes"]]})
     else:
         typer.echo(identification_text(ident, recording))
     if not ident.modes:

@@ -109,6 +109,8 @@ def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSetti
         unit = _unit(column.unit, where) if column.unit else default_unit
         x *= _UNIT_FACTORS[unit]
         _check_range(where, x, data.row, settings.max_abs_m_s2)
+    if settings.all_channels:
+        chosen, signals = _without_constant(table.where, chosen, signals, notes)
     speed = None
     for _, role, column in motion:
         where = f"{table.where}: column '{column.name}'"
@@ -127,6 +129,23 @@ def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSetti
     )
     _check(recording, table.where, settings)
     return recording
+
+
+def _without_constant(where: str, chosen: list[tuple[str, str | None, _Column]],
+                      signals: np.ndarray, notes: list[str]
+                      ) -> tuple[list[tuple[str, str | None, _Column]], np.ndarray]:
+    """General OMA: the columns whose samples are all equal (a dead sensor, a status flag)
+    left out, each with a note; an InputError when no column is left."""
+    constant = [j for j in range(signals.shape[1]) if np.ptp(signals[:, j]) == 0]
+    if not constant:
+        return chosen, signals
+    if len(constant) == len(chosen):
+        raise InputError(f"{where}: every signal column is constant "
+                         f"({', '.join(repr(name) for name, _, _ in chosen)}): nothing to identify")
+    notes += [f"column '{chosen[j][0]}' is constant (every sample {signals[0, j]:g}): left out"
+              for j in constant]
+    keep = [j for j in range(len(chosen)) if j not in constant]
+    return [chosen[j] for j in keep], np.asfortranarray(signals[:, keep])
 
 
 def _motion(table: Table, columns: dict[str, list[_Column]], time: _Column | None,

@@ -79,6 +79,7 @@ def identification_text(ident: Identification, recording: Recording | None = Non
         head.append(f"{recording.meta.source or 'recording'}: {len(recording.channels)} channels "
                     f"({', '.join(recording.channels)}), {recording.duration_s:.0f} s at "
                     f"{recording.fs_hz:g} Hz")
+        head += [f"note: {n}" for n in recording.notes]
     head += _oma_settings_lines(ident)
     modes = sorted(ident.modes, key=lambda m: (m.name is None, m.frequency_hz))
     labels = _labels(modes)
