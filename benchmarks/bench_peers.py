@@ -6,9 +6,9 @@ everywhere, no hints (not a test). The peers are optional, benchmark-only depend
     OPENBLAS_NUM_THREADS=1 PYTHONPATH=benchmarks /work/venv-bench/bin/python -W ignore \\
         benchmarks/bench_peers.py [accuracy|speed|all]
 
-Cases (``cases.py``): the shared koma shear frame and Cheynet bridge records, and 5 held-out
+Cases (``cases.py``): the shared koma shear frame and Cheynet bridge records, 5 held-out
 records (seeds 100–104; the settings were chosen on seeds 0–2) of each synthetic wide-band
-system, 20 min × 6 channels at SNR 20 dB. ``identify`` gets the raw record and the band only;
+system, 20 min × 6 channels at SNR 20 dB, and pyOMA-2's own 5-DOF example (never tuned on). ``identify`` gets the raw record and the band only;
 the peers get the record already decimated by ``oma.preprocess`` (not timed) and block rows
 from the band's lower edge, ``ceil(fs / (2 f_low))`` (at most 100; the usual rule: the
 Hankel matrix spans half a period of the slowest mode), orders 4–80 step 2. Scoring
@@ -30,7 +30,7 @@ from pyoma2.algorithms.data.run_params import Clustering
 from pyoma2.algorithms.ssi import SSI
 from pyoma2.setup.single import SingleSetup
 
-from cases import LOW, WIDE, shared, synthetic
+from cases import LOW, WIDE, pyoma_example, shared, synthetic
 from damper_report.oma import identify
 from damper_report.oma.preprocess import preprocess
 from quiet import quiet
@@ -105,7 +105,8 @@ def accuracy() -> None:
     groups = [("koma shear frame 0.1–2 Hz, 20 min × 5 ch", [shared("koma_shearframe")]),
               ("Cheynet bridge 0.1–1.6 Hz, 60 min × 5 ch", [shared("cheynet_bridge")]),
               (f"{WIDE.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(WIDE, HOLD_OUT)),
-              (f"{LOW.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(LOW, HOLD_OUT))]
+              (f"{LOW.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(LOW, HOLD_OUT)),
+              ("pyOMA-2 5-DOF example 0.5–7 Hz, 5 min × 5 ch", [pyoma_example()])]
     methods = [("identify (NExT-LSCE, derived)", lsce, True)] + [(n, m, False) for n, m in PEERS]
     print("| case | method | true modes | missed | spurious | mean abs Δf % | mean abs Δξ % | "
           "median time (s) |")

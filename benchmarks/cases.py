@@ -88,3 +88,15 @@ def shared(name: str) -> Case:
         truth.insert(0, (low, ref["shipped_damping_ratio"][0]))
         scored.insert(0, False)
     return Case(name, data, fs, tuple(ref["band_hz"]), tuple(truth), tuple(scored))
+
+
+def pyoma_example() -> Case:
+    """pyOMA-2's own example (``pyoma2.functions.gen.example_data``, benchmark-only): a 5-DOF
+    shear building, a white force at every floor, accelerations with 10 % process and sensor
+    noise, 300 s at 100 Hz, ξ = 2 % in every mode (0.89–6.0 Hz); band 0.5–7 Hz."""
+    from pyoma2.functions.gen import example_data
+
+    data, _, (frequency_hz, damping_ratio, _) = example_data()
+    truth = tuple((float(f), float(damping_ratio)) for f in frequency_hz)
+    return Case("pyOMA-2 5-DOF example", data, 100.0, (0.5, 7.0), truth, (True,) * len(truth))
+
