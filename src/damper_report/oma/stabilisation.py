@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import statistics
 from dataclasses import replace
 
 import numpy as np
@@ -71,7 +72,7 @@ def clusters(poles: tuple[Pole, ...], settings: OmaSettings) -> list[list[Pole]]
     order = np.argsort(labels, kind="stable")
     cuts = np.flatnonzero(np.diff(labels[order])) + 1
     parts = np.split(order, cuts)
-    middle = [np.median(freq[part]) for part in parts]
+    middle = [statistics.median(freq[part].tolist()) for part in parts]
     rank = sorted(range(len(parts)), key=lambda k: (-parts[k].size, middle[k]))
     return [[stable[i] for i in parts[k]] for k in rank]
 
@@ -82,9 +83,10 @@ def mode_of(group: list[Pole]) -> Mode:
     freq = np.array([p.frequency_hz for p in group])
     damp = np.array([p.damping_ratio for p in group])
     shapes = np.array([p.shape for p in group])
-    c = shapes.conj() @ shapes[int(np.argmin(np.abs(freq - np.median(freq))))]
+    middle = statistics.median(freq.tolist())
+    c = shapes.conj() @ shapes[int(np.argmin(np.abs(freq - middle)))]
     aligned = shapes * (c / np.abs(c) / np.linalg.norm(shapes, axis=1))[:, None]
-    return Mode(None, float(np.median(freq)), float(np.median(damp)), float(freq.std()),
+    return Mode(None, middle, statistics.median(damp.tolist()), float(freq.std()),
                 float(damp.std()), normalise_shape(aligned.mean(axis=0)), tuple(group))
 
 
@@ -119,8 +121,9 @@ def is_mode(group: list[Pole], settings: OmaSettings) -> bool:
 def column_energy(group: list[Pole]) -> float:
     """Median energy of a column's poles in the impulse responses, |residue|²/(2ξω) with
     the residue norm of the pole's shape ((unit)² s)."""
-    return float(np.median([np.vdot(p.shape, p.shape).real
-                            / (4 * np.pi * p.damping_ratio * p.frequency_hz) for p in group]))
+    energies = [np.vdot(p.shape, p.shape).real / (4 * np.pi * p.damping_ratio * p.frequency_hz)
+                for p in group]
+    return float(statistics.median(energies))
 
 
 def _modes_among(groups: list[list[Pole]], settings: OmaSettings) -> list[bool]:
@@ -131,7 +134,7 @@ def _modes_among(groups: list[list[Pole]], settings: OmaSettings) -> list[bool]:
     floor = settings.min_energy * max(energy, default=0.0)
     ok = [k and e >= floor for k, e in zip(ok, energy)]
     # one mode per frequency tolerance: a column split in two keeps its larger part
-    freq = [float(np.median([p.frequency_hz for p in g])) if k else 0.0
+    freq = [statistics.median([p.frequency_hz for p in g]) if k else 0.0
             for g, k in zip(groups, ok)]
     for k in range(len(groups)):           # groups come largest first
         ok[k] = ok[k] and not any(ok[j] and abs(freq[k] / freq[j] - 1) <= settings.freq_tol
