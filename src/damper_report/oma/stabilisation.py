@@ -47,9 +47,10 @@ def coded_poles(per_order: list[Poles], settings: OmaSettings) -> tuple[Pole, ..
     """Every physical pole of every order, coded against the order before it (the first
     order's poles are ``o``)."""
     empty = Poles(0, np.empty(0), np.empty(0), np.empty((0, 0), complex))
-    return tuple(Pole(cur.order, float(f), float(d), shape, code)
+    return tuple(Pole(cur.order, f, d, shape, code)
                  for prev, cur in zip([empty, *per_order[:-1]], per_order)
-                 for f, d, shape, code in zip(cur.frequency_hz, cur.damping_ratio, cur.shapes,
+                 for f, d, shape, code in zip(cur.frequency_hz.tolist(),
+                                              cur.damping_ratio.tolist(), cur.shapes,
                                               _codes(cur, prev, settings)))
 
 
