@@ -92,6 +92,7 @@ def test_rules_refused_for_the_car_are_not_evaluated(rules):
     assert a.state == "inconclusive" and a.hypotheses == () and a.selected is None
     assert a.inconclusive_reason.startswith("no rule set was made for vehicle 'XYZ-9'")
     assert not any("outside [0, 1]" in w or "not evaluated" in w for w in a.warnings)
+    assert a.rules_mismatch and [x.action for x in a.actions] == ["calibrate_rules"]
 
 
 def test_too_few_estimates_is_inconclusive(tmp_path):
@@ -99,6 +100,7 @@ def test_too_few_estimates_is_inconclusive(tmp_path):
     a = assess({"bounce": PAPER["bounce"]}, rules)
     assert a.selected is None and a.epsilon is None and a.sigma is None
     assert "fewer than 3 estimates" in a.inconclusive_reason
+    assert not a.rules_mismatch                        # another trip may give a verdict
     assert [x.action for x in a.actions] == ["repeat_measurement"]
     assert assess({}, rules).hypothesis("zeta1").mean is None
 

@@ -152,7 +152,8 @@ def test_a_car_no_hypothesis_describes_is_inconclusive_and_says_run_calibrate(ru
     assert a.state == "inconclusive" and a.selected is None and a.epsilon is None
     assert "the rules do not describe this car" in a.inconclusive_reason
     assert "run calibrate" in a.inconclusive_reason
-    assert [x.action for x in a.actions] == ["repeat_measurement"]
+    # the fix is calibrating, not another trip: the rules say so by rules_mismatch
+    assert a.rules_mismatch and [x.action for x in a.actions] == ["calibrate_rules"]
 
 
 def test_a_healthy_car_names_no_pair_and_equal_printed_values_decide_alike(rules):

@@ -39,8 +39,9 @@ def test_default_rules(default):
     assert default.decision.k == 2 and round(default.decision.confidence * 100, 2) == 95.45
     assert (default.excitation.bogie_half_distance_m, default.excitation.refuse_below) == (8.25, 0.3)
     assert default.comfort.cc_scale[0].upper == 0.20
-    assert [a.action for a in default.actions][:4] == [
-        "repeat_measurement", "keep_in_service", "plan_inspection", "replace_dampers"]
+    assert [a.action for a in default.actions][:5] == [
+        "repeat_measurement", "calibrate_rules", "keep_in_service", "plan_inspection",
+        "replace_dampers"]
 
 
 def test_oma_settings_convert_units_and_names(default):

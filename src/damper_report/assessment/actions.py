@@ -5,7 +5,8 @@ values, evaluated safely with simpleeval (never ``eval``): comparisons, ``and``/
 arithmetic, ``abs``/``min``/``max``. Names (units as in the rule file: Hz, %):
 
 - ``epsilon``, ``epsilon_low``, ``epsilon_high``, ``sigma`` (fractions of ε10), ``hypothesis``
-  (e.g. ``"zeta1"``), ``inconclusive`` (true/false);
+  (e.g. ``"zeta1"``), ``inconclusive`` (true/false), ``rules_mismatch`` (true when there is no
+  verdict because the rules do not describe this car: calibrating is the fix);
 - ``<mode>.frequency`` (Hz), ``<mode>.damping`` (%), ``<mode>.ratio`` for each mode of the rule file;
 - ``comfort.cc_max``, ``comfort.cc_p95``, ``comfort.nmv_z``, ``comfort.wz``, ``comfort.aw``,
   ``comfort.bending_share``, ``comfort.crest_factor``, ``comfort.mtvv``, ``comfort.vdv``,
@@ -36,7 +37,8 @@ from .comfort import Severity
 
 Value = float | str | bool | None
 
-VERDICT_NAMES = ("epsilon", "epsilon_low", "epsilon_high", "sigma", "hypothesis", "inconclusive")
+VERDICT_NAMES = ("epsilon", "epsilon_low", "epsilon_high", "sigma", "hypothesis", "inconclusive",
+                 "rules_mismatch")
 EXTRA_NAMES = (
     "comfort.cc_max", "comfort.cc_p95", "comfort.nmv_z", "comfort.wz", "comfort.aw",
     "comfort.bending_share", "comfort.crest_factor", "comfort.mtvv", "comfort.vdv",
@@ -50,7 +52,8 @@ _ALLOWED_NODES = (
     ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Compare, ast.Eq, ast.NotEq, ast.Lt, ast.LtE, ast.Gt,
     ast.GtE, ast.Name, ast.Load, ast.Attribute, ast.Constant, ast.Call,
 )
-_SAMPLE = {"hypothesis": "zeta1", "inconclusive": False, "dampers": "δ1, δ2, δ3, δ4"}
+_SAMPLE = {"hypothesis": "zeta1", "inconclusive": False, "rules_mismatch": False,
+           "dampers": "δ1, δ2, δ3, δ4"}
 
 
 def known_name(name: str) -> bool:

@@ -164,7 +164,10 @@ class Assessment:
     """The verdict: ε = ``epsilon`` ± k·``sigma`` under hypothesis ``selected`` (all None when
     inconclusive) with ``confidence`` (fraction); ``state`` worn, not_worn (the interval lies
     above the inspection threshold: no pair named) or inconclusive; ``dampers`` the worn
-    dampers named; and the actions that apply."""
+    dampers named; and the actions that apply. ``rules_mismatch``: no verdict because these
+    rules do not describe this car (made for another vehicle, ε outside their range, no model
+    reaching the values or a χ² beyond ``min_p_value``), so that calibrating, not measuring
+    again, is the fix."""
 
     method: str
     hypotheses: tuple[HypothesisResult, ...]
@@ -180,6 +183,7 @@ class Assessment:
     actions: tuple[Action, ...]
     inconclusive_reason: str | None
     warnings: tuple[str, ...]
+    rules_mismatch: bool = False
 
     def hypothesis(self, name: str) -> HypothesisResult:
         return next(h for h in self.hypotheses if h.name == name)
@@ -425,20 +429,20 @@ def _averaged(chosen: HypothesisResult, results: Sequence[HypothesisResult], rul
 
 
 def _verdict_check(name: str, eps: float, sigma: float | None, rules: RuleSet,
-                   averaged: bool = False) -> str | None:
+                   averaged: bool = False) -> tuple[str, bool] | None:
     """Why a chosen hypothesis (or the ``averaged`` plausible ones) still gives no verdict
-    (range, width), or None."""
+    (range, width) and whether that is the rules' fault, or None."""
     low, high = rules.decision.epsilon_range
     if not low <= eps <= high:
-        return _outside(name, eps, rules)
+        return _outside(name, eps, rules), True
     if sigma is None:
-        return f"no σ of ε under {name}: no model constrains ε"
+        return f"no σ of ε under {name}: no model constrains ε", True
     width = 2 * rules.decision.k * sigma
     if width > rules.decision.max_width:
         where = "(averaged over the plausible hypotheses)" if averaged else f"under {name}"
         return (f"ε = {eps:.2f} ± {rules.decision.k * sigma:.2f} {where}: the interval is "
                 f"wider than decision.max_width {rules.decision.max_width:g}; too uncertain to "
-                f"decide — record a longer trip or pool more trips")
+                f"decide — record a longer trip or pool more trips"), False
     return None
 
 
@@ -490,11 +494,13 @@ def assess(
     results = () if refuse else tuple(build(name, rules, observed) for name in rules.hypotheses)
     warnings = _warnings(results, rules, observed, why)
     reason = refuse or _eligible(results, rules, observed)
+    mismatch = refuse is not None
     chosen = None
     if reason is None:
-        if decision.method == "likelihood":
+        if decision.method == "likelihood":    # every reason it gives is the rules' misfit
             results = _with_probabilities(results, [h.name for h in results if h.n])
             chosen, reason, more = _select_likelihood(results, rules)
+            mismatch = reason is not None
         else:
             chosen, reason, more = _select_paper(results, rules)
         warnings += more
@@ -507,7 +513,8 @@ def assess(
             warnings.append(f"{chosen.name}: its {chosen.n} estimates agree to the digit, so the "
                             "paper's σ (their spread) is 0; it is not a statistical uncertainty "
                             "of ε")
-        reason = _verdict_check(chosen.name, eps, sigma, rules, averaged=bool(more))
+        reason, mismatch = _verdict_check(chosen.name, eps, sigma, rules,
+                                          averaged=bool(more)) or (None, False)
         chosen = None if reason is not None else chosen
     absent = [f"{m} {why.get(m, 'not identified')}" for m in rules.identification.modes
               if m not in observed]
@@ -528,17 +535,17 @@ def assess(
             dampers, more = _named_dampers(chosen, results, rules)
             warnings += more
     actions = evaluate_actions(rules.action_rules, _action_values(
-        observed, rules, extra_values, chosen, eps, low, high, sigma),
+        observed, rules, extra_values, chosen, eps, low, high, sigma, mismatch),
         ", ".join(f"δ{d}" for d in dampers))
     return Assessment(decision.method, results, None if chosen is None else chosen.name, eps,
                       low, high, sigma, k, decision.confidence, state, dampers, actions, reason,
-                      tuple(warnings))
+                      tuple(warnings), mismatch)
 
 
 def _action_values(observed: Mapping[str, ModalValues], rules: RuleSet,
                    extra: Mapping[str, float] | None, chosen: HypothesisResult | None,
                    eps: float | None, low: float | None, high: float | None,
-                   sigma: float | None) -> dict[str, Value]:
+                   sigma: float | None, mismatch: bool) -> dict[str, Value]:
     """The named values the action rules read; ε, its bounds and σ rounded to
     ``decision.digits`` as the reports print them."""
     digits = rules.decision.digits
@@ -546,7 +553,7 @@ def _action_values(observed: Mapping[str, ModalValues], rules: RuleSet,
              for name, v in (("epsilon", eps), ("epsilon_low", low), ("epsilon_high", high),
                              ("sigma", sigma))}
     values: dict[str, Value] = {**shown, "hypothesis": None if chosen is None else chosen.name,
-                                "inconclusive": chosen is None}
+                                "inconclusive": chosen is None, "rules_mismatch": mismatch}
     for name, mode in observed.items():
         for parameter in SYMBOLS:
             values[f"{name}.{parameter}"] = mode.parameter(parameter)
@@ -614,5 +621,6 @@ def assessment_to_dict(a: Assessment) -> dict:
         "actions": [{"action": x.action, "severity": x.severity, "message": x.message} for x in a.actions],
         "warnings": list(a.warnings),
         "inconclusive_reason": a.inconclusive_reason,
+        "rules_mismatch": a.rules_mismatch,
         "epsilon_unit": "fraction of nominal ε10",
     })

@@ -34,7 +34,7 @@ recording:
   time_column: time
   units: m/s2            # signal units when the file does not say: m/s2 or g
   all_channels: false    # true: analyse every numeric column, not only `channels`
-  max_gap_s: 0.1         # NaN gaps up to this length are interpolated; longer ones are refused
+  max_gap_s: 0.1         # empty cells (gaps) up to this length are interpolated; longer ones are refused
   min_duration_s: 120    # shortest usable record
   min_fs_factor: 4       # sample rate ≥ this × upper edge of identification.band_hz
   flat_std: 1.0e-6       # a channel with a smaller standard deviation (m/s²) is dead
@@ -169,6 +169,7 @@ prognosis:
 # Maintenance actions: every rule whose `when` holds applies, in this order. A rule naming a
 # value this trip lacks (mode not found, no verdict, no comfort) does not apply.
 # Names: epsilon, epsilon_low, epsilon_high, sigma, hypothesis, inconclusive,
+#   rules_mismatch (no verdict because these rules do not describe the car: calibrate),
 #   bounce.frequency (Hz), bounce.damping (%), pitch.frequency, pitch.damping, <mode>.ratio,
 #   comfort.cc_max, comfort.cc_p95 (m/s²), comfort.nmv_z, comfort.wz, comfort.aw (m/s²),
 #   comfort.bending_share (fraction), comfort.crest_factor, comfort.mtvv, comfort.vdv,
@@ -176,10 +177,14 @@ prognosis:
 #   thresholds.inspect, thresholds.replace.
 # severity: ok | info | warning | alarm. Messages may use {name:.2f} and {dampers}.
 actions:
-  - when: inconclusive
+  - when: inconclusive and not rules_mismatch
     action: repeat_measurement
     severity: warning
     message: "No verdict from this trip; analyse another trip of the same car."
+  - when: rules_mismatch
+    action: calibrate_rules
+    severity: warning
+    message: "No verdict: these rules do not describe this car; check its sensors and run calibrate for its vehicle type."
   - when: epsilon_low >= thresholds.inspect
     action: keep_in_service
     severity: ok

@@ -299,6 +299,7 @@ fleet:
     keep_in_service: "Keep in service"
     confirm_estimate: "Confirm with another trip"
     repeat_measurement: "Repeat the measurement"
+    calibrate_rules: "Calibrate the rules"
     check_ride_comfort: "Check ride comfort"
   sheets:
     summary: "Summary"

@@ -40,6 +40,7 @@ hypotheses:
   zeta3: "los dos amortiguadores traseros δ3, δ4"
 actions:
   repeat_measurement: "Sin veredicto en este viaje; analice otro viaje del mismo coche."
+  calibrate_rules: "Sin veredicto: estas reglas no describen este coche; revise sus sensores y ejecute calibrate para su tipo de vehículo."
   keep_in_service: "Amortiguadores en servicio."
   plan_inspection: "Planifique una inspección de los amortiguadores {dampers}."
   replace_dampers: "Sustituya los amortiguadores {dampers}."
@@ -391,6 +392,7 @@ fleet:
     keep_in_service: "Mantener en servicio"
     confirm_estimate: "Confirmar con otro viaje"
     repeat_measurement: "Repetir la medición"
+    calibrate_rules: "Calibrar las reglas"
     check_ride_comfort: "Revisar el confort de marcha"
   sheets:
     summary: "Resumen"
