@@ -3,6 +3,7 @@ reference data sets and a wide-band synthetic structure)."""
 
 import gzip
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +11,8 @@ import pytest
 
 from damper_report.oma import OmaSettings, identification_to_dict, identify
 from damper_report.oma.derive import estimate_pairs, order_steps, split_band
-from damper_report.oma.stabilisation import _modes_among
+from damper_report.oma.stabilisation import (_modes_among, joined, mode_of, one_per_band,
+                                              pick_modes)
 from damper_report.oma.values import Pole
 from damper_report.simulate.mdof import simulate_modes
 
@@ -67,7 +69,7 @@ def test_derived_settings_are_resolved_noted_and_reproduce_the_result(wide, wide
     assert s.irf_length_s is None and s.order_max is None        # per sub-band
     assert len(s.sub_bands) == 4
     assert all(b.irf_length_s > 0 and b.order_max >= s.order_min for b in s.sub_bands)
-    assert len(wide_ident.notes) == 4 and all("(derived)" in n for n in wide_ident.notes)
+    assert len(wide_ident.notes) == 5 and all("(derived" in n for n in wide_ident.notes)
     again = identify(wide.data, wide.fs_hz, settings=s)
     assert [m.frequency_hz for m in again.modes] == [m.frequency_hz for m in wide_ident.modes]
     d = identification_to_dict(wide_ident)
@@ -89,7 +91,7 @@ def test_the_estimation_window_is_noted_reproduced_and_closer_to_the_truth(wide,
     detection window alone (the tail of a correlation function is estimation noise)."""
     for sub in wide_ident.settings.sub_bands:
         assert sub.estimate_length_s == pytest.approx(3.5 / sub.band_hz[0], rel=5e-3)
-    assert all("estimate_length_s" in n for n in wide_ident.notes)
+    assert all("estimate_length_s" in n for n in wide_ident.notes[:4])
     alone = identify(wide.data, wide.fs_hz, band=(0.5, 12.0), estimate_cycles=0)
     assert all(b.estimate_length_s is None for b in alone.settings.sub_bands)
 
@@ -180,3 +182,57 @@ def test_shared_reference_sets(name):
         found.remove(m)
     assert [round(m.frequency_hz, 2) for m in found] == ([0.18] if name == "koma_shearframe"
                                                          else [])
+
+
+def _piece(freq, shape, orders):
+    return [Pole(n, freq, 0.02, np.asarray(shape, complex), "s") for n in orders]
+
+
+def test_pieces_of_a_weak_column_are_joined_into_one_mode():
+    """A weak mode's shape drifts over the orders by more than mac_min: clustering cuts its
+    column into pieces of 3 poles, none a mode alone; at disjoint orders they are one."""
+    strong = _piece(1.0, [1.0, -1.0, 0.2], range(4, 42, 2))
+    pieces = [_piece(0.95 + 0.001 * k, [1.0, 0.1, y], range(a, a + 6, 2))
+              for k, (a, y) in enumerate(((24, 0.3), (30, 0.5), (36, 0.7)))]
+    poles = tuple(p for g in [strong, *pieces] for p in g)
+    found = {join: [round(m.frequency_hz, 3) for m in
+                    pick_modes(poles, OmaSettings(order_max=40, join_columns=join))[0]]
+             for join in (False, True)}
+    assert found == {False: [1.0], True: [0.951, 1.0]}
+    # pieces at the same orders are two columns, not one
+    twins = [_piece(0.95, [1.0, 0.1, 0.3], range(30, 42, 2)),
+             _piece(0.951, [1.0, 0.1, 0.7], range(30, 42, 2))]
+    assert len(joined(twins, OmaSettings(join_columns=True))) == 2
+
+
+def test_a_heavily_damped_mode_is_one_mode_and_a_close_pair_two():
+    """Columns 3 % apart within the half-power bands of a 5 % mode: one mode when their
+    shapes are alike, two (a close pair) when they differ."""
+    s = OmaSettings(order_max=40, join_columns=True)
+    big, alike = mode_of(_column(2.2, 0.05, 1.0)), mode_of(_column(2.27, 0.05, 0.8))
+    other = replace(alike, shape=np.array([1.0, -1.0], complex))
+    assert one_per_band([big, None, alike], s) == [big, None, None]
+    assert one_per_band([big, other], s) == [big, other]
+    apart = replace(alike, frequency_hz=2.5)                          # 14 % > 5 % + 5 %
+    assert one_per_band([big, apart], s) == [big, apart]
+
+
+@pytest.fixture(scope="module")
+def low_28():
+    """The benchmark's low system (0.2–6 Hz, pairs 0.61 / 0.64 and 3.45 / 3.58 Hz), seed 28:
+    without the close-mode column rules 0.61 Hz is missed and 2.2 Hz (5 %) found twice."""
+    hz = [0.26, 0.61, 0.64, 1.3, 2.2, 3.45, 3.58, 5.1, 9.0]
+    xi = [0.015, 0.02, 0.01, 0.03, 0.05, 0.012, 0.018, 0.025, 0.02]
+    shapes = np.random.default_rng(11).uniform(-1.0, 1.0, (6, len(hz)))
+    return simulate_modes(hz, xi, shapes, duration_s=1200.0, fs_hz=50.0, noise=0.1, seed=28), hz
+
+
+def test_a_weak_mode_beside_a_strong_one_is_found_and_nothing_else(low_28):
+    rec, hz = low_28
+    ident = identify(rec.data, rec.fs_hz, band=(0.2, 6.0))
+    assert ident.settings.join_columns is True
+    assert ident.notes[-1].startswith("join_columns on (derived")
+    assert len(ident.modes) == 8       # each true mode within 3 %, nothing else
+    assert all(abs(m.frequency_hz / f - 1) < 0.03 for m, f in zip(ident.modes, hz))
+    off = identify(rec.data, rec.fs_hz, band=(0.2, 6.0), join_columns=False)
+    assert len(off.modes) == 8 and min(abs(m.frequency_hz / 0.61 - 1) for m in off.modes) > 0.03

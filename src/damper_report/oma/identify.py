@@ -388,6 +388,12 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     spans = ((0, x.shape[0] if x.ndim else 0),) if segments is None or x.ndim != 2 else tuple(
         (int(a), int(b)) for a, b in segments)
     _check(x, fs_hz, s, spans)
+    joining = ()
+    if s.join_columns is None:
+        s = replace(s, join_columns=s.irf_length_s is None)
+        if s.join_columns:
+            joining = ("join_columns on (derived: the IRF window is derived): pieces of one "
+                       "column joined, one mode per half-power band and shape",)
     subs = s.sub_bands
     if subs is None and s.irf_length_s is None:
         subs = derive.split_band(s.band_hz, s.sub_band_ratio)
@@ -407,4 +413,4 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         orders = tuple(sorted({n for f in fits for n in range(
             f.settings.order_min, f.settings.order_max + 1, f.settings.order_step)}))
     return Identification(modes, missing, Diagram(poles, orders, *spectrum), s, fs,
-                          notes, None if modes else no_mode_reason(poles, s))
+                          (*notes, *joining), None if modes else no_mode_reason(poles, s))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import statistics
 from dataclasses import replace
 
 import numpy as np
@@ -76,6 +77,37 @@ def clusters(poles: tuple[Pole, ...], settings: OmaSettings) -> list[list[Pole]]
     return [[stable[i] for i in parts[k]] for k in rank]
 
 
+FRAGMENT_MAC = 0.5
+"""Least MAC of the mean shapes of two pieces of one column (``joined``)."""
+
+
+def joined(groups: list[list[Pole]], settings: OmaSettings) -> list[list[Pole]]:
+    """``groups`` (largest first) with each one joined to the largest earlier group that has
+    no pole at its orders, lies within ``freq_tol`` of it and has a mean shape alike (MAC ≥
+    ``FRAGMENT_MAC``); largest first again. A column holds one pole per order, so such groups
+    are pieces of one column: the shape of a weak mode drifts over the orders by more than
+    ``mac_min``, and clustering cuts its column into pieces too short to be a mode."""
+    shapes: dict[int, np.ndarray] = {}
+
+    def shape(group: list[Pole]) -> np.ndarray:
+        if id(group) not in shapes:
+            shapes[id(group)] = mode_of(group).shape
+        return shapes[id(group)]
+
+    kept: list[tuple[list[Pole], float, set[int], list[Pole]]] = []
+    for group in groups:
+        freq, orders = statistics.median(p.frequency_hz for p in group), {p.order for p in group}
+        home = next((k for k in kept if not orders & k[2]
+                     and abs(freq / k[1] - 1) <= settings.freq_tol
+                     and mac(shape(group), shape(k[3])) >= FRAGMENT_MAC), None)
+        if home is None:
+            kept.append((list(group), freq, orders, group))
+        else:
+            home[0].extend(group)
+            home[2].update(orders)
+    return [g for g, *_ in sorted(kept, key=lambda k: (-len(k[0]), k[1]))]
+
+
 def mode_of(group: list[Pole]) -> Mode:
     """An unnamed mode from a cluster: median frequency and damping, standard deviations as spreads,
     shape = normalised mean of the phase-aligned, unit-norm pole shapes."""
@@ -136,6 +168,21 @@ def _modes_among(groups: list[list[Pole]], settings: OmaSettings) -> list[bool]:
         ok[k] = ok[k] and not any(ok[j] and abs(freq[k] / freq[j] - 1) <= settings.freq_tol
                                   for j in range(k))
     return ok
+
+
+def one_per_band(modes: list[Mode | None], settings: OmaSettings) -> list[Mode | None]:
+    """``modes`` (of the columns, largest first; None: no mode) without those that lie within
+    the half-power band of a larger one (relative distance at most the sum of their damping
+    ratios) with a shape alike (MAC ≥ ``mac_min``): the poles of a heavily damped mode
+    scatter over its band, and two modes that alike in frequency and shape are one to any
+    data. A larger mode left out for the same reason still counts."""
+    found = [(k, m) for k, m in enumerate(modes) if m is not None]
+    out = list(modes)
+    for k, m in found[1:]:
+        if any(abs(m.frequency_hz / n.frequency_hz - 1) <= m.damping_ratio + n.damping_ratio
+               and mac(m.shape, n.shape) >= settings.mac_min for j, n in found if j < k):
+            out[k] = None
+    return out
 
 
 def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[list[Pole]],
@@ -199,12 +246,18 @@ def _shape_positions(settings: OmaSettings) -> tuple[int, int] | None:
 
 def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
                ) -> tuple[tuple[Mode, ...], tuple[Missing, ...]]:
-    """Every cluster that ``is_mode`` and has enough energy becomes a mode; each target takes,
-    in the given order, the free cluster inside its band whose shape agrees, with the most
-    poles and then the least relative frequency spread. Modes sorted by frequency."""
+    """Every cluster that ``is_mode`` and has enough energy becomes a mode (with
+    ``join_columns``: pieces ``joined`` first, then ``one_per_band``); each target takes, in
+    the given order, the free cluster inside its band whose shape agrees, with the most poles
+    and then the least relative frequency spread. Modes sorted by frequency."""
     groups = clusters(poles, settings)
+    if settings.join_columns:
+        groups = joined(groups, settings)
     ok = _modes_among(groups, settings)
     modes = [mode_of(g) if k else None for g, k in zip(groups, ok)]
+    if settings.join_columns:
+        modes = one_per_band(modes, settings)
+        ok = [m is not None for m in modes]
     taken: dict[int, str] = {}
     missing: list[Missing] = []
     for target in settings.targets:

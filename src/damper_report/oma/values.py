@@ -129,6 +129,13 @@ class OmaSettings:
     """Least energy of a column's poles in the impulse responses (|residues|²/(2ξω), median
     over the column), as a fraction of the strongest column of the same fit: high orders fit
     the estimation noise with stable but weak poles."""
+    join_columns: bool | None = None
+    """Column rules for close modes: groups of poles at different orders, within
+    ``freq_tol`` and with alike mean shapes, are pieces of one column and are joined (the
+    shape of a weak mode drifts over the orders); a column within the half-power band of a
+    larger one and with an alike shape (MAC ≥ ``mac_min``) is that mode (the poles of a
+    heavily damped mode scatter over its band). ``None`` = on with a derived IRF window, off
+    with an explicit one (the rule files set it, so the car-body analysis is unchanged)."""
     targets: tuple[ModeTarget, ...] = ()
     shape_channels: tuple[int, int] | None = None
     """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)

@@ -89,6 +89,7 @@ def _settings_rows(s: OmaSettings, names: list[str]) -> list[Setting]:
         Setting("identification.uncertainty.min_found_pct", 100 * s.min_replicates, "%"),
         Setting("column_reach", s.column_reach),
         Setting("min_energy", s.min_energy),
+        Setting("join_columns", s.join_columns),
     ]
     return rows
 
