@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from damper_report.oma import OmaSettings, identification_to_dict, identify
-from damper_report.oma.derive import estimate_pairs, order_steps, split_band
+from damper_report.oma.derive import estimate_pairs, order_steps, pairing_tol, split_band
 from damper_report.oma.stabilisation import (_modes_among, joined, mode_of, one_per_band,
                                               pick_modes)
 from damper_report.oma.values import Pole
@@ -79,10 +79,14 @@ def test_derived_settings_are_resolved_noted_and_reproduce_the_result(wide, wide
 
 
 def test_estimate_pairs_take_the_nearest_estimate_unless_two_modes_share_it():
-    assert estimate_pairs([1.0, 2.0, 3.0], [2.01, 0.995, 3.5], 0.01) == [1, 0, None]
+    assert estimate_pairs([1.0, 2.0, 3.0], [2.01, 0.995, 3.5], [0.01] * 3) == [1, 0, None]
     # a close pair the estimation fit did not resolve keeps its own values
-    assert estimate_pairs([1.48, 1.495], [1.49], 0.01) == [None, None]
-    assert estimate_pairs([1.0], [], 0.01) == [None]
+    assert estimate_pairs([1.48, 1.495], [1.49], [0.01] * 2) == [None, None]
+    assert estimate_pairs([1.0], [], [0.01]) == [None]
+    # a 5 % mode pairs within its half-power band
+    tols = [pairing_tol(xi, 0.01) for xi in (0.05, 0.005)]
+    assert tols == [0.05, 0.01]
+    assert estimate_pairs([2.2, 3.0], [2.27, 3.05], tols) == [0, None]
 
 
 def test_the_estimation_window_is_noted_reproduced_and_closer_to_the_truth(wide, wide_ident):

@@ -79,13 +79,20 @@ def same_modes(a: Sequence[float], b: Sequence[float], tol: float) -> bool:
     return all(abs(x / y - 1) <= tol for x, y in zip(sorted(a), sorted(b)))
 
 
-def estimate_pairs(modes_hz: Sequence[float], estimates_hz: Sequence[float], tol: float
-                   ) -> list[int | None]:
-    """For each mode (Hz), the index of the nearest estimate (Hz) within relative ``tol``,
-    or None when there is none or when that estimate is the nearest of another mode too
-    (two close modes the estimation fit did not resolve)."""
+def estimate_pairs(modes_hz: Sequence[float], estimates_hz: Sequence[float],
+                   tols: Sequence[float]) -> list[int | None]:
+    """For each mode (Hz), the index of the nearest estimate (Hz) within its relative
+    tolerance ``tols``, or None when there is none or when that estimate is the nearest of
+    another mode too (two close modes the estimation fit did not resolve)."""
     nearest = []
-    for f in modes_hz:
+    for f, tol in zip(modes_hz, tols):
         near = [k for k, e in enumerate(estimates_hz) if abs(e / f - 1) <= tol]
         nearest.append(min(near, key=lambda k: abs(estimates_hz[k] / f - 1)) if near else None)
     return [k if k is not None and nearest.count(k) == 1 else None for k in nearest]
+
+
+def pairing_tol(damping_ratio: float, freq_tol: float) -> float:
+    """Relative distance within which an estimate can be a mode of damping ratio
+    ``damping_ratio``: its half-power band, at least ``freq_tol`` (the poles of a heavily
+    damped mode scatter over that band from one window to the next)."""
+    return max(freq_tol, damping_ratio)

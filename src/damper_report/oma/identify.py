@@ -284,7 +284,8 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
 def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str,
                n_channels: int) -> tuple[_Fit, str]:
     """``fit`` with each mode that a second fit over ``length_s`` s (at the same orders) finds
-    too (``derive.estimate_pairs``) taken from that fit, named as before; and a note. A
+    too (``derive.estimate_pairs`` within ``derive.pairing_tol``) taken from that fit, named
+    as before; and a note. A
     window too short for any model order leaves ``fit`` as it is."""
     s = replace(fit.settings, irf_length_s=length_s)
     try:
@@ -292,7 +293,9 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
     except InputError as too_short:
         return fit, f"estimate_length_s {length_s:g} s{why} not used: {too_short}"
     pairs = derive.estimate_pairs([m.frequency_hz for m in fit.modes],
-                                  [m.frequency_hz for m in est.modes], s.freq_tol)
+                                  [m.frequency_hz for m in est.modes],
+                                  [derive.pairing_tol(m.damping_ratio, s.freq_tol)
+                                   for m in fit.modes])
     modes = tuple(m if k is None else replace(est.modes[k], name=m.name)
                   for m, k in zip(fit.modes, pairs))
     taken = sum(k is not None for k in pairs)

@@ -71,9 +71,10 @@ class OmaSettings:
     estimate_cycles: float = 3.5
     """With a derived IRF window, the (sub-)band is fitted a second time with a window of this
     many periods of its lower edge, at the model orders of the first fit; a mode of the first
-    fit that the second one finds too (one mode within ``freq_tol``) takes its values from
-    it. The shorter window holds less of the correlation functions' estimation noise, the
-    longer one resolves close modes (benchmarks/README.md). 0 = no second fit."""
+    fit that the second one finds too (one mode within ``freq_tol`` or, when wider, the
+    mode's half-power band ±ξ) takes its values from it. The shorter window holds less of
+    the correlation functions' estimation noise, the longer one resolves close modes
+    (benchmarks/README.md). 0 = no second fit."""
     estimate_length_s: float | None = None
     """Window of that estimation fit (s), from ``irf_start_s``; ``None`` = ``estimate_cycles``
     periods with a derived IRF window, no estimation fit with an explicit one. Used only when
