@@ -285,8 +285,7 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
                n_channels: int) -> tuple[_Fit, str]:
     """``fit`` with each mode that a second fit over ``length_s`` s (at the same orders) finds
     too (``derive.estimate_pairs`` within ``derive.pairing_tol``) taken from that fit, named
-    as before; and a note. A
-    window too short for any model order leaves ``fit`` as it is."""
+    as before; and a note. A window too short for any model order leaves ``fit`` as it is."""
     s = replace(fit.settings, irf_length_s=length_s)
     try:
         est = _fit_sums(sums, start, fit.fs_hz, s, n_channels)

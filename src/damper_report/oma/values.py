@@ -136,7 +136,7 @@ class OmaSettings:
     shape of a weak mode drifts over the orders); a column within the half-power band of a
     larger one and with an alike shape (MAC ≥ ``mac_min``) is that mode (the poles of a
     heavily damped mode scatter over its band). ``None`` = on with a derived IRF window, off
-    with an explicit one (the rule files set it, so the car-body analysis is unchanged)."""
+    with an explicit one (the rule files set the window, so ``analyse`` is unchanged)."""
     targets: tuple[ModeTarget, ...] = ()
     shape_channels: tuple[int, int] | None = None
     """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)
