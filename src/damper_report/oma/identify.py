@@ -284,15 +284,17 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
 def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str,
                n_channels: int) -> tuple[_Fit, str]:
     """``fit`` with each mode that a second fit over ``length_s`` s (at the same orders) finds
-    too (``derive.estimate_pairs``) taken from that fit, named as before; and a note. A
-    window too short for any model order leaves ``fit`` as it is."""
+    too (``derive.estimate_pairs`` within ``derive.pairing_tol``) taken from that fit, named
+    as before; and a note. A window too short for any model order leaves ``fit`` as it is."""
     s = replace(fit.settings, irf_length_s=length_s)
     try:
         est = _fit_sums(sums, start, fit.fs_hz, s, n_channels)
     except InputError as too_short:
         return fit, f"estimate_length_s {length_s:g} s{why} not used: {too_short}"
     pairs = derive.estimate_pairs([m.frequency_hz for m in fit.modes],
-                                  [m.frequency_hz for m in est.modes], s.freq_tol)
+                                  [m.frequency_hz for m in est.modes],
+                                  [derive.pairing_tol(m.damping_ratio, s.freq_tol)
+                                   for m in fit.modes])
     modes = tuple(m if k is None else replace(est.modes[k], name=m.name)
                   for m, k in zip(fit.modes, pairs))
     taken = sum(k is not None for k in pairs)
@@ -388,6 +390,12 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     spans = ((0, x.shape[0] if x.ndim else 0),) if segments is None or x.ndim != 2 else tuple(
         (int(a), int(b)) for a, b in segments)
     _check(x, fs_hz, s, spans)
+    joining = ()
+    if s.join_columns is None:
+        s = replace(s, join_columns=s.irf_length_s is None)
+        if s.join_columns:
+            joining = ("join_columns on (derived: the IRF window is derived): pieces of one "
+                       "column joined, one mode per half-power band and shape",)
     subs = s.sub_bands
     if subs is None and s.irf_length_s is None:
         subs = derive.split_band(s.band_hz, s.sub_band_ratio)
@@ -407,4 +415,4 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         orders = tuple(sorted({n for f in fits for n in range(
             f.settings.order_min, f.settings.order_max + 1, f.settings.order_step)}))
     return Identification(modes, missing, Diagram(poles, orders, *spectrum), s, fs,
-                          notes, None if modes else no_mode_reason(poles, s))
+                          (*notes, *joining), None if modes else no_mode_reason(poles, s))

@@ -71,9 +71,10 @@ class OmaSettings:
     estimate_cycles: float = 3.5
     """With a derived IRF window, the (sub-)band is fitted a second time with a window of this
     many periods of its lower edge, at the model orders of the first fit; a mode of the first
-    fit that the second one finds too (one mode within ``freq_tol``) takes its values from
-    it. The shorter window holds less of the correlation functions' estimation noise, the
-    longer one resolves close modes (benchmarks/README.md). 0 = no second fit."""
+    fit that the second one finds too (one mode within ``freq_tol`` or, when wider, the
+    mode's half-power band ±ξ) takes its values from it. The shorter window holds less of
+    the correlation functions' estimation noise, the longer one resolves close modes
+    (benchmarks/README.md). 0 = no second fit."""
     estimate_length_s: float | None = None
     """Window of that estimation fit (s), from ``irf_start_s``; ``None`` = ``estimate_cycles``
     periods with a derived IRF window, no estimation fit with an explicit one. Used only when
@@ -129,6 +130,13 @@ class OmaSettings:
     """Least energy of a column's poles in the impulse responses (|residues|²/(2ξω), median
     over the column), as a fraction of the strongest column of the same fit: high orders fit
     the estimation noise with stable but weak poles."""
+    join_columns: bool | None = None
+    """Column rules for close modes: groups of poles at different orders, within
+    ``freq_tol`` and with alike mean shapes, are pieces of one column and are joined (the
+    shape of a weak mode drifts over the orders); a column within the half-power band of a
+    larger one and with an alike shape (MAC ≥ ``mac_min``) is that mode (the poles of a
+    heavily damped mode scatter over its band). ``None`` = on with a derived IRF window, off
+    with an explicit one (the rule files set the window, so ``analyse`` is unchanged)."""
     targets: tuple[ModeTarget, ...] = ()
     shape_channels: tuple[int, int] | None = None
     """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)
