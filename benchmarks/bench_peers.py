@@ -4,7 +4,7 @@ everywhere, no hints (not a test). The peers are optional, benchmark-only depend
     python -m venv /work/venv-bench
     /work/venv-bench/bin/pip install -e ".[bench]"
     OPENBLAS_NUM_THREADS=1 PYTHONPATH=benchmarks /work/venv-bench/bin/python -W ignore \\
-        benchmarks/bench_peers.py [accuracy|speed|all]
+        benchmarks/bench_peers.py [accuracy|speed|all|random]
 
 Cases (``cases.py``): the shared koma shear frame and Cheynet bridge records, 5 held-out
 records (seeds 100–104; the settings were chosen on seeds 0–2) of each synthetic wide-band
@@ -15,7 +15,8 @@ Hankel matrix spans half a period of the slowest mode), orders 4–80 step 2. Sc
 (``scoring.py``): true and found modes paired one to one within 3 %; a second mode near a true
 one is spurious. Timing: the WIDE system at 10/20/40/60 min, best of ``REPEAT`` calls of each
 method in one process, interleaved; memory: tracemalloc peak of one call over the input's
-size."""
+size. ``random``: 30 random structures (``cases.random_structures``, seeds 0–29, never tuned
+on), the same table and each method's missed and spurious modes."""
 
 from __future__ import annotations
 
@@ -30,11 +31,11 @@ from pyoma2.algorithms.data.run_params import Clustering
 from pyoma2.algorithms.ssi import SSI
 from pyoma2.setup.single import SingleSetup
 
-from cases import LOW, WIDE, pyoma_example, shared, synthetic
+from cases import LOW, WIDE, pyoma_example, random_structures, shared, synthetic
 from damper_report.oma import identify
 from damper_report.oma.preprocess import preprocess
 from quiet import quiet
-from scoring import score
+from scoring import pair, score
 
 ORDERS = range(4, 82, 2)
 MAX_BLOCK_ROWS = 100
@@ -101,30 +102,97 @@ def run(method, case, raw: bool):
     return method(y, fs, case.band_hz), time.perf_counter() - t0
 
 
+METHODS = [("identify (NExT-LSCE, derived)", lsce, True)] + [(n, m, False) for n, m in PEERS]
+"""(name, method, gets the raw record) of every compared method."""
+SHORT = dict(zip((n for n, _, _ in METHODS), ("identify", "koma", "Kvaale", "hier_avg")))
+
+
+def _header() -> None:
+    print("| case | method | true modes | missed | spurious | mean abs Δf % | mean abs Δξ % | "
+          "median time (s) |")
+    print("|---|---|---|---|---|---|---|---|")
+
+
+def group_rows(label: str, cases) -> dict[str, list]:
+    """One table row per method over ``cases``; returns {method name: found modes per case}."""
+    out = {}
+    for name, method, raw in METHODS:
+        errs, missed, spurious, times, n_true, founds = [], 0, 0, [], 0, []
+        for case in cases:
+            found, seconds = run(method, case, raw)
+            e, m, s = score(found, case.truth, case.scored, case.band_hz)
+            errs.append(e)
+            missed, spurious, n_true = missed + m, spurious + s, n_true + len(case.truth)
+            times.append(seconds)
+            founds.append(found)
+        e = np.abs(np.concatenate(errs)) * 100
+        with np.errstate(invalid="ignore"):
+            df, dz = np.nanmean(e[:, 0]), np.nanmean(e[:, 1])
+        print(f"| {label} | {name} | {n_true} | {missed} | {spurious} | {df:.3f} | {dz:.1f} | "
+              f"{np.median(times):.2f} |", flush=True)
+        out[name] = founds
+    return out
+
+
 def accuracy() -> None:
     groups = [("koma shear frame 0.1–2 Hz, 20 min × 5 ch", [shared("koma_shearframe")]),
               ("Cheynet bridge 0.1–1.6 Hz, 60 min × 5 ch", [shared("cheynet_bridge")]),
               (f"{WIDE.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(WIDE, HOLD_OUT)),
               (f"{LOW.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(LOW, HOLD_OUT)),
               ("pyOMA-2 5-DOF example 0.5–7 Hz, 5 min × 5 ch", [pyoma_example()])]
-    methods = [("identify (NExT-LSCE, derived)", lsce, True)] + [(n, m, False) for n, m in PEERS]
-    print("| case | method | true modes | missed | spurious | mean abs Δf % | mean abs Δξ % | "
-          "median time (s) |")
-    print("|---|---|---|---|---|---|---|---|")
+    _header()
     for label, cases in groups:
-        for name, method, raw in methods:
-            errs, missed, spurious, times, n_true = [], 0, 0, [], 0
-            for case in cases:
-                found, seconds = run(method, case, raw)
-                e, m, s = score(found, case.truth, case.scored, case.band_hz)
-                errs.append(e)
-                missed, spurious, n_true = missed + m, spurious + s, n_true + len(case.truth)
-                times.append(seconds)
-            e = np.abs(np.concatenate(errs)) * 100
-            with np.errstate(invalid="ignore"):
-                df, dz = np.nanmean(e[:, 0]), np.nanmean(e[:, 1])
-            print(f"| {label} | {name} | {n_true} | {missed} | {spurious} | {df:.3f} | {dz:.1f} | "
-                  f"{np.median(times):.2f} |", flush=True)
+        group_rows(label, cases)
+
+
+RANDOM_SEEDS = range(30)
+"""Seeds of ``cases.random_structures`` (never tuned on)."""
+
+
+def _nearest(f: float, others) -> float:
+    """Relative distance (fraction) of ``f`` to the nearest of ``others`` (inf if none)."""
+    return min((abs(g / f - 1) for g in others), default=math.inf)
+
+
+def random_check() -> dict[str, list]:
+    """The table on ``RANDOM_SEEDS`` of the random structures, then per method its missed
+    true modes (f Hz, ξ %, distance to the nearest other true mode %, whether that distance
+    is below ξ1 + ξ2: overlapping half-power bands) and its spurious modes (f Hz, ξ %,
+    distance to the nearest true mode %). Returns {method name: found modes per case}."""
+    cases = random_structures(RANDOM_SEEDS)
+    n_modes = sorted({len(c.truth) for c in cases})
+    _header()
+    found = group_rows(f"random structures, {n_modes[0]}–{n_modes[-1]} modes in 0.4–7.4 Hz, "
+                       f"{len(cases)} × 20 min × 6 ch", cases)
+    missed_by: dict[tuple[int, int], list[str]] = {}
+    for name, per_case in found.items():
+        missed, spurious = [], []
+        for k, (case, modes) in enumerate(zip(cases, per_case)):
+            match = pair(modes, case.truth)
+            for i, (f, z) in enumerate(case.truth):
+                if i in match:
+                    continue
+                j = min((j for j in range(len(case.truth)) if j != i),
+                        key=lambda j: abs(case.truth[j][0] / f - 1))
+                d = abs(case.truth[j][0] / f - 1)
+                missed.append(f"seed {RANDOM_SEEDS[k]}: ({f:.3f} Hz, {100 * z:.1f} %, "
+                              f"{100 * d:.1f} %, {'overlap' if d < z + case.truth[j][1] else 'apart'})")
+                missed_by.setdefault((k, i), []).append(name)
+            used = set(match.values())
+            lo, hi = case.band_hz
+            spurious += [f"seed {RANDOM_SEEDS[k]}: ({f:.3f} Hz, {100 * z:.1f} %, "
+                         f"{100 * _nearest(f, [t for t, _ in case.truth]):.1f} %)"
+                         for j, (f, z) in enumerate(modes) if j not in used and lo <= f <= hi]
+        print(f"\n{name}: {len(missed)} missed (f, ξ, nearest other true mode, half-power "
+              f"bands)", *missed, sep="\n  ")
+        print(f"{name}: {len(spurious)} spurious (f, ξ, nearest true mode)",
+              *(spurious if len(spurious) <= 40 else spurious[:40] + ["…"]), sep="\n  ")
+    print("\nmissed true modes and the methods that miss them:")
+    for (k, i), names in sorted(missed_by.items()):
+        f, z = cases[k].truth[i]
+        print(f"  seed {RANDOM_SEEDS[k]} {f:.3f} Hz ({100 * z:.1f} %): "
+              f"{len(names)} of {len(METHODS)} ({', '.join(SHORT[n] for n in names)})")
+    return found
 
 
 def _peak_mib(call) -> float:
@@ -158,3 +226,5 @@ if __name__ == "__main__":
         accuracy()
     if what in ("speed", "all"):
         speed()
+    if what == "random":  # ≈ 6 min, as long as accuracy: run on purpose, not in "all"
+        random_check()

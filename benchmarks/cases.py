@@ -100,3 +100,29 @@ def pyoma_example() -> Case:
     truth = tuple((float(f), float(damping_ratio)) for f in frequency_hz)
     return Case("pyOMA-2 5-DOF example", data, 100.0, (0.5, 7.0), truth, (True,) * len(truth))
 
+
+
+def random_structures(seeds) -> list[Case]:
+    """Random structures nobody tuned on (a held-out generality check of general OMA). Per
+    seed, from ``np.random.default_rng(1000 + seed)``: 6 base frequencies log-uniform in
+    0.4–7 Hz, each kept only if ≥ 8 % above the last kept one, plus one close partner
+    2.5–5 % above a random kept mode (5–7 modes in all); damping ratios uniform 0.8–5 %;
+    shapes uniform(−1, 1) on 6 channels. 20 min at 50 Hz, white forces at the sensors,
+    SNR 20 dB (noise 0.1, simulation seed ``seed``); band 0.3–8 Hz, every mode inside it."""
+    out = []
+    for seed in seeds:
+        rng = np.random.default_rng(1000 + seed)
+        base = np.sort(np.exp(rng.uniform(np.log(0.4), np.log(7.0), 6)))
+        f = [base[0]]
+        for x in base[1:]:
+            if x / f[-1] > 1.08:
+                f.append(x)
+        f.append(f[rng.integers(len(f))] * rng.uniform(1.025, 1.05))
+        f = np.sort(f)
+        xi = rng.uniform(0.008, 0.05, len(f))
+        shapes = rng.uniform(-1.0, 1.0, (6, len(f)))
+        rec = simulate_modes(f, xi, shapes, 1200.0, 50.0, noise=SNR_NOISE, seed=seed)
+        truth = tuple((float(a), float(b)) for a, b in zip(f, xi))
+        out.append(Case(f"random seed {seed}: {len(f)} modes {f[0]:.2f}–{f[-1]:.2f} Hz",
+                        rec.data, 50.0, (0.3, 8.0), truth, (True,) * len(truth)))
+    return out
