@@ -240,3 +240,17 @@ def test_a_weak_mode_beside_a_strong_one_is_found_and_nothing_else(low_28):
     assert all(abs(m.frequency_hz / f - 1) < 0.03 for m, f in zip(ident.modes, hz))
     off = identify(rec.data, rec.fs_hz, band=(0.2, 6.0), join_columns=False)
     assert len(off.modes) == 8 and min(abs(m.frequency_hz / 0.61 - 1) for m in off.modes) > 0.03
+
+
+def test_the_energy_floor_follows_the_columns_of_its_band():
+    # a strong, lightly damped mode in a sub-band's overlap must not push the core's weak but
+    # clean column under the floor: the floor is set by the columns of energy_floor_hz
+    def column(f, shape):
+        return [Pole(n, f * (1 + 1e-5 * n), 0.02, np.asarray(shape, complex), "s")
+                for n in range(4, 42, 2)]
+
+    strong, weak = column(4.5, [30.0, 20.0, -10.0]), column(3.1, [0.2, -0.3, 0.1])
+    s = OmaSettings(band_hz=(2.0, 5.0), order_min=4, order_max=40, order_step=2)
+    assert _modes_among([strong, weak], s) == [True, False]         # 1e-4 of the strongest
+    core = replace(s, energy_floor_hz=(2.5, 3.6))
+    assert _modes_among([strong, weak], core) == [True, True]

@@ -343,7 +343,8 @@ def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, 
         fit, y = _fit(x, fs_hz, replace(s, band_hz=sub.band_hz, irf_length_s=sub.irf_length_s,
                                         order_max=sub.order_max,
                                         estimate_length_s=sub.estimate_length_s,
-                                        targets=targets, sub_bands=None), segments, whole)
+                                        energy_floor_hz=sub.core_hz, targets=targets,
+                                        sub_bands=None), segments, whole)
         if sub is subs[-1]:
             spectrum = _spectrum(y, fit.fs_hz, s.band_hz)
         del y

@@ -160,14 +160,17 @@ def column_energy(group: list[Pole]) -> float:
 
 def _modes_among(groups: list[list[Pole]], settings: OmaSettings) -> list[bool]:
     """Which columns are modes: ``is_mode``, at least ``min_energy`` of the strongest such
-    column's energy, and no larger such column within ``freq_tol``."""
+    column's energy (among those in ``energy_floor_hz``), and no larger such column within
+    ``freq_tol``."""
     ok = [is_mode(g, settings) for g in groups]
     energy = [column_energy(g) if k else 0.0 for g, k in zip(groups, ok)]
-    floor = settings.min_energy * max(energy, default=0.0)
-    ok = [k and e >= floor for k, e in zip(ok, energy)]
-    # one mode per frequency tolerance: a column split in two keeps its larger part
     freq = [statistics.median([p.frequency_hz for p in g]) if k else 0.0
             for g, k in zip(groups, ok)]
+    lo, hi = settings.energy_floor_hz or (-np.inf, np.inf)
+    floor = settings.min_energy * max((e for e, f in zip(energy, freq) if lo <= f <= hi),
+                                      default=0.0)
+    ok = [k and e >= floor for k, e in zip(ok, energy)]
+    # one mode per frequency tolerance: a column split in two keeps its larger part
     for k in range(len(groups)):           # groups come largest first
         ok[k] = ok[k] and not any(ok[j] and abs(freq[k] / freq[j] - 1) <= settings.freq_tol
                                   for j in range(k))

@@ -130,6 +130,11 @@ class OmaSettings:
     """Least energy of a column's poles in the impulse responses (|residues|²/(2ξω), median
     over the column), as a fraction of the strongest column of the same fit: high orders fit
     the estimation noise with stable but weak poles."""
+    energy_floor_hz: tuple[float, float] | None = None
+    """The columns whose median frequency lies in this band (Hz) set that strongest energy;
+    ``None`` = every column of the fit. A sub-band's fit takes its core, so that a strong mode
+    in its overlap (kept by the next sub-band) does not push the core's modes under the
+    floor."""
     join_columns: bool | None = None
     """Column rules for close modes: groups of poles at different orders, within
     ``freq_tol`` and with alike mean shapes, are pieces of one column and are joined (the
