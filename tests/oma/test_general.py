@@ -254,3 +254,17 @@ def test_the_energy_floor_follows_the_columns_of_its_band():
     assert _modes_among([strong, weak], s) == [True, False]         # 1e-4 of the strongest
     core = replace(s, energy_floor_hz=(2.5, 3.6))
     assert _modes_among([strong, weak], core) == [True, True]
+
+
+def test_a_decay_shortened_window_is_taken_only_when_it_keeps_every_mode():
+    from damper_report.oma.identify import _Fit, _keeps_modes
+    from damper_report.oma.values import Mode
+
+    def fit(*freq_hz):
+        modes = tuple(Mode(None, f, 0.02, 0.0, 0.0, np.ones(2, complex), ()) for f in freq_hz)
+        return _Fit((), modes, (), OmaSettings(), 10.0, ())
+
+    assert _keeps_modes(fit(0.568, 0.587), fit(0.569, 0.586))
+    assert not _keeps_modes(fit(0.568, 0.587), fit(0.577))       # the pair merged
+    assert not _keeps_modes(fit(0.568, 0.587), fit())             # lost altogether
+    assert _keeps_modes(fit(0.577), fit(0.578, 3.1))              # a mode more is no loss

@@ -266,9 +266,13 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
         if slowest is not None:
             shorter = derive.decay_window_s(*slowest)
             if shorter * derive.REFIT < length:
-                fit = _fit_sums(sums, start, fs, replace(s, irf_length_s=shorter), x.shape[1])
-                note = (f"{derive.DECAY_TIMES:g} decay times of the slowest mode found with "
-                        f"{length:g} s ({slowest[0]:.4g} Hz, {100 * slowest[1]:.3g} %)")
+                refit = _fit_sums(sums, start, fs, replace(s, irf_length_s=shorter), x.shape[1])
+                why = (f"{derive.DECAY_TIMES:g} decay times of the slowest mode found with "
+                       f"{length:g} s ({slowest[0]:.4g} Hz, {100 * slowest[1]:.3g} %)")
+                if _keeps_modes(fit, refit):
+                    fit, note = refit, why
+                else:
+                    note += f"; not shortened to {shorter:g} s ({why}): that fit lost modes"
         notes = (f"irf_length_s {fit.settings.irf_length_s:g} s (derived): {note}", *fit.notes)
     estimate = s.estimate_length_s
     if estimate is None and derived and s.estimate_cycles:
@@ -279,6 +283,15 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
         fit, note = _estimated(fit, sums, start, estimate, why, x.shape[1])
         notes = (*notes, note)
     return replace(fit, notes=(*notes, *block_notes)), ys
+
+
+def _keeps_modes(fit: _Fit, refit: _Fit) -> bool:
+    """Whether every mode of ``fit`` has its own mode in ``refit`` (``derive.estimate_pairs``
+    within each mode's ``derive.pairing_tol``): a shorter window is taken only then."""
+    tols = [derive.pairing_tol(m.damping_ratio, fit.settings.freq_tol) for m in fit.modes]
+    pairs = derive.estimate_pairs([m.frequency_hz for m in fit.modes],
+                                  [m.frequency_hz for m in refit.modes], tols)
+    return None not in pairs
 
 
 def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str,
