@@ -226,12 +226,16 @@ def test_general_oma_leaves_out_a_constant_column_with_a_note(tmp_path):
     data = signals(channels=2)
     rows = [[*r, 0.5] for r in rows_of(data)]                  # a dead sensor reading 0.5
     path = write_csv(tmp_path / "dead.csv", ["time", "A", "B", "dead"], rows)
-    loaded = load_recording(path, LoadSettings(all_channels=True, min_duration_s=10.0))
+    general = LoadSettings(all_channels=True, min_duration_s=10.0, drop_constant=True)
+    loaded = load_recording(path, general)
     assert loaded.channels == ("A", "B") and loaded.data.shape[1] == 2
-    assert loaded.notes == ("column 'dead' is constant (every sample 0.5): left out",)
+    assert loaded.notes == ("column 'dead' is constant (every sample the same): left out",)
     only = write_csv(tmp_path / "only.csv", ["time", "dead"], [[r[0], 0.0] for r in rows])
     with pytest.raises(InputError, match="every signal column is constant"):
-        load_recording(only, LoadSettings(all_channels=True, min_duration_s=10.0))
+        load_recording(only, general)
+    # a rule file taking every column (all_channels) still refuses a dead sensor
+    with pytest.raises(InputError, match="column 'dead' is"):
+        load_recording(path, LoadSettings(all_channels=True, min_duration_s=10.0))
 
 
 def test_short_gaps_are_interpolated_linearly(tmp_path):

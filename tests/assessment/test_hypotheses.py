@@ -257,7 +257,7 @@ def test_every_hypothesis_refused_is_inconclusive(tmp_path):
     assert a.inconclusive_reason.startswith(
         "every hypothesis with 2+ estimates is refused by its expectations")
     assert "zeta3: pitch.frequency = 2.18 Hz outside the expected 2 ± 0.05 Hz" in a.inconclusive_reason
-    assert [x.action for x in a.actions] == ["repeat_measurement"]
+    assert a.rules_mismatch and [x.action for x in a.actions] == ["calibrate_rules"]
 
 
 def test_child_file_replaces_the_expect_list(tmp_path):

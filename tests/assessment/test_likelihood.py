@@ -210,6 +210,9 @@ def test_a_car_without_dampers_is_judged_at_the_physical_bound(rules):
     assert "at the upper end of the range these rules hold for" in above.inconclusive_reason
     assert "the dampers look at least that strong" in above.inconclusive_reason
     assert "run calibrate" in above.inconclusive_reason
+    # strong dampers are no proof the rules are wrong: not a rules mismatch, measure again
+    assert not above.rules_mismatch
+    assert [x.action for x in above.actions] == ["repeat_measurement"]
 
 
 def test_an_uncertain_choice_averages_eps_and_widens_sigma(rules):

@@ -268,3 +268,18 @@ def test_a_decay_shortened_window_is_taken_only_when_it_keeps_every_mode():
     assert not _keeps_modes(fit(0.568, 0.587), fit(0.577))       # the pair merged
     assert not _keeps_modes(fit(0.568, 0.587), fit())             # lost altogether
     assert _keeps_modes(fit(0.577), fit(0.578, 3.1))              # a mode more is no loss
+
+
+def test_a_shortened_window_that_loses_a_mode_is_not_taken(monkeypatch):
+    import importlib
+
+    module = importlib.import_module("damper_report.oma.identify")
+    rec = simulate_modes([5.0], [0.05], [[1.0], [0.6], [-0.4]], duration_s=300, fs_hz=50,
+                         seed=4)
+    shortened = identify(rec.data, 50.0, band=(4.0, 7.0))      # 7 periods of 4 Hz: 1.75 s
+    assert shortened.settings.irf_length_s < 1.2               # 1.5 decay times of 5 Hz, 5 %
+    assert any("1.5 decay times of the slowest mode" in n for n in shortened.notes)
+    monkeypatch.setattr(module, "_keeps_modes", lambda fit, refit: False)
+    kept = identify(rec.data, 50.0, band=(4.0, 7.0))
+    assert kept.settings.irf_length_s == pytest.approx(1.75)
+    assert any("not shortened to" in n and "that fit lost modes" in n for n in kept.notes)

@@ -8,7 +8,8 @@ from scipy import linalg
 
 from damper_report.oma import Identification, ModeTarget, identification_to_dict, identify
 from damper_report.oma.correlation import next_irf, random_decrement
-from damper_report.oma.lsce import Poles, physical_poles, regression
+from damper_report.oma.lsce import (Poles, _dominant, _least_squares, physical_poles,
+                                    regression)
 from damper_report.oma.preprocess import preprocess
 from damper_report.oma.stabilisation import coded_poles, mac
 from damper_report.oma.values import OmaSettings
@@ -66,6 +67,29 @@ def test_lsce_recovers_exact_poles_and_shapes_from_free_decays():
 
 def _poles(order, f, d, shapes):
     return Poles(order, np.array(f), np.array(d), np.array(shapes, dtype=complex))
+
+
+@pytest.mark.parametrize("rows, columns, rank", [(40, 12, 12), (8, 12, 8), (40, 12, 7)])
+def test_residue_least_squares_is_scipy_lstsq_gelsy(rows, columns, rank):
+    # tall, wide (minimum norm) and rank-deficient systems: the direct LAPACK call equals lstsq
+    rng = np.random.default_rng(rows + rank)
+    a = rng.normal(size=(rows, rank)) @ rng.normal(size=(rank, columns))
+    b = rng.normal(size=(rows, 5))
+    expected = linalg.lstsq(a, b, lapack_driver="gelsy")[0]
+    np.testing.assert_allclose(_least_squares(a, b), expected, rtol=1e-12, atol=1e-12)
+    assert _least_squares(np.zeros((0, 3)), np.zeros((0, 2))).shape == (3, 2)
+
+
+def test_pole_shapes_are_the_dominant_singular_vector_in_any_unit():
+    rng = np.random.default_rng(3)
+    m = rng.normal(size=(4, 6, 3)) + 1j * rng.normal(size=(4, 6, 3))
+    u, sv, _ = np.linalg.svd(m)
+    for scale in (1.0, 1e200):                       # M·Mᴴ of 1e200 would overflow
+        shapes = _dominant(m * scale) / scale
+        # the same vector up to a unit phase, the same length σ₁
+        phase = np.sum(shapes * u[:, :, 0].conj(), axis=1) / sv[:, 0]
+        np.testing.assert_allclose(np.abs(phase), 1.0, rtol=1e-12)
+        np.testing.assert_allclose(shapes, u[:, :, 0] * sv[:, :1] * phase[:, None], atol=1e-12)
 
 
 def test_stability_codes_follow_the_paper():

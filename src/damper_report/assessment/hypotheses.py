@@ -166,8 +166,9 @@ class Assessment:
     above the inspection threshold: no pair named) or inconclusive; ``dampers`` the worn
     dampers named; and the actions that apply. ``rules_mismatch``: no verdict because these
     rules do not describe this car (made for another vehicle, ε outside their range, no model
-    reaching the values or a χ² beyond ``min_p_value``), so that calibrating, not measuring
-    again, is the fix."""
+    reaching the values, a χ² beyond ``min_p_value``, every hypothesis refused by its
+    expectations, no σ from any model), so that calibrating, not measuring again, is the fix;
+    not at the range's upper end (the dampers may be that strong)."""
 
     method: str
     hypotheses: tuple[HypothesisResult, ...]
@@ -317,6 +318,13 @@ def _select_paper(results: Sequence[HypothesisResult], rules: RuleSet
     return tied[0], None, [f"hypotheses {names} tie on σ = {least:.3f}; chose {tied[0].name} (first)"]
 
 
+def _at_upper_end(results: Sequence[HypothesisResult]) -> bool:
+    """Whether the most probable hypothesis puts ε at the upper end of the rules' range: the
+    dampers may just be that strong, so the rules are not shown wrong."""
+    usable = [h for h in results if h.probability]
+    return bool(usable) and max(usable, key=lambda h: h.probability).fit.edge == "high"
+
+
 def _select_likelihood(results: Sequence[HypothesisResult], rules: RuleSet
                        ) -> tuple[HypothesisResult | None, str | None, list[str]]:
     """The most probable hypothesis, unless its χ² says the rules do not describe the car."""
@@ -354,10 +362,11 @@ def _at_top(name: str, eps: float, rules: RuleSet) -> str:
 
 
 def _eligible(results: Sequence[HypothesisResult], rules: RuleSet,
-              observed: Mapping[str, ModalValues]) -> str | None:
-    """The reason no hypothesis can be chosen at all, or None. The paper's sample σ needs
-    ``min_estimates`` estimates; a likelihood fit needs one model evaluated (the same data
-    enter every hypothesis; ``max_width`` judges whether they say enough)."""
+              observed: Mapping[str, ModalValues]) -> tuple[str, bool] | None:
+    """The reason no hypothesis can be chosen at all and whether it is the rules' misfit, or
+    None. The paper's sample σ needs ``min_estimates`` estimates; a likelihood fit needs one
+    model evaluated (the same data enter every hypothesis; ``max_width`` judges whether they
+    say enough)."""
     decision = rules.decision
     if decision.method == "likelihood":
         if any(h.n for h in results):
@@ -368,21 +377,21 @@ def _eligible(results: Sequence[HypothesisResult], rules: RuleSet,
         if without:
             return (f"no model could be evaluated: {', '.join(without)} measured without the "
                     f"standard uncertainty the likelihood method needs (identification."
-                    f"uncertainty, or σ given with assess --mode)")
+                    f"uncertainty, or σ given with assess --mode)"), False
         if not observed:
-            return "no model could be evaluated: no mode of the rules was measured"
+            return "no model could be evaluated: no mode of the rules was measured", False
         return ("no model could be evaluated: none of the parameters the models need was "
-                f"measured ({', '.join(sorted({m for h in results for m in h.missing}))})")
+                f"measured ({', '.join(sorted({m for h in results for m in h.missing}))})"), False
     enough = [h for h in results if h.n >= decision.min_estimates]
     if not enough:
         most = max(h.n for h in results)
         return (f"fewer than {decision.min_estimates} estimates for every hypothesis "
-                f"(at most {most})")
+                f"(at most {most})"), False
     if decision.method == "paper" and all(h.refused for h in enough):
         failed = "; ".join(f"{c.hypothesis}: {c.describe()}" for h in enough for c in h.checks
                            if c.status == "failed")
         return (f"every hypothesis with {decision.min_estimates}+ estimates is refused by "
-                f"its expectations ({failed})")
+                f"its expectations ({failed})"), True
     return None
 
 
@@ -493,14 +502,14 @@ def assess(
     # refused: rules never meant for this car are not evaluated (no table, no warnings of theirs)
     results = () if refuse else tuple(build(name, rules, observed) for name in rules.hypotheses)
     warnings = _warnings(results, rules, observed, why)
-    reason = refuse or _eligible(results, rules, observed)
-    mismatch = refuse is not None
+    reason, mismatch = (refuse, True) if refuse else \
+        _eligible(results, rules, observed) or (None, False)
     chosen = None
     if reason is None:
-        if decision.method == "likelihood":    # every reason it gives is the rules' misfit
+        if decision.method == "likelihood":
             results = _with_probabilities(results, [h.name for h in results if h.n])
             chosen, reason, more = _select_likelihood(results, rules)
-            mismatch = reason is not None
+            mismatch = reason is not None and not _at_upper_end(results)
         else:
             chosen, reason, more = _select_paper(results, rules)
         warnings += more

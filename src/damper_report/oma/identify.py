@@ -406,7 +406,8 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     _check(x, fs_hz, s, spans)
     joining = ()
     if s.join_columns is None:
-        s = replace(s, join_columns=s.irf_length_s is None)
+        s = replace(s, join_columns=s.irf_length_s is None and all(
+            b.irf_length_s is None for b in s.sub_bands or ()))
         if s.join_columns:
             joining = ("join_columns on (derived: the IRF window is derived): pieces of one "
                        "column joined, one mode per half-power band and shape",)

@@ -92,12 +92,13 @@ def _upper_residues(reg: Regression, z: np.ndarray) -> np.ndarray:
 
 
 def _least_squares(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Least-squares (minimum-norm when underdetermined) solution of ``a x = b`` by LAPACK's QR with column pivoting, ``gelsy``, with ``scipy.linalg.lstsq``'s default
-    ``cond``: called directly, since at the size of one model order lstsq's own checks cost
-    a third of the call."""
+    """Least-squares (minimum-norm when underdetermined) solution of ``a x = b`` by LAPACK's
+    QR with column pivoting, ``gelsy``, with ``scipy.linalg.lstsq``'s default ``cond``: called
+    directly, since at the size of one model order lstsq's own checks cost a third of the
+    call."""
     m, n = a.shape
-    if n == 0:
-        return np.zeros((0, b.shape[1]))
+    if m == 0 or n == 0:
+        return np.zeros((n, b.shape[1]))
     gelsy, gelsy_lwork = lapack.get_lapack_funcs(("gelsy", "gelsy_lwork"), (a, b))
     cond = np.finfo(a.dtype).eps
     if m < n:                      # gelsy returns x in b's place: room for n rows
@@ -111,9 +112,12 @@ def _least_squares(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _dominant(matrices: np.ndarray) -> np.ndarray:
     """Dominant left singular vector of each (rows × columns) matrix, scaled by its singular
-    value: the top eigenvector of ``M Mᴴ`` times the root of its eigenvalue."""
-    values, vectors = np.linalg.eigh(matrices @ matrices.conj().transpose(0, 2, 1))
-    return vectors[:, :, -1] * np.sqrt(np.maximum(values[:, -1:], 0.0))
+    value: the top eigenvector of ``M Mᴴ`` times the root of its eigenvalue, with each matrix
+    scaled to a largest entry of 1 first (no overflow in any unit)."""
+    scale = np.abs(matrices).max(axis=(1, 2), keepdims=True)
+    unit = matrices / np.where(scale > 0, scale, 1.0)
+    values, vectors = np.linalg.eigh(unit @ unit.conj().transpose(0, 2, 1))
+    return vectors[:, :, -1] * np.sqrt(np.maximum(values[:, -1:], 0.0)) * scale[:, :, 0]
 
 
 def physical_poles(reg: Regression, order: int, band_hz: tuple[float, float],

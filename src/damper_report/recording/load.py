@@ -109,7 +109,7 @@ def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSetti
         unit = _unit(column.unit, where) if column.unit else default_unit
         x *= _UNIT_FACTORS[unit]
         _check_range(where, x, data.row, settings.max_abs_m_s2)
-    if settings.all_channels:
+    if settings.all_channels and settings.drop_constant:
         chosen, signals = _without_constant(table.where, chosen, signals, notes)
     speed = None
     for _, role, column in motion:
@@ -142,7 +142,7 @@ def _without_constant(where: str, chosen: list[tuple[str, str | None, _Column]],
     if len(constant) == len(chosen):
         raise InputError(f"{where}: every signal column is constant "
                          f"({', '.join(repr(name) for name, _, _ in chosen)}): nothing to identify")
-    notes += [f"column '{chosen[j][0]}' is constant (every sample {signals[0, j]:g}): left out"
+    notes += [f"column '{chosen[j][0]}' is constant (every sample the same): left out"
               for j in constant]
     keep = [j for j in range(len(chosen)) if j not in constant]
     return [chosen[j] for j in keep], np.asfortranarray(signals[:, keep])

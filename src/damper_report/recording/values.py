@@ -106,6 +106,9 @@ class LoadSettings:
     """Shortest usable record (s)."""
     flat_std: float = 1e-6
     """A channel whose standard deviation (m/s²) is below this is flat (sensor dead)."""
+    drop_constant: bool = False
+    """Leave out a column whose samples are all equal, with a note, instead of refusing the
+    file (general OMA, ``all_channels``: a dead sensor among many)."""
     clip_fraction: float = 0.01
     """A channel with more than this fraction of samples at its extreme values is clipped."""
     max_abs_m_s2: float = 5000.0

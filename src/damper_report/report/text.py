@@ -72,8 +72,8 @@ def _shape_table(modes, labels: list[str], names: list[str]) -> list[str]:
 def identification_text(ident: Identification, recording: Recording | None = None) -> str:
     """The settings used, every mode found in the band (the named ones first, the others
     numbered by frequency) and the named ones not found; when no mode was found, why. In
-    general use (no mode named) the mode shapes follow, with the channel names of
-    ``recording``."""
+    general use (no mode named, more than one channel) the mode shapes follow, with the
+    channel names of ``recording``."""
     head = []
     if recording is not None:
         head.append(f"{recording.meta.source or 'recording'}: {len(recording.channels)} channels "
@@ -88,7 +88,7 @@ def identification_text(ident: Identification, recording: Recording | None = Non
              f"{min(m.orders)}-{max(m.orders)}"] for m, label in zip(modes, labels)]
     body = [_table(["mode", "frequency Hz", "spread", "damping %", "spread", "poles", "orders"],
                    rows) if rows else f"no stable mode in the band: {ident.no_mode_reason}"]
-    if modes and not ident.settings.targets:
+    if modes and not ident.settings.targets and modes[0].shape.size > 1:
         names = [str(i) for i in range(modes[0].shape.size)]
         if recording is not None:
             names = list(recording.channels)
