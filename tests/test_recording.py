@@ -140,26 +140,19 @@ def test_workbook_data_sheet_is_first_non_meta_or_named(tmp_path):
     assert load_recording(path, SHORT).meta.vehicle == "X"
 
 
-def test_channel_overrides_map_file_columns_to_canonical_names(tmp_path):
+@pytest.mark.parametrize("unit", ["", " [m/s2]"])
+def test_channel_overrides_map_file_columns_to_canonical_names(tmp_path, unit):
+    # an override may name the column with its unit as the file lists it, or without it
     data = signals()
-    header = ["t", "AccFront", "AccRear", "Acc3", "Acc4"]
+    header = ["t" + (" [s]" if unit else ""), *(f"{c}{unit}" for c in
+                                                ("AccFront", "AccRear", "Acc3", "Acc4"))]
     path = write_csv(tmp_path / "raw.csv", header, rows_of(data))
     settings = with_channel_overrides(
-        SHORT, ["time=t", "carbody=AccFront", "carbody=AccRear", "bogie=Acc3",
-                "axlebox_lead=Acc4"])
+        SHORT, [f"time={header[0]}", f"carbody=AccFront{unit}", "carbody=AccRear",
+                f"bogie=Acc3{unit}", f"axlebox_lead=Acc4{unit}"])
     loaded = load_recording(path, settings)
     assert loaded.channels == NAMES and loaded.roles == ROLES
     np.testing.assert_array_equal(loaded.data, data.astype(np.float32))
-
-
-def test_an_override_may_name_the_column_with_its_unit_as_the_file_lists_it(tmp_path):
-    data = signals()
-    header = ["t [s]", "AccFront [m/s2]", "AccRear [m/s2]", "Acc3 [m/s2]", "Acc4 [m/s2]"]
-    path = write_csv(tmp_path / "raw.csv", header, rows_of(data))
-    settings = with_channel_overrides(
-        SHORT, ["time=t [s]", "carbody=AccFront [m/s2]", "carbody=AccRear", "bogie=Acc3 [m/s2]",
-                "axlebox_lead=Acc4 [m/s2]"])
-    assert load_recording(path, settings).channels == NAMES
 
 
 def test_override_of_an_optional_channel_makes_it_required():

@@ -285,29 +285,32 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
     return replace(fit, notes=(*notes, *block_notes)), ys
 
 
+def _pairs(modes: tuple[Mode, ...], others: tuple[Mode, ...], freq_tol: float
+           ) -> list[int | None]:
+    """For each of ``modes``, its own mode among ``others`` (``derive.estimate_pairs`` within
+    each mode's ``derive.pairing_tol``), or None."""
+    return derive.estimate_pairs([m.frequency_hz for m in modes],
+                                 [m.frequency_hz for m in others],
+                                 [derive.pairing_tol(m.damping_ratio, freq_tol) for m in modes])
+
+
 def _keeps_modes(fit: _Fit, refit: _Fit) -> bool:
-    """Whether every mode of ``fit`` has its own mode in ``refit`` (``derive.estimate_pairs``
-    within each mode's ``derive.pairing_tol``): a shorter window is taken only then."""
-    tols = [derive.pairing_tol(m.damping_ratio, fit.settings.freq_tol) for m in fit.modes]
-    pairs = derive.estimate_pairs([m.frequency_hz for m in fit.modes],
-                                  [m.frequency_hz for m in refit.modes], tols)
-    return None not in pairs
+    """Whether every mode of ``fit`` has its own mode in ``refit`` (``_pairs``): a shorter
+    window is taken only then."""
+    return None not in _pairs(fit.modes, refit.modes, fit.settings.freq_tol)
 
 
 def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str,
                n_channels: int) -> tuple[_Fit, str]:
     """``fit`` with each mode that a second fit over ``length_s`` s (at the same orders) finds
-    too (``derive.estimate_pairs`` within ``derive.pairing_tol``) taken from that fit, named
+    too (``_pairs``) taken from that fit, named
     as before; and a note. A window too short for any model order leaves ``fit`` as it is."""
     s = replace(fit.settings, irf_length_s=length_s)
     try:
         est = _fit_sums(sums, start, fit.fs_hz, s, n_channels)
     except InputError as too_short:
         return fit, f"estimate_length_s {length_s:g} s{why} not used: {too_short}"
-    pairs = derive.estimate_pairs([m.frequency_hz for m in fit.modes],
-                                  [m.frequency_hz for m in est.modes],
-                                  [derive.pairing_tol(m.damping_ratio, s.freq_tol)
-                                   for m in fit.modes])
+    pairs = _pairs(fit.modes, est.modes, s.freq_tol)
     modes = tuple(m if k is None else replace(est.modes[k], name=m.name)
                   for m, k in zip(fit.modes, pairs))
     taken = sum(k is not None for k in pairs)

@@ -9,7 +9,7 @@ import html
 import re
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import InputError, printable
 from .daq import Channel, channel_table, missing_extra
 from .tables import Table
 
@@ -38,14 +38,20 @@ def read_mdf(path: Path) -> Table:
     except InputError:
         raise
     except Exception as exc:  # asammdf raises many kinds on a damaged file
-        raise InputError(f"{where}: not a valid MDF4 file: {' '.join(str(exc).split())[:120]}"
+        raise InputError(f"{where}: not a valid MDF4 file: {printable(str(exc), 120)}"
                          ) from None
     return channel_table(where, channels, meta)
 
 
 def _channel(mdf, group: int, index: int, name: str, unit: str | None, length: int) -> Channel:
+    last: dict = {}          # the chunk read last: its samples and time stamps come together
+
     def get(a: int, b: int):
-        return mdf.get(group=group, index=index, record_offset=a, record_count=b - a)
+        if last.get("span") != (a, b):
+            last["span"] = (a, b)
+            last["signal"] = mdf.get(group=group, index=index, record_offset=a,
+                                     record_count=b - a)
+        return last["signal"]
 
     return Channel(name, unit, length, group, lambda a, b: get(a, b).samples,
                    lambda a, b: get(a, b).timestamps)

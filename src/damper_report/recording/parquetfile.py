@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, printable
 from .cells import Data, Filler
 from .tables import Table, check_text
 
@@ -28,7 +28,7 @@ def read_parquet(path: Path) -> Table:
         file = pq.ParquetFile(str(path))
         schema = file.schema_arrow
     except (pa.ArrowException, OSError) as exc:
-        raise InputError(f"{where}: not a valid Parquet file: {' '.join(str(exc).split())[:120]}"
+        raise InputError(f"{where}: not a valid Parquet file: {printable(str(exc), 120)}"
                          ) from None
     headers = tuple(check_text(_header(f), f"{where}: column name") for f in schema)
     meta = tuple((k.decode("utf-8", "replace"), v.decode("utf-8", "replace"), "file metadata")
@@ -67,7 +67,7 @@ def _read(where: str, file, signal_columns: Sequence[int], time_column: int | No
                 fill.add(i, values, bad, lambda j, v=batch.column(k): str(v[j].as_py()))
             fill.advance(batch.num_rows)
     except pa.ArrowException as exc:
-        raise InputError(f"{where}: cannot read the table: {' '.join(str(exc).split())[:120]}"
+        raise InputError(f"{where}: cannot read the table: {printable(str(exc), 120)}"
                          ) from None
     return fill.data(lambda i: i + 1)
 

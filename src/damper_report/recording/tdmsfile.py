@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, printable
 from .daq import Channel, channel_table, missing_extra
 from .tables import Table
 
@@ -29,7 +29,7 @@ def read_tdms(path: Path) -> Table:
     except InputError:
         raise
     except Exception as exc:  # npTDMS raises many kinds on a damaged file
-        raise InputError(f"{where}: not a valid TDMS file: {' '.join(str(exc).split())[:120]}"
+        raise InputError(f"{where}: not a valid TDMS file: {printable(str(exc), 120)}"
                          ) from None
     return channel_table(where, channels, meta)
 

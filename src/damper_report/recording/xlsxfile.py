@@ -10,7 +10,7 @@ from collections.abc import Iterator, Sequence
 from functools import partial
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import InputError, printable
 from . import xlsxguard
 from .cells import Data, Filler, cell_text, python_floats
 from .tables import Table, check_text
@@ -65,7 +65,7 @@ def _open(path: Path):
 
 
 def _corrupt(path: Path, exc: Exception) -> InputError:
-    reason = " ".join(str(exc).split())[:120]
+    reason = printable(str(exc), 120)
     return InputError(f"{path}: not a valid .xlsx workbook (file is corrupt): {reason}")
 
 

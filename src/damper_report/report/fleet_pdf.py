@@ -62,15 +62,16 @@ def _ranking(month: FleetMonth, known: Descriptions, t: Template, st: Styles,
     f = t.fleet
     rows: list[list] = [[f.rank, f.car, f.latest_trip, f.epsilon, f.interval, f.hypothesis,
                          f.action, f.change]]
-    for i, r in enumerate(month.ranking, start=1):
+    said = [rank_warnings(r, t) for r in month.ranking]
+    for i, (r, warned) in enumerate(zip(month.ranking, said), start=1):
         colour = severity_colour(r.severity, t)
         action = coloured(action_name(r.action, t), colour, st.cell) if r.action else para("—", st.cell)
-        rows.append([str(i), car_name(r.vehicle, r.car) + (" *" if rank_warnings(r, t) else ""),
+        rows.append([str(i), car_name(r.vehicle, r.car) + (" *" if warned else ""),
                      trip_time(r.datetime), coloured(number(r.epsilon, t), colour, st.cell),
                      interval_text(r, t), rank_hypothesis(r, known, t), action, change_text(r, t)])
     fractions = (0.05, 0.1, 0.13, 0.075, 0.115, 0.2, 0.2, 0.13)
-    notes = [para(f"* {car_name(r.vehicle, r.car)}: {rank_warnings(r, t)}", st.small)
-             for r in month.ranking if rank_warnings(r, t)]
+    notes = [para(f"* {car_name(r.vehicle, r.car)}: {warned}", st.small)
+             for r, warned in zip(month.ranking, said) if warned]
     return [para(f.section_ranking, st.h2), para(f.text_ranking, st.small),
             table(rows, t, st, widths=[x * width for x in fractions]), Spacer(1, 3), *notes]
 

@@ -38,7 +38,7 @@ def reason_text(s: Stretch, t: Template) -> str:
 
 def summary_text(r: TripResult, t: Template) -> str:
     used = [s for s in r.stretches if s.used]
-    steady = [s for s in r.stretches if s.used or s.reason == "excitation"]
+    steady = [s for s in r.stretches if _steady(s)]
     return t.fill(t.texts.stretches.summary, used=len(used), steady=len(steady),
                   used_s=sum(s.duration_s for s in used), total_s=r.duration_s)
 
@@ -74,6 +74,7 @@ def others_text(r: TripResult, t: Template) -> str:
 
 
 def _steady(s: Stretch) -> bool:
+    """Steady running: used, or left out only because the speed did not excite a mode."""
     return s.used or s.reason == "excitation"
 
 

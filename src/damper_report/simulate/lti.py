@@ -36,12 +36,13 @@ def simulate_chunks(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray,
     ad, bd, cd, dd = discretise(a, b, c, d, dt)
     eigval, vec = linalg.eig(ad)
     out = cd @ vec
+    to_modal = linalg.solve(vec, bd)           # inputs into modal coordinates
     state = np.zeros((eigval.size, 1), complex)
     for u in chunks:
         u = np.asarray(u, dtype=float)
         if u.ndim == 1:
             u = u[:, None]
-        drive = linalg.solve(vec, bd) @ u.T      # (n_states, n_samples), modal coordinates
+        drive = to_modal @ u.T                   # (n_states, n_samples), modal coordinates
         modal = np.empty_like(drive)
         for k, lam in enumerate(eigval):
             modal[k], state[k] = signal.lfilter([0.0, 1.0], [1.0, -lam], drive[k], zi=state[k])
