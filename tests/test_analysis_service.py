@@ -133,12 +133,14 @@ def test_the_stretches_tile_the_record_and_the_reports_carry_them(result, day):
     assert "Velocidad y tramos estables" in text and "frenando" in text
 
 
-def test_the_pdf_lists_the_steady_stretches_and_counts_the_others(result):
+def test_the_stretches_left_out_are_counted_by_reason_in_order(result):
     from collections import Counter
 
     from damper_report.report.stretches import others_text
 
     t = load_template("default")
+    steady = [s for s in result.stretches if s.used or s.reason == "excitation"]
+    assert 0 < len(steady) < len(result.stretches)        # the fixture has both kinds
     left_out = Counter(s.reason for s in result.stretches
                        if not s.used and s.reason != "excitation")
     text = others_text(result, t)
@@ -146,8 +148,6 @@ def test_the_pdf_lists_the_steady_stretches_and_counts_the_others(result):
         assert f"{n} {getattr(t.texts.stretches.reasons, reason)}" in text
     assert text.index(t.texts.stretches.reasons.stopped) < text.index(
         t.texts.stretches.reasons.braking)
-    steady = [s for s in result.stretches if s.used or s.reason == "excitation"]
-    assert 0 < len(steady) < len(result.stretches)
 
 
 def test_a_recording_never_steady_is_one_line_and_writes_nothing(tmp_path, vehicle):

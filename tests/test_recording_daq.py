@@ -66,7 +66,10 @@ def test_an_mdf4_speed_from_the_train_bus_is_interpolated_onto_the_signals(tmp_p
     rec = load_recording(path, SHORT)
     np.testing.assert_allclose(rec.speed_kmh, 3.6 * (10 + t), rtol=1e-6)
     assert (rec.meta.vehicle, rec.meta.car) == ("MAN-A", "7")
-    assert rec.meta.datetime is not None                  # the header's start time
+    from asammdf import MDF
+
+    start = MDF(path).header.start_time.replace(tzinfo=None)   # no date in the comment
+    assert rec.meta.datetime == start.isoformat(timespec="seconds")
 
 
 def test_mdf4_signals_on_two_time_bases_are_refused(tmp_path):

@@ -8,7 +8,7 @@ import pytest
 
 from damper_report.errors import InputError
 from damper_report.recording import load_recording, with_channel_overrides
-from damper_report.recording.speed import from_distance
+from damper_report.recording.speed import DISTANCE_WINDOW_S, from_distance
 from recording_fixtures import FS_HZ, N_SAMPLES, NAMES, SHORT, rows_of, signals, write_csv, write_xlsx
 
 HEADER = ["time", *NAMES]
@@ -95,5 +95,9 @@ def test_bad_speed_data_is_one_line(tmp_path, label, values, message):
 
 
 def test_speed_from_distance_is_the_centred_difference():
-    d = 12.5 * np.arange(500) / 100.0                      # 12.5 m/s at 100 Hz
-    np.testing.assert_allclose(from_distance(d, 100.0), 45.0)
+    # accelerating: a centred difference is exact, a one-sided one is off by a·h/fs
+    t = np.arange(500) / 100.0
+    v = from_distance(12.5 * t + 0.5 * 0.8 * t**2, 100.0) / 3.6   # 12.5 m/s + 0.8 m/s²
+    h = int(round(DISTANCE_WINDOW_S * 100.0 / 2))
+    np.testing.assert_allclose(v[h:-h], 12.5 + 0.8 * t[h:-h], rtol=1e-9)
+    assert (v[:h] == v[h]).all() and (v[-h:] == v[-h - 1]).all()      # the ends held
