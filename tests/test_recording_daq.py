@@ -135,3 +135,19 @@ def test_the_fleet_finds_daq_recordings(tmp_path):
     for name in ("a.mf4", "b.TDMS", "c.parquet", "d.csv", "e.txt", ".f.parquet"):
         (tmp_path / name).write_bytes(b"")
     assert [p.name for p in find_trips(tmp_path)] == ["a.mf4", "b.TDMS", "c.parquet", "d.csv"]
+
+
+@pytest.mark.parametrize("text", ["abc", "NaN"])
+def test_a_parquet_text_cell_that_is_no_number_is_named_as_in_a_csv(tmp_path, text):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    x = signals()
+    cells = [repr(float(v)) for v in x[:, 1]]
+    cells[41] = text                                        # a text spelling NaN is no number
+    table = pa.table({"time": np.arange(N_SAMPLES) / FS_HZ, NAMES[0]: x[:, 0],
+                      NAMES[1]: pa.array(cells), NAMES[2]: x[:, 2], NAMES[3]: x[:, 3]})
+    pq.write_table(table, tmp_path / "text.parquet")
+    with pytest.raises(InputError, match=rf"column '{NAMES[1]}', row 42: expected a number, "
+                                         rf"found '{text}'"):
+        load_recording(tmp_path / "text.parquet", SHORT)

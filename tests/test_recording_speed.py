@@ -64,9 +64,11 @@ def test_a_mapped_speed_column_is_read_and_a_missing_one_refused(tmp_path):
 def test_every_numeric_column_leaves_the_speed_out(tmp_path):
     from dataclasses import replace
 
-    rec = load_recording(_with(list(SPEED_KMH), "speed [km/h]", tmp_path),
-                         replace(SHORT, all_channels=True))
-    assert rec.channels == NAMES and rec.speed_kmh is not None
+    path = _with(list(SPEED_KMH), "v [km/h]", tmp_path)
+    for mapped in ("speed=v", "speed=v [km/h]"):          # named with its unit or without
+        rec = load_recording(path, with_channel_overrides(replace(SHORT, all_channels=True),
+                                                          [mapped]))
+        assert rec.channels == NAMES and rec.speed_kmh is not None
 
 
 def test_direction_of_travel_is_dropped(tmp_path):

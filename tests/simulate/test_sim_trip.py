@@ -104,5 +104,11 @@ def test_bad_arguments_are_input_errors():
         states_for("zeta4", 0.5)
     with pytest.raises(InputError, match="speed_kmh"):
         simulate_trip(VEHICLE, (1, 1, 1, 1), speed_kmh=0)
+    with pytest.raises(InputError, match="must be finite"):        # not a ValueError later
+        simulate_trip(VEHICLE, (1, 1, 1, 1), minutes=float("nan"))
+    from damper_report.simulate.service import simulate_service
+
+    with pytest.raises(InputError, match="must be finite"):
+        simulate_service(VEHICLE, (1, 1, 1, 1), fs_hz=float("inf"))
     with pytest.raises(InputError, match="unknown spectrum"):
         simulate_trip(VEHICLE, (1, 1, 1, 1), track="cobbles", minutes=0.1)

@@ -30,9 +30,14 @@ def _columns(table: Table) -> dict[str, list[_Column]]:
     return found
 
 
+def _named(columns: dict[str, list[_Column]], name: str) -> list[_Column]:
+    """The columns called ``name``, with or without its unit suffix (``t [s]`` or ``t``)."""
+    return columns.get(_HEADER.match(name)["name"].casefold(), [])
+
+
 def _find(table: Table, columns: dict[str, list[_Column]], name: str, what: str) -> _Column | None:
-    """The column called ``name``, with or without its unit suffix (``t [s]`` or ``t``)."""
-    matches = columns.get(_HEADER.match(name)["name"].casefold(), [])
+    """The one column called ``name`` (``_named``), or None."""
+    matches = _named(columns, name)
     if len(matches) > 1:
         raise InputError(f"{table.where}: column '{name}' ({what}) appears {len(matches)} times")
     return matches[0] if matches else None

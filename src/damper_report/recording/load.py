@@ -11,7 +11,7 @@ import numpy as np
 from ..errors import InputError, excerpt
 from .cells import Data
 from .checks import _check, _check_range, _fill_gaps, _sample_rate
-from .columns import _Column, _columns, _find, _not_found
+from .columns import _Column, _columns, _find, _named, _not_found
 from .metadata import _UNIT_FACTORS, _parse_meta, _unit, acceleration_unit
 from .speed import MOTION_ROLES, speed_kmh, unit_factor
 from .tables import Table, read_table
@@ -179,7 +179,7 @@ def _select(
     if settings.all_channels:
         skip = {time.index} if time else set()
         skip |= {c.index for spec in settings.channels if spec.role in MOTION_ROLES
-                 for c in columns.get(spec.column.casefold(), [])}
+                 for c in _named(columns, spec.column)}
         return sorted(((c.name, None, c) for group in columns.values() for c in group
                        if c.index not in skip), key=lambda item: item[2].index)
     chosen = []

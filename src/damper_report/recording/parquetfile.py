@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, printable
-from .cells import Data, Filler
+from .cells import Data, Filler, python_floats
 from .tables import Table, check_text
 
 MAX_GROUP_BYTES = 512_000_000
@@ -73,19 +73,16 @@ def _read(where: str, file, signal_columns: Sequence[int], time_column: int | No
 
 
 def _floats(column) -> tuple[np.ndarray, tuple[int, str] | None]:
-    """A column as float64 (NaN where null); the first cell that is no number."""
+    """A column as float64 (NaN where null); the first cell that is no number, judged as in a
+    workbook (``python_floats``: a text is read as a number, a text spelling NaN is none)."""
     import pyarrow as pa
     import pyarrow.compute as pc
 
     try:
-        return pc.cast(column, pa.float64()).to_numpy(zero_copy_only=False), None
+        values = pc.cast(column, pa.float64()).to_numpy(zero_copy_only=False)
     except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
-        values = column.to_pylist()
-        out = np.full(len(values), np.nan)
-        bad = None
-        for j, v in enumerate(values):
-            if isinstance(v, int | float) and not isinstance(v, bool):
-                out[j] = v
-            elif v is not None and bad is None:
-                bad = (j, str(v)[:40])
-        return out, bad
+        return python_floats(column.to_pylist())
+    if pa.types.is_string(column.type) or pa.types.is_large_string(column.type):
+        if np.count_nonzero(np.isnan(values)) > column.null_count:   # "NaN" spelled out
+            return python_floats(column.to_pylist())
+    return values, None

@@ -4,6 +4,7 @@ the paper's sensors with the speed channel, and the simulated truth in the metad
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -95,9 +96,9 @@ def simulate_service(
     decimated by a zero-phase FIR. White sensor noise of ``noise_rms`` (m/s²) is added to
     every channel."""
     states = check_states(states)
-    if minutes <= 0 or fs_hz <= 0 or noise_rms < 0:
-        raise InputError(f"simulated service: minutes and fs_hz must be > 0, noise_rms >= 0; "
-                         f"got {minutes}, {fs_hz}, {noise_rms}")
+    if not (0 < minutes < math.inf and 0 < fs_hz < math.inf and 0 <= noise_rms < math.inf):
+        raise InputError(f"simulated service: minutes and fs_hz must be finite and > 0, "
+                         f"noise_rms finite and >= 0; got {minutes}, {fs_hz}, {noise_rms}")
     rng = np.random.default_rng(seed)
     dt = 0.5 / fs_hz
     t = np.arange(2 * int(round(minutes * 60 * fs_hz))) * dt

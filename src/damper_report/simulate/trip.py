@@ -3,6 +3,8 @@ the paper's sensors, with the simulated truth in the trip metadata."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy import signal
 
@@ -67,10 +69,11 @@ def simulate_trip(
     noise of ``noise_rms`` (m/s²) is added to every channel. ``vehicle_id`` (default: the
     vehicle's name), ``car``, ``datetime`` and ``load`` go to the trip metadata."""
     states = check_states(states)
-    if speed_kmh <= 0 or minutes <= 0 or fs_hz <= 0 or warmup_s < 0 or noise_rms < 0:
+    if not (0 < speed_kmh < math.inf and 0 < minutes < math.inf and 0 < fs_hz < math.inf
+            and 0 <= warmup_s < math.inf and 0 <= noise_rms < math.inf):
         raise InputError(
-            f"simulated trip: speed_kmh, minutes and fs_hz must be > 0, warmup_s and noise_rms "
-            f">= 0; got {speed_kmh}, {minutes}, {fs_hz}, {warmup_s}, {noise_rms}"
+            f"simulated trip: speed_kmh, minutes and fs_hz must be finite and > 0, warmup_s and "
+            f"noise_rms finite and >= 0; got {speed_kmh}, {minutes}, {fs_hz}, {warmup_s}, {noise_rms}"
         )
     rng = np.random.default_rng(seed)
     speed = speed_kmh / 3.6
