@@ -280,6 +280,12 @@ def _spectra(recording: Recording) -> Spectra:
     return Spectra(f, total / count)
 
 
+def _speeds_text(speeds: list[float], single: str = ".0f") -> str:
+    """The speed (km/h, format ``single``) of one stretch, or the range of several."""
+    return f"{speeds[0]:{single}} km/h" if len(speeds) == 1 else \
+        f"{min(speeds):.0f}–{max(speeds):.0f} km/h"
+
+
 def _excitation(by_mode: dict[str, tuple[Stretch, ...]], ident: Identification,
                 rules: RuleSet) -> tuple[tuple[tuple[str, float], ...], list[str], set[str]]:
     """Geometric-filter factor of each named mode over its stretches (each at its own speed,
@@ -296,8 +302,7 @@ def _excitation(by_mode: dict[str, tuple[Stretch, ...]], ident: Identification,
     for target, f in targets:
         used = by_mode[target.name]
         speeds = [s.mean_speed_kmh for s in used]
-        at = f"{speeds[0]:g} km/h" if len(speeds) == 1 else \
-            f"{min(speeds):.0f}–{max(speeds):.0f} km/h"
+        at = _speeds_text(speeds, "g")
         factor = effective_factor(
             [filter_factor(target.shape, f, v, ex.bogie_half_distance_m, ex.half_wheelbase_m)
              for v in speeds], [s.duration_s for s in used])
@@ -332,10 +337,8 @@ def _speed_warnings(by_mode: dict[str, tuple[Stretch, ...]], measured: set[str],
     for name in sorted(measured):
         speeds = [s.mean_speed_kmh for s in by_mode.get(name, ()) if s.mean_speed_kmh]
         if speeds and (min(speeds) < span[0] - tolerance or max(speeds) > span[1] + tolerance):
-            at = f"{speeds[0]:.0f} km/h" if len(speeds) == 1 else \
-                f"{min(speeds):.0f}–{max(speeds):.0f} km/h"
-            out.append(f"{name} measured at {at}, outside the speeds these rules were "
-                       f"calibrated at ({span[0]:g}–{span[1]:g} km/h): its models are "
+            out.append(f"{name} measured at {_speeds_text(speeds)}, outside the speeds these "
+                       f"rules were calibrated at ({span[0]:g}–{span[1]:g} km/h): its models are "
                        "extrapolated; calibrate --speeds to cover it")
     return out
 

@@ -473,20 +473,8 @@ def _recordings(folder: Path, exclude: tuple[Path, ...]) -> list[Path]:
     return [folder / path.relative_to(root) for path in find_trips(folder, exclude)]
 
 
-def _progress_bar(label: str):
-    """A rich progress callback on a terminal (stderr), None when piped."""
-    if not sys.stderr.isatty():
-        return None, None
-    from rich.console import Console
-    from rich.progress import Progress
-
-    bar = Progress(console=Console(stderr=True), transient=True)
-    task = bar.add_task(label, total=None)
-    return bar, lambda done, total: bar.update(task, completed=done, total=total)
-
-
-def _stage_bar():
-    """A rich progress bar on a terminal (stderr) whose callback names the stage, and None
+def _bar(label: str):
+    """A transient rich progress bar on a terminal (stderr) and its task, or (None, None)
     when piped."""
     if not sys.stderr.isatty():
         return None, None
@@ -494,7 +482,23 @@ def _stage_bar():
     from rich.progress import Progress
 
     bar = Progress(console=Console(stderr=True), transient=True)
-    task = bar.add_task("", total=None)
+    return bar, bar.add_task(label, total=None)
+
+
+def _progress_bar(label: str):
+    """A rich progress callback on a terminal (stderr), None when piped."""
+    bar, task = _bar(label)
+    if bar is None:
+        return None, None
+    return bar, lambda done, total: bar.update(task, completed=done, total=total)
+
+
+def _stage_bar():
+    """A rich progress bar on a terminal (stderr) whose callback names the stage, and None
+    when piped."""
+    bar, task = _bar("")
+    if bar is None:
+        return None, None
     return bar, lambda stage, done, total: bar.update(task, description=stage, completed=done,
                                                       total=total)
 
