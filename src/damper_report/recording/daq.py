@@ -11,13 +11,14 @@ train bus, is interpolated linearly onto it. A "row" in a message is a sample (1
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, printable
 from .cells import MAX_ROWS, Data, Filler
 from .tables import Table, check_text
 
@@ -50,6 +51,19 @@ def missing_extra(path: str | Path, doing: str = "reading") -> InputError:
     fmt, package, _, extra = EXTRAS[Path(path).suffix.lower()]
     return InputError(f"{path}: {doing} {fmt} files needs {package}: "
                       f"pip install \"damper-report[{extra}]\"")
+
+
+@contextmanager
+def damaged(where: str, kind: str) -> Iterator[None]:
+    """Any error of a format library inside (they raise many kinds on a damaged file) as the
+    one line "not a valid ``kind`` file"; an InputError passes as it is."""
+    try:
+        yield
+    except InputError:
+        raise
+    except Exception as exc:
+        raise InputError(f"{where}: not a valid {kind} file: {printable(str(exc), 120)}"
+                         ) from None
 
 
 def require_extra(path: str | Path, doing: str) -> None:

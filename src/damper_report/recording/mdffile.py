@@ -9,8 +9,7 @@ import html
 import re
 from pathlib import Path
 
-from ..errors import InputError, printable
-from .daq import Channel, channel_table, missing_extra
+from .daq import Channel, channel_table, damaged, missing_extra
 from .tables import Table
 
 _PROPERTY = re.compile(r'<e\s+name="([^"]{1,200})"[^>]*>([^<]{0,10000})</e>')
@@ -25,7 +24,7 @@ def read_mdf(path: Path) -> Table:
     except ImportError:
         raise missing_extra(path) from None
     where = str(path)
-    try:
+    with damaged(where, "MDF4"):
         mdf = MDF(str(path))
         channels = []
         for g, group in enumerate(mdf.groups):
@@ -35,11 +34,6 @@ def read_mdf(path: Path) -> Table:
                 if i != master:
                     channels.append(_channel(mdf, g, i, ch.name, ch.unit or None, length))
         meta = _meta(mdf)
-    except InputError:
-        raise
-    except Exception as exc:  # asammdf raises many kinds on a damaged file
-        raise InputError(f"{where}: not a valid MDF4 file: {printable(str(exc), 120)}"
-                         ) from None
     return channel_table(where, channels, meta)
 
 

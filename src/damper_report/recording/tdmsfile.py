@@ -9,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, printable
-from .daq import Channel, channel_table, missing_extra
+from ..errors import InputError
+from .daq import Channel, channel_table, damaged, missing_extra
 from .tables import Table
 
 
@@ -21,16 +21,11 @@ def read_tdms(path: Path) -> Table:
     except ImportError:
         raise missing_extra(path) from None
     where = str(path)
-    try:
+    with damaged(where, "TDMS"):
         tdms = TdmsFile.open(str(path))
         meta = tuple((str(k), v if isinstance(v, int | float | str) else str(v), "file property")
                      for k, v in tdms.properties.items() if k != "name")
         channels = [_channel(where, c) for g in tdms.groups() for c in g.channels()]
-    except InputError:
-        raise
-    except Exception as exc:  # npTDMS raises many kinds on a damaged file
-        raise InputError(f"{where}: not a valid TDMS file: {printable(str(exc), 120)}"
-                         ) from None
     return channel_table(where, channels, meta)
 
 
