@@ -69,7 +69,7 @@ def test_derived_settings_are_resolved_noted_and_reproduce_the_result(wide, wide
     assert s.irf_length_s is None and s.order_max is None        # per sub-band
     assert len(s.sub_bands) == 4
     assert all(b.irf_length_s > 0 and b.order_max >= s.order_min for b in s.sub_bands)
-    assert len(wide_ident.notes) == 5 and all("(derived" in n for n in wide_ident.notes)
+    assert len(wide_ident.notes) == 6 and all("(derived" in n for n in wide_ident.notes)
     again = identify(wide.data, wide.fs_hz, settings=s)
     assert [m.frequency_hz for m in again.modes] == [m.frequency_hz for m in wide_ident.modes]
     d = identification_to_dict(wide_ident)
@@ -235,7 +235,8 @@ def test_a_weak_mode_beside_a_strong_one_is_found_and_nothing_else(low_28):
     rec, hz = low_28
     ident = identify(rec.data, rec.fs_hz, band=(0.2, 6.0))
     assert ident.settings.join_columns is True
-    assert ident.notes[-1].startswith("join_columns on (derived")
+    assert ident.notes[-2].startswith("join_columns on (derived")
+    assert ident.notes[-1].startswith("partner_search on (derived")
     assert len(ident.modes) == 8       # each true mode within 3 %, nothing else
     assert all(abs(m.frequency_hz / f - 1) < 0.03 for m, f in zip(ident.modes, hz))
     off = identify(rec.data, rec.fs_hz, band=(0.2, 6.0), join_columns=False)

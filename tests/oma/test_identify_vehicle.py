@@ -8,7 +8,7 @@ import pytest
 from damper_report.assessment.ruleset import load_rules
 from damper_report.errors import InputError
 from damper_report.oma import OmaSettings, identify
-from damper_report.oma.identify import supported_order
+from damper_report.oma.derive import supported_order
 from damper_report.oma.stabilisation import is_mode
 from damper_report.oma.values import Pole
 from damper_report.simulate.trip import simulate_trip, states_for

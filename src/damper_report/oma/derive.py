@@ -64,6 +64,12 @@ def decay_window_s(frequency_hz: float, damping_ratio: float) -> float:
     return rounded(DECAY_TIMES / (damping_ratio * 2 * np.pi * frequency_hz))
 
 
+def supported_order(n_lags: int, n_responses: int) -> int:
+    """Largest model order ``n`` whose recurrence fit has at least two equations per unknown:
+    ``(n_lags − n) · n_responses ≥ 2 n``."""
+    return n_lags * n_responses // (n_responses + 2)
+
+
 def order_steps(order_min: int, most: int) -> list[int]:
     """Highest orders to try when growing a diagram: ``ORDER_START``, then every
     ``ORDER_GROWTH`` up to ``min(most, ORDER_LIMIT)`` (at least ``order_min``)."""

@@ -8,13 +8,12 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 
 from damper_report.errors import InputError
-from damper_report.oma import derive
+from damper_report.oma import derive, partners
 from damper_report.oma.correlation import CorrelationSums, next_sums, random_decrement_sums
-from damper_report.oma.lsce import physical_poles, regression
 from damper_report.oma.preprocess import decimated_segments, detrend
 from damper_report.oma.spectrum import first_singular_value
-from damper_report.oma.stabilisation import coded_poles, no_mode_reason, pick_modes
-from damper_report.oma.uncertainty import with_replicates
+from damper_report.oma.stabilisation import diagram, no_mode_reason, pick_modes
+from damper_report.oma.uncertainty import replicate_poles, with_replicates
 from damper_report.oma.values import (Diagram, Identification, Missing, Mode, OmaSettings, Pole,
                                       SubBand)
 
@@ -95,12 +94,6 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings,
         raise InputError(f"min_replicates = {s.min_replicates:g}: expected a fraction in (0, 1]")
 
 
-def supported_order(n_lags: int, n_responses: int) -> int:
-    """Largest model order ``n`` whose recurrence fit has at least two equations per unknown:
-    ``(n_lags − n) · n_responses ≥ 2 n``."""
-    return n_lags * n_responses // (n_responses + 2)
-
-
 def _on_grid(s: OmaSettings, order: int) -> int:
     """The highest order of ``s``'s order grid not above ``order``."""
     return s.order_min + (order - s.order_min) // s.order_step * s.order_step
@@ -112,7 +105,7 @@ def _most_order(s: OmaSettings, n_lags: int, n_channels: int, fs_hz: float
     when ``n_lags`` lags support no order from ``order_min`` on."""
     n_responses = (len(s.responses) if s.responses is not None else n_channels) * \
         len(s.references if s.references is not None else range(n_channels))
-    most = supported_order(n_lags, n_responses)
+    most = derive.supported_order(n_lags, n_responses)
     if most < s.order_min:
         raise InputError(f"irf_length_s = {s.irf_length_s:g} s gives {n_lags} lags at "
                          f"{fs_hz:g} Hz: with {n_responses} impulse response(s) they support "
@@ -131,19 +124,6 @@ class _Fit:
     settings: OmaSettings
     fs_hz: float
     notes: tuple[str, ...]
-
-
-def _diagram(irf: np.ndarray, fs: float, s: OmaSettings
-             ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
-    """LSCE of the impulse responses ``irf`` (from the fit start on) over the model orders of
-    ``s`` (``order_max`` resolved), the coded poles and the modes of their stable columns."""
-    responses = list(s.responses) if s.responses is not None else slice(None)
-    reg = regression(irf[:, responses], 1.0 / fs, s.order_max)
-    orders = range(s.order_min, s.order_max + 1, s.order_step)
-    poles = coded_poles([physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
-                         for n in orders], s)
-    modes, missing = pick_modes(poles, s)
-    return poles, modes, missing
 
 
 BLOCK_LAGS = 2
@@ -176,7 +156,7 @@ def _grown(irf: np.ndarray, fs: float, s: OmaSettings, most: int
     steps = list(dict.fromkeys(_on_grid(s, m) for m in derive.order_steps(s.order_min, most)))
     for lower, top in zip(steps[:-1] or [None], steps[1:] or steps):
         grown = replace(s, order_max=top)
-        fit = _diagram(irf, fs, grown)
+        fit = diagram(irf, fs, grown)
         if lower is None:
             return grown, fit, (f"order_max {top} (derived): the most that the impulse "
                                 "responses support")
@@ -219,7 +199,7 @@ def _fit_sums(sums: CorrelationSums, start: int, fs: float, s: OmaSettings, n_ch
             notes.append(f"order_max lowered from {s.order_max} to {most}: {n_lags} lags of "
                          f"{n_responses} impulse response(s) support no higher model order")
             s = replace(s, order_max=most)
-        poles, modes, missing = _diagram(irf, fs, s)
+        poles, modes, missing = diagram(irf, fs, s)
     if s.uncertainty_blocks:
         modes = _with_replicates(modes, sums, start, n_lags, fs, s)
     return _Fit(poles, modes, missing, s, fs, tuple(notes))
@@ -282,6 +262,9 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
             f" (derived: {s.estimate_cycles:g} periods of {s.band_hz[0]:.4g} Hz)"
         fit, note = _estimated(fit, sums, start, estimate, why, x.shape[1])
         notes = (*notes, note)
+    if s.partner_search and fit.modes:
+        fit, note = _with_partners(fit, sums, start)
+        notes = (*notes, note)
     return replace(fit, notes=(*notes, *block_notes)), ys
 
 
@@ -320,18 +303,34 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
                                                       estimate_length_s=length_s)), note
 
 
+def _with_partners(fit: _Fit, sums: CorrelationSums, start: int) -> tuple[_Fit, str]:
+    """``fit`` with the close partners (``oma.partners``) of its modes that lie in its core
+    (a sub-band's ``energy_floor_hz``, widened by the search band), searched in the impulse
+    responses of its estimation window (of its IRF window when it has none), with their
+    replicates when ``fit`` has them; and a note."""
+    s = fit.settings
+    length = min(s.irf_length_s, s.estimate_length_s or s.irf_length_s)
+    n_lags = int(round(length * fit.fs_hz))
+    responses = list(s.responses) if s.responses is not None else slice(None)
+    replicates = [sums.without(b)[start:start + n_lags][:, responses]
+                  for b in range(sums.blocks)] if s.uncertainty_blocks else []
+    found = partners.search(sums.total()[start:start + n_lags][:, responses], fit.fs_hz,
+                            fit.modes, s, s.energy_floor_hz or s.band_hz, replicates)
+    if not found:
+        return fit, f"partner search over {length:g} s: no mode hidden beside another"
+    modes = tuple(sorted((*fit.modes, *(p for p, _ in found)), key=lambda m: m.frequency_hz))
+    return replace(fit, modes=modes), (
+        f"partner search over {length:g} s: " + "; ".join(
+            f"{p.frequency_hz:.4g} Hz ({100 * p.damping_ratio:.3g} %) found beside "
+            f"{q.frequency_hz:.4g} Hz with that mode's shape projected out" for p, q in found))
+
+
 def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, n_lags: int,
                      fs: float, s: OmaSettings) -> tuple[Mode, ...]:
     """``modes`` with their delete-one-block jackknife replicates (``oma.uncertainty``)."""
-    orders = range(s.order_min, s.order_max + 1, s.order_step)
     responses = list(s.responses) if s.responses is not None else slice(None)
-    replicates = []
-    for b in range(sums.blocks):
-        reg = regression(sums.without(b)[start:start + n_lags][:, responses], 1.0 / fs,
-                         s.order_max)
-        replicates.append({n: physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
-                           for n in orders})
-    return with_replicates(modes, replicates, s)
+    irfs = (sums.without(b)[start:start + n_lags][:, responses] for b in range(sums.blocks))
+    return with_replicates(modes, replicate_poles(irfs, fs, s), s)
 
 
 def _spectrum(y: list[np.ndarray], fs: float, band_hz: tuple[float, float]
@@ -414,6 +413,12 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         if s.join_columns:
             joining = ("join_columns on (derived: the IRF window is derived): pieces of one "
                        "column joined, one mode per half-power band and shape",)
+    if s.partner_search is None:
+        s = replace(s, partner_search=s.join_columns)
+        if s.partner_search:
+            joining = (*joining, "partner_search on (derived: as join_columns): a mode hidden "
+                       "beside each mode found is looked for with that mode's shape projected "
+                       "out")
     subs = s.sub_bands
     if subs is None and s.irf_length_s is None:
         subs = derive.split_band(s.band_hz, s.sub_band_ratio)

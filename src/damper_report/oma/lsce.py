@@ -18,6 +18,10 @@ from scipy import linalg
 from scipy.linalg import lapack
 
 
+_GESV, _GEEV = lapack.dgesv, lapack.dgeev
+"""LAPACK's LU solve and eigenvalues, called directly as ``numpy.linalg`` would (same
+results): at the size of one model order its checks cost a third of the call."""
+
 RESIDUE_LAGS = 256
 """Residues are fitted on the first lags only, where the modes stand above the estimation
 noise (and the cost of the fit stays bounded for long windows)."""
@@ -62,30 +66,34 @@ def regression(irf: np.ndarray, dt_s: float, max_order: int) -> Regression:
     return Regression(h, (n_ch, n_ref), dt_s, gram)
 
 
-def _roots(reg: Regression, order: int) -> np.ndarray:
+def roots(reg: Regression, order: int) -> np.ndarray:
     """The discrete poles ``z_r`` of the recurrence of ``order`` terms (the roots of a real
     polynomial: real, or in exactly conjugate pairs)."""
     g = reg.gram
-    beta = np.linalg.solve(g[:order, :order], -g[:order, order])
+    *_, beta, info = _GESV(g[:order, :order], -g[:order, order])
+    if info > 0 or not np.all(np.isfinite(beta)):
+        raise np.linalg.LinAlgError(f"singular or non-finite normal equations of order {order}")
     companion = np.diag(np.ones(order - 1), -1)
     companion[0] = -beta[::-1]
-    return np.linalg.eigvals(companion).astype(complex)
+    real, imag, *_ = _GEEV(companion, compute_vl=0, compute_vr=0)
+    return real + 1j * imag
 
 
-def _upper_residues(reg: Regression, z: np.ndarray) -> np.ndarray:
-    """Residues (n_upper, n_responses) of the poles ``z`` with ``Im z > 0``, from all decaying
-    poles fitted together on the first ``RESIDUE_LAGS`` lags (growing poles would only blow
+def _upper_residues(irf: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Residues (n_upper, n_responses) of the poles ``z`` with ``Im z > 0`` in ``irf``
+    (n_lags, n_responses), from all decaying poles fitted together on the first
+    ``RESIDUE_LAGS`` lags (growing poles would only blow
     up the Vandermonde matrix). The impulse responses are real, so a conjugate pair enters as
     the two real columns Re zᵏ, Im zᵏ, whose coefficients (a, b) give the residue
     (a − i b)/2: the complex fit at a quarter of its cost."""
-    n = min(reg.irf.shape[0], RESIDUE_LAGS)
+    n = min(irf.shape[0], RESIDUE_LAGS)
     decaying = np.abs(z) <= 1
     upper, real = z[decaying & (z.imag > 0)], z[decaying & (z.imag == 0)].real
     powers = np.vander(upper, n, increasing=True).T
     basis = np.concatenate([powers.real, powers.imag, np.vander(real, n, increasing=True).T],
                            axis=1)
-    coef = _least_squares(basis, reg.irf[:n])
-    residues = np.zeros((int((z.imag > 0).sum()), reg.irf.shape[1]), complex)
+    coef = _least_squares(basis, irf[:n])
+    residues = np.zeros((int((z.imag > 0).sum()), irf.shape[1]), complex)
     residues[decaying[z.imag > 0]] = (coef[:upper.size] - 1j * coef[upper.size:2 * upper.size]
                                       ) / 2
     return residues
@@ -120,22 +128,32 @@ def _dominant(matrices: np.ndarray) -> np.ndarray:
     return vectors[:, :, -1] * np.sqrt(np.maximum(values[:, -1:], 0.0)) * scale[:, :, 0]
 
 
-def physical_poles(reg: Regression, order: int, band_hz: tuple[float, float],
-                   max_damping_ratio: float) -> Poles:
-    """Poles of ``order`` with positive frequency inside ``band_hz`` (Hz) and
-    ``0 < ξ < max_damping_ratio``, with their shapes: the dominant left singular vector of
-    each pole's (channel × reference) residue matrix, scaled by its singular value."""
-    z = _roots(reg, order)
-    s = np.log(z[z.imag > 0]) / reg.dt_s      # a negative real root would lie at Nyquist
+def physical_frequencies(z: np.ndarray, dt_s: float, band_hz: tuple[float, float],
+                         max_damping_ratio: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Frequency (Hz) and damping ratio of each discrete pole ``z`` with ``Im z > 0`` sampled
+    every ``dt_s`` s, and which of them are physical: inside ``band_hz`` (Hz) with
+    ``0 < ξ < max_damping_ratio``."""
+    s = np.log(z[z.imag > 0]) / dt_s      # a negative real root would lie at Nyquist
     magnitude = np.abs(s)
     freq = magnitude / (2 * np.pi)
     damping = -s.real / np.where(magnitude > 0, magnitude, 1.0)
     keep = ((freq >= band_hz[0]) & (freq <= band_hz[1])
             & (damping > 0) & (damping < max_damping_ratio))
+    return freq, damping, keep
+
+
+def physical_poles(reg: Regression, order: int, band_hz: tuple[float, float],
+                   max_damping_ratio: float) -> Poles:
+    """Poles of ``order`` with positive frequency inside ``band_hz`` (Hz) and
+    ``0 < ξ < max_damping_ratio``, with their shapes: the dominant left singular vector of
+    each pole's (channel × reference) residue matrix, scaled by its singular value."""
+    z = roots(reg, order)
+    freq, damping, keep = physical_frequencies(z, reg.dt_s, band_hz, max_damping_ratio)
     if keep.any():
-        matrices = _upper_residues(reg, z)[keep].reshape(-1, *reg.layout)
+        matrices = _upper_residues(reg.irf, z)[keep].reshape(-1, *reg.layout)
         shapes = _dominant(matrices)
     else:
         shapes = np.empty((0, reg.layout[0]), complex)
     order_idx = np.argsort(freq[keep])
     return Poles(order, freq[keep][order_idx], damping[keep][order_idx], shapes[order_idx])
+

@@ -9,7 +9,7 @@ import numpy as np
 from scipy.cluster import hierarchy
 from scipy.spatial.distance import squareform
 
-from damper_report.oma.lsce import Poles
+from damper_report.oma.lsce import Poles, Regression, physical_poles, regression
 from damper_report.oma.values import Missing, Mode, ModeTarget, OmaSettings, Pole
 
 
@@ -283,3 +283,21 @@ def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
                                                    settings)))
     named = [replace(m, name=taken.get(k)) for k, m in enumerate(modes) if m is not None]
     return tuple(sorted(named, key=lambda m: m.frequency_hz)), tuple(missing)
+
+
+def diagram(irf: np.ndarray, fs: float, s: OmaSettings
+            ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
+    """LSCE of the impulse responses ``irf`` (from the fit start on) over the model orders of
+    ``s`` (``order_max`` resolved), the coded poles and the modes of their stable columns."""
+    responses = list(s.responses) if s.responses is not None else slice(None)
+    return diagram_of(regression(irf[:, responses], 1.0 / fs, s.order_max), s)
+
+
+def diagram_of(reg: Regression, s: OmaSettings
+               ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
+    """``diagram`` of a prepared LSCE regression (``reg.max_order`` at least ``s.order_max``)."""
+    orders = range(s.order_min, s.order_max + 1, s.order_step)
+    poles = coded_poles([physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
+                         for n in orders], s)
+    modes, missing = pick_modes(poles, s)
+    return poles, modes, missing

@@ -18,12 +18,12 @@ nearly independent.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
 
-from damper_report.oma.lsce import Poles
+from damper_report.oma.lsce import Poles, physical_poles, regression
 from damper_report.oma.stabilisation import mac, normalise_shape
 from damper_report.oma.values import Mode, OmaSettings, Replicates
 
@@ -72,3 +72,15 @@ def with_replicates(modes: Sequence[Mode], replicate_poles: Sequence[Mapping[int
             blocks, np.array([h[0] for h in hits]), np.array([h[1] for h in hits]), shapes,
             len(hits) >= max(2, least))))
     return tuple(out)
+
+
+def replicate_poles(irfs: Iterable[np.ndarray], fs: float, s: OmaSettings
+                    ) -> list[dict[int, Poles]]:
+    """The physical poles of every model order of ``s`` (``order_max`` resolved) in each
+    replicate's impulse responses (n_lags, n_responses, n_references) at ``fs`` Hz."""
+    orders = range(s.order_min, s.order_max + 1, s.order_step)
+    out = []
+    for irf in irfs:
+        reg = regression(irf, 1.0 / fs, s.order_max)
+        out.append({n: physical_poles(reg, n, s.band_hz, s.max_damping_ratio) for n in orders})
+    return out

@@ -142,6 +142,10 @@ class OmaSettings:
     larger one and with an alike shape (MAC ≥ ``mac_min``) is that mode (the poles of a
     heavily damped mode scatter over its band). ``None`` = on with a derived IRF window, off
     with an explicit one (the rule files set the window, so ``analyse`` is unchanged)."""
+    partner_search: bool | None = None
+    """Look for a mode hidden beside each mode found: with that mode's shape projected out
+    of the responses, a diagram of the band ±8 % around it (``oma.partners``), over the
+    estimation window. ``None`` = as ``join_columns`` (resolved)."""
     targets: tuple[ModeTarget, ...] = ()
     shape_channels: tuple[int, int] | None = None
     """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)

@@ -90,6 +90,7 @@ def _settings_rows(s: OmaSettings, names: list[str]) -> list[Setting]:
         Setting("column_reach", s.column_reach),
         Setting("min_energy", s.min_energy),
         Setting("join_columns", s.join_columns),
+        Setting("partner_search", s.partner_search),
     ]
     return rows
 

@@ -206,7 +206,7 @@ texts:
   section_comfort: "Comprobaciones de confort de marcha"
   section_channels: "Canales"
   section_settings: "Anexo — parámetros utilizados"
-  text_settings: "Parámetros de identificación usados en este viaje, con su clave y su unidad del archivo de reglas (irf.start_s puede subir hasta el retardo de la vía y orders.max bajar a lo que admiten los retardos); column_reach, min_energy y join_columns los fija el programa."
+  text_settings: "Parámetros de identificación usados en este viaje, con su clave y su unidad del archivo de reglas (irf.start_s puede subir hasta el retardo de la vía y orders.max bajar a lo que admiten los retardos); column_reach, min_energy, join_columns y partner_search los fija el programa."
   section_missing: "Modos no identificados"
   model_order: "Orden del modelo"
   frequency: "Frecuencia"

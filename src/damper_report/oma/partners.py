@@ -1,0 +1,110 @@
+"""Close partners: a mode hidden in the stabilisation diagram by a stronger mode beside it.
+
+When the half-power bands of two modes overlap, the poles of the stronger one take the whole
+band at every order and the weaker one gets no column of its own. Their shapes differ, though:
+with the stronger mode's shape projected out of the responses, its contribution to every
+correlation function vanishes, and a diagram of a narrow band around it holds whatever else
+lives there. A mode found so is a partner only when it lies clear of every mode already found.
+Its shape is the part orthogonal to the stronger mode's shape: the component along it left
+the data with the projection (a fit of both to the original responses splits that component
+between two poles this close no better than the diagram did).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import replace
+
+import numpy as np
+
+from damper_report.oma.derive import supported_order
+from damper_report.oma.lsce import Regression, physical_frequencies, regression, roots
+from damper_report.oma.stabilisation import column_energy, diagram_of, normalise_shape
+from damper_report.oma.uncertainty import replicate_poles, with_replicates
+from damper_report.oma.values import Mode, OmaSettings
+
+BAND = 0.08
+"""Half-width of the band searched around a mode, relative to its frequency."""
+ORDER_MAX = 40
+"""Highest model order of the narrow-band diagram (a few modes at most live in it)."""
+ENERGY = 1e-4
+"""Least energy of a partner's column (``stabilisation.column_energy``) as a fraction of its
+parent's: what an imperfect projection leaves of a strong, lightly damped parent is weaker
+(tuning records: 2e-5 on the bridge, true partners 1.5e-4 to 0.5)."""
+SEPARATION = 0.015
+"""Least relative distance of a partner from the mode whose shape was projected out: what
+is left of that mode itself (its shape is an estimate) stays closer."""
+
+
+def deflated(irf: np.ndarray, shape: np.ndarray) -> np.ndarray:
+    """``irf`` (n_lags, n_responses, n_references) with the real part of ``shape``
+    (n_responses; normalised first) projected out of the responses."""
+    unit = normalise_shape(shape).real
+    unit /= np.linalg.norm(unit)
+    return irf - unit[None, :, None] * np.einsum("j,kjl->kl", unit, irf)[:, None, :]
+
+
+def _clear(candidate: Mode, parent: Mode, found: Sequence[Mode], freq_tol: float) -> bool:
+    """Whether ``candidate`` lies ``SEPARATION`` from ``parent`` and outside the pairing
+    distance (``freq_tol``, or the half-power band ±ξ when wider) of every mode ``found``."""
+    return (abs(candidate.frequency_hz / parent.frequency_hz - 1) > SEPARATION
+            and all(abs(candidate.frequency_hz / m.frequency_hz - 1)
+                    > max(freq_tol, m.damping_ratio) for m in found))
+
+
+def _screened(reg: Regression, narrow: OmaSettings, parent: Mode, known: Sequence[Mode]
+              ) -> bool:
+    """Whether the two highest orders of the narrow diagram share a pole (within
+    ``freq_tol``) clear of the parent and of the modes ``known`` (as ``_clear``): a column
+    that is a mode reaches the top orders, so without such a pole the whole diagram need not
+    be built."""
+    def clear(order: int) -> np.ndarray:
+        freq, _, keep = physical_frequencies(roots(reg, order), reg.dt_s, narrow.band_hz,
+                                             narrow.max_damping_ratio)
+        return np.array([f for f in freq[keep].tolist()
+                         if abs(f / parent.frequency_hz - 1) > SEPARATION
+                         and all(abs(f / m.frequency_hz - 1) > max(narrow.freq_tol,
+                                                                    m.damping_ratio)
+                                 for m in known)])
+    top = clear(narrow.order_max)
+    if top.size == 0:
+        return False
+    below = clear(narrow.order_max - narrow.order_step)
+    return bool(np.any(np.abs(below[:, None] / top[None, :] - 1) <= narrow.freq_tol))
+
+
+def search(irf: np.ndarray, fs: float, modes: Sequence[Mode], s: OmaSettings,
+           core_hz: tuple[float, float], replicate_irfs: Sequence[np.ndarray] = ()
+           ) -> tuple[tuple[Mode, Mode], ...]:
+    """The partners of those ``modes`` that lie in ``core_hz`` (Hz, widened by ``BAND``), in
+    ``irf`` (n_lags, n_responses, n_references) at ``fs`` Hz: for each such mode, a diagram
+    (orders ``s.order_min`` … ``ORDER_MAX``, within what the lags support, and ``s``'s column
+    rules) of the band ±``BAND`` around it with its shape projected out, built only when
+    ``_screened``; its modes that are ``_clear`` of every mode and hold ``ENERGY`` of the
+    parent's become partners, with their
+    replicates given ``replicate_irfs`` (one per jackknife block). Returns (partner,
+    parent) pairs."""
+    n_lags, n_responses, n_references = irf.shape
+    most = supported_order(n_lags, n_responses * n_references)
+    top = s.order_min + (min(ORDER_MAX, most) - s.order_min) // s.order_step * s.order_step
+    if top <= s.order_min:
+        return ()
+    found: list[tuple[Mode, Mode]] = []
+    for parent in (m for m in modes
+                   if core_hz[0] / (1 + BAND) <= m.frequency_hz <= core_hz[1] * (1 + BAND)):
+        narrow = replace(s, band_hz=(parent.frequency_hz / (1 + BAND),
+                                     parent.frequency_hz * (1 + BAND)),
+                         order_max=top, responses=None, targets=(), energy_floor_hz=None)
+        reg = regression(deflated(irf, parent.shape), 1.0 / fs, top)
+        known = [*modes, *(p for p, _ in found)]
+        if not _screened(reg, narrow, parent, known):
+            continue
+        for mode in diagram_of(reg, narrow)[1]:
+            if _clear(mode, parent, known, s.freq_tol) and column_energy(
+                    list(mode.poles)) >= ENERGY * column_energy(list(parent.poles)):
+                if replicate_irfs:
+                    reps = replicate_poles((deflated(r, parent.shape) for r in replicate_irfs),
+                                           fs, narrow)
+                    mode = with_replicates([mode], reps, narrow)[0]
+                found.append((mode, parent))
+    return tuple(found)

@@ -1,0 +1,76 @@
+"""The partner search: a heavily damped mode hidden beside a strong, lightly damped one."""
+
+import numpy as np
+import pytest
+
+from damper_report.oma import identify
+from damper_report.oma.partners import deflated
+from damper_report.oma.stabilisation import mac
+from damper_report.simulate.mdof import simulate_modes
+
+FREQ_HZ = [0.97, 1.47, 1.53, 2.3]            # 1.53 Hz: 4 % above a mode 5× less damped
+DAMPING = [0.012, 0.009, 0.045, 0.015]
+BAND = (0.5, 3.0)
+
+
+@pytest.fixture(scope="module")
+def hidden():
+    shapes = np.random.default_rng(0).uniform(-1.0, 1.0, (6, 4))
+    shapes[:, 2] *= 0.7
+    return simulate_modes(FREQ_HZ, DAMPING, shapes, 1200.0, 25.0, noise=0.1, seed=0)
+
+
+def _near(ident, f_hz, tol=0.02):
+    return [m for m in ident.modes if abs(m.frequency_hz / f_hz - 1) < tol]
+
+
+def test_deflation_takes_out_exactly_the_shape_projected():
+    rng = np.random.default_rng(1)
+    u, v = rng.standard_normal(5), rng.standard_normal(5)
+    t = np.arange(200) / 20.0
+    decay = lambda f, xi: np.exp(-xi * 2 * np.pi * f * t) * np.cos(2 * np.pi * f * t)
+    refs = rng.standard_normal((2, 3))
+    irf = (u[None, :, None] * decay(1.0, 0.01)[:, None, None] * refs[0][None, None, :]
+           + v[None, :, None] * decay(1.05, 0.04)[:, None, None] * refs[1][None, None, :])
+    out = deflated(irf, u * 3.0)
+    unit = u / np.linalg.norm(u)
+    assert np.allclose(np.einsum("j,kjl->kl", unit, out), 0.0, atol=1e-12)
+    kept = v - unit * (unit @ v)
+    assert np.allclose(out, kept[None, :, None] * decay(1.05, 0.04)[:, None, None]
+                       * refs[1][None, None, :], atol=1e-12)
+
+
+def test_a_mode_hidden_beside_a_strong_one_is_found_and_nothing_else(hidden):
+    without = identify(hidden.data, hidden.fs_hz, band=BAND, partner_search=False)
+    assert not _near(without, 1.53)                      # the scalar diagram has no column
+
+    ident = identify(hidden.data, hidden.fs_hz, band=BAND)
+    assert ident.settings.partner_search is True
+    assert len(ident.modes) == 4
+    for mode, f, xi in zip(ident.modes, FREQ_HZ, DAMPING):
+        assert mode.frequency_hz == pytest.approx(f, rel=0.01)
+        assert mode.damping_ratio == pytest.approx(xi, rel=0.35)
+    partner, parent = _near(ident, 1.53)[0], _near(ident, 1.47)[0]
+    # its shape is the part orthogonal to the strong mode's shape
+    true = hidden.truth.shapes[:, 2]
+    unit = hidden.truth.shapes[:, 1] / np.linalg.norm(hidden.truth.shapes[:, 1])
+    assert mac(partner.shape, true - unit * (unit @ true)) > 0.9
+    assert abs(np.vdot(partner.shape, parent.shape.real)) < 0.2 * np.linalg.norm(partner.shape)
+    assert any(f"{partner.frequency_hz:.4g} Hz" in n and f"found beside {parent.frequency_hz:.4g} Hz" in n
+               for n in ident.notes)
+
+
+def test_a_partner_carries_its_jackknife_replicates(hidden):
+    ident = identify(hidden.data, hidden.fs_hz, band=BAND, uncertainty_blocks=8)
+    partner = _near(ident, 1.53)[0]
+    assert partner.replicates is not None and partner.replicates.blocks == 8
+    assert partner.replicates.found >= 6
+    assert 0 < partner.frequency_sigma_hz < 0.02 * partner.frequency_hz
+
+
+def test_partner_search_follows_the_close_mode_rules(hidden):
+    explicit = identify(hidden.data, hidden.fs_hz, band=BAND, irf_length_s=8.0)
+    assert explicit.settings.partner_search is False
+    assert not any("partner" in n for n in explicit.notes)
+    off = identify(hidden.data, hidden.fs_hz, band=BAND, partner_search=False)
+    assert off.settings.partner_search is False and off.settings.join_columns is True
