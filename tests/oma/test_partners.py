@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from damper_report.oma import identify
+from damper_report.oma import identification_to_dict, identify
 from damper_report.oma.partners import deflated
 from damper_report.oma.stabilisation import mac
+from damper_report.report.text import identification_text
 from damper_report.simulate.mdof import simulate_modes
 
 FREQ_HZ = [0.97, 1.47, 1.53, 2.3]            # 1.53 Hz: 4 % above a mode 5× less damped
@@ -56,6 +57,7 @@ def test_a_mode_hidden_beside_a_strong_one_is_found_and_nothing_else(hidden):
     unit = hidden.truth.shapes[:, 1] / np.linalg.norm(hidden.truth.shapes[:, 1])
     assert mac(partner.shape, true - unit * (unit @ true)) > 0.9
     assert abs(np.vdot(partner.shape, parent.shape.real)) < 0.2 * np.linalg.norm(partner.shape)
+    assert partner.beside_hz == parent.frequency_hz and parent.beside_hz is None
     assert any(f"{partner.frequency_hz:.4g} Hz" in n and f"found beside {parent.frequency_hz:.4g} Hz" in n
                for n in ident.notes)
 
@@ -74,3 +76,12 @@ def test_partner_search_follows_the_close_mode_rules(hidden):
     assert not any("partner" in n for n in explicit.notes)
     off = identify(hidden.data, hidden.fs_hz, band=BAND, partner_search=False)
     assert off.settings.partner_search is False and off.settings.join_columns is True
+
+
+def test_the_output_marks_a_partner_and_says_why(hidden):
+    ident = identify(hidden.data, hidden.fs_hz, band=BAND)
+    text = identification_text(ident)
+    assert "3*" in text and "3* found beside mode 2 with that mode's shape projected out" in text
+    modes = identification_to_dict(ident)["modes"]
+    assert [m["beside_hz"] is not None for m in modes] == [False, False, True, False]
+    assert modes[2]["beside_hz"] == pytest.approx(modes[1]["frequency_hz"], rel=1e-5)

@@ -318,11 +318,11 @@ def _with_partners(fit: _Fit, sums: CorrelationSums, start: int) -> tuple[_Fit, 
                             fit.modes, s, s.energy_floor_hz or s.band_hz, replicates)
     if not found:
         return fit, f"partner search over {length:g} s: no mode hidden beside another"
-    modes = tuple(sorted((*fit.modes, *(p for p, _ in found)), key=lambda m: m.frequency_hz))
+    modes = tuple(sorted((*fit.modes, *found), key=lambda m: m.frequency_hz))
     return replace(fit, modes=modes), (
         f"partner search over {length:g} s: " + "; ".join(
             f"{p.frequency_hz:.4g} Hz ({100 * p.damping_ratio:.3g} %) found beside "
-            f"{q.frequency_hz:.4g} Hz with that mode's shape projected out" for p, q in found))
+            f"{p.beside_hz:.4g} Hz with that mode's shape projected out" for p in found))
 
 
 def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, n_lags: int,

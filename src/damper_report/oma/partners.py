@@ -27,6 +27,10 @@ BAND = 0.08
 """Half-width of the band searched around a mode, relative to its frequency."""
 ORDER_MAX = 40
 """Highest model order of the narrow-band diagram (a few modes at most live in it)."""
+SCREEN_ORDERS = 3
+"""Highest orders of the narrow diagram that must share a pole clear of every mode before
+the whole diagram is built (2 orders: 61 of 548 searches on the tuning structures built it,
+3 orders: 29, one partner fewer found)."""
 ENERGY = 1e-4
 """Least energy of a partner's column (``stabilisation.column_energy``) as a fraction of its
 parent's: what an imperfect projection leaves of a strong, lightly damped parent is weaker
@@ -54,10 +58,10 @@ def _clear(candidate: Mode, parent: Mode, found: Sequence[Mode], freq_tol: float
 
 def _screened(reg: Regression, narrow: OmaSettings, parent: Mode, known: Sequence[Mode]
               ) -> bool:
-    """Whether the two highest orders of the narrow diagram share a pole (within
-    ``freq_tol``) clear of the parent and of the modes ``known`` (as ``_clear``): a column
-    that is a mode reaches the top orders, so without such a pole the whole diagram need not
-    be built."""
+    """Whether the ``SCREEN_ORDERS`` highest orders of the narrow diagram share a pole
+    (each within ``freq_tol`` of the one above) clear of the parent and of the modes
+    ``known`` (as ``_clear``): a column that is a mode reaches the top orders, so without
+    such a pole the whole diagram need not be built."""
     def clear(order: int) -> np.ndarray:
         freq, _, keep = physical_frequencies(roots(reg, order), reg.dt_s, narrow.band_hz,
                                              narrow.max_damping_ratio)
@@ -66,37 +70,40 @@ def _screened(reg: Regression, narrow: OmaSettings, parent: Mode, known: Sequenc
                          and all(abs(f / m.frequency_hz - 1) > max(narrow.freq_tol,
                                                                     m.damping_ratio)
                                  for m in known)])
-    top = clear(narrow.order_max)
-    if top.size == 0:
-        return False
-    below = clear(narrow.order_max - narrow.order_step)
-    return bool(np.any(np.abs(below[:, None] / top[None, :] - 1) <= narrow.freq_tol))
+    shared = clear(narrow.order_max)
+    for k in range(1, SCREEN_ORDERS):
+        if shared.size == 0:
+            break
+        below = clear(narrow.order_max - k * narrow.order_step)
+        shared = shared[np.any(np.abs(below[:, None] / shared[None, :] - 1) <= narrow.freq_tol,
+                               axis=0)]
+    return bool(shared.size)
 
 
 def search(irf: np.ndarray, fs: float, modes: Sequence[Mode], s: OmaSettings,
            core_hz: tuple[float, float], replicate_irfs: Sequence[np.ndarray] = ()
-           ) -> tuple[tuple[Mode, Mode], ...]:
+           ) -> tuple[Mode, ...]:
     """The partners of those ``modes`` that lie in ``core_hz`` (Hz, widened by ``BAND``), in
     ``irf`` (n_lags, n_responses, n_references) at ``fs`` Hz: for each such mode, a diagram
     (orders ``s.order_min`` … ``ORDER_MAX``, within what the lags support, and ``s``'s column
     rules) of the band ±``BAND`` around it with its shape projected out, built only when
     ``_screened``; its modes that are ``_clear`` of every mode and hold ``ENERGY`` of the
     parent's become partners, with their
-    replicates given ``replicate_irfs`` (one per jackknife block). Returns (partner,
-    parent) pairs."""
+    replicates given ``replicate_irfs`` (one per jackknife block) and ``beside_hz`` the
+    parent's frequency."""
     n_lags, n_responses, n_references = irf.shape
     most = supported_order(n_lags, n_responses * n_references)
     top = s.order_min + (min(ORDER_MAX, most) - s.order_min) // s.order_step * s.order_step
     if top <= s.order_min:
         return ()
-    found: list[tuple[Mode, Mode]] = []
+    found: list[Mode] = []
     for parent in (m for m in modes
                    if core_hz[0] / (1 + BAND) <= m.frequency_hz <= core_hz[1] * (1 + BAND)):
         narrow = replace(s, band_hz=(parent.frequency_hz / (1 + BAND),
                                      parent.frequency_hz * (1 + BAND)),
                          order_max=top, responses=None, targets=(), energy_floor_hz=None)
         reg = regression(deflated(irf, parent.shape), 1.0 / fs, top)
-        known = [*modes, *(p for p, _ in found)]
+        known = [*modes, *found]
         if not _screened(reg, narrow, parent, known):
             continue
         for mode in diagram_of(reg, narrow)[1]:
@@ -106,5 +113,5 @@ def search(irf: np.ndarray, fs: float, modes: Sequence[Mode], s: OmaSettings,
                     reps = replicate_poles((deflated(r, parent.shape) for r in replicate_irfs),
                                            fs, narrow)
                     mode = with_replicates([mode], reps, narrow)[0]
-                found.append((mode, parent))
+                found.append(replace(mode, beside_hz=parent.frequency_hz))
     return tuple(found)

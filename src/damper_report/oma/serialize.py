@@ -43,7 +43,8 @@ def _mode(m: Mode, names: list[str]) -> dict:
             "damping_ratio": _r(m.damping_ratio),
             "frequency_spread_hz": _r(m.frequency_spread_hz),
             "damping_spread": _r(m.damping_spread), "n_poles": m.n_poles,
-            "orders": list(m.orders), "shape": _shape(m.shape, names)}
+            "orders": list(m.orders), "shape": _shape(m.shape, names),
+            "beside_hz": None if m.beside_hz is None else _r(m.beside_hz)}
 
 
 def identification_to_dict(ident: Identification, channel_names: list[str] | None = None

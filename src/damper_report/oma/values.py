@@ -228,6 +228,10 @@ class Mode:
     shape: np.ndarray
     poles: tuple[Pole, ...] = field(repr=False)
     replicates: Replicates | None = field(default=None, repr=False)
+    beside_hz: float | None = None
+    """Found by the partner search (``oma.partners``) beside the mode at this frequency (Hz),
+    with that mode's shape projected out: its shape is the part orthogonal to that mode's
+    shape, and its poles are those of that search's diagram. None: a column of the diagram."""
 
     @property
     def frequency_sigma_hz(self) -> float | None:

@@ -50,9 +50,20 @@ def _oma_settings_lines(ident: Identification) -> list[str]:
 
 
 def _labels(modes) -> list[str]:
-    """Each mode's name, or its number among the unnamed ones (1, 2, … by frequency)."""
+    """Each mode's name, or its number among the unnamed ones (1, 2, … by frequency); ``*``
+    marks a mode the partner search found."""
     numbers = iter(range(1, len(modes) + 1))
-    return [m.name or str(next(numbers)) for m in modes]
+    return [(m.name or str(next(numbers))) + ("*" if m.beside_hz is not None else "")
+            for m in modes]
+
+
+def _partner_lines(modes, labels: list[str]) -> list[str]:
+    """What ``*`` means, for each mode the partner search found."""
+    by_hz = {m.frequency_hz: label for m, label in zip(modes, labels)}
+    return [f"{label} found beside mode {by_hz.get(m.beside_hz, f'{m.beside_hz:.4f} Hz')} with "
+            "that mode's shape projected out: no column of its own in the diagram; its shape "
+            "is the part orthogonal to that mode's shape"
+            for m, label in zip(modes, labels) if m.beside_hz is not None]
 
 
 def _shape_cell(phi: complex) -> str:
@@ -95,6 +106,7 @@ def identification_text(ident: Identification, recording: Recording | None = Non
             if ident.settings.responses is not None:  # shapes have entries for responses only
                 names = [names[i] for i in ident.settings.responses]
         body += _shape_table(modes, labels, names)
+    body += _partner_lines(modes, labels)
     missing = [f"not identified: {m.name} ({m.low_hz:g}-{m.high_hz:g} Hz): {m.reason}"
                for m in ident.missing]
     return "\n".join([*head, "", *body, *missing])
