@@ -58,7 +58,7 @@ def test_a_mode_hidden_beside_a_strong_one_is_found_and_nothing_else(hidden):
     assert mac(partner.shape, true - unit * (unit @ true)) > 0.9
     assert abs(np.vdot(partner.shape, parent.shape.real)) < 0.2 * np.linalg.norm(partner.shape)
     assert partner.beside_hz == parent.frequency_hz and parent.beside_hz is None
-    assert any(f"{partner.frequency_hz:.4g} Hz" in n and f"found beside {parent.frequency_hz:.4g} Hz" in n
+    assert any(f"{partner.frequency_hz:.4g} Hz" in n and f"found with the {parent.frequency_hz:.4g} Hz mode's shape" in n
                for n in ident.notes)
 
 
@@ -81,7 +81,7 @@ def test_partner_search_follows_the_close_mode_rules(hidden):
 def test_the_output_marks_a_partner_and_says_why(hidden):
     ident = identify(hidden.data, hidden.fs_hz, band=BAND)
     text = identification_text(ident)
-    assert "3*" in text and "3* found beside mode 2 with that mode's shape projected out" in text
+    assert "3*" in text and "3* found with the shape of mode 2 projected out" in text
     modes = identification_to_dict(ident)["modes"]
     assert [m["beside_hz"] is not None for m in modes] == [False, False, True, False]
     assert modes[2]["beside_hz"] == pytest.approx(modes[1]["frequency_hz"], rel=1e-5)

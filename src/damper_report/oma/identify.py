@@ -304,10 +304,9 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
 
 
 def _with_partners(fit: _Fit, sums: CorrelationSums, start: int) -> tuple[_Fit, str]:
-    """``fit`` with the close partners (``oma.partners``) of its modes that lie in its core
-    (a sub-band's ``energy_floor_hz``, widened by the search band), searched in the impulse
-    responses of its estimation window (of its IRF window when it has none), with their
-    replicates when ``fit`` has them; and a note."""
+    """``fit`` with the modes its modes hid (``oma.partners``) in its core (a sub-band's
+    ``energy_floor_hz``), searched in the impulse responses of its estimation window (of its
+    IRF window when it has none), with their replicates when ``fit`` has them; and a note."""
     s = fit.settings
     length = min(s.irf_length_s, s.estimate_length_s or s.irf_length_s)
     n_lags = int(round(length * fit.fs_hz))
@@ -317,12 +316,12 @@ def _with_partners(fit: _Fit, sums: CorrelationSums, start: int) -> tuple[_Fit, 
     found = partners.search(sums.total()[start:start + n_lags][:, responses], fit.fs_hz,
                             fit.modes, s, s.energy_floor_hz or s.band_hz, replicates)
     if not found:
-        return fit, f"partner search over {length:g} s: no mode hidden beside another"
+        return fit, f"partner search over {length:g} s: no mode hidden by another"
     modes = tuple(sorted((*fit.modes, *found), key=lambda m: m.frequency_hz))
     return replace(fit, modes=modes), (
         f"partner search over {length:g} s: " + "; ".join(
-            f"{p.frequency_hz:.4g} Hz ({100 * p.damping_ratio:.3g} %) found beside "
-            f"{p.beside_hz:.4g} Hz with that mode's shape projected out" for p in found))
+            f"{p.frequency_hz:.4g} Hz ({100 * p.damping_ratio:.3g} %) found with the "
+            f"{p.beside_hz:.4g} Hz mode's shape projected out" for p in found))
 
 
 def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, n_lags: int,
@@ -416,9 +415,9 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     if s.partner_search is None:
         s = replace(s, partner_search=s.join_columns)
         if s.partner_search:
-            joining = (*joining, "partner_search on (derived: as join_columns): a mode hidden "
-                       "beside each mode found is looked for with that mode's shape projected "
-                       "out")
+            joining = (*joining, "partner_search on (derived: as join_columns): modes hidden "
+                       "by the modes found are looked for with each one's shape projected out "
+                       "in turn")
     subs = s.sub_bands
     if subs is None and s.irf_length_s is None:
         subs = derive.split_band(s.band_hz, s.sub_band_ratio)

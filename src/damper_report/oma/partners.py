@@ -1,13 +1,14 @@
 """Close partners: a mode hidden in the stabilisation diagram by a stronger mode beside it.
 
 When the half-power bands of two modes overlap, the poles of the stronger one take the whole
-band at every order and the weaker one gets no column of its own. Their shapes differ, though:
-with the stronger mode's shape projected out of the responses, its contribution to every
-correlation function vanishes, and a diagram of a narrow band around it holds whatever else
-lives there. A mode found so is a partner only when it lies clear of every mode already found.
-Its shape is the part orthogonal to the stronger mode's shape: the component along it left
-the data with the projection (a fit of both to the original responses splits that component
-between two poles this close no better than the diagram did).
+band at every order and the weaker one gets no column of its own; a strong mode also draws
+the poles of a weak one elsewhere in the band. Their shapes differ, though: with one mode's
+shape projected out of the responses, its share of every correlation function vanishes, and
+a diagram of the band shows what it hid. Each mode found is projected out in turn; a mode
+found so is kept only when it lies clear of every mode already found. Its shape is the part
+orthogonal to the projected mode's shape: the component along it left the data with the
+projection (a fit of both to the original responses splits that component between two poles
+this close no better than the diagram did).
 """
 
 from __future__ import annotations
@@ -24,17 +25,17 @@ from damper_report.oma.uncertainty import replicate_poles, with_replicates
 from damper_report.oma.values import Mode, OmaSettings
 
 BAND = 0.08
-"""Half-width of the band searched around a mode, relative to its frequency."""
+"""The core searched is widened by this fraction on both sides (within the fit's band)."""
 ORDER_MAX = 40
-"""Highest model order of the narrow-band diagram (a few modes at most live in it)."""
+"""Highest model order of a search's diagram."""
 SCREEN_ORDERS = 3
-"""Highest orders of the narrow diagram that must share a pole clear of every mode before
-the whole diagram is built (2 orders: 61 of 548 searches on the tuning structures built it,
-3 orders: 29, one partner fewer found)."""
+"""Highest orders of a search's diagram that must share a pole clear of every mode before
+the whole diagram is built (61 of 548 searches on the tuning structures build it)."""
 ENERGY = 1e-4
 """Least energy of a partner's column (``stabilisation.column_energy``) as a fraction of its
 parent's: what an imperfect projection leaves of a strong, lightly damped parent is weaker
-(tuning records: 2e-5 on the bridge, true partners 1.5e-4 to 0.5)."""
+(tuning records: 1.7e-5 for a 0.595 Hz mode beside the bridge's 0.582 Hz; the modes found
+that are true from 1.5e-4)."""
 SEPARATION = 0.015
 """Least relative distance of a partner from the mode whose shape was projected out: what
 is left of that mode itself (its shape is an estimate) stays closer."""
@@ -58,7 +59,7 @@ def _clear(candidate: Mode, parent: Mode, found: Sequence[Mode], freq_tol: float
 
 def _screened(reg: Regression, narrow: OmaSettings, parent: Mode, known: Sequence[Mode]
               ) -> bool:
-    """Whether the ``SCREEN_ORDERS`` highest orders of the narrow diagram share a pole
+    """Whether the ``SCREEN_ORDERS`` highest orders of the search's diagram share a pole
     (each within ``freq_tol`` of the one above) clear of the parent and of the modes
     ``known`` (as ``_clear``): a column that is a mode reaches the top orders, so without
     such a pole the whole diagram need not be built."""
@@ -83,31 +84,30 @@ def _screened(reg: Regression, narrow: OmaSettings, parent: Mode, known: Sequenc
 def search(irf: np.ndarray, fs: float, modes: Sequence[Mode], s: OmaSettings,
            core_hz: tuple[float, float], replicate_irfs: Sequence[np.ndarray] = ()
            ) -> tuple[Mode, ...]:
-    """The partners of those ``modes`` that lie in ``core_hz`` (Hz, widened by ``BAND``), in
-    ``irf`` (n_lags, n_responses, n_references) at ``fs`` Hz: for each such mode, a diagram
-    (orders ``s.order_min`` … ``ORDER_MAX``, within what the lags support, and ``s``'s column
-    rules) of the band ±``BAND`` around it with its shape projected out, built only when
-    ``_screened``; its modes that are ``_clear`` of every mode and hold ``ENERGY`` of the
-    parent's become partners, with their
-    replicates given ``replicate_irfs`` (one per jackknife block) and ``beside_hz`` the
-    parent's frequency."""
+    """The modes hidden by ``modes`` in ``core_hz`` (Hz, widened by ``BAND`` within
+    ``s.band_hz``), in ``irf`` (n_lags, n_responses, n_references) at ``fs`` Hz: for each
+    mode in that band, a diagram of the band (orders ``s.order_min`` … ``ORDER_MAX``, within
+    what the lags support, and ``s``'s column rules but for ``min_energy``) with its shape
+    projected out, built only when ``_screened``; its modes that are ``_clear`` of every mode
+    and hold ``ENERGY`` of the projected mode's (a strong mode elsewhere in the band sets no
+    floor) are kept, with ``beside_hz`` that mode's frequency and their replicates
+    given ``replicate_irfs`` (one per jackknife block)."""
     n_lags, n_responses, n_references = irf.shape
     most = supported_order(n_lags, n_responses * n_references)
     top = s.order_min + (min(ORDER_MAX, most) - s.order_min) // s.order_step * s.order_step
     if top <= s.order_min:
         return ()
+    band = (max(s.band_hz[0], core_hz[0] / (1 + BAND)),
+            min(s.band_hz[1], core_hz[1] * (1 + BAND)))
+    narrow = replace(s, band_hz=band, order_max=top, responses=None, targets=(),
+                     min_energy=0.0, energy_floor_hz=None)
     found: list[Mode] = []
-    for parent in (m for m in modes
-                   if core_hz[0] / (1 + BAND) <= m.frequency_hz <= core_hz[1] * (1 + BAND)):
-        narrow = replace(s, band_hz=(parent.frequency_hz / (1 + BAND),
-                                     parent.frequency_hz * (1 + BAND)),
-                         order_max=top, responses=None, targets=(), energy_floor_hz=None)
+    for parent in (m for m in modes if band[0] <= m.frequency_hz <= band[1]):
         reg = regression(deflated(irf, parent.shape), 1.0 / fs, top)
-        known = [*modes, *found]
-        if not _screened(reg, narrow, parent, known):
+        if not _screened(reg, narrow, parent, [*modes, *found]):
             continue
         for mode in diagram_of(reg, narrow)[1]:
-            if _clear(mode, parent, known, s.freq_tol) and column_energy(
+            if _clear(mode, parent, [*modes, *found], s.freq_tol) and column_energy(
                     list(mode.poles)) >= ENERGY * column_energy(list(parent.poles)):
                 if replicate_irfs:
                     reps = replicate_poles((deflated(r, parent.shape) for r in replicate_irfs),

@@ -143,9 +143,10 @@ class OmaSettings:
     heavily damped mode scatter over its band). ``None`` = on with a derived IRF window, off
     with an explicit one (the rule files set the window, so ``analyse`` is unchanged)."""
     partner_search: bool | None = None
-    """Look for a mode hidden beside each mode found: with that mode's shape projected out
-    of the responses, a diagram of the band ±8 % around it (``oma.partners``), over the
-    estimation window. ``None`` = as ``join_columns`` (resolved)."""
+    """Look for modes hidden by the modes found: with each one's shape in turn projected
+    out of the responses, a diagram of the (sub-)band's core, 8 % wider on both sides
+    (``oma.partners``), over the estimation window. ``None`` = as ``join_columns``
+    (resolved)."""
     targets: tuple[ModeTarget, ...] = ()
     shape_channels: tuple[int, int] | None = None
     """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)
@@ -229,8 +230,8 @@ class Mode:
     poles: tuple[Pole, ...] = field(repr=False)
     replicates: Replicates | None = field(default=None, repr=False)
     beside_hz: float | None = None
-    """Found by the partner search (``oma.partners``) beside the mode at this frequency (Hz),
-    with that mode's shape projected out: its shape is the part orthogonal to that mode's
+    """Found by the partner search (``oma.partners``) with the shape of the mode at this
+    frequency (Hz) projected out: its shape is the part orthogonal to that mode's
     shape, and its poles are those of that search's diagram. None: a column of the diagram."""
 
     @property

@@ -60,10 +60,14 @@ def _labels(modes) -> list[str]:
 def _partner_lines(modes, labels: list[str]) -> list[str]:
     """What ``*`` means, for each mode the partner search found."""
     by_hz = {m.frequency_hz: label for m, label in zip(modes, labels)}
-    return [f"{label} found beside mode {by_hz.get(m.beside_hz, f'{m.beside_hz:.4f} Hz')} with "
-            "that mode's shape projected out: no column of its own in the diagram; its shape "
-            "is the part orthogonal to that mode's shape"
-            for m, label in zip(modes, labels) if m.beside_hz is not None]
+    lines = []
+    for m, label in zip(modes, labels):
+        if m.beside_hz is not None:
+            other = by_hz.get(m.beside_hz, f"{m.beside_hz:.4f} Hz")
+            lines.append(f"{label} found with the shape of mode {other} projected out: no "
+                         f"column of its own in the diagram; its shape is the part orthogonal "
+                         f"to that of mode {other}")
+    return lines
 
 
 def _shape_cell(phi: complex) -> str:
