@@ -67,7 +67,7 @@ def _partner_lines(modes, labels: list[str]) -> list[str]:
             lines.append(f"{label} found with the shape of mode {other} projected out: no "
                          f"column of its own in the diagram; its shape is the part orthogonal "
                          f"to that of mode {other}")
-    return lines
+    return ["", *lines] if lines else []
 
 
 def _shape_cell(phi: complex) -> str:
