@@ -38,7 +38,7 @@ def poly_poles(irf, dt, p, band, maxd):
     freq, damp = mag / (2 * np.pi), -s.real / np.where(mag > 0, mag, 1)
     keep = (freq >= band[0]) & (freq <= band[1]) & (damp > 0) & (damp < maxd)
     if keep.any():
-        shapes = lsce._dominant(lsce._upper_residues(reg.irf, z)[keep].reshape(-1, n_ch, n_ref))
+        shapes = lsce._dominant(lsce._upper_residues(reg, z)[keep].reshape(-1, n_ch, n_ref))
     else:
         shapes = np.empty((0, n_ch), complex)
     o = np.argsort(freq[keep])

@@ -4,8 +4,10 @@ import numpy as np
 import pytest
 
 from damper_report.oma import identification_to_dict, identify
-from damper_report.oma.partners import deflated
-from damper_report.oma.stabilisation import mac
+from damper_report.oma.lsce import regression
+from damper_report.oma.partners import deflated, why_not
+from damper_report.oma.stabilisation import mac, normalise_shape
+from damper_report.oma.values import OmaSettings
 from damper_report.report.text import identification_text
 from damper_report.simulate.mdof import simulate_modes
 
@@ -56,9 +58,12 @@ def test_a_mode_hidden_beside_a_strong_one_is_found_and_nothing_else(hidden):
     true = hidden.truth.shapes[:, 2]
     unit = hidden.truth.shapes[:, 1] / np.linalg.norm(hidden.truth.shapes[:, 1])
     assert mac(partner.shape, true - unit * (unit @ true)) > 0.9
-    assert abs(np.vdot(partner.shape, parent.shape.real)) < 0.2 * np.linalg.norm(partner.shape)
+    parent_unit = normalise_shape(parent.shape).real
+    parent_unit /= np.linalg.norm(parent_unit)
+    assert abs(np.vdot(parent_unit, partner.shape)) < 1e-9 * np.linalg.norm(partner.shape)
     assert partner.beside_hz == parent.frequency_hz and parent.beside_hz is None
-    assert any(f"{partner.frequency_hz:.4g} Hz" in n and f"found with the {parent.frequency_hz:.4g} Hz mode's shape" in n
+    assert any(f"{partner.frequency_hz:.4g} Hz" in n
+               and f"found with the {parent.frequency_hz:.4g} Hz mode's shape" in n
                for n in ident.notes)
 
 
@@ -85,3 +90,28 @@ def test_the_output_marks_a_partner_and_says_why(hidden):
     modes = identification_to_dict(ident)["modes"]
     assert [m["beside_hz"] is not None for m in modes] == [False, False, True, False]
     assert modes[2]["beside_hz"] == pytest.approx(modes[1]["frequency_hz"], rel=1e-5)
+
+
+@pytest.mark.parametrize("kw", [{"responses": (2,)}, {"columns": [0]}])
+def test_one_response_runs_no_search_and_says_why(hidden, kw):
+    data = hidden.data[:, kw.pop("columns")] if "columns" in kw else hidden.data
+    ident = identify(data, hidden.fs_hz, band=BAND, **kw)
+    off = identify(data, hidden.fs_hz, band=BAND, partner_search=False, **kw)
+    assert [m.frequency_hz for m in ident.modes] == [m.frequency_hz for m in off.modes]
+    assert ident.modes and any("partner search not run" in n and "one response" in n
+                               for n in ident.notes)
+
+
+def test_no_search_where_the_lags_hold_too_few_orders():
+    s = OmaSettings(order_min=4, order_step=10)
+    assert why_not((200, 6, 6), s) is None
+    assert "fewer than 3 model orders" in why_not((12, 6, 6), s)      # supports order 11 only
+    assert "one response" in why_not((200, 1, 6), s)
+
+
+def test_an_all_zero_response_adds_nothing_to_the_recurrence_fit():
+    irf = np.random.default_rng(2).standard_normal((60, 3, 2))
+    with_zero = irf.copy()
+    with_zero[:, 1, 0] = 0.0
+    without = np.delete(with_zero.reshape(60, 6), 2, axis=1).reshape(60, 5, 1)
+    assert np.allclose(regression(with_zero, 0.1, 8).gram, regression(without, 0.1, 8).gram)

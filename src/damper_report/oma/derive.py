@@ -8,7 +8,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from damper_report.oma.values import Mode, SubBand
+from damper_report.oma.values import Mode, OmaSettings, SubBand
 
 SUB_BAND_OVERLAP = 1.3
 """Each sub-band is fitted this factor beyond its core on both sides, so that no mode kept
@@ -62,6 +62,12 @@ def slowest(modes: Sequence[Mode]) -> tuple[float, float] | None:
 def decay_window_s(frequency_hz: float, damping_ratio: float) -> float:
     """``DECAY_TIMES`` decay times 1/(ξω) of a mode (s)."""
     return rounded(DECAY_TIMES / (damping_ratio * 2 * np.pi * frequency_hz))
+
+
+def on_grid(s: OmaSettings, order: int) -> int:
+    """The highest order of ``s``'s order grid (``order_min`` + k · ``order_step``) not above
+    ``order``."""
+    return s.order_min + (order - s.order_min) // s.order_step * s.order_step
 
 
 def supported_order(n_lags: int, n_responses: int) -> int:

@@ -94,11 +94,6 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings,
         raise InputError(f"min_replicates = {s.min_replicates:g}: expected a fraction in (0, 1]")
 
 
-def _on_grid(s: OmaSettings, order: int) -> int:
-    """The highest order of ``s``'s order grid not above ``order``."""
-    return s.order_min + (order - s.order_min) // s.order_step * s.order_step
-
-
 def _most_order(s: OmaSettings, n_lags: int, n_channels: int, fs_hz: float
                 ) -> tuple[int, int]:
     """(highest supported order on the grid, number of impulse responses); an InputError
@@ -111,7 +106,7 @@ def _most_order(s: OmaSettings, n_lags: int, n_channels: int, fs_hz: float
                          f"{fs_hz:g} Hz: with {n_responses} impulse response(s) they support "
                          f"model orders up to {most}, below order_min = {s.order_min}; "
                          "lengthen irf_length_s or record more channels")
-    return _on_grid(s, most), n_responses
+    return derive.on_grid(s, most), n_responses
 
 
 @dataclass(frozen=True, eq=False)
@@ -153,7 +148,7 @@ def _grown(irf: np.ndarray, fs: float, s: OmaSettings, most: int
     """The diagram with ``order_max`` grown over ``derive.order_steps`` until its modes equal
     those of its own orders up to the step before, or the support ``most`` is reached; and a
     note."""
-    steps = list(dict.fromkeys(_on_grid(s, m) for m in derive.order_steps(s.order_min, most)))
+    steps = list(dict.fromkeys(derive.on_grid(s, m) for m in derive.order_steps(s.order_min, most)))
     for lower, top in zip(steps[:-1] or [None], steps[1:] or steps):
         grown = replace(s, order_max=top)
         fit = diagram(irf, fs, grown)
@@ -303,18 +298,30 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
                                                       estimate_length_s=length_s)), note
 
 
+def _window(correlations: np.ndarray, start: int, n_lags: int, s: OmaSettings) -> np.ndarray:
+    """The impulse responses LSCE fits: ``n_lags`` lags of ``correlations`` from ``start``,
+    of the response channels of ``s``."""
+    responses = list(s.responses) if s.responses is not None else slice(None)
+    return correlations[start:start + n_lags][:, responses]
+
+
 def _with_partners(fit: _Fit, sums: CorrelationSums, start: int) -> tuple[_Fit, str]:
     """``fit`` with the modes its modes hid (``oma.partners``) in its core (a sub-band's
-    ``energy_floor_hz``), searched in the impulse responses of its estimation window (of its
-    IRF window when it has none), with their replicates when ``fit`` has them; and a note."""
+    ``energy_floor_hz``, widened by ``partners.BAND``), searched in the impulse responses of
+    its estimation window (of its IRF window when it has none), with their replicates when
+    ``fit`` has them; and a note."""
     s = fit.settings
     length = min(s.irf_length_s, s.estimate_length_s or s.irf_length_s)
-    n_lags = int(round(length * fit.fs_hz))
-    responses = list(s.responses) if s.responses is not None else slice(None)
-    replicates = [sums.without(b)[start:start + n_lags][:, responses]
+    irf = _window(sums.total(), start, int(round(length * fit.fs_hz)), s)
+    band = partners.search_band(s.energy_floor_hz or s.band_hz, s.band_hz)
+    why = partners.why_not(irf.shape, s)
+    if why is None and not any(band[0] <= m.frequency_hz <= band[1] for m in fit.modes):
+        why = f"no mode in {band[0]:.4g}–{band[1]:.4g} Hz to project out"
+    if why is not None:
+        return fit, f"partner search not run over {length:g} s: {why}"
+    replicates = [_window(sums.without(b), start, irf.shape[0], s)
                   for b in range(sums.blocks)] if s.uncertainty_blocks else []
-    found = partners.search(sums.total()[start:start + n_lags][:, responses], fit.fs_hz,
-                            fit.modes, s, s.energy_floor_hz or s.band_hz, replicates)
+    found = partners.search(irf, fit.fs_hz, fit.modes, s, band, replicates)
     if not found:
         return fit, f"partner search over {length:g} s: no mode hidden by another"
     modes = tuple(sorted((*fit.modes, *found), key=lambda m: m.frequency_hz))
@@ -327,8 +334,7 @@ def _with_partners(fit: _Fit, sums: CorrelationSums, start: int) -> tuple[_Fit, 
 def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, n_lags: int,
                      fs: float, s: OmaSettings) -> tuple[Mode, ...]:
     """``modes`` with their delete-one-block jackknife replicates (``oma.uncertainty``)."""
-    responses = list(s.responses) if s.responses is not None else slice(None)
-    irfs = (sums.without(b)[start:start + n_lags][:, responses] for b in range(sums.blocks))
+    irfs = (_window(sums.without(b), start, n_lags, s) for b in range(sums.blocks))
     return with_replicates(modes, replicate_poles(irfs, fs, s), s)
 
 

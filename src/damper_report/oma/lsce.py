@@ -19,8 +19,8 @@ from scipy.linalg import lapack
 
 
 _GESV, _GEEV = lapack.dgesv, lapack.dgeev
-"""LAPACK's LU solve and eigenvalues, called directly as ``numpy.linalg`` would (same
-results): at the size of one model order its checks cost a third of the call."""
+"""LAPACK's LU solve and eigenvalues, called directly as ``numpy.linalg`` would (the same
+results to roundoff): at the size of one model order its checks cost a third of the call."""
 
 RESIDUE_LAGS = 256
 """Residues are fitted on the first lags only, where the modes stand above the estimation
@@ -60,7 +60,8 @@ def regression(irf: np.ndarray, dt_s: float, max_order: int) -> Regression:
     level weigh alike; residues use the responses as measured."""
     n_lags, n_ch, n_ref = irf.shape
     h = irf.reshape(n_lags, n_ch * n_ref)
-    weighted = h / np.linalg.norm(h, axis=0)
+    norms = np.linalg.norm(h, axis=0)
+    weighted = h / np.where(norms > 0, norms, 1.0)          # an all-zero response adds nothing
     rows = sliding_window_view(weighted, max_order + 1, axis=0).reshape(-1, max_order + 1)
     gram = rows.T @ rows
     return Regression(h, (n_ch, n_ref), dt_s, gram)
@@ -75,25 +76,26 @@ def roots(reg: Regression, order: int) -> np.ndarray:
         raise np.linalg.LinAlgError(f"singular or non-finite normal equations of order {order}")
     companion = np.diag(np.ones(order - 1), -1)
     companion[0] = -beta[::-1]
-    real, imag, *_ = _GEEV(companion, compute_vl=0, compute_vr=0)
+    real, imag, *_, info = _GEEV(companion, compute_vl=0, compute_vr=0)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"eigenvalues of order {order} did not converge")
     return real + 1j * imag
 
 
-def _upper_residues(irf: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """Residues (n_upper, n_responses) of the poles ``z`` with ``Im z > 0`` in ``irf``
-    (n_lags, n_responses), from all decaying poles fitted together on the first
-    ``RESIDUE_LAGS`` lags (growing poles would only blow
+def _upper_residues(reg: Regression, z: np.ndarray) -> np.ndarray:
+    """Residues (n_upper, n_responses) of the poles ``z`` with ``Im z > 0``, from all decaying
+    poles fitted together on the first ``RESIDUE_LAGS`` lags (growing poles would only blow
     up the Vandermonde matrix). The impulse responses are real, so a conjugate pair enters as
     the two real columns Re zᵏ, Im zᵏ, whose coefficients (a, b) give the residue
     (a − i b)/2: the complex fit at a quarter of its cost."""
-    n = min(irf.shape[0], RESIDUE_LAGS)
+    n = min(reg.irf.shape[0], RESIDUE_LAGS)
     decaying = np.abs(z) <= 1
     upper, real = z[decaying & (z.imag > 0)], z[decaying & (z.imag == 0)].real
     powers = np.vander(upper, n, increasing=True).T
     basis = np.concatenate([powers.real, powers.imag, np.vander(real, n, increasing=True).T],
                            axis=1)
-    coef = _least_squares(basis, irf[:n])
-    residues = np.zeros((int((z.imag > 0).sum()), irf.shape[1]), complex)
+    coef = _least_squares(basis, reg.irf[:n])
+    residues = np.zeros((int((z.imag > 0).sum()), reg.irf.shape[1]), complex)
     residues[decaying[z.imag > 0]] = (coef[:upper.size] - 1j * coef[upper.size:2 * upper.size]
                                       ) / 2
     return residues
@@ -150,10 +152,9 @@ def physical_poles(reg: Regression, order: int, band_hz: tuple[float, float],
     z = roots(reg, order)
     freq, damping, keep = physical_frequencies(z, reg.dt_s, band_hz, max_damping_ratio)
     if keep.any():
-        matrices = _upper_residues(reg.irf, z)[keep].reshape(-1, *reg.layout)
+        matrices = _upper_residues(reg, z)[keep].reshape(-1, *reg.layout)
         shapes = _dominant(matrices)
     else:
         shapes = np.empty((0, reg.layout[0]), complex)
     order_idx = np.argsort(freq[keep])
     return Poles(order, freq[keep][order_idx], damping[keep][order_idx], shapes[order_idx])
-

@@ -18,7 +18,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from damper_report.oma.derive import supported_order
+from damper_report.oma import derive
 from damper_report.oma.lsce import Regression, physical_frequencies, regression, roots
 from damper_report.oma.stabilisation import column_energy, diagram_of, normalise_shape
 from damper_report.oma.uncertainty import replicate_poles, with_replicates
@@ -49,28 +49,26 @@ def deflated(irf: np.ndarray, shape: np.ndarray) -> np.ndarray:
     return irf - unit[None, :, None] * np.einsum("j,kjl->kl", unit, irf)[:, None, :]
 
 
-def _clear(candidate: Mode, parent: Mode, found: Sequence[Mode], freq_tol: float) -> bool:
-    """Whether ``candidate`` lies ``SEPARATION`` from ``parent`` and outside the pairing
-    distance (``freq_tol``, or the half-power band ±ξ when wider) of every mode ``found``."""
-    return (abs(candidate.frequency_hz / parent.frequency_hz - 1) > SEPARATION
-            and all(abs(candidate.frequency_hz / m.frequency_hz - 1)
-                    > max(freq_tol, m.damping_ratio) for m in found))
+def _clear(f_hz: float, parent: Mode, known: Sequence[Mode], freq_tol: float) -> bool:
+    """Whether a frequency ``f_hz`` (Hz) lies ``SEPARATION`` from ``parent`` and outside the
+    pairing distance (``freq_tol``, or the half-power band ±ξ when wider) of every mode
+    ``known``."""
+    return (abs(f_hz / parent.frequency_hz - 1) > SEPARATION
+            and all(abs(f_hz / m.frequency_hz - 1) > max(freq_tol, m.damping_ratio)
+                    for m in known))
 
 
 def _screened(reg: Regression, narrow: OmaSettings, parent: Mode, known: Sequence[Mode]
               ) -> bool:
-    """Whether the ``SCREEN_ORDERS`` highest orders of the search's diagram share a pole
-    (each within ``freq_tol`` of the one above) clear of the parent and of the modes
-    ``known`` (as ``_clear``): a column that is a mode reaches the top orders, so without
-    such a pole the whole diagram need not be built."""
+    """Whether each of the ``SCREEN_ORDERS`` highest orders of the search's diagram has a
+    pole within ``freq_tol`` of one of the highest order's poles that are ``_clear`` of the
+    parent and of the modes ``known``: a column that is a mode reaches the top orders, so
+    without such a pole the whole diagram need not be built."""
     def clear(order: int) -> np.ndarray:
         freq, _, keep = physical_frequencies(roots(reg, order), reg.dt_s, narrow.band_hz,
                                              narrow.max_damping_ratio)
         return np.array([f for f in freq[keep].tolist()
-                         if abs(f / parent.frequency_hz - 1) > SEPARATION
-                         and all(abs(f / m.frequency_hz - 1) > max(narrow.freq_tol,
-                                                                    m.damping_ratio)
-                                 for m in known)])
+                         if _clear(f, parent, known, narrow.freq_tol)])
     shared = clear(narrow.order_max)
     for k in range(1, SCREEN_ORDERS):
         if shared.size == 0:
@@ -81,37 +79,61 @@ def _screened(reg: Regression, narrow: OmaSettings, parent: Mode, known: Sequenc
     return bool(shared.size)
 
 
+def _top(irf_shape: tuple[int, int, int], s: OmaSettings) -> int:
+    """Highest model order of a search in impulse responses of ``irf_shape`` (n_lags,
+    n_responses, n_references): ``ORDER_MAX`` within what the lags support, on ``s``'s grid."""
+    n_lags, n_responses, n_references = irf_shape
+    return derive.on_grid(s, min(ORDER_MAX, derive.supported_order(
+        n_lags, n_responses * n_references)))
+
+
+def why_not(irf_shape: tuple[int, int, int], s: OmaSettings) -> str | None:
+    """Why no search can run in impulse responses of ``irf_shape`` (n_lags, n_responses,
+    n_references) with the orders of ``s``, or None when it can."""
+    if irf_shape[1] < 2:
+        return "one response: nothing is left once a shape is projected out"
+    if _top(irf_shape, s) - (SCREEN_ORDERS - 1) * s.order_step < s.order_min:
+        return (f"{irf_shape[0]} lags support fewer than {SCREEN_ORDERS} model orders from "
+                f"order_min = {s.order_min}")
+    return None
+
+
 def search(irf: np.ndarray, fs: float, modes: Sequence[Mode], s: OmaSettings,
-           core_hz: tuple[float, float], replicate_irfs: Sequence[np.ndarray] = ()
+           band_hz: tuple[float, float], replicate_irfs: Sequence[np.ndarray] = ()
            ) -> tuple[Mode, ...]:
-    """The modes hidden by ``modes`` in ``core_hz`` (Hz, widened by ``BAND`` within
-    ``s.band_hz``), in ``irf`` (n_lags, n_responses, n_references) at ``fs`` Hz: for each
-    mode in that band, a diagram of the band (orders ``s.order_min`` … ``ORDER_MAX``, within
-    what the lags support, and ``s``'s column rules but for ``min_energy``) with its shape
-    projected out, built only when ``_screened``; its modes that are ``_clear`` of every mode
-    and hold ``ENERGY`` of the projected mode's (a strong mode elsewhere in the band sets no
-    floor) are kept, with ``beside_hz`` that mode's frequency and their replicates
-    given ``replicate_irfs`` (one per jackknife block)."""
-    n_lags, n_responses, n_references = irf.shape
-    most = supported_order(n_lags, n_responses * n_references)
-    top = s.order_min + (min(ORDER_MAX, most) - s.order_min) // s.order_step * s.order_step
-    if top <= s.order_min:
+    """The modes hidden by ``modes`` in ``band_hz`` (Hz), in ``irf`` (n_lags, n_responses,
+    n_references) at ``fs`` Hz: for each mode in that band, a diagram of the band (orders
+    ``s.order_min`` … ``ORDER_MAX``, within what the lags support, and ``s``'s column rules
+    but for ``min_energy``) with
+    its shape projected out, built only when ``_screened``; its modes that are ``_clear`` of
+    every mode and hold ``ENERGY`` of the projected mode's (a strong mode elsewhere in the
+    band sets no floor) are kept, never named, with ``beside_hz`` that mode's frequency and
+    their replicates given ``replicate_irfs`` (one per jackknife block). None when
+    ``why_not`` has a reason."""
+    if why_not(irf.shape, s) is not None:
         return ()
-    band = (max(s.band_hz[0], core_hz[0] / (1 + BAND)),
-            min(s.band_hz[1], core_hz[1] * (1 + BAND)))
-    narrow = replace(s, band_hz=band, order_max=top, responses=None, targets=(),
+    top = _top(irf.shape, s)
+    narrow = replace(s, band_hz=band_hz, order_max=top, responses=None, targets=(),
                      min_energy=0.0, energy_floor_hz=None)
     found: list[Mode] = []
-    for parent in (m for m in modes if band[0] <= m.frequency_hz <= band[1]):
+    for parent in (m for m in modes if band_hz[0] <= m.frequency_hz <= band_hz[1]):
         reg = regression(deflated(irf, parent.shape), 1.0 / fs, top)
         if not _screened(reg, narrow, parent, [*modes, *found]):
             continue
+        reps = None
         for mode in diagram_of(reg, narrow)[1]:
-            if _clear(mode, parent, [*modes, *found], s.freq_tol) and column_energy(
-                    list(mode.poles)) >= ENERGY * column_energy(list(parent.poles)):
+            if _clear(mode.frequency_hz, parent, [*modes, *found], s.freq_tol) and \
+                    column_energy(list(mode.poles)) >= ENERGY * column_energy(list(parent.poles)):
                 if replicate_irfs:
-                    reps = replicate_poles((deflated(r, parent.shape) for r in replicate_irfs),
-                                           fs, narrow)
+                    reps = reps or replicate_poles(
+                        (deflated(r, parent.shape) for r in replicate_irfs), fs, narrow)
                     mode = with_replicates([mode], reps, narrow)[0]
                 found.append(replace(mode, beside_hz=parent.frequency_hz))
     return tuple(found)
+
+
+def search_band(core_hz: tuple[float, float], fit_hz: tuple[float, float]
+                ) -> tuple[float, float]:
+    """The band searched for a fit's core ``core_hz`` (Hz): ``BAND`` wider on both sides,
+    within the fit's band ``fit_hz``."""
+    return max(fit_hz[0], core_hz[0] / (1 + BAND)), min(fit_hz[1], core_hz[1] * (1 + BAND))

@@ -145,8 +145,8 @@ class OmaSettings:
     partner_search: bool | None = None
     """Look for modes hidden by the modes found: with each one's shape in turn projected
     out of the responses, a diagram of the (sub-)band's core, 8 % wider on both sides
-    (``oma.partners``), over the estimation window. ``None`` = as ``join_columns``
-    (resolved)."""
+    (``oma.partners``), over the estimation window; the modes it finds are never named.
+    ``None`` = as ``join_columns`` (resolved)."""
     targets: tuple[ModeTarget, ...] = ()
     shape_channels: tuple[int, int] | None = None
     """Indices of two channels (e.g. car-body floor over the leading and the trailing bogie)
@@ -231,8 +231,10 @@ class Mode:
     replicates: Replicates | None = field(default=None, repr=False)
     beside_hz: float | None = None
     """Found by the partner search (``oma.partners``) with the shape of the mode at this
-    frequency (Hz) projected out: its shape is the part orthogonal to that mode's
-    shape, and its poles are those of that search's diagram. None: a column of the diagram."""
+    frequency (Hz) projected out: its shape is the part orthogonal to the real part of that
+    mode's normalised shape, and its poles are those of that search's diagram. In a split
+    band that mode can be one a neighbouring sub-band keeps, at a slightly other frequency.
+    None: a column of the diagram."""
 
     @property
     def frequency_sigma_hz(self) -> float | None:
