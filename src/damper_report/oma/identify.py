@@ -216,7 +216,8 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
     ``derive.DECAY_TIMES`` decay times of a shorter window, the band is fitted again with
     that one (the tail beyond it is estimation noise). Last, the modes found are estimated
     again over the estimation window (``estimate_length_s``, derived from
-    ``estimate_cycles``) when that is shorter."""
+    ``estimate_cycles``) when that is shorter, and with ``partner_search`` the modes they
+    hid are added (``_with_partners``)."""
     ys, fs = decimated_segments(x, fs_hz, segments, s.band_hz[1], s.oversampling, s.decimate,
                                 detrended)
     duration = sum(b - a for a, b in segments) / fs_hz
@@ -402,7 +403,8 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     pooled and never taken across a join; the jackknife blocks are cut from them laid end to
     end. ``overrides`` replace fields of ``settings``. Settings left ``None`` follow the
     data (``oma.derive``); a band wider than ``sub_band_ratio`` with a derived window is
-    fitted in overlapping sub-bands and merged. ``Identification.settings`` holds every value
+    fitted in overlapping sub-bands and merged, and each fit is searched for modes its modes
+    hid (``partner_search``, ``oma.partners``). ``Identification.settings`` holds every value
     used, ``notes`` how each derived one was found."""
     s = _settings(settings, band, overrides)
     x = np.asarray(data)
