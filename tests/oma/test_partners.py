@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from damper_report.oma import identification_to_dict, identify
+from damper_report.oma import identification_to_dict, identify, partners
 from damper_report.oma.lsce import regression
 from damper_report.oma.partners import deflated, why_not
 from damper_report.oma.stabilisation import mac, normalise_shape
-from damper_report.oma.values import OmaSettings
+from damper_report.oma.values import Mode, OmaSettings
 from damper_report.report.text import identification_text
 from damper_report.simulate.mdof import simulate_modes
 
@@ -115,3 +115,17 @@ def test_an_all_zero_response_adds_nothing_to_the_recurrence_fit():
     with_zero[:, 1, 0] = 0.0
     without = np.delete(with_zero.reshape(60, 6), 2, axis=1).reshape(60, 5, 1)
     assert np.allclose(regression(with_zero, 0.1, 8).gram, regression(without, 0.1, 8).gram)
+
+
+def test_copies_of_one_channel_leave_nothing_to_search(monkeypatch):
+    t = np.arange(200) / 10.0
+    h = np.exp(-0.02 * 2 * np.pi * t) * np.cos(2 * np.pi * t)
+    copies = np.repeat(h[:, None, None], 2, axis=1).repeat(2, axis=2)
+    parent = Mode(None, 1.0, 0.02, 0.0, 0.0, np.array([1.0, 1.0], complex), ())
+    assert np.linalg.norm(deflated(copies, parent.shape)) < 1e-12      # roundoff only
+
+    def no_fit(*args):
+        raise AssertionError("a diagram fitted to roundoff")
+    monkeypatch.setattr(partners, "regression", no_fit)
+    assert partners.search(copies, 10.0, [parent], OmaSettings(band_hz=(0.5, 2.0)),
+                           (0.5, 2.0)) == ()

@@ -36,6 +36,9 @@ ENERGY = 1e-4
 parent's: what an imperfect projection leaves of a strong, lightly damped parent is weaker
 (tuning records: 1.7e-5 for a 0.595 Hz mode beside the bridge's 0.582 Hz; the modes found
 that are true from 1.5e-4)."""
+ROUNDOFF = 1e-6
+"""A projection that leaves less than this fraction of the responses' norm left roundoff only
+(responses that are copies of one another): that mode is not searched."""
 SEPARATION = 0.015
 """Least relative distance of a partner from the mode whose shape was projected out: what
 is left of that mode itself (its shape is an estimate) stays closer."""
@@ -107,7 +110,7 @@ def search(irf: np.ndarray, fs: float, modes: Sequence[Mode], s: OmaSettings,
     but for ``min_energy``) with
     its shape projected out, built only when ``_screened``; its modes that are ``_clear`` of
     every mode and hold ``ENERGY`` of the projected mode's (a strong mode elsewhere in the
-    band sets no floor) are kept, never named, with ``beside_hz`` that mode's frequency and
+    band sets no floor) are kept (no search where the projection leaves ``ROUNDOFF`` only), never named, with ``beside_hz`` that mode's frequency and
     their replicates given ``replicate_irfs`` (one per jackknife block). None when
     ``why_not`` has a reason."""
     if why_not(irf.shape, s) is not None:
@@ -117,7 +120,10 @@ def search(irf: np.ndarray, fs: float, modes: Sequence[Mode], s: OmaSettings,
                      min_energy=0.0, energy_floor_hz=None)
     found: list[Mode] = []
     for parent in (m for m in modes if band_hz[0] <= m.frequency_hz <= band_hz[1]):
-        reg = regression(deflated(irf, parent.shape), 1.0 / fs, top)
+        rest = deflated(irf, parent.shape)
+        if np.linalg.norm(rest) <= ROUNDOFF * np.linalg.norm(irf):
+            continue
+        reg = regression(rest, 1.0 / fs, top)
         if not _screened(reg, narrow, parent, [*modes, *found]):
             continue
         reps = None
