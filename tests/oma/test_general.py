@@ -237,6 +237,8 @@ def test_a_weak_mode_beside_a_strong_one_is_found_and_nothing_else(low_28):
     assert ident.settings.join_columns is True
     assert ident.notes[-2].startswith("join_columns on (derived")
     assert ident.notes[-1].startswith("partner_search on (derived")
+    rules_only = identify(rec.data, rec.fs_hz, band=(0.2, 6.0), partner_search=False)
+    assert [m.frequency_hz for m in rules_only.modes] == [m.frequency_hz for m in ident.modes]
     assert len(ident.modes) == 8       # each true mode within 3 %, nothing else
     assert all(abs(m.frequency_hz / f - 1) < 0.03 for m, f in zip(ident.modes, hz))
     off = identify(rec.data, rec.fs_hz, band=(0.2, 6.0), join_columns=False)

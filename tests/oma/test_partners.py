@@ -92,9 +92,9 @@ def test_the_output_marks_a_partner_and_says_why(hidden):
     assert modes[2]["beside_hz"] == pytest.approx(modes[1]["frequency_hz"], rel=1e-5)
 
 
-@pytest.mark.parametrize("kw", [{"responses": (2,)}, {"columns": [0]}])
-def test_one_response_runs_no_search_and_says_why(hidden, kw):
-    data = hidden.data[:, kw.pop("columns")] if "columns" in kw else hidden.data
+@pytest.mark.parametrize("columns, kw", [(slice(None), {"responses": (2,)}), ([0], {})])
+def test_one_response_runs_no_search_and_says_why(hidden, columns, kw):
+    data = hidden.data[:, columns]
     ident = identify(data, hidden.fs_hz, band=BAND, **kw)
     off = identify(data, hidden.fs_hz, band=BAND, partner_search=False, **kw)
     assert [m.frequency_hz for m in ident.modes] == [m.frequency_hz for m in off.modes]
@@ -104,9 +104,11 @@ def test_one_response_runs_no_search_and_says_why(hidden, kw):
 
 def test_no_search_where_the_lags_hold_too_few_orders():
     s = OmaSettings(order_min=4, order_step=10)
-    assert why_not((200, 6, 6), s) is None
-    assert "fewer than 3 model orders" in why_not((12, 6, 6), s)      # supports order 11 only
-    assert "one response" in why_not((200, 1, 6), s)
+    mode = [Mode(None, 1.0, 0.02, 0.0, 0.0, np.ones(6, complex), ())]
+    assert why_not((200, 6, 6), mode, s, (0.5, 2.0)) is None
+    assert "fewer than 3 model orders" in why_not((12, 6, 6), mode, s, (0.5, 2.0))  # order 11
+    assert "one response" in why_not((200, 1, 6), mode, s, (0.5, 2.0))
+    assert "no mode in 1.5–2 Hz" in why_not((200, 6, 6), mode, s, (1.5, 2.0))
 
 
 def test_an_all_zero_response_adds_nothing_to_the_recurrence_fit():

@@ -318,20 +318,15 @@ def _select_paper(results: Sequence[HypothesisResult], rules: RuleSet
     return tied[0], None, [f"hypotheses {names} tie on σ = {least:.3f}; chose {tied[0].name} (first)"]
 
 
-def _at_upper_end(results: Sequence[HypothesisResult]) -> bool:
-    """Whether the most probable hypothesis puts ε at the upper end of the rules' range: the
-    dampers may just be that strong, so the rules are not shown wrong."""
-    usable = [h for h in results if h.probability]
-    return bool(usable) and max(usable, key=lambda h: h.probability).fit.edge == "high"
-
-
 def _select_likelihood(results: Sequence[HypothesisResult], rules: RuleSet
-                       ) -> tuple[HypothesisResult | None, str | None, list[str]]:
-    """The most probable hypothesis, unless its χ² says the rules do not describe the car."""
+                       ) -> tuple[HypothesisResult | None, str | None, bool]:
+    """The most probable hypothesis, unless its χ² says the rules do not describe the car;
+    else why not, and whether that is the rules' misfit (not so when ε stands at the upper
+    end of the rules' range: the dampers may just be that strong)."""
     usable = [h for h in results if h.probability]
     if not usable:
         return None, ("no hypothesis can explain the measured parameters (a value outside "
-                      "every model's reach)"), []
+                      "every model's reach)"), True
     best = max(usable, key=lambda h: h.probability)
     fit = best.fit
     if fit.p_value < rules.decision.min_p_value:
@@ -339,12 +334,12 @@ def _select_likelihood(results: Sequence[HypothesisResult], rules: RuleSet
                       f"leaves χ² = {fit.chi2:.1f} for {fit.dof} degrees of freedom (p = "
                       f"{fit.p_value:.1g} < {rules.decision.min_p_value:g}); these rules were not "
                       f"calibrated for this vehicle or a sensor is wrong: check the sensors and "
-                      f"run calibrate for this vehicle"), []
+                      f"run calibrate for this vehicle"), fit.edge != "high"
     if fit.edge == "high":
-        return None, _at_top(best.name, fit.epsilon, rules), []
+        return None, _at_top(best.name, fit.epsilon, rules), False
     if fit.edge == "reach":   # the lower end, ε = 0, is a physical bound
-        return None, _outside(best.name, fit.epsilon, rules), []
-    return best, None, []
+        return None, _outside(best.name, fit.epsilon, rules), True
+    return best, None, False
 
 
 def _outside(name: str, eps: float, rules: RuleSet) -> str:
@@ -508,11 +503,10 @@ def assess(
     if reason is None:
         if decision.method == "likelihood":
             results = _with_probabilities(results, [h.name for h in results if h.n])
-            chosen, reason, more = _select_likelihood(results, rules)
-            mismatch = reason is not None and not _at_upper_end(results)
+            chosen, reason, mismatch = _select_likelihood(results, rules)
         else:
             chosen, reason, more = _select_paper(results, rules)
-        warnings += more
+            warnings += more
     eps = sigma = None
     if chosen is not None:
         eps, sigma, more = _averaged(chosen, results, rules)

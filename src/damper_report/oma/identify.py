@@ -185,7 +185,7 @@ def _fit_sums(sums: CorrelationSums, start: int, fs: float, s: OmaSettings, n_ch
     notes = []
     n_lags = int(round(s.irf_length_s * fs))
     most, n_responses = _most_order(s, n_lags, n_channels, fs)
-    irf = sums.total()[start:start + n_lags]
+    irf = _window(sums.total(), start, n_lags, s)
     if s.order_max is None:
         s, (poles, modes, missing), note = _grown(irf, fs, s, most)
         notes.append(note)
@@ -315,13 +315,11 @@ def _with_partners(fit: _Fit, sums: CorrelationSums, start: int) -> tuple[_Fit, 
     length = min(s.irf_length_s, s.estimate_length_s or s.irf_length_s)
     irf = _window(sums.total(), start, int(round(length * fit.fs_hz)), s)
     band = partners.search_band(s.energy_floor_hz or s.band_hz, s.band_hz)
-    why = partners.why_not(irf.shape, s)
-    if why is None and not any(band[0] <= m.frequency_hz <= band[1] for m in fit.modes):
-        why = f"no mode in {band[0]:.4g}–{band[1]:.4g} Hz to project out"
+    why = partners.why_not(irf.shape, fit.modes, s, band)
     if why is not None:
         return fit, f"partner search not run over {length:g} s: {why}"
-    replicates = [_window(sums.without(b), start, irf.shape[0], s)
-                  for b in range(sums.blocks)] if s.uncertainty_blocks else []
+    replicates = (lambda: [_window(sums.without(b), start, irf.shape[0], s)
+                           for b in range(sums.blocks)]) if s.uncertainty_blocks else None
     found = partners.search(irf, fit.fs_hz, fit.modes, s, band, replicates)
     if not found:
         return fit, f"partner search over {length:g} s: no mode hidden by another"
@@ -434,7 +432,7 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         poles, modes, missing, s, fs, notes = (fit.poles, fit.modes, fit.missing, fit.settings,
                                                fit.fs_hz, fit.notes)
         spectrum = _spectrum(y, fs, s.band_hz)
-        orders = tuple(range(s.order_min, s.order_max + 1, s.order_step))
+        orders = tuple(s.orders)
     else:
         fits, spectrum, subs = _sub_fits(x, fs_hz, s, subs, spans)
         poles, modes, missing = _merged(fits, subs, s.freq_tol)
@@ -442,7 +440,6 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         notes = tuple(f"sub-band {sub.band_hz[0]:.3g}–{sub.band_hz[1]:.3g} Hz (modes kept in "
                       f"{sub.core_hz[0]:.3g}–{sub.core_hz[1]:.3g} Hz) at {f.fs_hz:.4g} Hz: "
                       + "; ".join(f.notes) for sub, f in zip(subs, fits))
-        orders = tuple(sorted({n for f in fits for n in range(
-            f.settings.order_min, f.settings.order_max + 1, f.settings.order_step)}))
+        orders = tuple(sorted({n for f in fits for n in f.settings.orders}))
     return Identification(modes, missing, Diagram(poles, orders, *spectrum), s, fs,
                           (*notes, *joining), None if modes else no_mode_reason(poles, s))

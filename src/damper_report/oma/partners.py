@@ -13,7 +13,7 @@ this close no better than the diagram did).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -57,7 +57,7 @@ def _clear(f_hz: float, parent: Mode, known: Sequence[Mode], freq_tol: float) ->
     pairing distance (``freq_tol``, or the half-power band ±ξ when wider) of every mode
     ``known``."""
     return (abs(f_hz / parent.frequency_hz - 1) > SEPARATION
-            and all(abs(f_hz / m.frequency_hz - 1) > max(freq_tol, m.damping_ratio)
+            and all(abs(f_hz / m.frequency_hz - 1) > derive.pairing_tol(m.damping_ratio, freq_tol)
                     for m in known))
 
 
@@ -90,51 +90,67 @@ def _top(irf_shape: tuple[int, int, int], s: OmaSettings) -> int:
         n_lags, n_responses * n_references)))
 
 
-def why_not(irf_shape: tuple[int, int, int], s: OmaSettings) -> str | None:
-    """Why no search can run in impulse responses of ``irf_shape`` (n_lags, n_responses,
-    n_references) with the orders of ``s``, or None when it can."""
+def why_not(irf_shape: tuple[int, int, int], modes: Sequence[Mode], s: OmaSettings,
+            band_hz: tuple[float, float]) -> str | None:
+    """Why no search can run in ``band_hz`` (Hz) among ``modes`` in impulse responses of
+    ``irf_shape`` (n_lags, n_responses, n_references) with the orders of ``s``, or None when
+    it can."""
     if irf_shape[1] < 2:
         return "one response: nothing is left once a shape is projected out"
     if _top(irf_shape, s) - (SCREEN_ORDERS - 1) * s.order_step < s.order_min:
         return (f"{irf_shape[0]} lags support fewer than {SCREEN_ORDERS} model orders from "
                 f"order_min = {s.order_min}")
+    if not _parents(modes, band_hz):
+        return f"no mode in {band_hz[0]:.4g}–{band_hz[1]:.4g} Hz to project out"
     return None
 
 
+def _parents(modes: Sequence[Mode], band_hz: tuple[float, float]) -> list[Mode]:
+    """The modes whose shapes are projected out in turn: those in ``band_hz`` (Hz)."""
+    return [m for m in modes if band_hz[0] <= m.frequency_hz <= band_hz[1]]
+
+
 def search(irf: np.ndarray, fs: float, modes: Sequence[Mode], s: OmaSettings,
-           band_hz: tuple[float, float], replicate_irfs: Sequence[np.ndarray] = ()
+           band_hz: tuple[float, float],
+           replicate_irfs: Callable[[], Sequence[np.ndarray]] | None = None
            ) -> tuple[Mode, ...]:
     """The modes hidden by ``modes`` in ``band_hz`` (Hz), in ``irf`` (n_lags, n_responses,
     n_references) at ``fs`` Hz: for each mode in that band, a diagram of the band (orders
     ``s.order_min`` … ``ORDER_MAX``, within what the lags support, and ``s``'s column rules
-    but for ``min_energy``) with
-    its shape projected out, built only when ``_screened``; its modes that are ``_clear`` of
-    every mode and hold ``ENERGY`` of the projected mode's (a strong mode elsewhere in the
-    band sets no floor) are kept (no search where the projection leaves ``ROUNDOFF`` only), never named, with ``beside_hz`` that mode's frequency and
-    their replicates given ``replicate_irfs`` (one per jackknife block). None when
-    ``why_not`` has a reason."""
-    if why_not(irf.shape, s) is not None:
+    but for ``min_energy``) with its shape projected out, built only when ``_screened`` (and
+    not at all where the projection leaves ``ROUNDOFF`` only). Its modes that are ``_clear``
+    of every mode and hold ``ENERGY`` of the projected mode's (a strong mode elsewhere in the
+    band sets no floor) are kept, never named, with ``beside_hz`` that mode's frequency and,
+    given ``replicate_irfs`` (called once, when a mode is kept: one impulse-response array
+    per jackknife block), their replicates. Empty when ``why_not`` has a reason."""
+    if why_not(irf.shape, modes, s, band_hz) is not None:
         return ()
     top = _top(irf.shape, s)
     narrow = replace(s, band_hz=band_hz, order_max=top, responses=None, targets=(),
                      min_energy=0.0, energy_floor_hz=None)
+    blocks = None
     found: list[Mode] = []
-    for parent in (m for m in modes if band_hz[0] <= m.frequency_hz <= band_hz[1]):
+    for parent in _parents(modes, band_hz):
         rest = deflated(irf, parent.shape)
         if np.linalg.norm(rest) <= ROUNDOFF * np.linalg.norm(irf):
             continue
         reg = regression(rest, 1.0 / fs, top)
-        if not _screened(reg, narrow, parent, [*modes, *found]):
+        known = [*modes, *found]
+        if not _screened(reg, narrow, parent, known):
             continue
+        least = ENERGY * column_energy(list(parent.poles))
         reps = None
         for mode in diagram_of(reg, narrow)[1]:
-            if _clear(mode.frequency_hz, parent, [*modes, *found], s.freq_tol) and \
-                    column_energy(list(mode.poles)) >= ENERGY * column_energy(list(parent.poles)):
-                if replicate_irfs:
-                    reps = reps or replicate_poles(
-                        (deflated(r, parent.shape) for r in replicate_irfs), fs, narrow)
-                    mode = with_replicates([mode], reps, narrow)[0]
-                found.append(replace(mode, beside_hz=parent.frequency_hz))
+            if not (_clear(mode.frequency_hz, parent, known, s.freq_tol)
+                    and column_energy(list(mode.poles)) >= least):
+                continue
+            if replicate_irfs is not None:
+                blocks = blocks if blocks is not None else replicate_irfs()
+                reps = reps or replicate_poles((deflated(r, parent.shape) for r in blocks),
+                                               fs, narrow)
+                mode = with_replicates([mode], reps, narrow)[0]
+            known.append(mode)
+            found.append(replace(mode, beside_hz=parent.frequency_hz))
     return tuple(found)
 
 

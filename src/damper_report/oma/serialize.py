@@ -47,17 +47,25 @@ def _mode(m: Mode, names: list[str]) -> dict:
             "beside_hz": None if m.beside_hz is None else _r(m.beside_hz)}
 
 
+def shape_names(ident: Identification, channel_names: list[str] | None = None) -> list[str]:
+    """The channel of each entry of a mode shape, which has one per response: the names
+    ``channel_names`` of the data's channels, or their numbers, at the responses."""
+    if ident.settings.responses is not None:
+        channels = list(ident.settings.responses)
+    else:
+        shapes = [m.shape for m in ident.modes] or [p.shape for p in ident.diagram.poles]
+        channels = list(range(shapes[0].size if shapes else 0))
+    return [str(i) if channel_names is None else channel_names[i] for i in channels]
+
+
 def identification_to_dict(ident: Identification, channel_names: list[str] | None = None
                            ) -> dict:
     """Modes (shapes normalised to max |φ| = 1, largest component at phase 0), missing modes,
     every pole of the diagram, the background spectrum, every setting (the derived ones
     resolved, sub-bands included), the sample rate the identification ran at (Hz; the highest
-    sub-band's), its notes and, when no mode was found, why. Floats carry 6 significant digits, so output is
-    stable."""
-    n_ch = ident.diagram.poles[0].shape.size if ident.diagram.poles else 0
-    names = list(channel_names) if channel_names is not None else [str(i) for i in range(n_ch)]
-    if ident.settings.responses is not None:  # a shape has entries for the responses only
-        names = [names[i] for i in ident.settings.responses]
+    sub-band's), its notes and, when no mode was found, why. Floats carry 6 significant
+    digits, so output is stable."""
+    names = shape_names(ident, channel_names)
     return {
         "modes": [_mode(m, names) for m in ident.modes],
         "missing": [{"name": m.name, "low_hz": _r(m.low_hz), "high_hz": _r(m.high_hz),

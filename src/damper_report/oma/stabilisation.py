@@ -287,17 +287,21 @@ def pick_modes(poles: tuple[Pole, ...], settings: OmaSettings
 
 def diagram(irf: np.ndarray, fs: float, s: OmaSettings
             ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
-    """LSCE of the impulse responses ``irf`` (from the fit start on) over the model orders of
-    ``s`` (``order_max`` resolved), the coded poles and the modes of their stable columns."""
-    responses = list(s.responses) if s.responses is not None else slice(None)
-    return diagram_of(regression(irf[:, responses], 1.0 / fs, s.order_max), s)
+    """LSCE of the impulse responses ``irf`` (n_lags, n_responses, n_references, from the fit
+    start on) over the model orders of ``s`` (``order_max`` resolved), the coded poles and the
+    modes of their stable columns."""
+    return diagram_of(regression(irf, 1.0 / fs, s.order_max), s)
 
 
 def diagram_of(reg: Regression, s: OmaSettings
                ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
     """``diagram`` of a prepared LSCE regression (``reg.max_order`` at least ``s.order_max``)."""
-    orders = range(s.order_min, s.order_max + 1, s.order_step)
-    poles = coded_poles([physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
-                         for n in orders], s)
+    poles = coded_poles(list(poles_by_order(reg, s).values()), s)
     modes, missing = pick_modes(poles, s)
     return poles, modes, missing
+
+
+def poles_by_order(reg: Regression, s: OmaSettings) -> dict[int, Poles]:
+    """The physical poles (``s.band_hz``, ``s.max_damping_ratio``) of every model order of
+    ``s`` in a prepared LSCE regression."""
+    return {n: physical_poles(reg, n, s.band_hz, s.max_damping_ratio) for n in s.orders}

@@ -23,8 +23,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from damper_report.oma.lsce import Poles, physical_poles, regression
-from damper_report.oma.stabilisation import mac, normalise_shape
+from damper_report.oma.lsce import Poles, regression
+from damper_report.oma.stabilisation import mac, normalise_shape, poles_by_order
 from damper_report.oma.values import Mode, OmaSettings, Replicates
 
 MATCH_FREQUENCY = 0.05
@@ -78,9 +78,4 @@ def replicate_poles(irfs: Iterable[np.ndarray], fs: float, s: OmaSettings
                     ) -> list[dict[int, Poles]]:
     """The physical poles of every model order of ``s`` (``order_max`` resolved) in each
     replicate's impulse responses (n_lags, n_responses, n_references) at ``fs`` Hz."""
-    orders = range(s.order_min, s.order_max + 1, s.order_step)
-    out = []
-    for irf in irfs:
-        reg = regression(irf, 1.0 / fs, s.order_max)
-        out.append({n: physical_poles(reg, n, s.band_hz, s.max_damping_ratio) for n in orders})
-    return out
+    return [poles_by_order(regression(irf, 1.0 / fs, s.order_max), s) for irf in irfs]

@@ -159,6 +159,11 @@ class OmaSettings:
     """Least fraction of the jackknife replicates that must find a mode for its uncertainty to
     be known; below it the mode carries ``Replicates`` with ``sigma`` None."""
 
+    @property
+    def orders(self) -> range:
+        """The model orders of the diagram (``order_max`` resolved)."""
+        return range(self.order_min, self.order_max + 1, self.order_step)
+
     def shape_position(self, channel: int) -> int:
         """Where data channel ``channel`` stands in a mode shape, which has one entry per
         response channel (every channel when ``responses`` is None)."""

@@ -5,6 +5,7 @@ none."""
 
 from __future__ import annotations
 
+import functools
 import html
 import re
 from pathlib import Path
@@ -38,14 +39,9 @@ def read_mdf(path: Path) -> Table:
 
 
 def _channel(mdf, group: int, index: int, name: str, unit: str | None, length: int) -> Channel:
-    last: dict = {}          # the chunk read last: its samples and time stamps come together
-
+    @functools.lru_cache(maxsize=1)          # samples and time stamps of a chunk come together
     def get(a: int, b: int):
-        if last.get("span") != (a, b):
-            last["span"] = (a, b)
-            last["signal"] = mdf.get(group=group, index=index, record_offset=a,
-                                     record_count=b - a)
-        return last["signal"]
+        return mdf.get(group=group, index=index, record_offset=a, record_count=b - a)
 
     return Channel(name, unit, length, group, lambda a, b: get(a, b).samples,
                    lambda a, b: get(a, b).timestamps)

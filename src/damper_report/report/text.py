@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ..oma.serialize import shape_names
 from ..oma.stabilisation import normalise_shape
 from .template import Template, load_template
 from .words import cell_text, dampers_text, parameter_rows, summary_rows, value_text
@@ -104,11 +105,7 @@ def identification_text(ident: Identification, recording: Recording | None = Non
     body = [_table(["mode", "frequency Hz", "spread", "damping %", "spread", "poles", "orders"],
                    rows) if rows else f"no stable mode in the band: {ident.no_mode_reason}"]
     if modes and not ident.settings.targets and modes[0].shape.size > 1:
-        names = [str(i) for i in range(modes[0].shape.size)]
-        if recording is not None:
-            names = list(recording.channels)
-            if ident.settings.responses is not None:  # shapes have entries for responses only
-                names = [names[i] for i in ident.settings.responses]
+        names = shape_names(ident, None if recording is None else list(recording.channels))
         body += _shape_table(modes, labels, names)
     body += _partner_lines(modes, labels)
     missing = [f"not identified: {m.name} ({m.low_hz:g}-{m.high_hz:g} Hz): {m.reason}"
