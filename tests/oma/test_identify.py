@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from damper_report.errors import InputError
-from damper_report.oma import Identification, ModeTarget, OmaSettings, identify
+from damper_report.oma import (Identification, ModeTarget, OmaSettings, identification_to_dict,
+                              identify)
 from damper_report.simulate.mdof import simulate_modes
 
 
@@ -153,3 +154,11 @@ def test_a_derived_order_without_modes_says_so_not_zero_modes():
     assert not ident.modes
     notes = " ".join(ident.notes)
     assert "no mode up to it, nor up to order" in notes and "0 mode" not in notes
+
+
+def test_shape_entries_are_named_after_the_response_channels(five_minutes):
+    ident = identify(five_minutes.data, five_minutes.fs_hz, responses=(1, 2))
+    names = ["a", "b", "c", "d"]                     # the four channels of the record
+    assert [e["channel"] for e in identification_to_dict(ident)["modes"][0]["shape"]] == ["1", "2"]
+    assert [e["channel"] for e in identification_to_dict(ident, names)["modes"][0]["shape"]] \
+        == names[1:3]
