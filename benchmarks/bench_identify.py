@@ -89,8 +89,7 @@ def identify_welch(data, fs_hz, nperseg_s: float) -> Identification:
     irf = np.fft.ifft(csd, axis=0).real[:n_lags]
     reg = regression(irf, 1.0 / fs, s.order_max)
     orders = range(s.order_min, s.order_max + 1, s.order_step)
-    poles = coded_poles([physical_poles(reg, n, s.band_hz, s.max_damping_ratio)
-                         for n in orders], s)
+    poles = coded_poles(physical_poles(reg, orders, s.band_hz, s.max_damping_ratio), s)
     modes, missing = pick_modes(poles, s)
     return Identification(modes, missing, None, s, fs)
 

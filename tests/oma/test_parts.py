@@ -55,7 +55,7 @@ def test_lsce_recovers_exact_poles_and_shapes_from_free_decays():
     s = -damps * 2 * np.pi * freqs + 1j * 2 * np.pi * freqs * np.sqrt(1 - damps**2)
     decay = np.exp(np.outer(k * dt, s))                       # (lags, modes)
     irf = 2 * np.real(np.einsum("km,im,jm->kij", decay, shapes, shapes[:2]))
-    poles = physical_poles(regression(irf, dt, 8), 4, (0.5, 3.0), 0.2)
+    (poles,) = physical_poles(regression(irf, dt, 8), [4], (0.5, 3.0), 0.2)
     np.testing.assert_allclose(poles.frequency_hz, freqs, rtol=1e-8)
     np.testing.assert_allclose(poles.damping_ratio, damps, rtol=1e-6)
     for m in range(2):

@@ -10,6 +10,7 @@ order, so a whole stabilisation diagram costs one matrix product.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -101,14 +102,28 @@ def _upper_residues(reg: Regression, z: np.ndarray) -> np.ndarray:
     return residues
 
 
+WELL_CONDITIONED = 1e-8
+"""A least-squares basis whose triangular factor has at least this reciprocal condition
+number is solved by plain QR; any other by QR with column pivoting."""
+
+
 def _least_squares(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Least-squares (minimum-norm when underdetermined) solution of ``a x = b`` by LAPACK's
-    QR with column pivoting, ``gelsy``, with ``scipy.linalg.lstsq``'s default ``cond``: called
-    directly, since at the size of one model order lstsq's own checks cost a third of the
-    call."""
+    """Least-squares (minimum-norm when underdetermined) solution of ``a x = b``: by LAPACK's
+    QR (``geqrf``, the explicit Q, a triangular solve) when ``a`` has full column rank and is
+    ``WELL_CONDITIONED``, else by QR with column pivoting, ``gelsy``, with
+    ``scipy.linalg.lstsq``'s default ``cond``. LAPACK is called directly: at the size of one
+    model order lstsq's own checks cost a third of the call, and plain QR half of gelsy."""
     m, n = a.shape
     if m == 0 or n == 0:
         return np.zeros((n, b.shape[1]))
+    if m >= n:
+        qr, tau, _, info = lapack.dgeqrf(a)
+        r = np.triu(qr[:n])
+        if info == 0 and lapack.dtrcon(r)[0] > WELL_CONDITIONED:
+            q, _, info = lapack.dorgqr(qr, tau)
+            x, solved = lapack.dtrtrs(r, q.T @ b)
+            if info == 0 and solved == 0:
+                return x
     gelsy, gelsy_lwork = lapack.get_lapack_funcs(("gelsy", "gelsy_lwork"), (a, b))
     cond = np.finfo(a.dtype).eps
     if m < n:                      # gelsy returns x in b's place: room for n rows
@@ -144,17 +159,24 @@ def physical_frequencies(z: np.ndarray, dt_s: float, band_hz: tuple[float, float
     return freq, damping, keep
 
 
-def physical_poles(reg: Regression, order: int, band_hz: tuple[float, float],
-                   max_damping_ratio: float) -> Poles:
-    """Poles of ``order`` with positive frequency inside ``band_hz`` (Hz) and
+def physical_poles(reg: Regression, orders: Sequence[int], band_hz: tuple[float, float],
+                   max_damping_ratio: float) -> list[Poles]:
+    """The poles of each of ``orders`` with positive frequency inside ``band_hz`` (Hz) and
     ``0 < ξ < max_damping_ratio``, with their shapes: the dominant left singular vector of
-    each pole's (channel × reference) residue matrix, scaled by its singular value."""
-    z = roots(reg, order)
-    freq, damping, keep = physical_frequencies(z, reg.dt_s, band_hz, max_damping_ratio)
-    if keep.any():
-        matrices = _upper_residues(reg, z)[keep].reshape(-1, *reg.layout)
-        shapes = _dominant(matrices)
-    else:
-        shapes = np.empty((0, reg.layout[0]), complex)
-    order_idx = np.argsort(freq[keep])
-    return Poles(order, freq[keep][order_idx], damping[keep][order_idx], shapes[order_idx])
+    each pole's (channel × reference) residue matrix, scaled by its singular value (those of
+    all orders in one batch)."""
+    found = []
+    for order in orders:
+        z = roots(reg, order)
+        freq, damping, keep = physical_frequencies(z, reg.dt_s, band_hz, max_damping_ratio)
+        residues = (_upper_residues(reg, z)[keep] if keep.any()
+                    else np.empty((0, reg.irf.shape[1]), complex))
+        by_frequency = np.argsort(freq[keep])
+        found.append((order, freq[keep][by_frequency], damping[keep][by_frequency],
+                      residues[by_frequency]))
+    matrices = np.concatenate([r for *_, r in found]).reshape(-1, *reg.layout)
+    shapes = (_dominant(matrices) if matrices.shape[0]
+              else np.empty((0, reg.layout[0]), complex))
+    ends = np.cumsum([f.size for _, f, _, _ in found])[:-1]
+    return [Poles(order, f, d, part) for (order, f, d, _), part in
+            zip(found, np.split(shapes, ends))]

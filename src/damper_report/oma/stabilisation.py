@@ -304,4 +304,5 @@ def diagram_of(reg: Regression, s: OmaSettings
 def poles_by_order(reg: Regression, s: OmaSettings) -> dict[int, Poles]:
     """The physical poles (``s.band_hz``, ``s.max_damping_ratio``) of every model order of
     ``s`` in a prepared LSCE regression."""
-    return {n: physical_poles(reg, n, s.band_hz, s.max_damping_ratio) for n in s.orders}
+    orders = list(s.orders)
+    return dict(zip(orders, physical_poles(reg, orders, s.band_hz, s.max_damping_ratio)))
