@@ -35,7 +35,7 @@ from cases import LOW, WIDE, pyoma_example, random_structures, shared, synthetic
 from damper_report.oma import identify
 from damper_report.oma.preprocess import preprocess
 from quiet import quiet
-from scoring import pair, score
+from scoring import floor, pair, score
 
 ORDERS = range(4, 82, 2)
 MAX_BLOCK_ROWS = 100
@@ -113,8 +113,10 @@ def _header() -> None:
     print("|---|---|---|---|---|---|---|---|")
 
 
-def group_rows(label: str, cases) -> dict[str, list]:
-    """One table row per method over ``cases``; returns {method name: found modes per case}."""
+def group_rows(label: str, cases, known_truth: bool = True) -> dict[str, list]:
+    """One table row per method over ``cases``, and with a ``known_truth`` (not a consensus
+    of estimates from the same record) the row of its Cramér–Rao floor
+    (``scoring.floor``); returns {method name: found modes per case}."""
     out = {}
     for name, method, raw in METHODS:
         errs, missed, spurious, times, n_true, founds = [], 0, 0, [], 0, []
@@ -131,18 +133,24 @@ def group_rows(label: str, cases) -> dict[str, list]:
         print(f"| {label} | {name} | {n_true} | {missed} | {spurious} | {df:.3f} | {dz:.1f} | "
               f"{np.median(times):.2f} |", flush=True)
         out[name] = founds
+    if not known_truth:
+        return out
+    bound = np.concatenate([floor(c.truth, c.scored, c.data.shape[0] / c.fs_hz)
+                            for c in cases]) * 100
+    print(f"| {label} | Cramér–Rao floor (any unbiased method) | | | | {bound[:, 0].mean():.3f} | "
+          f"{bound[:, 1].mean():.1f} | |", flush=True)
     return out
 
 
 def accuracy() -> None:
-    groups = [("koma shear frame 0.1–2 Hz, 20 min × 5 ch", [shared("koma_shearframe")]),
-              ("Cheynet bridge 0.1–1.6 Hz, 60 min × 5 ch", [shared("cheynet_bridge")]),
-              (f"{WIDE.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(WIDE, HOLD_OUT)),
-              (f"{LOW.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(LOW, HOLD_OUT)),
-              ("pyOMA-2 5-DOF example 0.5–7 Hz, 5 min × 5 ch", [pyoma_example()])]
+    groups = [("koma shear frame 0.1–2 Hz, 20 min × 5 ch", [shared("koma_shearframe")], False),
+              ("Cheynet bridge 0.1–1.6 Hz, 60 min × 5 ch", [shared("cheynet_bridge")], False),
+              (f"{WIDE.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(WIDE, HOLD_OUT), True),
+              (f"{LOW.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(LOW, HOLD_OUT), True),
+              ("pyOMA-2 5-DOF example 0.5–7 Hz, 5 min × 5 ch", [pyoma_example()], True)]
     _header()
-    for label, cases in groups:
-        group_rows(label, cases)
+    for label, cases, known_truth in groups:
+        group_rows(label, cases, known_truth)
 
 
 RANDOM_SEEDS = range(30)

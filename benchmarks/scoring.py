@@ -35,3 +35,15 @@ def score(found: list[tuple[float, float]], truth, scored, band_hz):
     lo, hi = band_hz
     spurious = sum(j not in used and lo <= m[0] <= hi for j, m in enumerate(found))
     return np.array(errs), len(truth) - len(match), spurious
+
+
+def floor(truth, scored, duration_s: float) -> np.ndarray:
+    """Least expected relative errors (f, ξ) of the scored true modes, (n_scored, 2): the
+    Cramér–Rao bound of one mode observed alone, noise-free, for ``duration_s`` s, from
+    Whittle's Fisher information of its spectrum (white force, ξ ω T ≫ 1): σ_ξ / ξ =
+    1 / √(ξ ω T) and σ_f / f = ξ · σ_ξ / ξ, times √(2/π), the mean absolute value of a
+    normal error of that σ. Close modes and sensor noise only raise it."""
+    modes = np.array([m for m, keep in zip(truth, scored) if keep])
+    f, z = modes[:, 0], modes[:, 1]
+    rel_xi = 1.0 / np.sqrt(z * 2 * np.pi * f * duration_s)
+    return np.sqrt(2 / np.pi) * np.column_stack([z * rel_xi, rel_xi])
