@@ -80,6 +80,30 @@ def test_residue_least_squares_is_scipy_lstsq_gelsy(rows, columns, rank):
     assert _least_squares(np.zeros((0, 3)), np.zeros((0, 2))).shape == (3, 2)
 
 
+def test_residue_least_squares_of_a_nearly_collinear_basis_is_gelsys():
+    # full rank but ill-conditioned (cond ≈ 1e11): plain QR would differ from gelsy by about
+    # cond · eps, so an exact match says the pivoted solver took it
+    rng = np.random.default_rng(3)
+    a = rng.normal(size=(60, 6))
+    a[:, 5] = a[:, 4] + 1e-11 * rng.normal(size=60)
+    b = rng.normal(size=(60, 4))
+    expected = linalg.lstsq(a, b, lapack_driver="gelsy")[0]
+    np.testing.assert_allclose(_least_squares(a, b), expected, rtol=1e-13, atol=1e-13)
+
+
+def test_poles_of_many_orders_at_once_are_those_of_each_order_alone():
+    rng = np.random.default_rng(5)
+    irf = rng.normal(size=(80, 3, 2)) * np.exp(-0.02 * np.arange(80))[:, None, None]
+    reg = regression(irf, 0.05, 16)
+    together = physical_poles(reg, [6, 11, 16], (0.1, 9.9), 0.5)
+    for order, poles in zip([6, 11, 16], together):
+        (alone,) = physical_poles(reg, [order], (0.1, 9.9), 0.5)
+        assert poles.order == order and poles.frequency_hz.size > 0
+        np.testing.assert_array_equal(poles.frequency_hz, alone.frequency_hz)
+        np.testing.assert_array_equal(poles.damping_ratio, alone.damping_ratio)
+        np.testing.assert_allclose(poles.shapes, alone.shapes, rtol=1e-14, atol=0)
+
+
 def test_pole_shapes_are_the_dominant_singular_vector_in_any_unit():
     rng = np.random.default_rng(3)
     m = rng.normal(size=(4, 6, 3)) + 1j * rng.normal(size=(4, 6, 3))
