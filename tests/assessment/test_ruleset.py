@@ -317,3 +317,36 @@ def test_channel_order_does_not_change_the_shape_ratio(tmp_path):
 def test_comfort_settings_analyse_would_refuse_are_caught_on_load(tmp_path, comfort, message):
     found = _problems(tmp_path, f"extends: default.yaml\ncomfort: {comfort}\n")
     assert any(":2 comfort:" in p and message in p for p in found), found
+
+
+def test_a_rule_file_asks_for_every_derived_setting(tmp_path):
+    rules = load_rules(_write(tmp_path, "r.yaml", (
+        "extends: default.yaml\nidentification:\n  band_hz: [0.5, 12]\n"
+        "  irf: {length_s: null, cycles: 6, estimate_cycles: 0}\n  orders: {max: null}\n"
+        "  sub_band_ratio: 3\n  join_columns: false\n  partner_search: true\n")))
+    s = rules.oma_settings(["carbody_lead", "carbody_trail"])
+    assert (s.irf_length_s, s.irf_cycles, s.estimate_cycles, s.order_max) == (None, 6, 0, None)
+    assert (s.sub_band_ratio, s.sub_bands, s.join_columns, s.partner_search) == (3, None, False, True)
+    default = load_rules().oma_settings(["carbody_lead", "carbody_trail"])
+    assert (default.irf_length_s, default.order_max, default.join_columns) == (4.0, 40, None)
+
+
+def test_sub_bands_of_a_rule_file(tmp_path):
+    rules = load_rules(_write(tmp_path, "r.yaml", (
+        "extends: default.yaml\nidentification:\n  band_hz: [0.5, 4]\n  sub_bands:\n"
+        "    - {band_hz: [0.5, 1.6], core_hz: [0.5, 1.2]}\n"
+        "    - {band_hz: [0.9, 4], core_hz: [1.2, 4], irf_length_s: 3, order_max: 30}\n")))
+    first, second = rules.oma_settings(["carbody_lead"]).sub_bands
+    assert (first.band_hz, first.core_hz, first.irf_length_s) == ((0.5, 1.6), (0.5, 1.2), None)
+    assert (second.irf_length_s, second.order_max, second.estimate_length_s) == (3, 30, None)
+
+
+@pytest.mark.parametrize("sub, message", [
+    ("{band_hz: [0.5, 1.6], core_hz: [0.4, 1.2]}", "core_hz [0.4, 1.2] must lie inside band_hz"),
+    ("{band_hz: [0.5, 3.6], core_hz: [0.5, 1.2]}",
+     "sub_bands[0].band_hz: [0.5, 3.6] Hz must lie inside identification.band_hz [0.5, 3.0]"),
+])
+def test_a_sub_band_outside_its_place_names_its_key(tmp_path, sub, message):
+    (problem,) = _problems(tmp_path, "extends: default.yaml\nidentification:\n  sub_bands:\n"
+                           f"    - {sub}\n")
+    assert "identification" in problem and message in problem

@@ -76,6 +76,23 @@ def test_derived_settings_are_resolved_noted_and_reproduce_the_result(wide, wide
     assert d["settings"]["sub_bands"][0].keys() == {"band_hz", "core_hz", "irf_length_s",
                                                     "order_max", "estimate_length_s"}
     assert d["no_mode_reason"] is None
+    assert wide_ident.derived_window and d["derived_window"] is True
+    assert not again.derived_window                   # every window given back explicitly
+
+
+def test_a_rule_file_asks_for_general_oma_with_its_own_mode_names(wide, wide_ident, tmp_path):
+    from damper_report.assessment.ruleset import load_rules
+
+    path = tmp_path / "general.yaml"
+    path.write_text("extends: default\nidentification:\n  band_hz: [0.5, 12]\n"
+                    "  irf: {length_s: null, start_s: 0, responses: null}\n"
+                    "  orders: {max: null}\n  shape_channels: null\n  uncertainty: {blocks: 0}\n",
+                    encoding="utf-8")
+    s = load_rules(path).oma_settings([f"s{i}" for i in range(6)])
+    ident = identify(wide.data, wide.fs_hz, settings=s)
+    assert [m.frequency_hz for m in ident.modes] == [m.frequency_hz for m in wide_ident.modes]
+    assert ident.mode("bounce").frequency_hz == pytest.approx(1.48, rel=0.01)
+    assert ident.derived_window and ident.settings.join_columns and ident.settings.partner_search
 
 
 def test_estimate_pairs_take_the_nearest_estimate_unless_two_modes_share_it():

@@ -258,3 +258,23 @@ def test_trip_time_is_readable(text, shown):
     from damper_report.report.words import trip_time
 
     assert trip_time(text) == shown
+
+
+def test_appendix_gives_a_derived_windows_settings_only_when_it_was_derived(trip):
+    from dataclasses import replace
+
+    from damper_report.oma.values import SubBand
+    from damper_report.report.appendix import identification_settings
+
+    keys = [s.key for s in identification_settings(trip, "rate")]
+    assert "identification.irf.cycles" not in keys and "identification.sub_bands" not in keys
+    assert {"identification.join_columns", "identification.partner_search"} <= set(keys)
+    split = replace(trip.identification.settings, irf_length_s=None, sub_bands=(
+        SubBand((0.5, 1.6), (0.5, 1.2), 4.19, 22, None), SubBand((0.9, 3.0), (1.2, 3.0), 4.2, 40, 3.72)))
+    derived = replace(trip, identification=replace(trip.identification, settings=split,
+                                                   derived_window=True))
+    rows = {s.key: s.value for s in identification_settings(derived, "rate")}
+    assert (rows["identification.irf.cycles"], rows["identification.irf.estimate_cycles"],
+            rows["identification.sub_band_ratio"], rows["identification.irf.length_s"]) == (7.0, 3.5, 2.5, ())
+    assert rows["identification.sub_bands"] == ("0.5–1.6 (0.5–1.2) Hz: 4.19 / — s, ≤ 22",
+                                                "0.9–3 (1.2–3) Hz: 4.2 / 3.72 s, ≤ 40")

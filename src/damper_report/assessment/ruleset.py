@@ -31,7 +31,7 @@ from pydantic import (
 )
 
 from ..errors import InputError, RuleError
-from ..oma.values import ModeTarget, OmaSettings, ShapeRule
+from ..oma.values import ModeTarget, OmaSettings, ShapeRule, SubBand
 from ..recording import ChannelSpec, LoadSettings
 from ..recording.speed import MOTION_ROLES
 from ..recording.stretches import StretchSettings
@@ -103,9 +103,14 @@ class StretchRules(_Frozen):
 
 
 class IrfRules(_Frozen):
+    """The impulse responses; ``length_s`` null = derived (``cycles`` periods of the (sub-)band's
+    lower edge, then an estimation fit over ``estimate_cycles`` of them)."""
+
     method: Literal["next", "rd"] = "next"
-    length_s: float = Field(4.0, gt=0)
+    length_s: float | None = Field(4.0, gt=0)
+    cycles: float = Field(7.0, gt=0)
     estimate_length_s: float | None = Field(None, gt=0)
+    estimate_cycles: float = Field(3.5, ge=0)
     start_s: float = Field(1.0, ge=0)
     references: tuple[str, ...] | None = None
     responses: tuple[str, ...] | None = None
@@ -113,13 +118,15 @@ class IrfRules(_Frozen):
 
 
 class OrderRules(_Frozen):
+    """Model orders; ``max`` null = grown until the modes stop changing."""
+
     min: int = Field(4, ge=2)
-    max: int = Field(40, ge=2)
+    max: int | None = Field(40, ge=2)
     step: int = Field(2, ge=1)
 
     @model_validator(mode="after")
     def _ordered(self) -> OrderRules:
-        if self.max < self.min:
+        if self.max is not None and self.max < self.min:
             raise ValueError(f"max ({self.max}) must be at least min ({self.min})")
         return self
 
@@ -134,6 +141,24 @@ class StabilityRules(_Frozen):
 class ModeRule(_Frozen):
     band_hz: RisingBand
     shape: ShapeRule | None = None
+
+
+class SubBandRule(_Frozen):
+    """One fit of a split band (``oma.SubBand``): fitted in ``band_hz``, its modes kept in
+    ``core_hz``; null lengths and order follow the data."""
+
+    band_hz: RisingBand
+    core_hz: RisingBand
+    irf_length_s: float | None = Field(None, gt=0)
+    order_max: int | None = Field(None, ge=2)
+    estimate_length_s: float | None = Field(None, gt=0)
+
+    @model_validator(mode="after")
+    def _core_inside(self) -> SubBandRule:
+        if not self.band_hz[0] <= self.core_hz[0] < self.core_hz[1] <= self.band_hz[1]:
+            raise ValueError(f"core_hz {list(self.core_hz)} must lie inside band_hz "
+                             f"{list(self.band_hz)}")
+        return self
 
 
 class UncertaintyRules(_Frozen):
@@ -163,6 +188,10 @@ class IdentificationRules(_Frozen):
     max_damping_pct: float = Field(20.0, gt=0, le=100)
     min_stable_poles: int = Field(4, ge=1)
     min_fully_stable: int = Field(2, ge=0)
+    sub_band_ratio: float = Field(2.5, gt=1)
+    sub_bands: tuple[SubBandRule, ...] | None = None
+    join_columns: bool | None = None
+    partner_search: bool | None = None
     modes: dict[str, ModeRule]
     shape_channels: tuple[str, str] | None = None
     uncertainty: UncertaintyRules = UncertaintyRules()
@@ -507,7 +536,9 @@ class RuleSet(_Frozen):
             oversampling=ident.oversampling,
             irf_method=ident.irf.method,
             irf_length_s=ident.irf.length_s,
+            irf_cycles=ident.irf.cycles,
             estimate_length_s=ident.irf.estimate_length_s,
+            estimate_cycles=ident.irf.estimate_cycles,
             irf_start_s=ident.irf.start_s,
             references=None if refs is None else tuple(index[r] for r in refs),
             responses=tuple(responses) or None,
@@ -515,6 +546,12 @@ class RuleSet(_Frozen):
             order_min=ident.orders.min,
             order_max=ident.orders.max,
             order_step=ident.orders.step,
+            sub_band_ratio=ident.sub_band_ratio,
+            sub_bands=None if ident.sub_bands is None else tuple(
+                SubBand(b.band_hz, b.core_hz, b.irf_length_s, b.order_max, b.estimate_length_s)
+                for b in ident.sub_bands),
+            join_columns=ident.join_columns,
+            partner_search=ident.partner_search,
             max_damping_ratio=ident.max_damping_pct / 100.0,
             freq_tol=ident.stability.frequency_pct / 100.0,
             damping_tol=ident.stability.damping_pct / 100.0,
@@ -565,6 +602,12 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
         found.append((("identification", "shape_channels"),
                       f"{list(ident.shape_channels)} must be among identification.irf.responses "
                       f"{list(ident.irf.responses)}: a mode shape has entries for responses only"))
+    low, high = ident.band_hz
+    for i, sub in enumerate(ident.sub_bands or ()):
+        if not (low <= sub.band_hz[0] and sub.band_hz[1] <= high):
+            found.append((("identification", "sub_bands", i, "band_hz"),
+                          f"{list(sub.band_hz)} Hz must lie inside identification.band_hz "
+                          f"{[low, high]}"))
     found += _likelihood_problems(rules)
     for i, action in enumerate(rules.actions):
         for n in sorted(action.when.names):

@@ -412,6 +412,8 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         (int(a), int(b)) for a, b in segments)
     _check(x, fs_hz, s, spans)
     joining = ()
+    derived_window = (s.irf_length_s is None if s.sub_bands is None
+                      else any(b.irf_length_s is None for b in s.sub_bands))
     if s.join_columns is None:
         s = replace(s, join_columns=s.irf_length_s is None and all(
             b.irf_length_s is None for b in s.sub_bands or ()))
@@ -442,4 +444,5 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
                       + "; ".join(f.notes) for sub, f in zip(subs, fits))
         orders = tuple(sorted({n for f in fits for n in f.settings.orders}))
     return Identification(modes, missing, Diagram(poles, orders, *spectrum), s, fs,
-                          (*notes, *joining), None if modes else no_mode_reason(poles, s))
+                          (*notes, *joining), None if modes else no_mode_reason(poles, s),
+                          derived_window)

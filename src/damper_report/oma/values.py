@@ -288,6 +288,10 @@ class Identification:
     engineer)."""
     no_mode_reason: str | None = None
     """When no mode at all was found: why, in words for an engineer; else None."""
+    derived_window: bool = False
+    """Whether an IRF window followed the band (``irf_length_s`` None, for the band or a
+    sub-band): only then did ``irf_cycles``, ``estimate_cycles`` and ``sub_band_ratio``
+    take effect."""
 
     def mode(self, name: str) -> Mode | None:
         """The mode named ``name``, or ``None`` when it was not identified."""

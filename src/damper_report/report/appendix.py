@@ -9,7 +9,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 from ..analysis import ModeFit, TripResult
-from ..oma.values import OmaSettings
+from ..oma.values import OmaSettings, SubBand
 
 Value = float | int | str | bool | tuple[float, float] | tuple[str, ...] | None
 """A setting's value: a number, a word, yes/no, a band (Hz) or channel names; ``None`` =
@@ -33,9 +33,10 @@ def identification_settings(r: TripResult, rate_label: str,
     that differs between them is given once per fit, its key followed by the fit's modes
     (``mode_name`` words them)."""
     names = [c.name for c in r.channels]
-    rows = _settings_rows(r.identification.settings, names)
+    derived = r.identification.derived_window
+    rows = _settings_rows(r.identification.settings, names, derived)
     if r.fits:
-        per_fit = [(f, _settings_rows(f.settings, names)) for f in r.fits]
+        per_fit = [(f, _settings_rows(f.settings, names, derived)) for f in r.fits]
         rows = [row for i, row in enumerate(rows) for row in _split(row, i, per_fit, mode_name)]
     return rows + [Setting(rate_label, r.identification.fs_hz, "Hz")]
 
@@ -49,8 +50,10 @@ def _split(row: Setting, i: int, per_fit: list[tuple[ModeFit, list[Setting]]],
             for f, rows in per_fit]
 
 
-def _settings_rows(s: OmaSettings, names: list[str]) -> list[Setting]:
-    """The settings ``s`` of one identification under the rule file's keys and units."""
+def _settings_rows(s: OmaSettings, names: list[str], derived_window: bool) -> list[Setting]:
+    """The settings ``s`` of one identification under the rule file's keys and units; those
+    of a derived IRF window (cycles, the sub-band ratio) only when the window was derived,
+    the sub-bands only when the band was split."""
 
     def channels(indices) -> tuple[str, ...] | None:
         return None if indices is None else tuple(names[i] for i in indices)
@@ -61,14 +64,15 @@ def _settings_rows(s: OmaSettings, names: list[str]) -> list[Setting]:
         Setting("identification.oversampling", s.oversampling),
         Setting("identification.irf.method", s.irf_method),
         Setting("identification.irf.start_s", s.irf_start_s, "s"),
-        Setting("identification.irf.length_s", s.irf_length_s, "s"),
+        Setting("identification.irf.length_s",            # None: per sub-band ("—")
+                () if s.irf_length_s is None else s.irf_length_s, "s"),
         Setting("identification.irf.estimate_length_s",   # None: no estimation fit ("—")
                 () if s.estimate_length_s is None else s.estimate_length_s, "s"),
         Setting("identification.irf.references", channels(s.references)),
         Setting("identification.irf.responses", channels(s.responses)),
         Setting("identification.irf.rd_trigger_std", s.rd_trigger_std, "σ"),
         Setting("identification.orders.min", s.order_min),
-        Setting("identification.orders.max", s.order_max),
+        Setting("identification.orders.max", () if s.order_max is None else s.order_max),
         Setting("identification.orders.step", s.order_step),
         Setting("identification.stability.frequency_pct", 100 * s.freq_tol, "%"),
         Setting("identification.stability.damping_pct", 100 * s.damping_tol, "%"),
@@ -77,6 +81,8 @@ def _settings_rows(s: OmaSettings, names: list[str]) -> list[Setting]:
         Setting("identification.max_damping_pct", 100 * s.max_damping_ratio, "%"),
         Setting("identification.min_stable_poles", s.min_stable_poles),
         Setting("identification.min_fully_stable", s.min_fully_stable),
+        Setting("identification.join_columns", s.join_columns),
+        Setting("identification.partner_search", s.partner_search),
     ]
     for target in s.targets:
         rows.append(Setting(f"identification.modes.{target.name}.band_hz",
@@ -89,10 +95,24 @@ def _settings_rows(s: OmaSettings, names: list[str]) -> list[Setting]:
         Setting("identification.uncertainty.min_found_pct", 100 * s.min_replicates, "%"),
         Setting("column_reach", s.column_reach),
         Setting("min_energy", s.min_energy),
-        Setting("join_columns", s.join_columns),
-        Setting("partner_search", s.partner_search),
     ]
+    if derived_window:
+        rows += [Setting("identification.irf.cycles", s.irf_cycles),
+                 Setting("identification.irf.estimate_cycles", s.estimate_cycles),
+                 Setting("identification.sub_band_ratio", s.sub_band_ratio)]
+    if s.sub_bands is not None:
+        rows.append(Setting("identification.sub_bands",
+                            tuple(_sub_band_text(b) for b in s.sub_bands)))
     return rows
+
+
+def _sub_band_text(b: SubBand) -> str:
+    """One fit of a split band: ``band (core) Hz: IRF / estimation window s, ≤ highest order``
+    (``—``: no estimation fit)."""
+    def value(v) -> str:
+        return "—" if v is None else f"{v:g}"
+    return (f"{b.band_hz[0]:.3g}–{b.band_hz[1]:.3g} ({b.core_hz[0]:.3g}–{b.core_hz[1]:.3g}) Hz: "
+            f"{value(b.irf_length_s)} / {value(b.estimate_length_s)} s, ≤ {value(b.order_max)}")
 
 
 def setting_text(setting: Setting, number, yes: str, no: str, every: str,
