@@ -43,7 +43,7 @@ def floor(truth, scored, duration_s: float) -> np.ndarray:
     Whittle's Fisher information of its spectrum (white force, ξ ω T ≫ 1): σ_ξ / ξ =
     1 / √(ξ ω T) and σ_f / f = ξ · σ_ξ / ξ, times √(2/π), the mean absolute value of a
     normal error of that σ. Close modes and sensor noise only raise it."""
-    modes = np.array([m for m, keep in zip(truth, scored) if keep])
+    modes = np.array([m for m, keep in zip(truth, scored) if keep]).reshape(-1, 2)
     f, z = modes[:, 0], modes[:, 1]
     rel_xi = 1.0 / np.sqrt(z * 2 * np.pi * f * duration_s)
     return np.sqrt(2 / np.pi) * np.column_stack([z * rel_xi, rel_xi])

@@ -343,10 +343,19 @@ def test_sub_bands_of_a_rule_file(tmp_path):
 
 @pytest.mark.parametrize("sub, message", [
     ("{band_hz: [0.5, 1.6], core_hz: [0.4, 1.2]}", "core_hz [0.4, 1.2] must lie inside band_hz"),
-    ("{band_hz: [0.5, 3.6], core_hz: [0.5, 1.2]}",
+    ("{band_hz: [0.5, 3.6], core_hz: [0.5, 3.0]}",
      "sub_bands[0].band_hz: [0.5, 3.6] Hz must lie inside identification.band_hz [0.5, 3.0]"),
+    ("{band_hz: [0.5, 3.0], core_hz: [0.5, 3.0], order_max: 3}",
+     "sub_bands[0].order_max: 3 is below identification.orders.min 4"),
+    ("{band_hz: [0.5, 3.0], core_hz: [0.5, 2.0]}",
+     "sub_bands: the cores [[0.5, 2.0]] Hz must tile identification.band_hz [0.5, 3.0]"),
 ])
 def test_a_sub_band_outside_its_place_names_its_key(tmp_path, sub, message):
     (problem,) = _problems(tmp_path, "extends: default.yaml\nidentification:\n  sub_bands:\n"
                            f"    - {sub}\n")
     assert "identification" in problem and message in problem
+
+
+def test_sub_bands_may_not_be_an_empty_list(tmp_path):
+    (problem,) = _problems(tmp_path, "extends: default.yaml\nidentification:\n  sub_bands: []\n")
+    assert "identification.sub_bands: expected at least 1" in problem

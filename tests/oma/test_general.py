@@ -10,10 +10,11 @@ import numpy as np
 import pytest
 
 from damper_report.oma import OmaSettings, identification_to_dict, identify
-from damper_report.oma.derive import estimate_pairs, order_steps, pairing_tol, split_band
+from damper_report.oma.derive import (derived, estimate_pairs, order_steps, pairing_tol,
+                                      split_band)
 from damper_report.oma.stabilisation import (_modes_among, joined, mode_of, one_per_band,
                                               pick_modes)
-from damper_report.oma.values import Pole
+from damper_report.oma.values import Pole, SubBand
 from damper_report.simulate.mdof import simulate_modes
 
 SHARED = Path(__file__).resolve().parents[3] / "shared" / "data"
@@ -33,6 +34,21 @@ def test_split_band_tiles_the_band_in_overlapping_fits():
         assert sub.core_hz[1] / sub.core_hz[0] <= 2.5
         assert 0.5 <= sub.band_hz[0] <= sub.core_hz[0] < sub.core_hz[1] <= sub.band_hz[1] <= 12
     assert split_band((0.5, 1.2), 2.5) is None
+
+
+def test_derived_names_the_settings_that_follow_the_data():
+    every = ("estimate_length_s", "irf_length_s", "join_columns", "order_max", "partner_search",
+             "sub_bands")
+    assert derived(OmaSettings()) == every
+    assert derived(OmaSettings(irf_length_s=4.0, order_max=40, join_columns=False,
+                               partner_search=False)) == ()
+    assert derived(OmaSettings(estimate_cycles=0)) == tuple(n for n in every
+                                                            if n != "estimate_length_s")
+    subs = (SubBand((0.5, 1.6), (0.5, 1.2), 6.0, 40, 3.0), SubBand((0.9, 3.0), (1.2, 3.0)))
+    assert derived(OmaSettings(irf_length_s=4.0, sub_bands=subs, join_columns=True,
+                               partner_search=True)) == ("estimate_length_s", "irf_length_s",
+                                                         "order_max")
+    assert derived(OmaSettings(sub_bands=subs[:1], join_columns=True, partner_search=True)) == ()
 
 
 def test_order_steps_grow_to_the_support():
@@ -76,8 +92,9 @@ def test_derived_settings_are_resolved_noted_and_reproduce_the_result(wide, wide
     assert d["settings"]["sub_bands"][0].keys() == {"band_hz", "core_hz", "irf_length_s",
                                                     "order_max", "estimate_length_s"}
     assert d["no_mode_reason"] is None
-    assert wide_ident.derived_window and d["derived_window"] is True
-    assert not again.derived_window                   # every window given back explicitly
+    assert d["derived"] == ["estimate_length_s", "irf_length_s", "join_columns", "order_max",
+                            "partner_search", "sub_bands"]
+    assert again.derived == ()                        # every setting given back resolved
 
 
 def test_a_rule_file_asks_for_general_oma_with_its_own_mode_names(wide, wide_ident, tmp_path):
@@ -92,7 +109,8 @@ def test_a_rule_file_asks_for_general_oma_with_its_own_mode_names(wide, wide_ide
     ident = identify(wide.data, wide.fs_hz, settings=s)
     assert [m.frequency_hz for m in ident.modes] == [m.frequency_hz for m in wide_ident.modes]
     assert ident.mode("bounce").frequency_hz == pytest.approx(1.48, rel=0.01)
-    assert ident.derived_window and ident.settings.join_columns and ident.settings.partner_search
+    assert "irf_length_s" in ident.derived and ident.settings.join_columns
+    assert ident.settings.partner_search
 
 
 def test_estimate_pairs_take_the_nearest_estimate_unless_two_modes_share_it():

@@ -6,6 +6,7 @@ import pytest
 from damper_report.errors import InputError
 from damper_report.oma import (Identification, ModeTarget, OmaSettings, identification_to_dict,
                               identify)
+from damper_report.oma.values import SubBand
 from damper_report.simulate.mdof import simulate_modes
 
 
@@ -134,6 +135,11 @@ def test_diagram_holds_physical_poles_of_every_order(five_minutes):
     ({"order_min": 1}, "model orders"),
     ({"irf_length_s": 200.0}, "too short"),
     ({"oversampling_typo": 3}, "unknown OMA setting 'oversampling_typo'"),
+    ({"sub_bands": (SubBand((0.5, 3.0), (0.5, 2.0)),)}, "expected them to tile 0.5–3 Hz"),
+    ({"sub_bands": (SubBand((0.5, 2.0), (0.5, 1.5)), SubBand((1.0, 3.0), (1.2, 3.0)))},
+     "expected them to tile"),
+    ({"sub_bands": ()}, "expected them to tile"),
+    ({"sub_bands": (SubBand((0.5, 3.0), (0.5, 3.0), order_max=3),)}, "order_max 3 is below"),
 ])
 def test_bad_settings_raise_one_clear_line(five_minutes, kwargs, words):
     with pytest.raises(InputError, match=words) as err:

@@ -96,6 +96,7 @@ def test_poles_of_many_orders_at_once_are_those_of_each_order_alone():
     irf = rng.normal(size=(80, 3, 2)) * np.exp(-0.02 * np.arange(80))[:, None, None]
     reg = regression(irf, 0.05, 16)
     together = physical_poles(reg, [6, 11, 16], (0.1, 9.9), 0.5)
+    assert physical_poles(reg, [], (0.1, 9.9), 0.5) == []
     for order, poles in zip([6, 11, 16], together):
         (alone,) = physical_poles(reg, [order], (0.1, 9.9), 0.5)
         assert poles.order == order and poles.frequency_hz.size > 0

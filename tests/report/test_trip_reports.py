@@ -260,7 +260,7 @@ def test_trip_time_is_readable(text, shown):
     assert trip_time(text) == shown
 
 
-def test_appendix_gives_a_derived_windows_settings_only_when_it_was_derived(trip):
+def test_appendix_gives_the_settings_that_derive_others_only_when_they_took_effect(trip):
     from dataclasses import replace
 
     from damper_report.oma.values import SubBand
@@ -271,10 +271,16 @@ def test_appendix_gives_a_derived_windows_settings_only_when_it_was_derived(trip
     assert {"identification.join_columns", "identification.partner_search"} <= set(keys)
     split = replace(trip.identification.settings, irf_length_s=None, sub_bands=(
         SubBand((0.5, 1.6), (0.5, 1.2), 4.19, 22, None), SubBand((0.9, 3.0), (1.2, 3.0), 4.2, 40, 3.72)))
-    derived = replace(trip, identification=replace(trip.identification, settings=split,
-                                                   derived_window=True))
-    rows = {s.key: s.value for s in identification_settings(derived, "rate")}
-    assert (rows["identification.irf.cycles"], rows["identification.irf.estimate_cycles"],
-            rows["identification.sub_band_ratio"], rows["identification.irf.length_s"]) == (7.0, 3.5, 2.5, ())
-    assert rows["identification.sub_bands"] == ("0.5–1.6 (0.5–1.2) Hz: 4.19 / — s, ≤ 22",
-                                                "0.9–3 (1.2–3) Hz: 4.2 / 3.72 s, ≤ 40")
+
+    def rows(derived):
+        ident = replace(trip.identification, settings=split, derived=derived)
+        return {s.key: s.value for s in identification_settings(replace(trip, identification=ident),
+                                                                 "rate")}
+    every = rows(("estimate_length_s", "irf_length_s", "order_max", "sub_bands"))
+    assert (every["identification.irf.cycles"], every["identification.irf.estimate_cycles"],
+            every["identification.sub_band_ratio"], every["identification.irf.length_s"]) == (7.0, 3.5, 2.5, ())
+    assert every["identification.sub_bands"] == ("0.5–1.6 (0.5–1.2) Hz: 4.19 / — s; ≤ 22",
+                                                 "0.9–3 (1.2–3) Hz: 4.2 / 3.72 s; ≤ 40")
+    given = rows(("irf_length_s",))            # sub-bands and estimation windows given
+    assert "identification.irf.cycles" in given and "identification.sub_bands" in given
+    assert not {"identification.irf.estimate_cycles", "identification.sub_band_ratio"} & set(given)

@@ -31,6 +31,7 @@ from pydantic import (
 )
 
 from ..errors import InputError, RuleError
+from ..oma.derive import cores_tile
 from ..oma.values import ModeTarget, OmaSettings, ShapeRule, SubBand
 from ..recording import ChannelSpec, LoadSettings
 from ..recording.speed import MOTION_ROLES
@@ -189,7 +190,7 @@ class IdentificationRules(_Frozen):
     min_stable_poles: int = Field(4, ge=1)
     min_fully_stable: int = Field(2, ge=0)
     sub_band_ratio: float = Field(2.5, gt=1)
-    sub_bands: tuple[SubBandRule, ...] | None = None
+    sub_bands: tuple[SubBandRule, ...] | None = Field(None, min_length=1)
     join_columns: bool | None = None
     partner_search: bool | None = None
     modes: dict[str, ModeRule]
@@ -608,6 +609,15 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
             found.append((("identification", "sub_bands", i, "band_hz"),
                           f"{list(sub.band_hz)} Hz must lie inside identification.band_hz "
                           f"{[low, high]}"))
+        if sub.order_max is not None and sub.order_max < ident.orders.min:
+            found.append((("identification", "sub_bands", i, "order_max"),
+                          f"{sub.order_max} is below identification.orders.min "
+                          f"{ident.orders.min}"))
+    if ident.sub_bands and not cores_tile(ident.sub_bands, ident.band_hz):
+        found.append((("identification", "sub_bands"),
+                      f"the cores {[list(b.core_hz) for b in ident.sub_bands]} Hz must tile "
+                      f"identification.band_hz {[low, high]} in rising order, each starting where "
+                      "the one before ends (a mode is kept from one core only)"))
     found += _likelihood_problems(rules)
     for i, action in enumerate(rules.actions):
         for n in sorted(action.when.names):

@@ -41,6 +41,36 @@ def split_band(band_hz: tuple[float, float], ratio: float) -> tuple[SubBand, ...
                  for a, b in zip(edges[:-1].tolist(), edges[1:].tolist()))
 
 
+def derived(s: OmaSettings) -> tuple[str, ...]:
+    """The settings of ``s`` (as asked for, before an identification) that follow the data,
+    sorted: ``irf_length_s`` when a fit's window is None (each sub-band's when ``sub_bands``
+    are given, else the band's), ``estimate_length_s`` when such a fit's estimation window
+    comes from ``estimate_cycles``, ``order_max`` when a fit's highest order is grown,
+    ``sub_bands`` when a derived window may split the band (``sub_band_ratio``), and
+    ``join_columns`` / ``partner_search`` when None."""
+    fits = s.sub_bands or (s,)
+    names = set()
+    if any(f.irf_length_s is None for f in fits):
+        names.add("irf_length_s")
+    if s.estimate_cycles and any(f.irf_length_s is None and f.estimate_length_s is None
+                                 for f in fits):
+        names.add("estimate_length_s")
+    if any(f.order_max is None for f in fits):
+        names.add("order_max")
+    if s.sub_bands is None and s.irf_length_s is None:
+        names.add("sub_bands")
+    names.update(n for n in ("join_columns", "partner_search") if getattr(s, n) is None)
+    return tuple(sorted(names))
+
+
+def cores_tile(subs: Sequence[SubBand], band_hz: tuple[float, float]) -> bool:
+    """Whether the cores of ``subs`` tile ``band_hz`` in rising order, each one starting where
+    the one before ends (to a relative 1e-6: values written with 6 digits and read back)."""
+    edges = [band_hz[0], *(x for b in subs for x in b.core_hz), band_hz[1]]
+    return bool(subs) and all(math.isclose(a, b, rel_tol=1e-6)
+                              for a, b in zip(edges[0::2], edges[1::2]))
+
+
 def rounded(value: float) -> float:
     """``value`` to 3 significant digits (derived settings stay readable)."""
     return float(f"{value:.3g}")

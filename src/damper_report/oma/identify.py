@@ -73,6 +73,13 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings,
         if not low <= sub.band_hz[0] <= sub.core_hz[0] < sub.core_hz[1] <= sub.band_hz[1] <= high:
             raise InputError(f"sub-band {list(sub.band_hz)} Hz with core {list(sub.core_hz)} Hz: "
                              f"expected the core inside the fit, both inside {low:g}–{high:g} Hz")
+        if sub.order_max is not None and sub.order_max < s.order_min:
+            raise InputError(f"sub-band {list(sub.band_hz)} Hz: order_max {sub.order_max} is "
+                             f"below order_min = {s.order_min}")
+    if s.sub_bands is not None and not derive.cores_tile(s.sub_bands, s.band_hz):
+        raise InputError(f"sub-band cores {[list(b.core_hz) for b in s.sub_bands]} Hz: expected "
+                         f"them to tile {low:g}–{high:g} Hz in rising order, each starting "
+                         "where the one before ends (a mode is kept from one core only)")
     if not s.column_codes or not set(s.column_codes) <= set("svdfo"):
         raise InputError(f"column_codes {list(s.column_codes)}: expected some of s, v, d, f, o")
     for key, idx in (("references", s.references or ()), ("responses", s.responses or ()),
@@ -412,13 +419,11 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         (int(a), int(b)) for a, b in segments)
     _check(x, fs_hz, s, spans)
     joining = ()
-    derived_window = (s.irf_length_s is None if s.sub_bands is None
-                      else any(b.irf_length_s is None for b in s.sub_bands))
+    followed = derive.derived(s)
     if s.join_columns is None:
-        s = replace(s, join_columns=s.irf_length_s is None and all(
-            b.irf_length_s is None for b in s.sub_bands or ()))
+        s = replace(s, join_columns="irf_length_s" in followed)
         if s.join_columns:
-            joining = ("join_columns on (derived: the IRF window is derived): pieces of one "
+            joining = ("join_columns on (derived: an IRF window is derived): pieces of one "
                        "column joined, one mode per half-power band and shape",)
     if s.partner_search is None:
         s = replace(s, partner_search=s.join_columns)
@@ -445,4 +450,4 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
         orders = tuple(sorted({n for f in fits for n in f.settings.orders}))
     return Identification(modes, missing, Diagram(poles, orders, *spectrum), s, fs,
                           (*notes, *joining), None if modes else no_mode_reason(poles, s),
-                          derived_window)
+                          followed)

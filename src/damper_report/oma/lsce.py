@@ -15,7 +15,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
-from scipy import linalg
 from scipy.linalg import lapack
 
 
@@ -102,7 +101,7 @@ def _upper_residues(reg: Regression, z: np.ndarray) -> np.ndarray:
     return residues
 
 
-WELL_CONDITIONED = 1e-8
+WELL_CONDITIONED = 1e-5
 """A least-squares basis whose triangular factor has at least this reciprocal condition
 number is solved by plain QR; any other by QR with column pivoting."""
 
@@ -174,6 +173,8 @@ def physical_poles(reg: Regression, orders: Sequence[int], band_hz: tuple[float,
         by_frequency = np.argsort(freq[keep])
         found.append((order, freq[keep][by_frequency], damping[keep][by_frequency],
                       residues[by_frequency]))
+    if not found:
+        return []
     matrices = np.concatenate([r for *_, r in found]).reshape(-1, *reg.layout)
     shapes = (_dominant(matrices) if matrices.shape[0]
               else np.empty((0, reg.layout[0]), complex))

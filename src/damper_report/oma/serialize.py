@@ -62,10 +62,9 @@ def identification_to_dict(ident: Identification, channel_names: list[str] | Non
                            ) -> dict:
     """Modes (shapes normalised to max |φ| = 1, largest component at phase 0), missing modes,
     every pole of the diagram, the background spectrum, every setting (the derived ones
-    resolved, sub-bands included), whether an IRF window was derived, the sample rate the
+    resolved, sub-bands included), which of them were derived, the sample rate the
     identification ran at (Hz; the highest sub-band's), its notes and, when no mode was
-    found, why. Floats carry 6 significant
-    digits, so output is stable."""
+    found, why. Floats carry 6 significant digits, so output is stable."""
     names = shape_names(ident, channel_names)
     return {
         "modes": [_mode(m, names) for m in ident.modes],
@@ -77,7 +76,7 @@ def identification_to_dict(ident: Identification, channel_names: list[str] | Non
         "spectrum": {"frequency_hz": [_r(f) for f in ident.diagram.spectrum_hz],
                      "value": [_r(v) for v in ident.diagram.spectrum]},
         "settings": _plain(asdict(ident.settings)),
-        "derived_window": ident.derived_window,
+        "derived": list(ident.derived),
         "fs_hz": _r(ident.fs_hz),
         "notes": list(ident.notes),
         "no_mode_reason": ident.no_mode_reason,

@@ -288,10 +288,11 @@ class Identification:
     engineer)."""
     no_mode_reason: str | None = None
     """When no mode at all was found: why, in words for an engineer; else None."""
-    derived_window: bool = False
-    """Whether an IRF window followed the band (``irf_length_s`` None, for the band or a
-    sub-band): only then did ``irf_cycles``, ``estimate_cycles`` and ``sub_band_ratio``
-    take effect."""
+    derived: tuple[str, ...] = ()
+    """The settings that followed the data (``oma.derive.derived``): ``irf_length_s``,
+    ``estimate_length_s``, ``order_max``, ``sub_bands``, ``join_columns``,
+    ``partner_search``; ``irf_cycles``, ``estimate_cycles`` and ``sub_band_ratio`` took
+    effect only through the first, second and fourth of them."""
 
     def mode(self, name: str) -> Mode | None:
         """The mode named ``name``, or ``None`` when it was not identified."""

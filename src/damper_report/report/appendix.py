@@ -33,7 +33,7 @@ def identification_settings(r: TripResult, rate_label: str,
     that differs between them is given once per fit, its key followed by the fit's modes
     (``mode_name`` words them)."""
     names = [c.name for c in r.channels]
-    derived = r.identification.derived_window
+    derived = r.identification.derived
     rows = _settings_rows(r.identification.settings, names, derived)
     if r.fits:
         per_fit = [(f, _settings_rows(f.settings, names, derived)) for f in r.fits]
@@ -50,10 +50,11 @@ def _split(row: Setting, i: int, per_fit: list[tuple[ModeFit, list[Setting]]],
             for f, rows in per_fit]
 
 
-def _settings_rows(s: OmaSettings, names: list[str], derived_window: bool) -> list[Setting]:
-    """The settings ``s`` of one identification under the rule file's keys and units; those
-    of a derived IRF window (cycles, the sub-band ratio) only when the window was derived,
-    the sub-bands only when the band was split."""
+def _settings_rows(s: OmaSettings, names: list[str], derived: tuple[str, ...]
+                   ) -> list[Setting]:
+    """The settings ``s`` of one identification under the rule file's keys and units; of
+    the settings that only derive others (``Identification.derived``) those that took
+    effect, and the sub-bands when the band was split."""
 
     def channels(indices) -> tuple[str, ...] | None:
         return None if indices is None else tuple(names[i] for i in indices)
@@ -96,10 +97,10 @@ def _settings_rows(s: OmaSettings, names: list[str], derived_window: bool) -> li
         Setting("column_reach", s.column_reach),
         Setting("min_energy", s.min_energy),
     ]
-    if derived_window:
-        rows += [Setting("identification.irf.cycles", s.irf_cycles),
-                 Setting("identification.irf.estimate_cycles", s.estimate_cycles),
-                 Setting("identification.sub_band_ratio", s.sub_band_ratio)]
+    rows += [Setting(key, value) for key, value, source in (
+        ("identification.irf.cycles", s.irf_cycles, "irf_length_s"),
+        ("identification.irf.estimate_cycles", s.estimate_cycles, "estimate_length_s"),
+        ("identification.sub_band_ratio", s.sub_band_ratio, "sub_bands")) if source in derived]
     if s.sub_bands is not None:
         rows.append(Setting("identification.sub_bands",
                             tuple(_sub_band_text(b) for b in s.sub_bands)))
@@ -107,12 +108,12 @@ def _settings_rows(s: OmaSettings, names: list[str], derived_window: bool) -> li
 
 
 def _sub_band_text(b: SubBand) -> str:
-    """One fit of a split band: ``band (core) Hz: IRF / estimation window s, ≤ highest order``
-    (``—``: no estimation fit)."""
+    """One fit of a split band: ``band (core) Hz: IRF / estimation window s; ≤ highest
+    order`` (``—``: no estimation fit)."""
     def value(v) -> str:
         return "—" if v is None else f"{v:g}"
     return (f"{b.band_hz[0]:.3g}–{b.band_hz[1]:.3g} ({b.core_hz[0]:.3g}–{b.core_hz[1]:.3g}) Hz: "
-            f"{value(b.irf_length_s)} / {value(b.estimate_length_s)} s, ≤ {value(b.order_max)}")
+            f"{value(b.irf_length_s)} / {value(b.estimate_length_s)} s; ≤ {value(b.order_max)}")
 
 
 def setting_text(setting: Setting, number, yes: str, no: str, every: str,

@@ -113,7 +113,7 @@ texts:
   section_comfort: "Ride comfort checks"
   section_channels: "Channels"
   section_settings: "Appendix — settings used"
-  text_settings: "The identification settings this trip used, under their keys and in their units of the rule file (irf.start_s may be raised to the track delay, orders.max lowered to what the lags support); column_reach and min_energy are fixed by the program; a derived window adds its settings (sub_bands: band (core) Hz: IRF / estimation window s, ≤ highest order)."
+  text_settings: "The identification settings this trip used, under their keys and in their units of the rule file (irf.start_s may be raised to the track delay, orders.max lowered to what the lags support); column_reach and min_energy are fixed by the program; a derived window adds its settings (sub_bands: band (core) Hz: IRF / estimation window s; ≤ highest order)."
   section_missing: "Modes not identified"
   model_order: "Model order"
   frequency: "Frequency"

@@ -206,7 +206,7 @@ texts:
   section_comfort: "Comprobaciones de confort de marcha"
   section_channels: "Canales"
   section_settings: "Anexo — parámetros utilizados"
-  text_settings: "Parámetros de identificación usados en este viaje, con su clave y su unidad del archivo de reglas (irf.start_s puede subir hasta el retardo de la vía y orders.max bajar a lo que admiten los retardos); column_reach y min_energy los fija el programa; una ventana derivada añade sus parámetros (sub_bands: banda (núcleo) Hz: ventana IRF / de estimación s, ≤ orden máximo)."
+  text_settings: "Parámetros de identificación usados en este viaje, con su clave y su unidad del archivo de reglas (irf.start_s puede subir hasta el retardo de la vía y orders.max bajar a lo que admiten los retardos); column_reach y min_energy los fija el programa; una ventana derivada añade sus parámetros (sub_bands: banda (núcleo) Hz: ventana IRF / de estimación s; ≤ orden máximo)."
   section_missing: "Modos no identificados"
   model_order: "Orden del modelo"
   frequency: "Frecuencia"
