@@ -22,27 +22,9 @@ from scoring import score
 
 
 def poly_poles(irf, dt, p, band, maxd):
-    """Physical poles of the order-p matrix recurrence Σ_j h_i(k+j) A_j = 0 (each channel's
-    row over the references, A_p = I), fitted over every channel, with their shapes."""
-    n_lags, n_ch, n_ref = irf.shape
-    w = irf / np.linalg.norm(irf, axis=(0, 2), keepdims=True)    # each channel's rows unit
-    x = np.concatenate([w[j:n_lags - p + j] for j in range(p)], axis=2).reshape(-1, p * n_ref)
-    a = np.linalg.lstsq(x, -w[p:].reshape(-1, n_ref), rcond=None)[0]     # (p·ref, ref)
-    C = np.zeros((p * n_ref, p * n_ref))
-    C[n_ref:, :-n_ref] = np.eye((p - 1) * n_ref)
-    C[:, -n_ref:] = -a
-    z = np.linalg.eigvals(C).astype(complex)
-    reg = lsce.Regression(irf.reshape(n_lags, -1), (n_ch, n_ref), dt, np.zeros((1, 1)))
-    s = np.log(z[z.imag > 0]) / dt
-    mag = np.abs(s)
-    freq, damp = mag / (2 * np.pi), -s.real / np.where(mag > 0, mag, 1)
-    keep = (freq >= band[0]) & (freq <= band[1]) & (damp > 0) & (damp < maxd)
-    if keep.any():
-        shapes = lsce._dominant(lsce._upper_residues(reg, z)[keep].reshape(-1, n_ch, n_ref))
-    else:
-        shapes = np.empty((0, n_ch), complex)
-    o = np.argsort(freq[keep])
-    return lsce.Poles(p * n_ref, freq[keep][o], damp[keep][o], shapes[o])
+    """Physical poles of the order-p matrix recurrence (``lsce.polyreference_poles``, which
+    this prototype became)."""
+    return lsce.polyreference_poles(irf, dt, [p], band, maxd)[0]
 
 def poly_identify(c, pmax, window="detect"):
     """Modes of case ``c``: identify's sub-bands, each fitted at p = 1 … pmax over its

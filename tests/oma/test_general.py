@@ -158,15 +158,18 @@ def test_an_explicit_estimation_window_gives_the_modes_of_that_window(five_minut
     ident = identify(five_minutes.data, 100.0, irf_length_s=8.0, estimate_length_s=4.0,
                      order_max=40)
     assert ident.settings.estimate_length_s == 4.0
-    assert ident.notes[0].startswith("estimate_length_s 4 s: 3 of 3 mode(s)")
-    short = identify(five_minutes.data, 100.0, irf_length_s=4.0, order_max=40)
-    for m, e in zip(ident.modes, short.modes):
-        assert m.frequency_hz == pytest.approx(e.frequency_hz, rel=1e-9)
-        assert m.damping_ratio == pytest.approx(e.damping_ratio, rel=1e-9)
+    # 4 references: 15 blocks reach model order 60
+    assert ident.notes[0].startswith("estimate_length_s 4 s: 3 of 3 mode(s) from this shorter "
+                                     "window (polyreference LSCE, orders 4–60)")
+    alone = identify(five_minutes.data, 100.0, irf_length_s=8.0, order_max=40)
+    truth = five_minutes.truth
+    for m, a, f, xi in zip(ident.modes, alone.modes, truth.frequency_hz, truth.damping_ratio):
+        assert m.damping_ratio != a.damping_ratio
+        assert m.frequency_hz == pytest.approx(f, rel=0.01)
+        assert m.damping_ratio == pytest.approx(xi, rel=0.2)
     none = identify(five_minutes.data, 100.0, irf_length_s=8.0, estimate_length_s=0.1,
                     order_max=40)
     assert "not used" in none.notes[0]
-    alone = identify(five_minutes.data, 100.0, irf_length_s=8.0, order_max=40)
     assert [m.damping_ratio for m in none.modes] == [m.damping_ratio for m in alone.modes]
 
 
@@ -217,7 +220,7 @@ def test_shared_reference_sets(name):
     for f, xi in zip(ref["consensus_frequency_hz"], ref["consensus_damping_ratio"]):
         m = min(found, key=lambda m: abs(m.frequency_hz - f))
         assert m.frequency_hz == pytest.approx(f, rel=0.003)
-        assert m.damping_ratio == pytest.approx(xi, rel=0.3)
+        assert m.damping_ratio == pytest.approx(xi, rel=0.2)
         found.remove(m)
     assert [round(m.frequency_hz, 2) for m in found] == ([0.18] if name == "koma_shearframe"
                                                          else [])

@@ -9,7 +9,7 @@ from scipy import linalg
 from damper_report.oma import Identification, ModeTarget, identification_to_dict, identify
 from damper_report.oma.correlation import next_irf, random_decrement
 from damper_report.oma.lsce import (Poles, _dominant, _least_squares, physical_poles,
-                                    regression)
+                                    polyreference_poles, regression)
 from damper_report.oma.preprocess import preprocess
 from damper_report.oma.stabilisation import coded_poles, mac
 from damper_report.oma.values import OmaSettings
@@ -63,6 +63,28 @@ def test_lsce_recovers_exact_poles_and_shapes_from_free_decays():
         # the residue matrix φ φ_refᵀ: its singular value is |φ| |φ_ref|
         assert np.linalg.norm(poles.shapes[m]) == pytest.approx(
             np.linalg.norm(shapes[:, m]) * np.linalg.norm(shapes[:2, m]), rel=1e-8)
+
+
+def test_polyreference_lsce_recovers_exact_poles_and_shapes_from_free_decays():
+    """Matrix coefficients over 2 references: p blocks hold 2 p poles, so 2 blocks already
+    hold both modes (the scalar recurrence needs order 4), and ``Poles.order`` is 2 p."""
+    dt, k = 0.08, np.arange(60)
+    freqs, damps = np.array([1.2, 1.26]), np.array([0.02, 0.05])      # a pair 5 % apart
+    shapes = np.array([[1.0, 0.5], [-0.7, 1.0], [0.3, -0.4]])
+    s = -damps * 2 * np.pi * freqs + 1j * 2 * np.pi * freqs * np.sqrt(1 - damps**2)
+    irf = 2 * np.real(np.einsum("km,im,jm->kij", np.exp(np.outer(k * dt, s)), shapes,
+                                shapes[:2]))
+    one, two, three = polyreference_poles(irf, dt, [1, 2, 3], (0.5, 3.0), 0.2)
+    assert (one.order, two.order, three.order) == (2, 4, 6) and one.frequency_hz.size <= 1
+    for poles in (two, three):
+        np.testing.assert_allclose(poles.frequency_hz[:2], freqs, rtol=1e-8)
+        np.testing.assert_allclose(poles.damping_ratio[:2], damps, rtol=1e-6)
+    for m in range(2):
+        assert mac(two.shapes[m], shapes[:, m]) == pytest.approx(1.0, abs=1e-10)
+    # each channel scaled to unit norm: the poles do not depend on a channel's unit
+    scaled = polyreference_poles(irf * np.array([1.0, 1e3, 1e-3])[None, :, None], dt, [2],
+                                 (0.5, 3.0), 0.2)[0]
+    np.testing.assert_allclose(scaled.frequency_hz, two.frequency_hz, rtol=1e-10)
 
 
 def _poles(order, f, d, shapes):

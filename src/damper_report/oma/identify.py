@@ -12,7 +12,8 @@ from damper_report.oma import derive, partners
 from damper_report.oma.correlation import CorrelationSums, next_sums, random_decrement_sums
 from damper_report.oma.preprocess import decimated_segments, detrend
 from damper_report.oma.spectrum import first_singular_value
-from damper_report.oma.stabilisation import diagram, no_mode_reason, pick_modes
+from damper_report.oma.lsce import polyreference_poles
+from damper_report.oma.stabilisation import diagram, diagram_of_poles, no_mode_reason, pick_modes
 from damper_report.oma.uncertainty import replicate_poles, with_replicates
 from damper_report.oma.values import (Diagram, Identification, Missing, Mode, OmaSettings, Pole,
                                       SubBand)
@@ -263,7 +264,7 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
     if fit.modes and estimate is not None and estimate < fit.settings.irf_length_s:
         why = "" if s.estimate_length_s is not None else \
             f" (derived: {s.estimate_cycles:g} periods of {s.band_hz[0]:.4g} Hz)"
-        fit, note = _estimated(fit, sums, start, estimate, why, x.shape[1])
+        fit, note = _estimated(fit, sums, start, estimate, why)
         notes = (*notes, note)
     if s.partner_search and fit.modes:
         fit, note = _with_partners(fit, sums, start)
@@ -286,14 +287,14 @@ def _keeps_modes(fit: _Fit, refit: _Fit) -> bool:
     return None not in _pairs(fit.modes, refit.modes, fit.settings.freq_tol)
 
 
-def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str,
-               n_channels: int) -> tuple[_Fit, str]:
-    """``fit`` with each mode that a second fit over ``length_s`` s (at the same orders) finds
-    too (``_pairs``) taken from that fit, named
-    as before; and a note. A window too short for any model order leaves ``fit`` as it is."""
+def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str
+               ) -> tuple[_Fit, str]:
+    """``fit`` with each mode that a polyreference fit over ``length_s`` s
+    (``_polyreference_fit``) finds too (``_pairs``) taken from that fit, named as before; and
+    a note. A window too short for that fit leaves ``fit`` as it is."""
     s = replace(fit.settings, irf_length_s=length_s)
     try:
-        est = _fit_sums(sums, start, fit.fs_hz, s, n_channels)
+        est = _polyreference_fit(sums, start, fit.fs_hz, s)
     except InputError as too_short:
         return fit, f"estimate_length_s {length_s:g} s{why} not used: {too_short}"
     pairs = _pairs(fit.modes, est.modes, s.freq_tol)
@@ -301,9 +302,42 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
                   for m, k in zip(fit.modes, pairs))
     taken = sum(k is not None for k in pairs)
     note = "; ".join((f"estimate_length_s {length_s:g} s{why}: {taken} of {len(modes)} "
-                      "mode(s) from this shorter window", *est.notes))
+                      f"mode(s) from this shorter window (polyreference LSCE, orders "
+                      f"{est.settings.order_min}–{est.settings.order_max})", *est.notes))
     return replace(fit, modes=modes, settings=replace(fit.settings,
                                                       estimate_length_s=length_s)), note
+
+
+POLY_BLOCKS = 10
+POLY_ORDER = 60
+"""The polyreference estimation fit runs to ``POLY_BLOCKS`` blocks p (model orders n_ref · p),
+more with few references so that it reaches model order ``POLY_ORDER``, within what its lags
+support (12 blocks: as accurate on the tuning sets, 25 % slower)."""
+
+
+def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings) -> _Fit:
+    """The diagram and modes of a polyreference LSCE (``lsce.polyreference_poles``) of the
+    impulse responses in ``sums`` over ``s.irf_length_s`` from lag ``start``, at p = 1 …
+    ``POLY_BLOCKS`` blocks (two equations per unknown: ``(n_lags − p) · n_channels ≥
+    2 p · n_ref``), the diagram rules of ``s`` over those orders; replicates when asked."""
+    n_lags = int(round(s.irf_length_s * fs))
+    irf = _window(sums.total(), start, n_lags, s)
+    _, n_ch, n_ref = irf.shape
+    top = min(n_lags * n_ch // (n_ch + 2 * n_ref), max(POLY_BLOCKS, -(-POLY_ORDER // n_ref)))
+    if top < 2:
+        raise InputError(f"{n_lags} lags of {n_ch} channel(s) support no polyreference fit of "
+                         f"2 blocks of {n_ref} reference(s)")
+    ps = replace(s, order_min=n_ref, order_max=top * n_ref, order_step=n_ref)
+
+    def poles_of(responses: np.ndarray) -> list:
+        return polyreference_poles(responses, 1.0 / fs, range(1, top + 1), s.band_hz,
+                                   s.max_damping_ratio)
+    poles, modes, missing = diagram_of_poles(poles_of(irf), ps)
+    if s.uncertainty_blocks:
+        modes = with_replicates(modes, [
+            dict(zip(ps.orders, poles_of(_window(sums.without(b), start, n_lags, s))))
+            for b in range(sums.blocks)], ps)
+    return _Fit(poles, modes, missing, ps, fs, ())
 
 
 def _window(correlations: np.ndarray, start: int, n_lags: int, s: OmaSettings) -> np.ndarray:

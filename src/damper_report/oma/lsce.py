@@ -82,20 +82,21 @@ def roots(reg: Regression, order: int) -> np.ndarray:
     return real + 1j * imag
 
 
-def _upper_residues(reg: Regression, z: np.ndarray) -> np.ndarray:
-    """Residues (n_upper, n_responses) of the poles ``z`` with ``Im z > 0``, from all decaying
+def _upper_residues(irf: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Residues (n_upper, n_responses) of the poles ``z`` with ``Im z > 0`` in the impulse
+    responses ``irf`` (n_lags, n_responses), from all decaying
     poles fitted together on the first ``RESIDUE_LAGS`` lags (growing poles would only blow
     up the Vandermonde matrix). The impulse responses are real, so a conjugate pair enters as
     the two real columns Re zᵏ, Im zᵏ, whose coefficients (a, b) give the residue
     (a − i b)/2: the complex fit at a quarter of its cost."""
-    n = min(reg.irf.shape[0], RESIDUE_LAGS)
+    n = min(irf.shape[0], RESIDUE_LAGS)
     decaying = np.abs(z) <= 1
     upper, real = z[decaying & (z.imag > 0)], z[decaying & (z.imag == 0)].real
     powers = np.vander(upper, n, increasing=True).T
     basis = np.concatenate([powers.real, powers.imag, np.vander(real, n, increasing=True).T],
                            axis=1)
-    coef = _least_squares(basis, reg.irf[:n])
-    residues = np.zeros((int((z.imag > 0).sum()), reg.irf.shape[1]), complex)
+    coef = _least_squares(basis, irf[:n])
+    residues = np.zeros((int((z.imag > 0).sum()), irf.shape[1]), complex)
     residues[decaying[z.imag > 0]] = (coef[:upper.size] - 1j * coef[upper.size:2 * upper.size]
                                       ) / 2
     return residues
@@ -161,23 +162,59 @@ def physical_frequencies(z: np.ndarray, dt_s: float, band_hz: tuple[float, float
 def physical_poles(reg: Regression, orders: Sequence[int], band_hz: tuple[float, float],
                    max_damping_ratio: float) -> list[Poles]:
     """The poles of each of ``orders`` with positive frequency inside ``band_hz`` (Hz) and
-    ``0 < ξ < max_damping_ratio``, with their shapes: the dominant left singular vector of
-    each pole's (channel × reference) residue matrix, scaled by its singular value (those of
-    all orders in one batch)."""
+    ``0 < ξ < max_damping_ratio``, with their shapes (``_physical``)."""
+    return _physical([(n, roots(reg, n)) for n in orders], reg.irf, reg.layout, reg.dt_s,
+                     band_hz, max_damping_ratio)
+
+
+def polyreference_poles(irf: np.ndarray, dt_s: float, blocks: Sequence[int],
+                        band_hz: tuple[float, float], max_damping_ratio: float) -> list[Poles]:
+    """Polyreference LSCE of ``irf`` (n_lags, n_channels, n_references) sampled every ``dt_s``
+    s: for each ``p`` of ``blocks``, the recurrence ``Σ_{j=0}^{p} H(k + j) A_j = 0`` with
+    (n_references × n_references) matrix coefficients (``A_p = I``) over the rows ``H(k)``
+    of every channel, each channel scaled to unit norm; its ``p · n_references`` roots are
+    the eigenvalues of the block companion matrix. A pair of close modes with different
+    shapes is two poles already at low ``p``, where the scalar recurrence (``roots``) needs
+    the time window to tell them apart. ``Poles.order`` is ``p · n_references``; physical
+    poles and shapes as ``physical_poles``."""
+    n_lags, n_ch, n_ref = irf.shape
+    norms = np.linalg.norm(irf, axis=(0, 2), keepdims=True)
+    unit = irf / np.where(norms > 0, norms, 1.0)
     found = []
-    for order in orders:
-        z = roots(reg, order)
-        freq, damping, keep = physical_frequencies(z, reg.dt_s, band_hz, max_damping_ratio)
-        residues = (_upper_residues(reg, z)[keep] if keep.any()
-                    else np.empty((0, reg.irf.shape[1]), complex))
+    for p in blocks:
+        rows = np.concatenate([unit[j:n_lags - p + j] for j in range(p)], axis=2)
+        coef = _least_squares(rows.reshape(-1, p * n_ref), -unit[p:].reshape(-1, n_ref))
+        companion = np.zeros((p * n_ref, p * n_ref))
+        companion[n_ref:, :-n_ref] = np.eye((p - 1) * n_ref)
+        companion[:, -n_ref:] = -coef
+        real, imag, *_, info = _GEEV(companion, compute_vl=0, compute_vr=0)
+        if info != 0 or not np.all(np.isfinite(coef)):
+            raise np.linalg.LinAlgError(f"polyreference recurrence of {p} blocks failed")
+        found.append((p * n_ref, real + 1j * imag))
+    return _physical(found, irf.reshape(n_lags, -1), (n_ch, n_ref), dt_s, band_hz,
+                     max_damping_ratio)
+
+
+def _physical(roots_by_order: list[tuple[int, np.ndarray]], irf: np.ndarray,
+              layout: tuple[int, int], dt_s: float, band_hz: tuple[float, float],
+              max_damping_ratio: float) -> list[Poles]:
+    """For each (order, discrete poles ``z``), the poles with positive frequency inside
+    ``band_hz`` (Hz) and ``0 < ξ < max_damping_ratio``, with their shapes: the dominant left
+    singular vector of each pole's (channel × reference) residue matrix in ``irf`` (n_lags,
+    n_responses), scaled by its singular value (those of all orders in one batch)."""
+    found = []
+    for order, z in roots_by_order:
+        freq, damping, keep = physical_frequencies(z, dt_s, band_hz, max_damping_ratio)
+        residues = (_upper_residues(irf, z)[keep] if keep.any()
+                    else np.empty((0, irf.shape[1]), complex))
         by_frequency = np.argsort(freq[keep])
         found.append((order, freq[keep][by_frequency], damping[keep][by_frequency],
                       residues[by_frequency]))
     if not found:
         return []
-    matrices = np.concatenate([r for *_, r in found]).reshape(-1, *reg.layout)
+    matrices = np.concatenate([r for *_, r in found]).reshape(-1, *layout)
     shapes = (_dominant(matrices) if matrices.shape[0]
-              else np.empty((0, reg.layout[0]), complex))
+              else np.empty((0, layout[0]), complex))
     ends = np.cumsum([f.size for _, f, _, _ in found])[:-1]
     return [Poles(order, f, d, part) for (order, f, d, _), part in
             zip(found, np.split(shapes, ends))]

@@ -296,7 +296,13 @@ def diagram(irf: np.ndarray, fs: float, s: OmaSettings
 def diagram_of(reg: Regression, s: OmaSettings
                ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
     """``diagram`` of a prepared LSCE regression (``reg.max_order`` at least ``s.order_max``)."""
-    poles = coded_poles(list(poles_by_order(reg, s).values()), s)
+    return diagram_of_poles(list(poles_by_order(reg, s).values()), s)
+
+
+def diagram_of_poles(per_order: list[Poles], s: OmaSettings
+                     ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
+    """The coded poles and the modes of the physical poles of each order (rising)."""
+    poles = coded_poles(per_order, s)
     modes, missing = pick_modes(poles, s)
     return poles, modes, missing
 
