@@ -154,13 +154,23 @@ def test_peak_memory_stays_within_three_times_the_input(wide):
     assert peak <= 3 * wide.data.nbytes
 
 
-def test_an_explicit_estimation_window_gives_the_modes_of_that_window(five_minutes):
+def test_an_explicit_estimation_window_gives_the_modes_of_that_window(five_minutes,
+                                                                      monkeypatch):
+    import importlib
+
+    module = importlib.import_module("damper_report.oma.identify")
+    fitted = []
+    fit = module._polyreference_fit
+    monkeypatch.setattr(module, "_polyreference_fit",
+                        lambda sums, start, fs, s: fitted.append(s.irf_length_s)
+                        or fit(sums, start, fs, s))
     ident = identify(five_minutes.data, 100.0, irf_length_s=8.0, estimate_length_s=4.0,
                      order_max=40)
-    assert ident.settings.estimate_length_s == 4.0
-    # 4 references: 15 blocks reach model order 60
+    assert fitted == [4.0] and ident.settings.estimate_length_s == 4.0
+    # 4 references: 15 blocks reach model order 60; the modes' columns are on that grid
     assert ident.notes[0].startswith("estimate_length_s 4 s: 3 of 3 mode(s) from this shorter "
                                      "window (polyreference LSCE, orders 4–60)")
+    assert all(p.order % 4 == 0 for m in ident.modes for p in m.poles)
     alone = identify(five_minutes.data, 100.0, irf_length_s=8.0, order_max=40)
     truth = five_minutes.truth
     for m, a, f, xi in zip(ident.modes, alone.modes, truth.frequency_hz, truth.damping_ratio):
@@ -170,6 +180,9 @@ def test_an_explicit_estimation_window_gives_the_modes_of_that_window(five_minut
     none = identify(five_minutes.data, 100.0, irf_length_s=8.0, estimate_length_s=0.1,
                     order_max=40)
     assert "not used" in none.notes[0]
+    few = identify(five_minutes.data, 100.0, irf_length_s=8.0, estimate_length_s=1.0,
+                   order_max=40)          # 4 blocks: no column of 4 stable poles
+    assert "not used" in few.notes[0] and "too few for a column" in few.notes[0]
     assert [m.damping_ratio for m in none.modes] == [m.damping_ratio for m in alone.modes]
 
 
@@ -212,7 +225,7 @@ def _shared(name):
 @pytest.mark.skipif(not SHARED.is_dir(), reason="shared reference data not beside the tree")
 @pytest.mark.parametrize("name", ["koma_shearframe", "cheynet_bridge"])
 def test_shared_reference_sets(name):
-    """Every consensus mode of koma and pyOMA-2 within 0.3 % and 30 %, and no other mode
+    """Every consensus mode of koma and pyOMA-2 within 0.3 % and 20 %, and no other mode
     (but the shear frame's lowest, on which those tools differ by 0.4 %)."""
     data, fs, ref = _shared(name)
     ident = identify(data, fs, band=tuple(ref["band_hz"]))

@@ -81,10 +81,14 @@ def test_polyreference_lsce_recovers_exact_poles_and_shapes_from_free_decays():
         np.testing.assert_allclose(poles.damping_ratio[:2], damps, rtol=1e-6)
     for m in range(2):
         assert mac(two.shapes[m], shapes[:, m]) == pytest.approx(1.0, abs=1e-10)
-    # each channel scaled to unit norm: the poles do not depend on a channel's unit
-    scaled = polyreference_poles(irf * np.array([1.0, 1e3, 1e-3])[None, :, None], dt, [2],
-                                 (0.5, 3.0), 0.2)[0]
-    np.testing.assert_allclose(scaled.frequency_hz, two.frequency_hz, rtol=1e-10)
+    # each channel scaled to unit norm: with noise (where the weighting matters) the poles do
+    # not depend on a channel's unit
+    noisy = irf + 0.05 * np.random.default_rng(1).normal(size=irf.shape)
+    units = np.array([1.0, 1e3, 1e-3])[None, :, None]
+    plain, scaled = (polyreference_poles(x, dt, [3], (0.5, 3.0), 0.2)[0]
+                     for x in (noisy, noisy * units))
+    np.testing.assert_allclose(scaled.frequency_hz, plain.frequency_hz, rtol=1e-10)
+    np.testing.assert_allclose(scaled.damping_ratio, plain.damping_ratio, rtol=1e-8)
 
 
 def _poles(order, f, d, shapes):

@@ -10,9 +10,9 @@ import numpy as np
 from damper_report.errors import InputError
 from damper_report.oma import derive, partners
 from damper_report.oma.correlation import CorrelationSums, next_sums, random_decrement_sums
+from damper_report.oma.lsce import polyreference_poles
 from damper_report.oma.preprocess import decimated_segments, detrend
 from damper_report.oma.spectrum import first_singular_value
-from damper_report.oma.lsce import polyreference_poles
 from damper_report.oma.stabilisation import diagram, diagram_of_poles, no_mode_reason, pick_modes
 from damper_report.oma.uncertainty import replicate_poles, with_replicates
 from damper_report.oma.values import (Diagram, Identification, Missing, Mode, OmaSettings, Pole,
@@ -301,32 +301,36 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
     modes = tuple(m if k is None else replace(est.modes[k], name=m.name)
                   for m, k in zip(fit.modes, pairs))
     taken = sum(k is not None for k in pairs)
-    note = "; ".join((f"estimate_length_s {length_s:g} s{why}: {taken} of {len(modes)} "
-                      f"mode(s) from this shorter window (polyreference LSCE, orders "
-                      f"{est.settings.order_min}–{est.settings.order_max})", *est.notes))
+    note = (f"estimate_length_s {length_s:g} s{why}: {taken} of {len(modes)} mode(s) from "
+            f"this shorter window (polyreference LSCE, orders {est.settings.order_min}–"
+            f"{est.settings.order_max})")
     return replace(fit, modes=modes, settings=replace(fit.settings,
                                                       estimate_length_s=length_s)), note
 
 
 POLY_BLOCKS = 10
+"""The polyreference estimation fit runs to at least this many blocks p (model orders
+n_ref · p; 12 blocks: as accurate on the tuning sets, 25 % slower)…"""
 POLY_ORDER = 60
-"""The polyreference estimation fit runs to ``POLY_BLOCKS`` blocks p (model orders n_ref · p),
-more with few references so that it reaches model order ``POLY_ORDER``, within what its lags
-support (12 blocks: as accurate on the tuning sets, 25 % slower)."""
+"""…and with few references to as many as reach this model order, both within what the
+lags support."""
 
 
 def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings) -> _Fit:
     """The diagram and modes of a polyreference LSCE (``lsce.polyreference_poles``) of the
     impulse responses in ``sums`` over ``s.irf_length_s`` from lag ``start``, at p = 1 …
-    ``POLY_BLOCKS`` blocks (two equations per unknown: ``(n_lags − p) · n_channels ≥
-    2 p · n_ref``), the diagram rules of ``s`` over those orders; replicates when asked."""
+    ``POLY_BLOCKS`` blocks or more (``POLY_ORDER``), within what the lags support (two
+    equations per unknown: ``(n_lags − p) · n_channels ≥ 2 p · n_ref``), the diagram rules
+    of ``s`` over those orders; replicates when asked. Too few blocks for a column of
+    ``s.min_stable_poles`` stable poles: ``InputError``."""
     n_lags = int(round(s.irf_length_s * fs))
     irf = _window(sums.total(), start, n_lags, s)
     _, n_ch, n_ref = irf.shape
     top = min(n_lags * n_ch // (n_ch + 2 * n_ref), max(POLY_BLOCKS, -(-POLY_ORDER // n_ref)))
-    if top < 2:
-        raise InputError(f"{n_lags} lags of {n_ch} channel(s) support no polyreference fit of "
-                         f"2 blocks of {n_ref} reference(s)")
+    if top <= s.min_stable_poles:
+        raise InputError(f"{n_lags} lags of {n_ch} channel(s) support {top} polyreference "
+                         f"block(s) of {n_ref} reference(s), too few for a column of "
+                         f"{s.min_stable_poles} stable poles")
     ps = replace(s, order_min=n_ref, order_max=top * n_ref, order_step=n_ref)
 
     def poles_of(responses: np.ndarray) -> list:
@@ -335,7 +339,7 @@ def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSetti
     poles, modes, missing = diagram_of_poles(poles_of(irf), ps)
     if s.uncertainty_blocks:
         modes = with_replicates(modes, [
-            dict(zip(ps.orders, poles_of(_window(sums.without(b), start, n_lags, s))))
+            {p.order: p for p in poles_of(_window(sums.without(b), start, n_lags, s))}
             for b in range(sums.blocks)], ps)
     return _Fit(poles, modes, missing, ps, fs, ())
 

@@ -5,7 +5,8 @@ Every impulse response ``h_c[k]`` (channel × reference) obeys the same linear r
 are the least-squares solution stacked over all responses; the roots ``z_r`` of the polynomial
 give the poles ``s_r = ln(z_r)/Δt``; residues by least squares give one complex shape per pole.
 The normal equations of every order are sub-blocks of one Gram matrix built for the largest
-order, so a whole stabilisation diagram costs one matrix product.
+order, so a whole stabilisation diagram costs one matrix product. The polyreference variant
+(``polyreference_poles``) has matrix coefficients over the references instead of scalars.
 """
 
 from __future__ import annotations
@@ -184,12 +185,15 @@ def polyreference_poles(irf: np.ndarray, dt_s: float, blocks: Sequence[int],
     for p in blocks:
         rows = np.concatenate([unit[j:n_lags - p + j] for j in range(p)], axis=2)
         coef = _least_squares(rows.reshape(-1, p * n_ref), -unit[p:].reshape(-1, n_ref))
+        if not np.all(np.isfinite(coef)):
+            raise np.linalg.LinAlgError(f"non-finite polyreference recurrence of {p} blocks")
         companion = np.zeros((p * n_ref, p * n_ref))
         companion[n_ref:, :-n_ref] = np.eye((p - 1) * n_ref)
         companion[:, -n_ref:] = -coef
         real, imag, *_, info = _GEEV(companion, compute_vl=0, compute_vr=0)
-        if info != 0 or not np.all(np.isfinite(coef)):
-            raise np.linalg.LinAlgError(f"polyreference recurrence of {p} blocks failed")
+        if info != 0:
+            raise np.linalg.LinAlgError(f"eigenvalues of {p} polyreference blocks did not "
+                                        "converge")
         found.append((p * n_ref, real + 1j * imag))
     return _physical(found, irf.reshape(n_lags, -1), (n_ch, n_ref), dt_s, band_hz,
                      max_damping_ratio)

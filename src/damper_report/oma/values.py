@@ -71,7 +71,7 @@ class OmaSettings:
     estimate_cycles: float = 3.5
     """With a derived IRF window, the (sub-)band is fitted a second time with a window of this
     many periods of its lower edge, by polyreference LSCE (``lsce.polyreference_poles``, the
-    orders ``identify.POLY_BLOCKS`` says); a mode of the first
+    orders ``identify.POLY_BLOCKS`` and ``POLY_ORDER`` say, within what the lags support); a mode of the first
     fit that the second one finds too (one mode within ``freq_tol`` or, when wider, the
     mode's half-power band ±ξ) takes its values from it. The shorter window holds less of
     the correlation functions' estimation noise, the longer one resolves close modes
