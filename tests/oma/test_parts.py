@@ -65,6 +65,24 @@ def test_lsce_recovers_exact_poles_and_shapes_from_free_decays():
             np.linalg.norm(shapes[:, m]) * np.linalg.norm(shapes[:2, m]), rel=1e-8)
 
 
+def test_singular_normal_equations_take_the_minimum_norm_recurrence():
+    """Responses that fewer terms describe exactly (zero, or one noise-free mode on two
+    identical channels) make the normal equations of higher orders singular: no error, the
+    true poles, and none where there are none."""
+    assert all(p.frequency_hz.size == 0 for p in
+               physical_poles(regression(np.zeros((60, 2, 2)), 0.05, 12), [4, 8, 12],
+                              (0.1, 9.9), 0.5))
+    dt, k = 0.05, np.arange(100)
+    decay = np.exp(-0.05 * 2 * np.pi * k * dt) * np.cos(2 * np.pi * k * dt)
+    reg = regression(np.stack([decay, decay], axis=1)[:, :, None], dt, 12)
+    assert np.linalg.matrix_rank(reg.gram[:8, :8]) < 8
+    for poles in physical_poles(reg, [2, 8, 12], (0.1, 9.9), 0.5):
+        nearest = np.argmin(np.abs(poles.frequency_hz - 1.0))
+        assert poles.frequency_hz[nearest] == pytest.approx(np.sqrt(1 + 0.05**2), rel=1e-8)
+        assert poles.damping_ratio[nearest] == pytest.approx(0.05 / np.sqrt(1 + 0.05**2),
+                                                             rel=1e-6)
+
+
 def test_polyreference_lsce_recovers_exact_poles_and_shapes_from_free_decays():
     """Matrix coefficients over 2 references: p blocks hold 2 p poles, so 2 blocks already
     hold both modes (the scalar recurrence needs order 4), and ``Poles.order`` is 2 p."""

@@ -70,11 +70,15 @@ def regression(irf: np.ndarray, dt_s: float, max_order: int) -> Regression:
 
 def roots(reg: Regression, order: int) -> np.ndarray:
     """The discrete poles ``z_r`` of the recurrence of ``order`` terms (the roots of a real
-    polynomial: real, or in exactly conjugate pairs)."""
+    polynomial: real, or in exactly conjugate pairs). Singular normal equations (responses
+    that fewer terms describe exactly: noise-free, duplicated or zero) take their
+    minimum-norm solution."""
     g = reg.gram
     *_, beta, info = _GESV(g[:order, :order], -g[:order, order])
-    if info > 0 or not np.all(np.isfinite(beta)):
-        raise np.linalg.LinAlgError(f"singular or non-finite normal equations of order {order}")
+    if info > 0:
+        beta = _least_squares(g[:order, :order], -g[:order, order:order + 1])[:, 0]
+    if not np.all(np.isfinite(beta)):
+        raise np.linalg.LinAlgError(f"non-finite normal equations of order {order}")
     companion = np.diag(np.ones(order - 1), -1)
     companion[0] = -beta[::-1]
     real, imag, *_, info = _GEEV(companion, compute_vl=0, compute_vr=0)
