@@ -17,15 +17,19 @@ BAND = (0.5, 3.0)
 ALONE = {"band": BAND, "estimate_cycles": 0}
 """The search over the IRF window, without the estimation fit: in this record the strong
 mode's shape from the polyreference estimation fit (MAC 0.999 with the truth, 1.000 from the
-detection fit) leaves the partner hidden; over seeds 0–11 the default identification has a mode within 2 %
-of it in 3 of the 12 records, as before that fit."""
+detection fit) leaves the partner hidden; over seeds 0–11 the default identification has a
+mode within 2 % of it in 3 of the 12 records, as before that fit."""
+
+
+def _record(seed):
+    shapes = np.random.default_rng(0).uniform(-1.0, 1.0, (6, 4))
+    shapes[:, 2] *= 0.7
+    return simulate_modes(FREQ_HZ, DAMPING, shapes, 1200.0, 25.0, noise=0.1, seed=seed)
 
 
 @pytest.fixture(scope="module")
 def hidden():
-    shapes = np.random.default_rng(0).uniform(-1.0, 1.0, (6, 4))
-    shapes[:, 2] *= 0.7
-    return simulate_modes(FREQ_HZ, DAMPING, shapes, 1200.0, 25.0, noise=0.1, seed=0)
+    return _record(0)
 
 
 def _near(ident, f_hz, tol=0.02):
@@ -69,6 +73,20 @@ def test_a_mode_hidden_beside_a_strong_one_is_found_and_nothing_else(hidden):
     assert partner.beside_hz == parent.frequency_hz and parent.beside_hz is None
     assert any(f"{partner.frequency_hz:.4g} Hz" in n
                and f"found with the {parent.frequency_hz:.4g} Hz mode's shape" in n
+               for n in ident.notes)
+
+
+def test_the_default_search_runs_over_the_estimation_window():
+    """With the estimation fit, the search runs over its shorter window, with the estimated
+    shapes; in seed 4, one of the records where it finds the partner (``ALONE``)."""
+    ident = identify(_record(4).data, 25.0, band=BAND)
+    partner, parent = _near(ident, 1.53)[0], _near(ident, 1.47)[0]
+    assert partner.beside_hz == parent.frequency_hz
+    assert partner.frequency_hz == pytest.approx(1.53, rel=0.01)
+    assert partner.damping_ratio == pytest.approx(0.045, rel=0.35)
+    window = ident.settings.sub_bands[1].estimate_length_s
+    assert window < ident.settings.sub_bands[1].irf_length_s
+    assert any(f"partner search over {window:g} s: {partner.frequency_hz:.4g} Hz" in n
                for n in ident.notes)
 
 
