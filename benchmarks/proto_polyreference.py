@@ -21,11 +21,6 @@ from damper_report.oma.stabilisation import coded_poles, pick_modes
 from scoring import score
 
 
-def poly_poles(irf, dt, p, band, maxd):
-    """Physical poles of the order-p matrix recurrence (``lsce.polyreference_poles``, which
-    this prototype became)."""
-    return lsce.polyreference_poles(irf, dt, [p], band, maxd)[0]
-
 def poly_identify(c, pmax, window="detect"):
     """Modes of case ``c``: identify's sub-bands, each fitted at p = 1 … pmax over its
     detection (or estimation) window, the modes of each core."""
@@ -43,7 +38,8 @@ def poly_identify(c, pmax, window="detect"):
         s = replace(s0, band_hz=sub.band_hz, order_min=n_ref, order_max=pmax * n_ref,
                     order_step=n_ref, sub_bands=None, join_columns=True,
                     energy_floor_hz=sub.core_hz)
-        per = [poly_poles(irf, 1 / fs, p, sub.band_hz, s.max_damping_ratio) for p in range(1, pmax + 1)]
+        per = lsce.polyreference_poles(irf, 1 / fs, range(1, pmax + 1), sub.band_hz,
+                                       s.max_damping_ratio)    # what this prototype became
         poles = coded_poles(per, s)
         found, _ = pick_modes(poles, s)
         modes += [m for m in found if sub.core_hz[0] <= m.frequency_hz <= sub.core_hz[1]]

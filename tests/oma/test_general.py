@@ -85,7 +85,9 @@ def test_derived_settings_are_resolved_noted_and_reproduce_the_result(wide, wide
     assert s.irf_length_s is None and s.order_max is None        # per sub-band
     assert len(s.sub_bands) == 4
     assert all(b.irf_length_s > 0 and b.order_max >= s.order_min for b in s.sub_bands)
-    assert len(wide_ident.notes) == 6 and all("(derived" in n for n in wide_ident.notes)
+    # a note per sub-band, then join_columns and partner_search
+    assert len(wide_ident.notes) == len(s.sub_bands) + 2
+    assert all("(derived" in n for n in wide_ident.notes)
     again = identify(wide.data, wide.fs_hz, settings=s)
     assert [m.frequency_hz for m in again.modes] == [m.frequency_hz for m in wide_ident.modes]
     d = identification_to_dict(wide_ident)
@@ -184,6 +186,18 @@ def test_an_explicit_estimation_window_gives_the_modes_of_that_window(five_minut
                    order_max=40)          # 4 blocks: no column of 4 stable poles
     assert "not used" in few.notes[0] and "too few for a column" in few.notes[0]
     assert [m.damping_ratio for m in none.modes] == [m.damping_ratio for m in alone.modes]
+
+
+def test_one_derived_sub_band_window_turns_the_close_mode_rules_on(five_minutes):
+    """join_columns (and so partner_search) follow a derived window in any fit, not only
+    when every sub-band's window is derived."""
+    def subs(first_window):
+        return (SubBand((0.5, 2.0), (0.5, 1.3), irf_length_s=first_window),
+                SubBand((1.0, 3.0), (1.3, 3.0), irf_length_s=4.0))
+    one = identify(five_minutes.data, 100.0, band=(0.5, 3.0), sub_bands=subs(None))
+    assert one.settings.join_columns is True and one.settings.partner_search is True
+    none = identify(five_minutes.data, 100.0, band=(0.5, 3.0), sub_bands=subs(6.0))
+    assert none.settings.join_columns is False and none.settings.partner_search is False
 
 
 def test_explicit_settings_win(five_minutes):

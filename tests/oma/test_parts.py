@@ -8,8 +8,8 @@ from scipy import linalg
 
 from damper_report.oma import Identification, ModeTarget, identification_to_dict, identify
 from damper_report.oma.correlation import next_irf, random_decrement
-from damper_report.oma.lsce import (Poles, _dominant, _least_squares, physical_poles,
-                                    polyreference_poles, regression)
+from damper_report.oma.lsce import (Poles, Regression, _dominant, _least_squares,
+                                    physical_poles, polyreference_poles, regression, roots)
 from damper_report.oma.preprocess import preprocess
 from damper_report.oma.stabilisation import coded_poles, mac
 from damper_report.oma.values import OmaSettings
@@ -66,21 +66,13 @@ def test_lsce_recovers_exact_poles_and_shapes_from_free_decays():
 
 
 def test_singular_normal_equations_take_the_minimum_norm_recurrence():
-    """Responses that fewer terms describe exactly (zero, or one noise-free mode on two
-    identical channels) make the normal equations of higher orders singular: no error, the
-    true poles, and none where there are none."""
-    assert all(p.frequency_hz.size == 0 for p in
-               physical_poles(regression(np.zeros((60, 2, 2)), 0.05, 12), [4, 8, 12],
-                              (0.1, 9.9), 0.5))
-    dt, k = 0.05, np.arange(100)
-    decay = np.exp(-0.05 * 2 * np.pi * k * dt) * np.cos(2 * np.pi * k * dt)
-    reg = regression(np.stack([decay, decay], axis=1)[:, :, None], dt, 12)
-    assert np.linalg.matrix_rank(reg.gram[:8, :8]) < 8
-    for poles in physical_poles(reg, [2, 8, 12], (0.1, 9.9), 0.5):
-        nearest = np.argmin(np.abs(poles.frequency_hz - 1.0))
-        assert poles.frequency_hz[nearest] == pytest.approx(np.sqrt(1 + 0.05**2), rel=1e-8)
-        assert poles.damping_ratio[nearest] == pytest.approx(0.05 / np.sqrt(1 + 0.05**2),
-                                                             rel=1e-6)
+    """Exactly singular normal equations (G = all ones, right-hand side −1): no error, the
+    minimum-norm β = (−½, −½), so the recurrence z² − ½ z − ½ with roots 1 and −½ (an LU
+    solution would give other roots, 1.618 and −0.618)."""
+    reg = Regression(np.zeros((3, 1)), (1, 1), 0.1, np.ones((3, 3)))
+    np.testing.assert_allclose(np.sort(roots(reg, 2).real), [-0.5, 1.0], atol=1e-12)
+    assert physical_poles(regression(np.zeros((60, 2, 2)), 0.05, 12), [4, 8, 12],
+                          (0.1, 9.9), 0.5)[0].frequency_hz.size == 0      # zero responses
 
 
 def test_polyreference_lsce_recovers_exact_poles_and_shapes_from_free_decays():

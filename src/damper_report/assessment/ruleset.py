@@ -109,9 +109,9 @@ class IrfRules(_Frozen):
 
     method: Literal["next", "rd"] = "next"
     length_s: float | None = Field(4.0, gt=0)
-    cycles: float = Field(7.0, gt=0)
+    cycles: float = Field(OmaSettings.irf_cycles, gt=0)
     estimate_length_s: float | None = Field(None, gt=0)
-    estimate_cycles: float = Field(3.5, ge=0)
+    estimate_cycles: float = Field(OmaSettings.estimate_cycles, ge=0)
     start_s: float = Field(1.0, ge=0)
     references: tuple[str, ...] | None = None
     responses: tuple[str, ...] | None = None
@@ -189,7 +189,7 @@ class IdentificationRules(_Frozen):
     max_damping_pct: float = Field(20.0, gt=0, le=100)
     min_stable_poles: int = Field(4, ge=1)
     min_fully_stable: int = Field(2, ge=0)
-    sub_band_ratio: float = Field(2.5, gt=1)
+    sub_band_ratio: float = Field(OmaSettings.sub_band_ratio, gt=1)
     sub_bands: tuple[SubBandRule, ...] | None = Field(None, min_length=1)
     join_columns: bool | None = None
     partner_search: bool | None = None

@@ -100,10 +100,12 @@ def on_grid(s: OmaSettings, order: int) -> int:
     return s.order_min + (order - s.order_min) // s.order_step * s.order_step
 
 
-def supported_order(n_lags: int, n_responses: int) -> int:
-    """Largest model order ``n`` whose recurrence fit has at least two equations per unknown:
-    ``(n_lags − n) · n_responses ≥ 2 n``."""
-    return n_lags * n_responses // (n_responses + 2)
+def supported_order(n_lags: int, n_responses: int, unknowns: int = 1) -> int:
+    """Largest order ``n`` whose recurrence fit has at least two equations per unknown:
+    ``(n_lags − n) · n_responses ≥ 2 n · unknowns`` (``unknowns`` per order and equation: 1
+    for the scalar recurrence, the number of references for the polyreference one, where
+    ``n`` counts blocks)."""
+    return n_lags * n_responses // (n_responses + 2 * unknowns)
 
 
 def order_steps(order_min: int, most: int) -> list[int]:

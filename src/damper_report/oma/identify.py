@@ -294,16 +294,15 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
     a note. A window too short for that fit leaves ``fit`` as it is."""
     s = replace(fit.settings, irf_length_s=length_s)
     try:
-        est = _polyreference_fit(sums, start, fit.fs_hz, s)
+        estimates, ps = _polyreference_fit(sums, start, fit.fs_hz, s)
     except InputError as too_short:
         return fit, f"estimate_length_s {length_s:g} s{why} not used: {too_short}"
-    pairs = _pairs(fit.modes, est.modes, s.freq_tol)
-    modes = tuple(m if k is None else replace(est.modes[k], name=m.name)
+    pairs = _pairs(fit.modes, estimates, s.freq_tol)
+    modes = tuple(m if k is None else replace(estimates[k], name=m.name)
                   for m, k in zip(fit.modes, pairs))
     taken = sum(k is not None for k in pairs)
     note = (f"estimate_length_s {length_s:g} s{why}: {taken} of {len(modes)} mode(s) from "
-            f"this shorter window (polyreference LSCE, orders {est.settings.order_min}–"
-            f"{est.settings.order_max})")
+            f"this shorter window (polyreference LSCE, orders {ps.order_min}–{ps.order_max})")
     return replace(fit, modes=modes, settings=replace(fit.settings,
                                                       estimate_length_s=length_s)), note
 
@@ -316,8 +315,9 @@ POLY_ORDER = 60
 lags support."""
 
 
-def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings) -> _Fit:
-    """The diagram and modes of a polyreference LSCE (``lsce.polyreference_poles``) of the
+def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings
+                       ) -> tuple[tuple[Mode, ...], OmaSettings]:
+    """The modes, and the settings of their diagram, of a polyreference LSCE (``lsce.polyreference_poles``) of the
     impulse responses in ``sums`` over ``s.irf_length_s`` from lag ``start``, at p = 1 …
     ``POLY_BLOCKS`` blocks or more (``POLY_ORDER``), within what the lags support (two
     equations per unknown: ``(n_lags − p) · n_channels ≥ 2 p · n_ref``), the diagram rules
@@ -326,7 +326,8 @@ def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSetti
     n_lags = int(round(s.irf_length_s * fs))
     irf = _window(sums.total(), start, n_lags, s)
     _, n_ch, n_ref = irf.shape
-    top = min(n_lags * n_ch // (n_ch + 2 * n_ref), max(POLY_BLOCKS, -(-POLY_ORDER // n_ref)))
+    top = min(derive.supported_order(n_lags, n_ch, n_ref),
+              max(POLY_BLOCKS, -(-POLY_ORDER // n_ref)))
     if top <= s.min_stable_poles:
         raise InputError(f"{n_lags} lags of {n_ch} channel(s) support {top} polyreference "
                          f"block(s) of {n_ref} reference(s), too few for a column of "
@@ -336,12 +337,12 @@ def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSetti
     def poles_of(responses: np.ndarray) -> list:
         return polyreference_poles(responses, 1.0 / fs, range(1, top + 1), s.band_hz,
                                    s.max_damping_ratio)
-    poles, modes, missing = diagram_of_poles(poles_of(irf), ps)
+    modes = diagram_of_poles(poles_of(irf), ps)[1]
     if s.uncertainty_blocks:
         modes = with_replicates(modes, [
             {p.order: p for p in poles_of(_window(sums.without(b), start, n_lags, s))}
             for b in range(sums.blocks)], ps)
-    return _Fit(poles, modes, missing, ps, fs, ())
+    return modes, ps
 
 
 def _window(correlations: np.ndarray, start: int, n_lags: int, s: OmaSettings) -> np.ndarray:

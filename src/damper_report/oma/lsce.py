@@ -70,9 +70,9 @@ def regression(irf: np.ndarray, dt_s: float, max_order: int) -> Regression:
 
 def roots(reg: Regression, order: int) -> np.ndarray:
     """The discrete poles ``z_r`` of the recurrence of ``order`` terms (the roots of a real
-    polynomial: real, or in exactly conjugate pairs). Singular normal equations (responses
-    that fewer terms describe exactly: noise-free, duplicated or zero) take their
-    minimum-norm solution."""
+    polynomial: real, or in exactly conjugate pairs). Exactly singular normal equations (the
+    LU factorisation breaks down, e.g. all-zero responses) take their minimum-norm
+    solution."""
     g = reg.gram
     *_, beta, info = _GESV(g[:order, :order], -g[:order, order])
     if info > 0:
