@@ -90,6 +90,20 @@ def test_the_default_search_runs_over_the_estimation_window():
                for n in ident.notes)
 
 
+def test_an_estimation_window_too_short_to_fit_is_not_searched_either(hidden):
+    """The search runs over the window whose modes it sees: the IRF window when the
+    estimation fit was not used (1 s: too few lags), never the unused window."""
+    close = {"band": BAND, "irf_length_s": 8.0, "join_columns": True, "partner_search": True}
+    short = identify(hidden.data, hidden.fs_hz, **close, estimate_length_s=1.0)
+    assert any("estimate_length_s 1 s not used" in n for n in short.notes)
+    assert short.settings.estimate_length_s is None
+    assert any(n.startswith("partner search over 8 s: ") for n in short.notes)
+    plain = identify(hidden.data, hidden.fs_hz, **close)
+    assert [(m.frequency_hz, m.beside_hz) for m in short.modes] == \
+        [(m.frequency_hz, m.beside_hz) for m in plain.modes]
+    assert _near(short, 1.53)[0].beside_hz is not None
+
+
 def test_a_partner_carries_its_jackknife_replicates(hidden):
     ident = identify(hidden.data, hidden.fs_hz, **ALONE, uncertainty_blocks=8)
     partner = _near(ident, 1.53)[0]

@@ -291,12 +291,14 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
                ) -> tuple[_Fit, str]:
     """``fit`` with each mode that a polyreference fit over ``length_s`` s
     (``_polyreference_fit``) finds too (``_pairs``) taken from that fit, named as before; and
-    a note. A window too short for that fit leaves ``fit`` as it is."""
+    a note. A window too short for that fit leaves the modes as they are and no estimation
+    window in the settings (the partner search then uses the IRF window)."""
     s = replace(fit.settings, irf_length_s=length_s)
     try:
         estimates, ps = _polyreference_fit(sums, start, fit.fs_hz, s)
     except InputError as too_short:
-        return fit, f"estimate_length_s {length_s:g} s{why} not used: {too_short}"
+        return (replace(fit, settings=replace(fit.settings, estimate_length_s=None)),
+                f"estimate_length_s {length_s:g} s{why} not used: {too_short}")
     pairs = _pairs(fit.modes, estimates, s.freq_tol)
     modes = tuple(m if k is None else replace(estimates[k], name=m.name)
                   for m, k in zip(fit.modes, pairs))
