@@ -189,7 +189,8 @@ def _sums(y: list[np.ndarray], n_lags: int, s: OmaSettings, blocks: int) -> Corr
 def _fit_sums(sums: CorrelationSums, start: int, fs: float, s: OmaSettings, n_channels: int
               ) -> _Fit:
     """The diagram and modes of the impulse responses in ``sums`` over ``s.irf_length_s``
-    from lag ``start``: orders grown or lowered to the support, replicates when asked."""
+    from lag ``start``: orders grown or lowered to the support (no replicates: ``_fit`` adds
+    those of the modes it keeps, ``_replicated``)."""
     notes = []
     n_lags = int(round(s.irf_length_s * fs))
     most, n_responses = _most_order(s, n_lags, n_channels, fs)
@@ -203,8 +204,6 @@ def _fit_sums(sums: CorrelationSums, start: int, fs: float, s: OmaSettings, n_ch
                          f"{n_responses} impulse response(s) support no higher model order")
             s = replace(s, order_max=most)
         poles, modes, missing = diagram(irf, fs, s)
-    if s.uncertainty_blocks:
-        modes = _with_replicates(modes, sums, start, n_lags, fs, s)
     return _Fit(poles, modes, missing, s, fs, tuple(notes))
 
 
@@ -266,6 +265,8 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
             f" (derived: {s.estimate_cycles:g} periods of {s.band_hz[0]:.4g} Hz)"
         fit, note = _estimated(fit, sums, start, estimate, why)
         notes = (*notes, note)
+    if s.uncertainty_blocks:
+        fit = _replicated(fit, sums, start)
     if s.partner_search and fit.modes:
         fit, note = _with_partners(fit, sums, start)
         notes = (*notes, note)
@@ -376,6 +377,20 @@ def _with_partners(fit: _Fit, sums: CorrelationSums, start: int) -> tuple[_Fit, 
         f"partner search over {length:g} s: " + "; ".join(
             f"{p.frequency_hz:.4g} Hz ({100 * p.damping_ratio:.3g} %) found with the "
             f"{p.beside_hz:.4g} Hz mode's shape projected out" for p in found))
+
+
+def _replicated(fit: _Fit, sums: CorrelationSums, start: int) -> _Fit:
+    """``fit`` with the jackknife replicates, over its own window and orders, of each mode
+    that has none yet (the estimation fit brings those of the modes it gives): computed once,
+    for the fit that is kept."""
+    todo = tuple(m for m in fit.modes if m.replicates is None)
+    if not todo:
+        return fit
+    s = fit.settings
+    done = iter(_with_replicates(todo, sums, start, int(round(s.irf_length_s * fit.fs_hz)),
+                                 fit.fs_hz, s))
+    return replace(fit, modes=tuple(next(done) if m.replicates is None else m
+                                    for m in fit.modes))
 
 
 def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, n_lags: int,
