@@ -200,6 +200,18 @@ def test_one_derived_sub_band_window_turns_the_close_mode_rules_on(five_minutes)
     assert none.settings.join_columns is False and none.settings.partner_search is False
 
 
+def test_a_split_band_keeps_the_orders_and_estimation_window_asked_for(five_minutes):
+    """order_max and estimate_length_s given with a derived window hold in every sub-band of
+    the split (before: silently derived per sub-band while the settings said otherwise)."""
+    ident = identify(five_minutes.data, 100.0, band=(0.5, 3.0), order_max=30,
+                     estimate_length_s=3.0)
+    assert len(ident.settings.sub_bands) == 2
+    assert all(b.order_max == 30 and b.estimate_length_s == 3.0
+               for b in ident.settings.sub_bands)
+    assert "order_max" not in ident.derived and "estimate_length_s" not in ident.derived
+    assert all("estimate_length_s 3 s:" in n for n in ident.notes[:2])
+
+
 def test_explicit_settings_win(five_minutes):
     ident = identify(five_minutes.data, 100.0, irf_length_s=4.0, order_max=40)
     assert ident.settings.sub_bands is None and ident.notes == ()

@@ -489,7 +489,10 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
                        "in turn")
     subs = s.sub_bands
     if subs is None and s.irf_length_s is None:
-        subs = derive.split_band(s.band_hz, s.sub_band_ratio)
+        split = derive.split_band(s.band_hz, s.sub_band_ratio)
+        if split is not None:     # each sub-band keeps the orders and window asked for
+            subs = tuple(replace(b, order_max=s.order_max,
+                                 estimate_length_s=s.estimate_length_s) for b in split)
     if subs is None:
         fit, y = _fit(x, fs_hz, s, spans)
         poles, modes, missing, s, fs, notes = (fit.poles, fit.modes, fit.missing, fit.settings,
