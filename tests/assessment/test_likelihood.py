@@ -215,6 +215,18 @@ def test_a_car_without_dampers_is_judged_at_the_physical_bound(rules):
     assert [x.action for x in above.actions] == ["repeat_measurement"]
 
 
+def test_a_misfit_at_the_upper_end_is_no_proof_against_the_rules(rules):
+    """χ² rejects the best hypothesis either way; only where its ε stands at the upper end
+    of the rules' range (dampers stronger than any calibrated) is that not called a rules
+    mismatch: measure again rather than recalibrate."""
+    top = assess(_car(1.52, 1.52, 1.6, sigma=0.002), rules)       # ratio no one explains
+    assert "the rules do not describe this car" in top.inconclusive_reason
+    assert not top.rules_mismatch and [x.action for x in top.actions] == ["repeat_measurement"]
+    inside = assess(_car(1.6, 1.2, 1.0, sigma=0.002), rules)       # bounce and pitch disagree
+    assert "the rules do not describe this car" in inside.inconclusive_reason
+    assert inside.rules_mismatch and [x.action for x in inside.actions] == ["calibrate_rules"]
+
+
 def test_an_uncertain_choice_averages_eps_and_widens_sigma(rules):
     from damper_report.assessment.hypotheses import HypothesisResult, _averaged
 
