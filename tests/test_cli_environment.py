@@ -1,6 +1,7 @@
 """The environment fails, not the input (issue 9): a file where a folder is expected, no
 permission, a full disk, a broken results store, Ctrl-C. Each is one line and exit 2 (130 for
-Ctrl-C), and a trip's reports appear together or not at all."""
+Ctrl-C), and a trip's reports appear together or not at all. A numerical failure of the fit
+is one line too (exit 1: inconclusive)."""
 
 from __future__ import annotations
 
@@ -44,6 +45,15 @@ def test_out_naming_a_file_or_below_one(tmp_path, worn_trip_csv):
     proc = run("fleet", tmp_path, "--month", "2026-11", "--out", tmp_path / "file" / "sub")
     assert proc.returncode == 2
     assert "a part of the path is a file; expected a folder" in one_line(proc)
+
+
+def test_a_numerical_failure_of_the_fit_is_one_line_and_inconclusive(tmp_path, worn_trip_csv):
+    patch = ("import numpy as np\nimport damper_report.oma.lsce as lsce\n"
+             "lsce._GEEV = lambda a, **k: (np.zeros(len(a)), np.zeros(len(a)), None, None, 1)")
+    proc = run("analyse", worn_trip_csv, "--out", tmp_path / "out", patch=patch)
+    assert proc.returncode == 1
+    assert "the LSCE fit failed numerically (eigenvalues of order" in one_line(proc)
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
 
 
 def test_out_that_cannot_be_written(tmp_path, worn_trip_csv):

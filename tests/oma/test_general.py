@@ -227,6 +227,19 @@ def test_no_mode_is_a_result_with_a_reason(five_minutes):
     assert "4–5 Hz" in ident.no_mode_reason
 
 
+def test_a_numerical_failure_of_the_fit_is_inconclusive_with_its_reason(five_minutes,
+                                                                       monkeypatch):
+    from damper_report.errors import InconclusiveError
+    from damper_report.oma import lsce
+
+    def unconverged(a, **_):
+        return np.zeros(a.shape[0]), np.zeros(a.shape[0]), None, None, 1
+    monkeypatch.setattr(lsce, "_GEEV", unconverged)
+    with pytest.raises(InconclusiveError, match="failed numerically .eigenvalues of order 4 "
+                                                "did not converge"):
+        identify(five_minutes.data, 100.0, band=(0.5, 3.0))
+
+
 def _column(freq, damping, scale, orders=range(4, 42, 2)):
     return [Pole(n, freq, damping, scale * np.ones(2, complex), "s") for n in orders]
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from damper_report.errors import InputError
+from damper_report.errors import InconclusiveError, InputError
 from damper_report.oma import derive, partners
 from damper_report.oma.correlation import CorrelationSums, next_sums, random_decrement_sums
 from damper_report.oma.lsce import polyreference_poles
@@ -474,6 +474,17 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     spans = ((0, x.shape[0] if x.ndim else 0),) if segments is None or x.ndim != 2 else tuple(
         (int(a), int(b)) for a, b in segments)
     _check(x, fs_hz, s, spans)
+    try:
+        return _identified(x, fs_hz, s, spans)
+    except np.linalg.LinAlgError as exc:   # no input found that reaches it: a clear line anyway
+        raise InconclusiveError(f"no identification: the LSCE fit failed numerically ({exc}); "
+                                "the impulse responses are degenerate (channels that copy one "
+                                "another, constant or clipped signals?)") from None
+
+
+def _identified(x: np.ndarray, fs_hz: float, s: OmaSettings,
+                spans: tuple[tuple[int, int], ...]) -> Identification:
+    """``identify`` of checked data and settings."""
     joining = ()
     followed = derive.derived(s)
     if s.join_columns is None:
