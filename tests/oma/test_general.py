@@ -311,6 +311,27 @@ def test_a_heavily_damped_mode_is_one_mode_and_a_close_pair_two():
     assert one_per_band([big, apart], s) == [big, apart]
 
 
+def test_a_mode_found_on_both_sides_of_a_core_edge_is_one_mode():
+    """Two fits overlap at the core edge 1.55 Hz, and each keeps the 1.55 Hz mode (4.5 %) on
+    its own side of it: one mode, from the larger column, when the shapes agree."""
+    from damper_report.oma.identify import _Fit, _merged
+
+    s = OmaSettings(order_max=40, join_columns=True)
+    subs = (SubBand((0.5, 2.0), (0.5, 1.55)), SubBand((1.2, 3.5), (1.55, 3.5)))
+    below = replace(mode_of(_column(1.547, 0.045, 1.0)), name=None)
+    above = replace(mode_of(_column(1.554, 0.045, 1.0, range(4, 42, 4))), name=None)
+
+    def fits(*modes):
+        return [_Fit((), (m,), (), s, 10.0, ()) for m in modes]
+    assert _merged(fits(below, above), subs, s)[1] == (below,)
+    assert _merged(fits(below, replace(above, poles=above.poles * 3)), subs, s)[1][0] \
+        .frequency_hz == 1.554                                     # the larger column kept
+    other = replace(above, shape=np.array([1.0, -1.0], complex))     # a close pair
+    assert _merged(fits(below, other), subs, s)[1] == (below, other)
+    alone = replace(s, join_columns=False)
+    assert len(_merged(fits(below, above), subs, alone)[1]) == 2
+
+
 @pytest.fixture(scope="module")
 def low_28():
     """The benchmark's low system (0.2–6 Hz, pairs 0.61 / 0.64 and 3.45 / 3.58 Hz), seed 28:

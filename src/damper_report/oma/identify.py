@@ -13,7 +13,8 @@ from damper_report.oma.correlation import CorrelationSums, next_sums, random_dec
 from damper_report.oma.lsce import polyreference_poles
 from damper_report.oma.preprocess import decimated_segments, detrend
 from damper_report.oma.spectrum import first_singular_value
-from damper_report.oma.stabilisation import diagram, diagram_of_poles, no_mode_reason, pick_modes
+from damper_report.oma.stabilisation import (diagram, diagram_of_poles, no_mode_reason,
+                                             one_per_band, pick_modes)
 from damper_report.oma.uncertainty import replicate_poles, with_replicates
 from damper_report.oma.values import (Diagram, Identification, Missing, Mode, OmaSettings, Pole,
                                       SubBand)
@@ -437,20 +438,24 @@ def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, 
     return fits, spectrum, tuple(resolved)
 
 
-def _merged(fits: list[_Fit], subs: tuple[SubBand, ...], tol: float
+def _merged(fits: list[_Fit], subs: tuple[SubBand, ...], s: OmaSettings
             ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
     """The poles and modes of each sub-band's core, every named mode (wherever it lies), and
-    no unnamed mode within ``tol`` of a named one."""
+    no unnamed mode within ``s.freq_tol`` of a named one. With ``join_columns``, one mode per
+    half-power band and shape across the sub-bands too (``stabilisation.one_per_band``, the
+    larger column kept): the two fits that overlap at a core edge can each find a mode near
+    it, once on either side."""
     named = [m for f in fits for m in f.modes if m.name is not None]
-    modes = list(named)
-    for fit, sub in zip(fits, subs):
-        lo, hi = sub.core_hz
-        modes += [m for m in fit.modes if m.name is None and lo <= m.frequency_hz <= hi
-                  and all(abs(m.frequency_hz / n.frequency_hz - 1) > tol for n in named)]
+    unnamed = [m for fit, sub in zip(fits, subs) for m in fit.modes
+               if m.name is None and sub.core_hz[0] <= m.frequency_hz <= sub.core_hz[1]
+               and all(abs(m.frequency_hz / n.frequency_hz - 1) > s.freq_tol for n in named)]
+    if s.join_columns:
+        unnamed = [m for m in one_per_band(sorted(unnamed, key=lambda m: -m.n_poles), s)
+                   if m is not None]
     poles = tuple(p for fit, sub in zip(fits, subs) for p in fit.poles
                   if sub.core_hz[0] <= p.frequency_hz <= sub.core_hz[1])
     missing = tuple(m for f in fits for m in f.missing)
-    return poles, tuple(sorted(modes, key=lambda m: m.frequency_hz)), missing
+    return poles, tuple(sorted((*named, *unnamed), key=lambda m: m.frequency_hz)), missing
 
 
 def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
@@ -512,7 +517,7 @@ def _identified(x: np.ndarray, fs_hz: float, s: OmaSettings,
         orders = tuple(s.orders)
     else:
         fits, spectrum, subs = _sub_fits(x, fs_hz, s, subs, spans)
-        poles, modes, missing = _merged(fits, subs, s.freq_tol)
+        poles, modes, missing = _merged(fits, subs, s)
         s, fs = replace(s, sub_bands=subs), fits[-1].fs_hz
         notes = tuple(f"sub-band {sub.band_hz[0]:.3g}–{sub.band_hz[1]:.3g} Hz (modes kept in "
                       f"{sub.core_hz[0]:.3g}–{sub.core_hz[1]:.3g} Hz) at {f.fs_hz:.4g} Hz: "
