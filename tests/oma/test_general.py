@@ -12,8 +12,8 @@ import pytest
 from damper_report.oma import OmaSettings, identification_to_dict, identify
 from damper_report.oma.derive import (derived, estimate_pairs, order_steps, pairing_tol,
                                       split_band)
-from damper_report.oma.stabilisation import (_modes_among, joined, mode_of, one_per_band,
-                                              pick_modes)
+from damper_report.oma.stabilisation import (_modes_among, followed, joined, mode_of,
+                                             one_per_band, pick_modes)
 from damper_report.oma.values import Pole, SubBand
 from damper_report.simulate.mdof import simulate_modes
 
@@ -164,8 +164,8 @@ def test_an_explicit_estimation_window_gives_the_modes_of_that_window(five_minut
     fitted = []
     fit = module._polyreference_fit
     monkeypatch.setattr(module, "_polyreference_fit",
-                        lambda sums, start, fs, s: fitted.append(s.irf_length_s)
-                        or fit(sums, start, fs, s))
+                        lambda sums, start, fs, s, detected: fitted.append(s.irf_length_s)
+                        or fit(sums, start, fs, s, detected))
     ident = identify(five_minutes.data, 100.0, irf_length_s=8.0, estimate_length_s=4.0,
                      order_max=40)
     assert fitted == [4.0] and ident.settings.estimate_length_s == 4.0
@@ -330,6 +330,36 @@ def test_a_mode_found_on_both_sides_of_a_core_edge_is_one_mode():
     assert _merged(fits(below, other), subs, s)[1] == (below, other)
     alone = replace(s, join_columns=False)
     assert len(_merged(fits(below, above), subs, alone)[1]) == 2
+
+
+def test_followed_poles_are_the_nearest_alike_pole_of_each_order():
+    mode = mode_of(_column(1.0, 0.03, 1.0))
+    near = [Pole(n, 1.0 + 0.001 * n, 0.03, np.ones(2, complex), "f") for n in (4, 8, 12, 16)]
+    far = Pole(8, 1.05, 0.03, np.ones(2, complex), "f")               # beyond 3 %
+    crossed = Pole(12, 1.0, 0.03, np.array([1.0, -1.0], complex), "f")  # MAC 0
+    (got,) = followed([mode], [*near, far, crossed], [0.03], 0.8, 4)
+    assert got.poles == tuple(near) and got.frequency_hz == pytest.approx(1.01)
+    assert followed([mode], near[:3], [0.03], 0.8, 4) == [None]        # too few poles
+    other = replace(mode, frequency_hz=1.02)                 # the poles lie nearer to it
+    first, second = followed([mode, other], near, [0.03, 0.03], 0.8, 2)
+    assert first.poles == tuple(near[:2]) and second.poles == tuple(near[2:])
+
+
+def test_a_mode_without_a_column_of_its_own_is_followed_over_a_window_long_enough():
+    """The estimation diagram has a column for the 2 Hz mode only; the 1 Hz mode (3 %, decay
+    time 5.3 s) takes the free poles that follow it when the window spans half of it."""
+    from damper_report.oma.identify import _estimates
+
+    one, two = mode_of(_column(1.0, 0.03, 1.0)), mode_of(_column(2.0, 0.02, 1.0))
+    column = mode_of(_column(2.01, 0.02, 1.0, range(6, 60, 6)))
+    free = [Pole(n, 1.004, 0.028, np.ones(2, complex), "f") for n in range(6, 60, 6)]
+    poles = (*column.poles, *free)
+    s = OmaSettings(order_max=54, irf_length_s=3.0)
+    estimates, n = _estimates((one, two), (column,), poles, s)
+    assert n == 1 and estimates[1] is column
+    assert estimates[0].frequency_hz == 1.004 and estimates[0].poles == tuple(free)
+    short = replace(s, irf_length_s=2.5)                     # 0.47 decay times of 1 Hz
+    assert _estimates((one, two), (column,), poles, short) == ([None, column], 0)
 
 
 @pytest.fixture(scope="module")

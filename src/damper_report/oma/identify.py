@@ -13,9 +13,9 @@ from damper_report.oma.correlation import CorrelationSums, next_sums, random_dec
 from damper_report.oma.lsce import polyreference_poles
 from damper_report.oma.preprocess import decimated_segments, detrend
 from damper_report.oma.spectrum import first_singular_value
-from damper_report.oma.stabilisation import (diagram, diagram_of_poles, no_mode_reason,
-                                             one_per_band, pick_modes)
-from damper_report.oma.uncertainty import replicate_poles, with_replicates
+from damper_report.oma.stabilisation import (diagram, diagram_of_poles, followed,
+                                             no_mode_reason, one_per_band, pick_modes)
+from damper_report.oma.uncertainty import MATCH_MAC, replicate_poles, with_replicates
 from damper_report.oma.values import (Diagram, Identification, Missing, Mode, OmaSettings, Pole,
                                       SubBand)
 
@@ -292,21 +292,22 @@ def _keeps_modes(fit: _Fit, refit: _Fit) -> bool:
 def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str
                ) -> tuple[_Fit, str]:
     """``fit`` with each mode that a polyreference fit over ``length_s`` s
-    (``_polyreference_fit``) finds too (``_pairs``) taken from that fit, named as before; and
-    a note. A window too short for that fit leaves the modes as they are and no estimation
-    window in the settings (the partner search then uses the IRF window)."""
+    (``_polyreference_fit``) estimates taken from that fit, named as before; and a note. A
+    window too short for that fit leaves the modes as they are and no estimation window in
+    the settings (the partner search then uses the IRF window)."""
     s = replace(fit.settings, irf_length_s=length_s)
     try:
-        estimates, ps = _polyreference_fit(sums, start, fit.fs_hz, s)
+        estimates, ps, n_followed = _polyreference_fit(sums, start, fit.fs_hz, s, fit.modes)
     except InputError as too_short:
         return (replace(fit, settings=replace(fit.settings, estimate_length_s=None)),
                 f"estimate_length_s {length_s:g} s{why} not used: {too_short}")
-    pairs = _pairs(fit.modes, estimates, s.freq_tol)
-    modes = tuple(m if k is None else replace(estimates[k], name=m.name)
-                  for m, k in zip(fit.modes, pairs))
-    taken = sum(k is not None for k in pairs)
+    modes = tuple(m if e is None else replace(e, name=m.name)
+                  for m, e in zip(fit.modes, estimates))
+    taken = sum(e is not None for e in estimates)
+    how = f", {n_followed} followed through its free poles" if n_followed else ""
     note = (f"estimate_length_s {length_s:g} s{why}: {taken} of {len(modes)} mode(s) from "
-            f"this shorter window (polyreference LSCE, orders {ps.order_min}–{ps.order_max})")
+            f"this shorter window (polyreference LSCE, orders {ps.order_min}–{ps.order_max}"
+            f"{how})")
     return replace(fit, modes=modes, settings=replace(fit.settings,
                                                       estimate_length_s=length_s)), note
 
@@ -317,15 +318,24 @@ n_ref · p; 12 blocks: as accurate on the tuning sets, 25 % slower)…"""
 POLY_ORDER = 60
 """…and with few references to as many as reach this model order, both within what the
 lags support."""
+FOLLOW_DECAY = 0.5
+"""A mode with no column of its own in the estimation diagram is followed through that
+diagram's free poles only when the window spans at least this many of its decay times
+1/(ξω): over less the window barely sees the decay, and the damping of left-over poles is
+not to be trusted (the shared shear frame's two lightly damped upper modes, 0.2–0.3 decay
+times: +18 and +28 % against the SSI consensus, against +10 and −1 % unfollowed)."""
 
 
-def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings
-                       ) -> tuple[tuple[Mode, ...], OmaSettings]:
-    """The modes, and the settings of their diagram, of a polyreference LSCE (``lsce.polyreference_poles``) of the
-    impulse responses in ``sums`` over ``s.irf_length_s`` from lag ``start``, at p = 1 …
-    ``POLY_BLOCKS`` blocks or more (``POLY_ORDER``), within what the lags support (two
-    equations per unknown: ``(n_lags − p) · n_channels ≥ 2 p · n_ref``), the diagram rules
-    of ``s`` over those orders; replicates when asked. Too few blocks for a column of
+def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings,
+                       detected: tuple[Mode, ...]
+                       ) -> tuple[list[Mode | None], OmaSettings, int]:
+    """The estimate of each ``detected`` mode by a polyreference LSCE
+    (``lsce.polyreference_poles``) of the impulse responses in ``sums`` over
+    ``s.irf_length_s`` from lag ``start``, at p = 1 … ``POLY_BLOCKS`` blocks or more
+    (``POLY_ORDER``), within what the lags support (two equations per unknown:
+    ``(n_lags − p) · n_channels ≥ 2 p · n_ref``), the diagram rules of ``s`` over those
+    orders (``_estimates``); replicates when asked. Also the settings of that diagram and
+    how many estimates followed free poles. Too few blocks for a column of
     ``s.min_stable_poles`` stable poles: ``InputError``."""
     n_lags = int(round(s.irf_length_s * fs))
     irf = _window(sums.total(), start, n_lags, s)
@@ -341,12 +351,37 @@ def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSetti
     def poles_of(responses: np.ndarray) -> list:
         return polyreference_poles(responses, 1.0 / fs, range(1, top + 1), s.band_hz,
                                    s.max_damping_ratio)
-    modes = diagram_of_poles(poles_of(irf), ps)[1]
+    poles, modes, _ = diagram_of_poles(poles_of(irf), ps)
+    estimates, n_followed = _estimates(detected, modes, poles, ps)
     if s.uncertainty_blocks:
-        modes = with_replicates(modes, [
+        done = iter(with_replicates([e for e in estimates if e is not None], [
             {p.order: p for p in poles_of(_window(sums.without(b), start, n_lags, s))}
-            for b in range(sums.blocks)], ps)
-    return modes, ps
+            for b in range(sums.blocks)], ps))
+        estimates = [None if e is None else next(done) for e in estimates]
+    return estimates, ps, n_followed
+
+
+def _estimates(detected: tuple[Mode, ...], modes: tuple[Mode, ...], poles: tuple[Pole, ...],
+               s: OmaSettings) -> tuple[list[Mode | None], int]:
+    """For each ``detected`` mode, its own mode of the estimation diagram (``modes``, its
+    ``poles``; ``_pairs``); else, when the window ``s.irf_length_s`` spans ``FOLLOW_DECAY``
+    of its decay times, the diagram's free poles that follow it
+    (``stabilisation.followed``, as a replicate follows its mode); else None. And how many
+    were followed."""
+    pairs = _pairs(detected, modes, s.freq_tol)
+    out = [None if k is None else modes[k] for k in pairs]
+    todo = [i for i, (m, k) in enumerate(zip(detected, pairs)) if k is None and
+            s.irf_length_s * m.damping_ratio * 2 * np.pi * m.frequency_hz >= FOLLOW_DECAY]
+    if not todo:
+        return out, 0
+    columns = {id(p) for m in modes for p in m.poles}
+    free = [p for p in poles if id(p) not in columns]
+    follow = followed([detected[i] for i in todo], free,
+                      [derive.pairing_tol(detected[i].damping_ratio, s.freq_tol) for i in todo],
+                      MATCH_MAC, s.min_stable_poles)
+    for i, mode in zip(todo, follow):
+        out[i] = mode
+    return out, sum(m is not None for m in follow)
 
 
 def _window(correlations: np.ndarray, start: int, n_lags: int, s: OmaSettings) -> np.ndarray:

@@ -192,6 +192,29 @@ def one_per_band(modes: list[Mode | None], settings: OmaSettings) -> list[Mode |
     return out
 
 
+def followed(modes: list[Mode], poles: list[Pole], tols: list[float], min_mac: float,
+             min_poles: int) -> list[Mode | None]:
+    """For each of ``modes``, the mode (``mode_of``) of the poles that follow it through the
+    orders of another diagram: at each order, the pole of ``poles`` nearest to it within its
+    relative frequency tolerance (``tols``) with a shape of MAC at least ``min_mac`` with its
+    own — a pole that two modes would take goes to the nearer; None when fewer than
+    ``min_poles`` follow it."""
+    groups: list[list[Pole]] = [[] for _ in modes]
+    for order in sorted({p.order for p in poles}):
+        nearest: dict[int, tuple[float, int]] = {}       # pole index: (distance, mode index)
+        for k, (m, tol) in enumerate(zip(modes, tols)):
+            near = [(abs(p.frequency_hz / m.frequency_hz - 1), j) for j, p in enumerate(poles)
+                    if p.order == order and abs(p.frequency_hz / m.frequency_hz - 1) <= tol
+                    and mac(p.shape, m.shape) >= min_mac]
+            if near:
+                distance, j = min(near)
+                if j not in nearest or distance < nearest[j][0]:
+                    nearest[j] = (distance, k)
+        for j, (_, k) in nearest.items():
+            groups[k].append(poles[j])
+    return [mode_of(g) if len(g) >= min_poles else None for g in groups]
+
+
 def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[list[Pole]],
                     taken: dict[int, str], modes: list[Mode | None], ok: list[bool],
                     settings: OmaSettings) -> str:
