@@ -360,6 +360,12 @@ def test_a_mode_without_a_column_of_its_own_is_followed_over_a_window_long_enoug
     assert estimates[0].frequency_hz == 1.004 and estimates[0].poles == tuple(free)
     short = replace(s, irf_length_s=2.5)                     # 0.47 decay times of 1 Hz
     assert _estimates((one, two), (column,), poles, short) == ([None, column], 0)
+    # a column two close modes share (1.012 Hz, between 1.0 and 1.03 Hz) is free to both:
+    # its poles follow the nearer mode, the other keeps its own values
+    near = mode_of(_column(1.03, 0.03, 1.0))
+    shared = mode_of(_column(1.012, 0.03, 1.0, range(6, 60, 6)))
+    estimates, n = _estimates((one, near), (shared,), shared.poles, s)
+    assert n == 1 and estimates[0].poles == shared.poles and estimates[1] is None
 
 
 @pytest.fixture(scope="module")

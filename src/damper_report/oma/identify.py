@@ -304,7 +304,7 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
     modes = tuple(m if e is None else replace(e, name=m.name)
                   for m, e in zip(fit.modes, estimates))
     taken = sum(e is not None for e in estimates)
-    how = f", {n_followed} followed through its free poles" if n_followed else ""
+    how = f", {n_followed} followed through its poles" if n_followed else ""
     note = (f"estimate_length_s {length_s:g} s{why}: {taken} of {len(modes)} mode(s) from "
             f"this shorter window (polyreference LSCE, orders {ps.order_min}–{ps.order_max}"
             f"{how})")
@@ -320,7 +320,7 @@ POLY_ORDER = 60
 lags support."""
 FOLLOW_DECAY = 0.5
 """A mode with no column of its own in the estimation diagram is followed through that
-diagram's free poles only when the window spans at least this many of its decay times
+diagram's poles only when the window spans at least this many of its decay times
 1/(ξω): over less the window barely sees the decay, and the damping of left-over poles is
 not to be trusted (the shared shear frame's two lightly damped upper modes, 0.2–0.3 decay
 times: +18 and +28 % against the SSI consensus, against +10 and −1 % unfollowed)."""
@@ -335,7 +335,7 @@ def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSetti
     (``POLY_ORDER``), within what the lags support (two equations per unknown:
     ``(n_lags − p) · n_channels ≥ 2 p · n_ref``), the diagram rules of ``s`` over those
     orders (``_estimates``); replicates when asked. Also the settings of that diagram and
-    how many estimates followed free poles. Too few blocks for a column of
+    how many estimates followed poles. Too few blocks for a column of
     ``s.min_stable_poles`` stable poles: ``InputError``."""
     n_lags = int(round(s.irf_length_s * fs))
     irf = _window(sums.total(), start, n_lags, s)
@@ -365,16 +365,16 @@ def _estimates(detected: tuple[Mode, ...], modes: tuple[Mode, ...], poles: tuple
                s: OmaSettings) -> tuple[list[Mode | None], int]:
     """For each ``detected`` mode, its own mode of the estimation diagram (``modes``, its
     ``poles``; ``_pairs``); else, when the window ``s.irf_length_s`` spans ``FOLLOW_DECAY``
-    of its decay times, the diagram's free poles that follow it
-    (``stabilisation.followed``, as a replicate follows its mode); else None. And how many
-    were followed."""
+    of its decay times, the mode of the poles that follow it (``stabilisation.followed``,
+    as a replicate follows its mode) among those not in another mode's column — a column
+    that two close modes share is free to both; else None. And how many were followed."""
     pairs = _pairs(detected, modes, s.freq_tol)
     out = [None if k is None else modes[k] for k in pairs]
     todo = [i for i, (m, k) in enumerate(zip(detected, pairs)) if k is None and
             s.irf_length_s * m.damping_ratio * 2 * np.pi * m.frequency_hz >= FOLLOW_DECAY]
     if not todo:
         return out, 0
-    columns = {id(p) for m in modes for p in m.poles}
+    columns = {id(p) for k in pairs if k is not None for p in modes[k].poles}
     free = [p for p in poles if id(p) not in columns]
     follow = followed([detected[i] for i in todo], free,
                       [derive.pairing_tol(detected[i].damping_ratio, s.freq_tol) for i in todo],
