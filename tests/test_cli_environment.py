@@ -52,7 +52,7 @@ def test_a_numerical_failure_of_the_fit_is_one_line_and_inconclusive(tmp_path, w
              "lsce._GEEV = lambda a, **k: (np.zeros(len(a)), np.zeros(len(a)), None, None, 1)")
     proc = run("analyse", worn_trip_csv, "--out", tmp_path / "out", patch=patch)
     assert proc.returncode == 1
-    assert "the LSCE fit failed numerically (eigenvalues of order" in one_line(proc)
+    assert "a numerical step of the fit failed (eigenvalues of order" in one_line(proc)
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
 
 

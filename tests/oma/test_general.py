@@ -188,6 +188,27 @@ def test_an_explicit_estimation_window_gives_the_modes_of_that_window(five_minut
     assert [m.damping_ratio for m in none.modes] == [m.damping_ratio for m in alone.modes]
 
 
+def test_each_estimate_carries_its_own_replicates(five_minutes, monkeypatch):
+    """With the middle one of three modes left without an estimate, each mode's jackknife
+    replicates are still its own."""
+    import importlib
+
+    module = importlib.import_module("damper_report.oma.identify")
+    estimates = module._estimates
+
+    def middle_dropped(detected, modes, poles, s):
+        out, n = estimates(detected, modes, poles, s)
+        return [out[0], None, *out[2:]], n
+    monkeypatch.setattr(module, "_estimates", middle_dropped)
+    ident = identify(five_minutes.data, 100.0, irf_length_s=8.0, estimate_length_s=4.0,
+                     order_max=40, uncertainty_blocks=4)
+    truth = five_minutes.truth.frequency_hz
+    assert [m.frequency_hz for m in ident.modes] == pytest.approx(truth, rel=0.01)
+    for m in ident.modes:
+        assert m.replicates.enough
+        assert np.median(m.replicates.frequency_hz) == pytest.approx(m.frequency_hz, rel=0.01)
+
+
 def test_one_derived_sub_band_window_turns_the_close_mode_rules_on(five_minutes):
     """join_columns (and so partner_search) follow a derived window in any fit, not only
     when every sub-band's window is derived."""
@@ -235,7 +256,7 @@ def test_a_numerical_failure_of_the_fit_is_inconclusive_with_its_reason(five_min
     def unconverged(a, **_):
         return np.zeros(a.shape[0]), np.zeros(a.shape[0]), None, None, 1
     monkeypatch.setattr(lsce, "_GEEV", unconverged)
-    with pytest.raises(InconclusiveError, match="failed numerically .eigenvalues of order 4 "
+    with pytest.raises(InconclusiveError, match="step of the fit failed .eigenvalues of order 4 "
                                                 "did not converge"):
         identify(five_minutes.data, 100.0, band=(0.5, 3.0))
 
@@ -330,19 +351,38 @@ def test_a_mode_found_on_both_sides_of_a_core_edge_is_one_mode():
     assert _merged(fits(below, other), subs, s)[1] == (below, other)
     alone = replace(s, join_columns=False)
     assert len(_merged(fits(below, above), subs, alone)[1]) == 2
+    # a named mode always stays, and an alike twin 2 % away (beyond freq_tol) goes
+    twin = replace(above, frequency_hz=1.58, poles=above.poles * 3)
+    named = replace(below, name="bounce")
+    assert _merged(fits(named, twin), subs, s)[1] == (named,)
+
+
+def test_modes_that_the_estimates_made_one_are_one():
+    from damper_report.oma.identify import _distinct
+
+    s = OmaSettings(order_max=40, join_columns=True)
+    big, alike = mode_of(_column(2.0, 0.06, 1.0)), mode_of(_column(2.1, 0.06, 1.0, range(4, 30, 2)))
+    assert _distinct([alike, big], s) == (big,)
+    other = replace(alike, shape=np.array([1.0, -1.0], complex))
+    assert _distinct([other, big], s) == (big, other)
 
 
 def test_followed_poles_are_the_nearest_alike_pole_of_each_order():
     mode = mode_of(_column(1.0, 0.03, 1.0))
     near = [Pole(n, 1.0 + 0.001 * n, 0.03, np.ones(2, complex), "f") for n in (4, 8, 12, 16)]
-    far = Pole(8, 1.05, 0.03, np.ones(2, complex), "f")               # beyond 3 %
-    crossed = Pole(12, 1.0, 0.03, np.array([1.0, -1.0], complex), "f")  # MAC 0
+    far = Pole(20, 1.05, 0.03, np.ones(2, complex), "f")              # beyond 3 %
+    crossed = Pole(24, 1.0, 0.03, np.array([1.0, -1.0], complex), "f")  # MAC 0
     (got,) = followed([mode], [*near, far, crossed], [0.03], 0.8, 4)
     assert got.poles == tuple(near) and got.frequency_hz == pytest.approx(1.01)
     assert followed([mode], near[:3], [0.03], 0.8, 4) == [None]        # too few poles
     other = replace(mode, frequency_hz=1.02)                 # the poles lie nearer to it
     first, second = followed([mode, other], near, [0.03, 0.03], 0.8, 2)
     assert first.poles == tuple(near[:2]) and second.poles == tuple(near[2:])
+    # a mode that loses its nearest pole to a nearer mode takes its next one
+    upper = [replace(p, frequency_hz=1.011) for p in near]
+    lower = [replace(p, frequency_hz=0.975) for p in near]
+    first, second = followed([mode, other], [*upper, *lower], [0.03, 0.03], 0.8, 4)
+    assert first.poles == tuple(lower) and second.poles == tuple(upper)
 
 
 def test_a_mode_without_a_column_of_its_own_is_followed_over_a_window_long_enough():
@@ -366,6 +406,16 @@ def test_a_mode_without_a_column_of_its_own_is_followed_over_a_window_long_enoug
     shared = mode_of(_column(1.012, 0.03, 1.0, range(6, 60, 6)))
     estimates, n = _estimates((one, near), (shared,), shared.poles, s)
     assert n == 1 and estimates[0].poles == shared.poles and estimates[1] is None
+    # the column of another mode's estimate is not free: the 1.046 Hz column is the 1.045 Hz
+    # mode's (1 %); the 1.0 Hz mode (5 %) loses the shared 1.01 Hz poles to the 1.02 Hz one
+    broad, next_to, narrow = (mode_of(_column(f, xi, 1.0))
+                              for f, xi in ((1.0, 0.05), (1.02, 0.05), (1.045, 0.01)))
+    between = mode_of(_column(1.01, 0.05, 1.0, range(6, 60, 6)))
+    own = mode_of(_column(1.046, 0.01, 1.0, range(6, 60, 6)))
+    estimates, n = _estimates((broad, next_to, narrow), (between, own),
+                              (*between.poles, *own.poles), s)
+    assert estimates[2] is own and estimates[0] is None and n == 1
+    assert estimates[1].poles == between.poles
 
 
 @pytest.fixture(scope="module")

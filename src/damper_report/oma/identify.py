@@ -14,7 +14,7 @@ from damper_report.oma.lsce import polyreference_poles
 from damper_report.oma.preprocess import decimated_segments, detrend
 from damper_report.oma.spectrum import first_singular_value
 from damper_report.oma.stabilisation import (diagram, diagram_of_poles, followed,
-                                             no_mode_reason, one_per_band, pick_modes)
+                                             no_mode_reason, one_mode, pick_modes)
 from damper_report.oma.uncertainty import MATCH_MAC, replicate_poles, with_replicates
 from damper_report.oma.values import (Diagram, Identification, Missing, Mode, OmaSettings, Pole,
                                       SubBand)
@@ -224,8 +224,9 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
     ``derive.DECAY_TIMES`` decay times of a shorter window, the band is fitted again with
     that one (the tail beyond it is estimation noise). Last, the modes found are estimated
     again over the estimation window (``estimate_length_s``, derived from
-    ``estimate_cycles``) when that is shorter, and with ``partner_search`` the modes they
-    hid are added (``_with_partners``)."""
+    ``estimate_cycles``) when that is shorter, with ``partner_search`` the modes they hid
+    are added (``_with_partners``), and with ``join_columns`` modes that the estimates made
+    one are one (``_distinct``)."""
     ys, fs = decimated_segments(x, fs_hz, segments, s.band_hz[1], s.oversampling, s.decimate,
                                 detrended)
     duration = sum(b - a for a, b in segments) / fs_hz
@@ -271,6 +272,8 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
     if s.partner_search and fit.modes:
         fit, note = _with_partners(fit, sums, start)
         notes = (*notes, note)
+    if s.join_columns:
+        fit = replace(fit, modes=_distinct(fit.modes, s))
     return replace(fit, notes=(*notes, *block_notes)), ys
 
 
@@ -323,7 +326,7 @@ FOLLOW_DECAY = 0.5
 diagram's poles only when the window spans at least this many of its decay times
 1/(ξω): over less the window barely sees the decay, and the damping of left-over poles is
 not to be trusted (the shared shear frame's two lightly damped upper modes, 0.2–0.3 decay
-times: +18 and +28 % against the SSI consensus, against +10 and −1 % unfollowed)."""
+times: +28 and +18 % against the SSI consensus, against +10 and −1 % unfollowed)."""
 
 
 def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings,
@@ -366,8 +369,9 @@ def _estimates(detected: tuple[Mode, ...], modes: tuple[Mode, ...], poles: tuple
     """For each ``detected`` mode, its own mode of the estimation diagram (``modes``, its
     ``poles``; ``_pairs``); else, when the window ``s.irf_length_s`` spans ``FOLLOW_DECAY``
     of its decay times, the mode of the poles that follow it (``stabilisation.followed``,
-    as a replicate follows its mode) among those not in another mode's column — a column
-    that two close modes share is free to both; else None. And how many were followed."""
+    as a replicate follows its mode) among those not in the column of another detected
+    mode's estimate (a column that two close modes share, or that no detected mode pairs
+    with, is free); else None. And how many were followed."""
     pairs = _pairs(detected, modes, s.freq_tol)
     out = [None if k is None else modes[k] for k in pairs]
     todo = [i for i, (m, k) in enumerate(zip(detected, pairs)) if k is None and
@@ -476,21 +480,31 @@ def _sub_fits(x: np.ndarray, fs_hz: float, s: OmaSettings, subs: tuple[SubBand, 
 def _merged(fits: list[_Fit], subs: tuple[SubBand, ...], s: OmaSettings
             ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
     """The poles and modes of each sub-band's core, every named mode (wherever it lies), and
-    no unnamed mode within ``s.freq_tol`` of a named one. With ``join_columns``, one mode per
-    half-power band and shape across the sub-bands too (``stabilisation.one_per_band``, the
-    larger column kept): the two fits that overlap at a core edge can each find a mode near
-    it, once on either side."""
+    no unnamed mode within ``s.freq_tol`` of a named one; with ``join_columns`` the modes
+    also ``_distinct`` across the fits: the two fits that overlap at a core edge can each
+    keep a mode near it, once on either side."""
     named = [m for f in fits for m in f.modes if m.name is not None]
-    unnamed = [m for fit, sub in zip(fits, subs) for m in fit.modes
-               if m.name is None and sub.core_hz[0] <= m.frequency_hz <= sub.core_hz[1]
-               and all(abs(m.frequency_hz / n.frequency_hz - 1) > s.freq_tol for n in named)]
-    if s.join_columns:
-        unnamed = [m for m in one_per_band(sorted(unnamed, key=lambda m: -m.n_poles), s)
-                   if m is not None]
+    modes = named + [m for fit, sub in zip(fits, subs) for m in fit.modes
+                     if m.name is None and sub.core_hz[0] <= m.frequency_hz <= sub.core_hz[1]
+                     and all(abs(m.frequency_hz / n.frequency_hz - 1) > s.freq_tol
+                             for n in named)]
     poles = tuple(p for fit, sub in zip(fits, subs) for p in fit.poles
                   if sub.core_hz[0] <= p.frequency_hz <= sub.core_hz[1])
     missing = tuple(m for f in fits for m in f.missing)
-    return poles, tuple(sorted((*named, *unnamed), key=lambda m: m.frequency_hz)), missing
+    if s.join_columns:
+        return poles, _distinct(modes, s), missing
+    return poles, tuple(sorted(modes, key=lambda m: m.frequency_hz)), missing
+
+
+def _distinct(modes: Sequence[Mode], s: OmaSettings) -> tuple[Mode, ...]:
+    """``modes`` by frequency, without each unnamed one that is one mode
+    (``stabilisation.one_mode``) with a named one or with one of a larger column (more
+    poles); as ``one_per_band`` does in a diagram, a mode left out still counts. The
+    estimation fit's values can make two modes of a diagram one, and two fits one mode."""
+    ranked = sorted(modes, key=lambda m: (m.name is None, -m.n_poles))
+    kept = [m for i, m in enumerate(ranked)
+            if m.name is not None or not any(one_mode(m, n, s) for n in ranked[:i])]
+    return tuple(sorted(kept, key=lambda m: m.frequency_hz))
 
 
 def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
@@ -517,18 +531,18 @@ def identify(data, fs_hz: float, band: tuple[float, float] | None = None,
     try:
         return _identified(x, fs_hz, s, spans)
     except np.linalg.LinAlgError as exc:   # no input found that reaches it: a clear line anyway
-        raise InconclusiveError(f"no identification: the LSCE fit failed numerically ({exc}); "
+        raise InconclusiveError(f"no identification: a numerical step of the fit failed ({exc}); "
                                 "the impulse responses are degenerate (channels that copy one "
-                                "another, constant or clipped signals?)") from None
+                                "another, constant or clipped signals?)") from exc
 
 
 def _identified(x: np.ndarray, fs_hz: float, s: OmaSettings,
                 spans: tuple[tuple[int, int], ...]) -> Identification:
     """``identify`` of checked data and settings."""
     joining = ()
-    followed = derive.derived(s)
+    derived_names = derive.derived(s)
     if s.join_columns is None:
-        s = replace(s, join_columns="irf_length_s" in followed)
+        s = replace(s, join_columns="irf_length_s" in derived_names)
         if s.join_columns:
             joining = ("join_columns on (derived: an IRF window is derived): pieces of one "
                        "column joined, one mode per half-power band and shape",)
@@ -560,4 +574,4 @@ def _identified(x: np.ndarray, fs_hz: float, s: OmaSettings,
         orders = tuple(sorted({n for f in fits for n in f.settings.orders}))
     return Identification(modes, missing, Diagram(poles, orders, *spectrum), s, fs,
                           (*notes, *joining), None if modes else no_mode_reason(poles, s),
-                          followed)
+                          derived_names)

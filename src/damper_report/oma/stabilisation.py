@@ -186,33 +186,46 @@ def one_per_band(modes: list[Mode | None], settings: OmaSettings) -> list[Mode |
     found = [(k, m) for k, m in enumerate(modes) if m is not None]
     out = list(modes)
     for k, m in found[1:]:
-        if any(abs(m.frequency_hz / n.frequency_hz - 1) <= m.damping_ratio + n.damping_ratio
-               and mac(m.shape, n.shape) >= settings.mac_min for j, n in found if j < k):
+        if any(one_mode(m, n, settings) for j, n in found if j < k):
             out[k] = None
     return out
+
+
+def one_mode(a: Mode, b: Mode, settings: OmaSettings) -> bool:
+    """Whether two modes are one to any data: each within the other's half-power band
+    (relative distance at most the sum of their damping ratios) with shapes alike (MAC ≥
+    ``mac_min``)."""
+    return (abs(a.frequency_hz / b.frequency_hz - 1) <= a.damping_ratio + b.damping_ratio
+            and mac(a.shape, b.shape) >= settings.mac_min)
 
 
 def followed(modes: list[Mode], poles: list[Pole], tols: list[float], min_mac: float,
              min_poles: int) -> list[Mode | None]:
     """For each of ``modes``, the mode (``mode_of``) of the poles that follow it through the
-    orders of another diagram: at each order, the pole of ``poles`` nearest to it within its
-    relative frequency tolerance (``tols``) with a shape of MAC at least ``min_mac`` with its
-    own — a pole that two modes would take goes to the nearer; None when fewer than
-    ``min_poles`` follow it."""
+    orders of another diagram: at each order, the poles of ``poles`` within a mode's relative
+    frequency tolerance (``tols``) whose shape has a MAC of at least ``min_mac`` with its own
+    are given out nearest pair first, one pole per mode and one mode per pole (a mode that
+    loses its nearest pole to a nearer mode takes its next one); None when fewer than
+    ``min_poles`` (at least 1) follow it."""
+    by_order: dict[int, list[Pole]] = {}
+    for p in poles:
+        by_order.setdefault(p.order, []).append(p)
     groups: list[list[Pole]] = [[] for _ in modes]
-    for order in sorted({p.order for p in poles}):
-        nearest: dict[int, tuple[float, int]] = {}       # pole index: (distance, mode index)
-        for k, (m, tol) in enumerate(zip(modes, tols)):
-            near = [(abs(p.frequency_hz / m.frequency_hz - 1), j) for j, p in enumerate(poles)
-                    if p.order == order and abs(p.frequency_hz / m.frequency_hz - 1) <= tol
-                    and mac(p.shape, m.shape) >= min_mac]
-            if near:
-                distance, j = min(near)
-                if j not in nearest or distance < nearest[j][0]:
-                    nearest[j] = (distance, k)
-        for j, (_, k) in nearest.items():
-            groups[k].append(poles[j])
-    return [mode_of(g) if len(g) >= min_poles else None for g in groups]
+    for order in sorted(by_order):
+        at = by_order[order]
+        pairs = sorted((abs(p.frequency_hz / m.frequency_hz - 1), k, j)
+                       for k, (m, tol) in enumerate(zip(modes, tols, strict=True))
+                       for j, p in enumerate(at)
+                       if abs(p.frequency_hz / m.frequency_hz - 1) <= tol
+                       and mac(p.shape, m.shape) >= min_mac)
+        modes_done: set[int] = set()
+        poles_done: set[int] = set()
+        for _, k, j in pairs:
+            if k not in modes_done and j not in poles_done:
+                groups[k].append(at[j])
+                modes_done.add(k)
+                poles_done.add(j)
+    return [mode_of(g) if g and len(g) >= min_poles else None for g in groups]
 
 
 def _missing_reason(target: ModeTarget, poles: tuple[Pole, ...], groups: list[list[Pole]],
