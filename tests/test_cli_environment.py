@@ -56,6 +56,14 @@ def test_a_numerical_failure_of_the_fit_is_one_line_and_inconclusive(tmp_path, w
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
 
 
+def test_a_run_that_writes_nothing_leaves_no_folder(tmp_path):
+    broken = tmp_path / "broken.xlsx"
+    broken.write_bytes(b"not a workbook")
+    proc = run("analyse", broken, "--out", tmp_path / "new" / "reports")
+    assert proc.returncode == 2 and "not a valid .xlsx workbook" in one_line(proc)
+    assert not (tmp_path / "new").exists()
+
+
 def test_out_that_cannot_be_written(tmp_path, worn_trip_csv):
     patch = ("import errno, tempfile\n"
              "def refuse(*a, **k): raise PermissionError(errno.EACCES, 'Permission denied')\n"

@@ -75,18 +75,22 @@ def write_all(files: Sequence[tuple[Path, bytes]]) -> list[Path]:
 
 
 def output_folder(path: Path, option: str = "--out") -> Path:
-    """``path`` as a folder to write into (created if needed); InputError (one line) when a
-    file stands in the way or the folder cannot be written — checked before any work."""
+    """``path`` as a folder to write into, checked before any work: InputError (one line)
+    when a file stands in the way or the folder cannot be written. A folder that does not
+    exist yet is not created here — its nearest existing parent is checked instead, and the
+    writes create it — so a run that writes nothing leaves no empty folder."""
+    existing = path
+    while not existing.exists() and existing.parent != existing:
+        existing = existing.parent
     try:
-        path.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(prefix=".write-test.", dir=path)
+        if not existing.is_dir():
+            raise NotADirectoryError
+        fd, probe = tempfile.mkstemp(prefix=".write-test.", dir=existing)
         os.close(fd)
         os.unlink(probe)
-    except FileExistsError:
-        raise InputError(f"{option} {path}: is a file; expected a folder") from None
     except NotADirectoryError:
-        raise InputError(f"{option} {path}: a part of the path is a file; expected a folder") \
-            from None
+        what = "is a file" if existing == path else "a part of the path is a file"
+        raise InputError(f"{option} {path}: {what}; expected a folder") from None
     except OSError as exc:
         raise InputError(f"{option} {path}: cannot write there ({exc.strerror})") from None
     return path

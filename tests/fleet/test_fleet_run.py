@@ -116,7 +116,7 @@ def test_a_month_without_trips_writes_no_report(first_run, fleet_dir, rules_file
     assert isinstance(result.exception, InputError) and result.exception.exit_code == 2
     assert str(result.exception) == (f"{fleet_dir}: no trips in 2025-01; months found: "
                                      "2026-09, 2026-10, 2026-11")
-    assert count_analyses == [] and list(out.iterdir()) == []
+    assert count_analyses == [] and not out.exists()       # nothing written, no folder
 
 
 def test_a_fleet_whose_every_trip_fails_lists_each_failure(tmp_path, rules_file):
