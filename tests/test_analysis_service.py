@@ -161,7 +161,7 @@ def test_a_recording_never_steady_is_one_line_and_writes_nothing(tmp_path, vehic
                                          "speed within ±5 km/h above 20 km/h (rule file: "
                                          "stretches): the speed never reaches 20 km/h (highest "
                                          f"{crawl.speed_kmh.max():.1f} km/h)")
-    assert list(out.iterdir()) == []
+    assert not out.exists()                                # nothing written, no folder
 
 
 def test_rules_whose_modes_have_no_shape_rule_pool_every_steady_stretch(tmp_path, day):
