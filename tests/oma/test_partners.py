@@ -168,3 +168,16 @@ def test_copies_of_one_channel_leave_nothing_to_search(monkeypatch):
     monkeypatch.setattr(partners, "regression", no_fit)
     assert partners.search(copies, 10.0, [parent], OmaSettings(band_hz=(0.5, 2.0)),
                            (0.5, 2.0)) == ()
+
+
+def test_a_partner_may_lie_inside_the_projected_modes_half_power_band_only():
+    """Clear of the projected 2 Hz mode (5 %) beyond 1.5 %, even inside its half-power band;
+    never inside another mode's (2.3 Hz, 4 %)."""
+    def mode(f, xi):
+        return Mode(None, f, xi, 0.0, 0.0, np.ones(2, complex), ())
+    parent, other = mode(2.0, 0.05), mode(2.3, 0.04)
+    known = [parent, other]
+    assert partners._clear(2.06, parent, known, 0.01)          # 3 %: inside its band
+    assert not partners._clear(2.02, parent, known, 0.01)      # 1 %: the parent itself
+    assert not partners._clear(2.25, parent, known, 0.01)      # 2.2 % from the other mode
+    assert not partners._clear(2.06, other, known, 0.01)       # inside 2 Hz's band

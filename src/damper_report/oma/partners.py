@@ -54,11 +54,13 @@ def deflated(irf: np.ndarray, shape: np.ndarray) -> np.ndarray:
 
 def _clear(f_hz: float, parent: Mode, known: Sequence[Mode], freq_tol: float) -> bool:
     """Whether a frequency ``f_hz`` (Hz) lies ``SEPARATION`` from ``parent`` and outside the
-    pairing distance (``freq_tol``, or the half-power band ±ξ when wider) of every mode
-    ``known``."""
+    pairing distance (``freq_tol``, or the half-power band ±ξ when wider) of every other mode
+    ``known``. Inside the parent's own half-power band is clear: its shape was projected
+    out, so a column there is another mode (the heavier-damped one of a pair whose bands
+    overlap)."""
     return (abs(f_hz / parent.frequency_hz - 1) > SEPARATION
             and all(abs(f_hz / m.frequency_hz - 1) > derive.pairing_tol(m.damping_ratio, freq_tol)
-                    for m in known))
+                    for m in known if m is not parent))
 
 
 def _screened(reg: Regression, narrow: OmaSettings, parent: Mode, known: Sequence[Mode]
