@@ -53,7 +53,7 @@ def test_a_numerical_failure_of_the_fit_is_one_line_and_inconclusive(tmp_path, w
     proc = run("analyse", worn_trip_csv, "--out", tmp_path / "out", patch=patch)
     assert proc.returncode == 1
     assert "a numerical step of the fit failed (eigenvalues of order" in one_line(proc)
-    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+    assert not (tmp_path / "out").exists()
 
 
 def test_a_run_that_writes_nothing_leaves_no_folder(tmp_path):

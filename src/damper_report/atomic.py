@@ -82,15 +82,13 @@ def output_folder(path: Path, option: str = "--out") -> Path:
     existing = path
     while not existing.exists() and existing.parent != existing:
         existing = existing.parent
+    if not existing.is_dir():
+        what = "is a file" if existing == path else "a part of the path is a file"
+        raise InputError(f"{option} {path}: {what}; expected a folder")
     try:
-        if not existing.is_dir():
-            raise NotADirectoryError
         fd, probe = tempfile.mkstemp(prefix=".write-test.", dir=existing)
         os.close(fd)
         os.unlink(probe)
-    except NotADirectoryError:
-        what = "is a file" if existing == path else "a part of the path is a file"
-        raise InputError(f"{option} {path}: {what}; expected a folder") from None
     except OSError as exc:
         raise InputError(f"{option} {path}: cannot write there ({exc.strerror})") from None
     return path

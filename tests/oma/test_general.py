@@ -365,6 +365,10 @@ def test_modes_that_the_estimates_made_one_are_one():
     assert _distinct([alike, big], s) == (big,)
     other = replace(alike, shape=np.array([1.0, -1.0], complex))
     assert _distinct([other, big], s) == (big, other)
+    # a mode left out still counts: 2.14 Hz is one with 2.07 Hz (left out for 2.0 Hz) only
+    a, b, c = (mode_of(_column(f, xi, 1.0, range(4, 4 + 2 * n, 2)))
+               for f, xi, n in ((2.0, 0.02, 29), (2.07, 0.03, 20), (2.14, 0.03, 10)))
+    assert _distinct([c, b, a], s) == (a,)
 
 
 def test_followed_poles_are_the_nearest_alike_pole_of_each_order():

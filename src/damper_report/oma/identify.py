@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
@@ -14,7 +14,7 @@ from damper_report.oma.lsce import polyreference_poles
 from damper_report.oma.preprocess import decimated_segments, detrend
 from damper_report.oma.spectrum import first_singular_value
 from damper_report.oma.stabilisation import (diagram, diagram_of_poles, followed,
-                                             no_mode_reason, one_mode, pick_modes)
+                                             no_mode_reason, one_per_band, pick_modes)
 from damper_report.oma.uncertainty import MATCH_MAC, replicate_poles, with_replicates
 from damper_report.oma.values import (Diagram, Identification, Missing, Mode, OmaSettings, Pole,
                                       SubBand)
@@ -358,8 +358,8 @@ def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSetti
     estimates, n_followed = _estimates(detected, modes, poles, ps)
     if s.uncertainty_blocks:
         done = iter(with_replicates([e for e in estimates if e is not None], [
-            {p.order: p for p in poles_of(_window(sums.without(b), start, n_lags, s))}
-            for b in range(sums.blocks)], ps))
+            {p.order: p for p in poles_of(irf)}
+            for irf in _replicate_irfs(sums, start, n_lags, s)], ps))
         estimates = [None if e is None else next(done) for e in estimates]
     return estimates, ps, n_followed
 
@@ -407,8 +407,8 @@ def _with_partners(fit: _Fit, sums: CorrelationSums, start: int) -> tuple[_Fit, 
     why = partners.why_not(irf.shape, fit.modes, s, band)
     if why is not None:
         return fit, f"partner search not run over {length:g} s: {why}"
-    replicates = (lambda: [_window(sums.without(b), start, irf.shape[0], s)
-                           for b in range(sums.blocks)]) if s.uncertainty_blocks else None
+    replicates = (lambda: list(_replicate_irfs(sums, start, irf.shape[0], s))
+                  ) if s.uncertainty_blocks else None
     found = partners.search(irf, fit.fs_hz, fit.modes, s, band, replicates)
     if not found:
         return fit, f"partner search over {length:g} s: no mode hidden by another"
@@ -427,17 +427,16 @@ def _replicated(fit: _Fit, sums: CorrelationSums, start: int) -> _Fit:
     if not todo:
         return fit
     s = fit.settings
-    done = iter(_with_replicates(todo, sums, start, int(round(s.irf_length_s * fit.fs_hz)),
-                                 fit.fs_hz, s))
+    irfs = _replicate_irfs(sums, start, int(round(s.irf_length_s * fit.fs_hz)), s)
+    done = iter(with_replicates(todo, replicate_poles(irfs, fit.fs_hz, s), s))
     return replace(fit, modes=tuple(next(done) if m.replicates is None else m
                                     for m in fit.modes))
 
 
-def _with_replicates(modes: tuple[Mode, ...], sums: CorrelationSums, start: int, n_lags: int,
-                     fs: float, s: OmaSettings) -> tuple[Mode, ...]:
-    """``modes`` with their delete-one-block jackknife replicates (``oma.uncertainty``)."""
-    irfs = (_window(sums.without(b), start, n_lags, s) for b in range(sums.blocks))
-    return with_replicates(modes, replicate_poles(irfs, fs, s), s)
+def _replicate_irfs(sums: CorrelationSums, start: int, n_lags: int, s: OmaSettings
+                    ) -> Iterator[np.ndarray]:
+    """The impulse responses of each delete-one-block jackknife replicate (``_window``)."""
+    return (_window(sums.without(b), start, n_lags, s) for b in range(sums.blocks))
 
 
 def _spectrum(y: list[np.ndarray], fs: float, band_hz: tuple[float, float]
@@ -497,13 +496,13 @@ def _merged(fits: list[_Fit], subs: tuple[SubBand, ...], s: OmaSettings
 
 
 def _distinct(modes: Sequence[Mode], s: OmaSettings) -> tuple[Mode, ...]:
-    """``modes`` by frequency, without each unnamed one that is one mode
-    (``stabilisation.one_mode``) with a named one or with one of a larger column (more
-    poles); as ``one_per_band`` does in a diagram, a mode left out still counts. The
-    estimation fit's values can make two modes of a diagram one, and two fits one mode."""
+    """``modes`` by frequency, without each unnamed one that is one mode with a named one or
+    with one of a larger column (more poles): ``stabilisation.one_per_band``, named modes
+    first and never dropped. The estimation fit's values can make two modes of a diagram
+    one, and two fits one mode."""
     ranked = sorted(modes, key=lambda m: (m.name is None, -m.n_poles))
-    kept = [m for i, m in enumerate(ranked)
-            if m.name is not None or not any(one_mode(m, n, s) for n in ranked[:i])]
+    kept = [m for m, k in zip(ranked, one_per_band(list(ranked), s))
+            if m.name is not None or k is not None]
     return tuple(sorted(kept, key=lambda m: m.frequency_hz))
 
 
@@ -553,7 +552,7 @@ def _identified(x: np.ndarray, fs_hz: float, s: OmaSettings,
                        "by the modes found are looked for with each one's shape projected out "
                        "in turn")
     subs = s.sub_bands
-    if subs is None and s.irf_length_s is None:
+    if "sub_bands" in derived_names:
         split = derive.split_band(s.band_hz, s.sub_band_ratio)
         if split is not None:     # each sub-band keeps the orders and window asked for
             subs = tuple(replace(b, order_max=s.order_max,

@@ -59,21 +59,23 @@ def _settings_rows(s: OmaSettings, names: list[str], derived: tuple[str, ...]
     def channels(indices) -> tuple[str, ...] | None:
         return None if indices is None else tuple(names[i] for i in indices)
 
+    def dash(value):          # None shows as "—": per sub-band, or no such fit
+        return () if value is None else value
+
     rows = [
         Setting("identification.band_hz", tuple(s.band_hz), "Hz"),
         Setting("identification.decimate", s.decimate),
         Setting("identification.oversampling", s.oversampling),
         Setting("identification.irf.method", s.irf_method),
         Setting("identification.irf.start_s", s.irf_start_s, "s"),
-        Setting("identification.irf.length_s",            # None: per sub-band ("—")
-                () if s.irf_length_s is None else s.irf_length_s, "s"),
-        Setting("identification.irf.estimate_length_s",   # None: no estimation fit ("—")
-                () if s.estimate_length_s is None else s.estimate_length_s, "s"),
+        Setting("identification.irf.length_s", dash(s.irf_length_s), "s"),  # per sub-band
+        Setting("identification.irf.estimate_length_s",   # None: no estimation fit
+                dash(s.estimate_length_s), "s"),
         Setting("identification.irf.references", channels(s.references)),
         Setting("identification.irf.responses", channels(s.responses)),
         Setting("identification.irf.rd_trigger_std", s.rd_trigger_std, "σ"),
         Setting("identification.orders.min", s.order_min),
-        Setting("identification.orders.max", () if s.order_max is None else s.order_max),
+        Setting("identification.orders.max", dash(s.order_max)),
         Setting("identification.orders.step", s.order_step),
         Setting("identification.stability.frequency_pct", 100 * s.freq_tol, "%"),
         Setting("identification.stability.damping_pct", 100 * s.damping_tol, "%"),
