@@ -47,10 +47,11 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings,
         raise InputError(f"segments {[list(g) for g in segments][:4]}: expected (start, stop) "
                          f"sample pairs in rising order, not overlapping, within 0–{x.shape[0]}")
     for start, stop in segments:
-        bad = np.argwhere(~np.isfinite(x[start:stop]))
-        if bad.size:
-            raise InputError(f"data has a missing or non-finite value at row "
-                             f"{start + bad[0][0]}, channel {bad[0][1]}")
+        finite = np.isfinite(x[start:stop])
+        if not finite.all():
+            row, channel = np.argwhere(~finite)[0]
+            raise InputError(f"data has a missing or non-finite value at row {start + row}, "
+                             f"channel {channel}")
     if not fs_hz > 0:
         raise InputError(f"sample rate must be positive, got {fs_hz} Hz")
     low, high = s.band_hz

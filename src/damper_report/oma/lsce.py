@@ -31,16 +31,13 @@ noise (and the cost of the fit stays bounded for long windows)."""
 @dataclass(frozen=True, eq=False)
 class Regression:
     """The impulse responses (n_lags, n_responses), their shape (n_channels, n_references),
-    the sample interval ``dt_s`` (s) and the Gram matrix of the Hankel rows up to ``max_order``."""
+    the sample interval ``dt_s`` (s) and the Gram matrix of the Hankel rows of the largest
+    order (its size less one)."""
 
     irf: np.ndarray
     layout: tuple[int, int]
     dt_s: float
     gram: np.ndarray
-
-    @property
-    def max_order(self) -> int:
-        return self.gram.shape[0] - 1
 
 
 @dataclass(frozen=True, eq=False)

@@ -331,7 +331,7 @@ def diagram(irf: np.ndarray, fs: float, s: OmaSettings
 
 def diagram_of(reg: Regression, s: OmaSettings
                ) -> tuple[tuple[Pole, ...], tuple[Mode, ...], tuple[Missing, ...]]:
-    """``diagram`` of a prepared LSCE regression (``reg.max_order`` at least ``s.order_max``)."""
+    """``diagram`` of a prepared LSCE regression (its Gram built for orders up to at least ``s.order_max``)."""
     return diagram_of_poles(list(poles_by_order(reg, s).values()), s)
 
 
