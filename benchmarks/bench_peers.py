@@ -13,9 +13,9 @@ the peers get the record already decimated by ``oma.preprocess`` (not timed) and
 from the band's lower edge, ``ceil(fs / (2 f_low))`` (at most 100; the usual rule: the
 Hankel matrix spans half a period of the slowest mode), orders 4–80 step 2. Scoring
 (``scoring.py``): true and found modes paired one to one within 3 %; a second mode near a true
-one is spurious. Timing: the WIDE system at 10/20/40/60 min, best of ``REPEAT`` calls of each
-method in one process, interleaved; memory: tracemalloc peak of one call over the input's
-size. ``random``: 30 random structures (``cases.random_structures``, seeds 0–29, never tuned
+one is spurious. Timing: the WIDE system at 10/20/40/60 min, records of ``SPEED_SEEDS``,
+best of ``REPEAT`` calls of each method per record in one process, interleaved; memory:
+tracemalloc peak of one call (the last record) over the input's size. ``random``: 30 random structures (``cases.random_structures``, seeds 0–29, never tuned
 on), the same table and each method's missed and spurious modes."""
 
 from __future__ import annotations
@@ -211,22 +211,31 @@ def _peak_mib(call) -> float:
     return peak / 2**20
 
 
+SPEED_SEEDS = (7, *HOLD_OUT)
+"""Timing: the records of these seeds (7 was the only one up to version 0.6.2; the time of a
+record depends on how far its model orders grow)."""
+
+
 def speed() -> None:
-    print("| minutes | identify best (s) | koma best (s) | koma / identify | identify peak "
-          "(MiB) | koma peak (MiB) | input (MiB) | identify peak / input |")
+    print("| minutes | identify median (s) | koma median (s) | koma / identify: median "
+          "(lowest–highest record) | identify peak (MiB) | koma peak (MiB) | input (MiB) | "
+          "identify peak / input |")
     print("|---|---|---|---|---|---|---|---|")
     for minutes in (10, 20, 40, 60):
-        (case,) = synthetic(WIDE, [7], minutes=minutes)
+        best = []                                  # (identify, koma) best of REPEAT, per seed
+        for case in synthetic(WIDE, list(SPEED_SEEDS), minutes=minutes):
+            times = [(run(lsce, case, True)[1], run(koma_covssi, case, False)[1])
+                     for _ in range(REPEAT)]
+            best.append([min(t) for t in zip(*times)])
+        t_lsce, t_koma = np.median(best, axis=0)
+        ratios = [k / i for i, k in best]
         y, fs = preprocess(case.data, case.fs_hz, case.band_hz[1], 4.0)
-        times = [(run(lsce, case, True)[1], run(koma_covssi, case, False)[1])
-                 for _ in range(REPEAT)]
-        t_lsce, t_koma = (min(t) for t in zip(*times))
         m_lsce = _peak_mib(lambda: lsce(case.data, case.fs_hz, case.band_hz))
         m_koma = _peak_mib(lambda: koma_covssi(y, fs, case.band_hz))
         size = case.data.nbytes / 2**20
-        print(f"| {minutes} | {t_lsce:.2f} | {t_koma:.2f} | {t_koma / t_lsce:.1f} | {m_lsce:.0f} | "
-              f"{m_koma:.0f} | {size:.0f} | {m_lsce / size:.1f} |", flush=True)
-
+        print(f"| {minutes} | {t_lsce:.3f} | {t_koma:.3f} | {np.median(ratios):.2f} "
+              f"({min(ratios):.2f}–{max(ratios):.2f}) | {m_lsce:.0f} | {m_koma:.0f} | {size:.0f} | "
+              f"{m_lsce / size:.1f} |", flush=True)
 
 if __name__ == "__main__":
     what = sys.argv[1] if len(sys.argv) > 1 else "all"

@@ -120,7 +120,7 @@ def _least_squares(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         return np.zeros((n, b.shape[1]))
     if m >= n:
         qr, tau, _, info = lapack.dgeqrf(a)
-        r = np.triu(qr[:n])
+        r = qr[:n]                 # the triangular routines read its upper triangle only
         if info == 0 and lapack.dtrcon(r)[0] > WELL_CONDITIONED:
             q, _, info = lapack.dorgqr(qr, tau)
             x, solved = lapack.dtrtrs(r, q.T @ b)
