@@ -56,6 +56,18 @@ def test_a_numerical_failure_of_the_fit_is_one_line_and_inconclusive(tmp_path, w
     assert not (tmp_path / "out").exists()
 
 
+def test_a_bug_keeps_its_traceback_and_exits_3_not_inconclusive(tmp_path, worn_trip_csv):
+    patch = ("import damper_report.analysis as analysis\n"
+             "def broken(*a, **k):\n    raise ZeroDivisionError('a bug')\n"
+             "analysis.analyse_file = broken")
+    proc = run("analyse", worn_trip_csv, "--out", tmp_path / "out", patch=patch)
+    assert proc.returncode == 3
+    assert "Traceback" in proc.stderr and "ZeroDivisionError: a bug" in proc.stderr
+    assert proc.stderr.strip().splitlines()[-1] == ("damper-report: internal error "
+                                                    "(ZeroDivisionError: a bug); please report it")
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_run_that_writes_nothing_leaves_no_folder(tmp_path):
     broken = tmp_path / "broken.xlsx"
     broken.write_bytes(b"not a workbook")

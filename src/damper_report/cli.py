@@ -2,7 +2,7 @@
 
 Each command parses its arguments, calls the library and chooses the output. Errors of the
 project's family become one line on stderr and the exit code they carry (2 bad input,
-1 inconclusive); anything else is a bug and keeps its traceback.
+1 inconclusive); anything else is a bug: it keeps its traceback and exits with 3.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import re
 import signal
 import sqlite3
 import sys
+import traceback
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -106,7 +107,9 @@ def main() -> None:
     """Console entry point: runs the app and turns the project's errors, those of the
     environment (permissions, a full disk, a file where a folder is expected, the results
     store) and a missing or malformed option into one line and exit code 2. Ctrl-C exits
-    with 130, even when a library swallowed the interrupt."""
+    with 130, even when a library swallowed the interrupt. Any other exception is a bug: its
+    traceback, a line asking to report it, and exit code 3 (never 1, which says
+    "inconclusive")."""
     signal.signal(signal.SIGINT, _interrupt)
     try:
         code = app(standalone_mode=False, prog_name="damper-report")
@@ -134,6 +137,10 @@ def main() -> None:
         if _interrupted:
             sys.exit(130)
         raise
+    except Exception as exc:
+        traceback.print_exc()
+        typer.echo(f"damper-report: {failure_reason(exc)}", err=True)
+        sys.exit(3)
     finally:  # from here on Ctrl-C ends the process at once, by the signal: never exit 0
         signal.signal(signal.SIGINT, signal.SIG_DFL)
 
