@@ -32,6 +32,12 @@ def run(*args: str, patch: str = "", wait: bool = True):
     return subprocess.run(command, capture_output=True, text=True, env=env, timeout=300)
 
 
+def raising(module: str, name: str, error: str) -> str:
+    """A ``run`` patch: ``module.name`` raises ``error`` (Python source) when called."""
+    return (f"import errno, {module} as target\n"
+            f"def fail(*a, **k): raise {error}\ntarget.{name} = fail")
+
+
 def one_line(proc) -> str:
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
@@ -57,9 +63,7 @@ def test_a_numerical_failure_of_the_fit_is_one_line_and_inconclusive(tmp_path, w
 
 
 def test_a_bug_keeps_its_traceback_and_exits_3_not_inconclusive(tmp_path, worn_trip_csv):
-    patch = ("import damper_report.analysis as analysis\n"
-             "def broken(*a, **k):\n    raise ZeroDivisionError('a bug')\n"
-             "analysis.analyse_file = broken")
+    patch = raising("damper_report.analysis", "analyse_file", "ZeroDivisionError('a bug')")
     proc = run("analyse", worn_trip_csv, "--out", tmp_path / "out", patch=patch)
     assert proc.returncode == 3
     assert "Traceback" in proc.stderr and "ZeroDivisionError: a bug" in proc.stderr
@@ -77,9 +81,7 @@ def test_a_run_that_writes_nothing_leaves_no_folder(tmp_path):
 
 
 def test_out_that_cannot_be_written(tmp_path, worn_trip_csv):
-    patch = ("import errno, tempfile\n"
-             "def refuse(*a, **k): raise PermissionError(errno.EACCES, 'Permission denied')\n"
-             "tempfile.mkstemp = refuse")
+    patch = raising("tempfile", "mkstemp", "PermissionError(errno.EACCES, 'Permission denied')")
     proc = run("analyse", worn_trip_csv, "--out", tmp_path / "ro", patch=patch)
     assert proc.returncode == 2
     assert one_line(proc).endswith(f"--out {tmp_path / 'ro'}: cannot write there (Permission denied)")
