@@ -80,6 +80,15 @@ def test_a_run_that_writes_nothing_leaves_no_folder(tmp_path):
     assert not (tmp_path / "new").exists()
 
 
+def test_a_folder_in_place_of_a_report_leaves_none_of_the_others(tmp_path, worn_trip_csv):
+    (tmp_path / "out" / "worn.json").mkdir(parents=True)
+    proc = run("analyse", worn_trip_csv, "--out", tmp_path / "out")
+    assert proc.returncode == 2
+    assert one_line(proc) == (f"damper-report: {tmp_path / 'out' / 'worn.json'}: a folder "
+                              "stands where the file goes")
+    assert [p.name for p in (tmp_path / "out").iterdir()] == ["worn.json"]
+
+
 def test_out_that_cannot_be_written(tmp_path, worn_trip_csv):
     patch = raising("tempfile", "mkstemp", "PermissionError(errno.EACCES, 'Permission denied')")
     proc = run("analyse", worn_trip_csv, "--out", tmp_path / "ro", patch=patch)

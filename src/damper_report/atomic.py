@@ -6,6 +6,7 @@ written together, the output folder checked before any work, and content hashes.
 from __future__ import annotations
 
 import contextlib
+import errno
 import hashlib
 import os
 import tempfile
@@ -52,7 +53,8 @@ def write_text(target: str | os.PathLike, text: str) -> None:
 def write_all(files: Sequence[tuple[Path, bytes]]) -> list[Path]:
     """Write every ``(path, payload)`` to a temporary file first, then rename them in order:
     a failure before the renames leaves none of the new files, so put the one that vouches
-    for the others (the JSON) last. Returns the paths."""
+    for the others (the JSON) last. A folder standing where a file goes is found before the
+    first rename. Every error names the target. Returns the paths."""
     staged: list[tuple[Path, Path]] = []
     try:
         for target, payload in files:
@@ -66,8 +68,14 @@ def write_all(files: Sequence[tuple[Path, bytes]]) -> list[Path]:
                 Path(tmp).chmod(0o666 & ~_umask())
             except OSError as exc:  # name the file the disk or the folder refused
                 raise OSError(exc.errno, exc.strerror or str(exc), str(target)) from None
+        blocked = next((target for _, target in staged if target.is_dir()), None)
+        if blocked is not None:
+            raise OSError(errno.EISDIR, "a folder stands where the file goes", str(blocked))
         for tmp, target in staged:
-            os.replace(tmp, target)
+            try:
+                os.replace(tmp, target)
+            except OSError as exc:
+                raise OSError(exc.errno, exc.strerror or str(exc), str(target)) from None
     finally:
         for tmp, _ in staged:
             tmp.unlink(missing_ok=True)

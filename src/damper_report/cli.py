@@ -357,6 +357,7 @@ def _check_simulation(when: str, speed: float, minutes: float, fs: float, noise:
     """One line for a simulate option the recording could not carry."""
     from datetime import datetime
 
+    from .recording.cells import MAX_ROWS
     from .recording.speed import MAX_SPEED_KMH
 
     try:
@@ -372,6 +373,9 @@ def _check_simulation(when: str, speed: float, minutes: float, fs: float, noise:
             ("--noise", noise, noise >= 0, "a noise r.m.s. of at least 0")):
         if not (math.isfinite(value) and ok):
             raise InputError(f"{option} {value:g}: expected {expected}")
+    if minutes * 60 * fs > MAX_ROWS:
+        raise InputError(f"--minutes {minutes:g} at --fs {fs:g} Hz is {minutes * 60 * fs:.3g} "
+                         f"samples per channel: at most {MAX_ROWS} (what a recording may hold)")
 
 
 @app.command()

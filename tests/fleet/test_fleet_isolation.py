@@ -86,12 +86,14 @@ def test_a_fleet_with_every_bad_trip_finishes_and_lists_each(small_fleet, rules_
     assert payload["summary"]["trips"] == len(GOOD)
 
 
-def test_a_worker_that_dies_costs_only_its_trip(small_fleet, rules, tmp_path, monkeypatch):
+def test_a_worker_that_dies_costs_only_its_trip(small_fleet, rules, tmp_path, monkeypatch,
+                                                 capfd):
     real = fleet_run.analyse_file
     killer = (small_fleet / GOOD[1]).resolve().as_posix()
 
     def dies_on_one(path, rules):
         if path == killer:
+            os.write(2, b"thread panicked: a native crash dump\n")   # as a native library would
             os.kill(os.getpid(), signal.SIGKILL)  # as the kernel's out-of-memory killer would
         return real(path, rules)
 
@@ -99,7 +101,9 @@ def test_a_worker_that_dies_costs_only_its_trip(small_fleet, rules, tmp_path, mo
     report = run_fleet(small_fleet, rules, tmp_path / "fleet.db", workers=2)
     status = {row.path: (row.status, row.reason) for row in report.rows}
     assert status.pop(killer) == ("failed", "the analysis process died while analysing this "
-                                  "trip (out of memory, a crash, or killed)")
+                                  "trip (out of memory, a crash, or killed; `damper-report "
+                                  "analyse` of this file alone shows a crash)")
+    assert "native crash dump" not in capfd.readouterr().err
     assert {s for s, _ in status.values()} <= {"ok", "inconclusive"} and len(status) == 2
 
 

@@ -140,6 +140,12 @@ def test_diagram_holds_physical_poles_of_every_order(five_minutes):
      "expected them to tile"),
     ({"sub_bands": ()}, "expected them to tile"),
     ({"sub_bands": (SubBand((0.5, 3.0), (0.5, 3.0), order_max=3),)}, "order_max 3 is below"),
+    # a lower edge the 300-s record holds 0.3 periods of: refused before any filter is built
+    ({"band": (1e-3, 3.0), "irf_length_s": None}, "holds 0.3 periods of its lower edge, at "
+     "least 10 expected"),
+    ({"band": (1e-7, 3.0)}, "holds 3e-05 periods"),
+    ({"band": (0.05, 0.1), "irf_length_s": 4.0},
+     r"irf_length_s = 4 s is 2 lags at the analysis rate of 0\.4016 Hz: at least 8 expected"),
 ])
 def test_bad_settings_raise_one_clear_line(five_minutes, kwargs, words):
     with pytest.raises(InputError, match=words) as err:

@@ -225,3 +225,12 @@ def test_a_car_without_verdict_is_noted_with_its_reason_not_its_warnings():
     assert rank_warnings(none, t) == "no rule set was made for vehicle 'XYZ-9'"
     verdict = SimpleNamespace(epsilon=0.8, reason=None, warnings=("a", "a", "b"))
     assert rank_warnings(verdict, t) == "a; b"
+
+
+def test_the_text_summary_names_each_failed_trip(month):
+    from damper_report.report.text import fleet_text
+
+    assert f"  failed: /fleet/X/63.csv: {BROKEN}" in fleet_text(month).splitlines()
+    failure = replace(month.failures[0], reason=f"/fleet/X/63.csv: {BROKEN}")
+    named = replace(month, failures=(failure,))
+    assert f"  failed: /fleet/X/63.csv: {BROKEN}" in fleet_text(named).splitlines()

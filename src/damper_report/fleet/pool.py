@@ -92,8 +92,13 @@ def _stop(pool: ProcessPoolExecutor) -> None:
 
 def _start(slots, counter, parent: int) -> None:
     """Worker initialiser: a slot to note the running job in, no Ctrl-C, die with the
-    parent."""
+    parent, and stderr to the null device: a native crash's dump (a Rust or C backtrace of
+    hundreds of lines) would flood the run's output, while the trip's row says that its
+    process died and ``analyse`` of that file alone shows the crash."""
     global _slot, _slots
+    null = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, 2)
+    os.close(null)
     with counter.get_lock():
         _slot = counter.value
         counter.value += 1

@@ -142,7 +142,8 @@ def analyse_trip(job: Job, rules: RuleChoice) -> TripRow:
 
 def _died_row(rules: RuleChoice, job: Job) -> TripRow:
     return _error_row(job, rules, "the analysis process died while analysing this trip "
-                                  "(out of memory, a crash, or killed)")
+                                  "(out of memory, a crash, or killed; `damper-report analyse` "
+                                  "of this file alone shows a crash)")
 
 
 def _inline(jobs: list[Job], rules: RuleChoice) -> Iterator[TripRow]:

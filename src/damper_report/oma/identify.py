@@ -19,6 +19,13 @@ from damper_report.oma.uncertainty import MATCH_MAC, replicate_poles, with_repli
 from damper_report.oma.values import (Diagram, Identification, Missing, Mode, OmaSettings, Pole,
                                       SubBand)
 
+MIN_RECORD_PERIODS = 10
+"""A record must last this many periods of the band's lower edge (a derived window, at most
+a tenth of the record, then spans one at least); it also bounds the decimation factor, so
+that the anti-alias filter and the decimated record stay within the record's size."""
+MIN_LAGS = 8
+"""Fewest lags (at the decimated rate) an IRF window may span."""
+
 SPECTRUM_LINES = 100
 """Lines of the background spectrum inside the band (sets its Welch segment length)."""
 
@@ -58,6 +65,12 @@ def _check(x: np.ndarray, fs_hz: float, s: OmaSettings,
     if not 0 < low < high < fs_hz / 2:
         raise InputError(f"band {low}–{high} Hz must satisfy 0 < low < high < fs/2 = "
                          f"{fs_hz / 2:g} Hz")
+    duration = sum(b - a for a, b in segments) / fs_hz
+    if duration * low < MIN_RECORD_PERIODS:
+        raise InputError(f"band {low:g}–{high:g} Hz: the record of {duration:.1f} s holds "
+                         f"{duration * low:.3g} periods of its lower edge, at least "
+                         f"{MIN_RECORD_PERIODS} expected (a record of "
+                         f"{MIN_RECORD_PERIODS / low:.4g} s, or a higher lower edge)")
     if not 2 <= s.order_min <= (s.order_max or s.order_min) or s.order_step < 1:
         raise InputError(f"model orders {s.order_min}–{s.order_max} step {s.order_step}: "
                          "expected 2 <= order_min <= order_max and order_step >= 1")
@@ -209,8 +222,15 @@ def _fit_sums(sums: CorrelationSums, start: int, fs: float, s: OmaSettings, n_ch
     return _Fit(poles, modes, missing, s, fs, tuple(notes))
 
 
-def _check_length(duration: float, n_samples: int, n_lags: int, s: OmaSettings) -> None:
+def _check_length(duration: float, n_samples: int, n_lags: int, s: OmaSettings,
+                  fs_hz: float) -> None:
+    """The record must be 4 windows long, the fitted window ``MIN_LAGS`` lags at ``fs_hz``."""
     window = s.irf_start_s + s.irf_length_s
+    if round(s.irf_length_s * fs_hz) < MIN_LAGS:
+        raise InputError(f"irf_length_s = {s.irf_length_s:g} s is "
+                         f"{round(s.irf_length_s * fs_hz)} lags at the analysis rate of "
+                         f"{fs_hz:.4g} Hz: at least {MIN_LAGS} expected (a longer window, or "
+                         "a band with a higher upper edge)")
     if n_samples < 4 * n_lags:
         raise InputError(f"record of {duration:.1f} s is too short for irf_start_s + "
                          f"irf_length_s = {window:g} s: at least {4 * window:g} s expected")
@@ -241,7 +261,7 @@ def _fit(x: np.ndarray, fs_hz: float, s: OmaSettings, segments: tuple[tuple[int,
             length, note = cap, f"a tenth of the {duration:.0f} s record"
         s = replace(s, irf_length_s=length)
     start, n_lags = int(round(s.irf_start_s * fs)), int(round(s.irf_length_s * fs))
-    _check_length(duration, n_samples, start + n_lags, s)
+    _check_length(duration, n_samples, start + n_lags, s, fs)
     blocks, block_notes = _blocks(s, n_samples, start + n_lags, fs)
     s = replace(s, uncertainty_blocks=blocks)
     sums = _sums(ys, start + n_lags, s, max(blocks, 1))

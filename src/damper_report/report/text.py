@@ -212,6 +212,7 @@ def fleet_text(month: FleetMonth) -> str:
         lines.append(f"  {name}: ε {_fmt(rank.epsilon)} ({_fmt(rank.epsilon_low)}-"
                      f"{_fmt(rank.epsilon_high)}) {worn} "
                      f"{rank.action or '-'} [{delta}]; {trend}")
-    lines += [f"  failed: {f.reason}" for f in month.failures]
+    lines += [f"  failed: {f.reason if f.path in f.reason else f'{f.path}: {f.reason}'}"
+              for f in month.failures]
     lines += [f"  undated {path}: in no month" for path in month.undated]
     return "\n".join(lines)
