@@ -4,6 +4,7 @@ file gives one line naming the file, line and key."""
 from __future__ import annotations
 
 import io
+import time
 
 import pytest
 import yaml
@@ -12,7 +13,7 @@ from pypdf import PdfReader
 
 from damper_report.errors import InputError
 from damper_report.report import write_trip_reports
-from damper_report.report.template import TEMPLATES_DIR, Template, load_template
+from damper_report.report.template import MAX_NESTING, TEMPLATES_DIR, Template, load_template
 
 
 def _png() -> bytes:
@@ -69,6 +70,28 @@ def test_extends_changes_only_what_it_gives(tmp_path):
          "of {dampers}"),
         ("fleet:\n  not_enough_history: '{months:s}'\n", "bad placeholder format {months:s}"),
         ("logo: mine.yaml\n", "mine.yaml is not a readable PNG or JPEG image"),
+        # found by fuzzing: each crashed or hung at render time
+        ("words:\n  '{x} and {x}': y\n",
+         "mine.yaml:4 words.{x} and {x}: each placeholder must have a name of its own"),
+        ("organisation: '" + "x" * 200_000 + "'\n",
+         "mine.yaml:3 organisation: expected a text of at most 500 characters, got 200000"),
+        ("font_size: 100000\n", "mine.yaml:3 font_size: expected a size from 6 to 16 pt, got 100000.0"),
+        ("font_size: .nan\n", "mine.yaml:3 font_size: expected a size from 6 to 16 pt, got nan"),
+        ("font_size: 0\n", "mine.yaml:3 font_size: expected a size from 6 to 16 pt, got 0.0"),
+        ("font_size: -9\n", "mine.yaml:3 font_size: expected a size from 6 to 16 pt, got -9.0"),
+        ("texts:\n  verdict_line: '" + "{eps:>80}" * 20_000 + "'\n",
+         "mine.yaml:4 texts.verdict_line: expected a text of at most 500 characters, got 180000"),
+        ("texts:\n  verdict_line: '" + "{eps:>80}" * 7 + "'\n",
+         "mine.yaml:4 texts.verdict_line: expected a text of at most 500 characters with its "
+         "placeholders filled, got 560"),
+        ('texts:\n  verdict_line: "{eps:\\x00>20}"\n',
+         "mine.yaml:4 texts.verdict_line: expected a text of one line without control "
+         "characters, got '\\x00' at character 6"),
+        ('mode_names:\n  bounce: "\\x1b[31mbounce"\n', "mine.yaml:4 mode_names.bounce: expected a "
+         "text of one line without control characters"),
+        ("words:\n  '{a} {b}': '{b}{b}'\n", "mine.yaml:3 words: '{a} {b}': a translation takes "
+         "each placeholder of its key at most once, as a plain {name}"),
+        ("words:\n  'a {x}': '{x:>99999999}'\n", "as a plain {name}"),
     ],
 )
 def test_broken_template_gives_one_line(tmp_path, body, expected):
@@ -130,3 +153,38 @@ def test_extends_cannot_read_a_file_outside_the_template_folder(tmp_path):
         load_template(path)
     assert "extends: '../other.yaml' is outside the folders" in str(err.value)
     assert "private" not in str(err.value)
+
+
+@pytest.mark.parametrize("key", ["{v0}{v1}{v2}{v3}{v4}{v5}!", "{a:w}{b}"])
+def test_adjacent_placeholders_are_refused_at_once(tmp_path, key):
+    """Adjacent captures backtrack exponentially: six made analyse hang (found by fuzzing)."""
+    path = tmp_path / "mine.yaml"
+    path.write_text(f"extends: default.yaml\nwords:\n  '{key}': boom\n", encoding="utf-8")
+    start = time.perf_counter()
+    with pytest.raises(InputError, match=r"mine\.yaml:3 words\..*: two placeholders must be "
+                                         r"separated by literal text"):
+        load_template(path)
+    assert time.perf_counter() - start < 1.0
+
+
+def test_a_pattern_matches_in_linear_time(tmp_path):
+    """Placeholders separated by a literal that recurs throughout a long message: atomic
+    captures do not backtrack (a plain regex takes about n⁴ steps here)."""
+    path = tmp_path / "mine.yaml"
+    path.write_text("extends: default.yaml\nwords:\n  '{a}, {b}, {c}, {d}!': x\n"
+                    "  'a {x}': '{x}'\n", encoding="utf-8")
+    t = load_template(path)
+    start = time.perf_counter()
+    assert t.say(", " * 5000) == ", " * 5000
+    said = t.say("a " * 2000 + "b")  # each capture translated in turn, to a bounded depth
+    assert said == "a " * (2000 - MAX_NESTING - 1) + "b"
+    assert time.perf_counter() - start < 1.0
+
+
+def test_spanish_patterns_still_translate():
+    es = load_template("es")
+    assert es.say("bounce.frequency, pitch.damping") == "rebote φ2 Ω, cabeceo φ4 ξ"
+    assert es.say("zeta2 refused: bounce.frequency = 1.1 outside the expected 1.5 ± 0.1") == (
+        "ζ2 rechazada: rebote φ2 Ω = 1,1 fuera de lo esperado 1,5 ± 0,1")
+    assert es.say("every hypothesis with 3+ estimates is refused by its expectations (ζ1)") == (
+        "toda hipótesis con 3 o más estimaciones queda rechazada por sus expectativas (ζ1)")

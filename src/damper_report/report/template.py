@@ -33,6 +33,36 @@ def _colour(value: str) -> str:
 
 Colour = Annotated[str, AfterValidator(_colour)]
 
+MAX_TEXT = 500
+"""Longest text of a template (characters; a text with placeholders as it prints with a sample
+value in each); the longest packaged one is 472."""
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
+
+
+def _text(value: str) -> str:
+    if len(value) > MAX_TEXT:
+        raise ValueError(f"expected a text of at most {MAX_TEXT} characters, got {len(value)}")
+    bad = _CONTROL.search(value)
+    if bad:
+        raise ValueError(f"expected a text of one line without control characters, got "
+                         f"{bad.group()!r} at character {bad.start() + 1}")
+    return value
+
+
+Text = Annotated[str, AfterValidator(_text)]
+"""A text of a template: one line of at most ``MAX_TEXT`` characters, no control character
+(the PDF, the workbook and the terminal all show it)."""
+
+FONT_SIZES = (6.0, 16.0)
+"""Smallest and largest body font size (pt): the packaged templates use 9, and their texts
+still lay out at 18."""
+
+
+def _font_size(value: float) -> float:
+    if not FONT_SIZES[0] <= value <= FONT_SIZES[1]:  # False for nan
+        raise ValueError(f"expected a size from {FONT_SIZES[0]:g} to {FONT_SIZES[1]:g} pt, got {value}")
+    return value
+
 
 class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
@@ -77,18 +107,18 @@ class Colours(_Model):
 class CodeTexts(_Model):
     """Legend of the stability codes."""
 
-    s: str
-    v: str
-    d: str
-    f: str
-    o: str
+    s: Text
+    v: Text
+    d: Text
+    f: Text
+    o: Text
 
 
 class SeverityTexts(_Model):
-    ok: str
-    info: str
-    warning: str
-    alarm: str
+    ok: Text
+    info: Text
+    warning: Text
+    alarm: Text
 
 
 def _sheet_name(value: str) -> str:
@@ -97,7 +127,7 @@ def _sheet_name(value: str) -> str:
     return value
 
 
-SheetName = Annotated[str, AfterValidator(_sheet_name)]
+SheetName = Annotated[Text, AfterValidator(_sheet_name)]
 """A workbook sheet name: at most 31 characters, no ``[]:*?/\\``."""
 
 
@@ -119,7 +149,11 @@ def placeholders(**samples: object):
     that formats the sample (see ``textformat``)."""
 
     def check(value: str) -> str:
-        return textformat.check(value, samples)
+        filled = len(textformat.render(textformat.check(value, samples), samples))
+        if filled > MAX_TEXT:
+            raise ValueError(f"expected a text of at most {MAX_TEXT} characters with its "
+                             f"placeholders filled, got {filled}")
+        return value
 
     return AfterValidator(check)
 
@@ -127,12 +161,12 @@ def placeholders(**samples: object):
 class StretchReasonTexts(_Model):
     """Why a part of a service recording was not used (``recording.stretches.REASONS``)."""
 
-    stopped: str
-    slow: str
-    accelerating: str
-    braking: str
-    short: str
-    excitation: Annotated[str, placeholders(modes="bounce, pitch")]
+    stopped: Text
+    slow: Text
+    accelerating: Text
+    braking: Text
+    short: Text
+    excitation: Annotated[Text, placeholders(modes="bounce, pitch")]
     """A stretch used for no mode; placeholder {modes}: the modes hardly excited at its
     speed."""
 
@@ -140,29 +174,29 @@ class StretchReasonTexts(_Model):
 class StretchTexts(_Model):
     """The speed profile and the table of stretches of a recording with a speed channel."""
 
-    section: str
-    text: str
-    time_axis: str
-    speed_axis: str
-    used_label: str
+    section: Text
+    text: Text
+    time_axis: Text
+    speed_axis: Text
+    used_label: Text
     """Legend of the shading of the used stretches."""
-    start: str
-    length: str
-    mean_speed: str
-    speed_range: str
-    min_speed: str
-    max_speed: str
-    why: str
+    start: Text
+    length: Text
+    mean_speed: Text
+    speed_range: Text
+    min_speed: Text
+    max_speed: Text
+    why: Text
     """Head of the workbook's column of why a stretch was not used (or for which modes)."""
-    status: str
-    used: str
-    refused: str
-    weak: Annotated[str, placeholders(modes="bounce")]
+    status: Text
+    used: Text
+    refused: Text
+    weak: Annotated[Text, placeholders(modes="bounce")]
     """A stretch used for some modes, not for {modes} (hardly excited at its speed)."""
-    summary: Annotated[str, placeholders(used=3, steady=5, used_s=120.0, total_s=600.0)]
+    summary: Annotated[Text, placeholders(used=3, steady=5, used_s=120.0, total_s=600.0)]
     """Placeholders: {used} of {steady} steady stretches, {used_s} s used of the record's
     {total_s} s."""
-    others: Annotated[str, placeholders(counts="12 stopped, 9 braking")]
+    others: Annotated[Text, placeholders(counts="12 stopped, 9 braking")]
     """Under the PDF's table of the steady stretches; placeholder {counts}: how many of the
     other stretches were left out for each reason (all are in the workbook)."""
     sheet: SheetName
@@ -172,133 +206,133 @@ class StretchTexts(_Model):
 class Texts(_Model):
     """Every fixed text of the trip reports."""
 
-    title: str
-    subtitle: str
-    vehicle: str
-    car: str
-    datetime: str
-    speed: str
-    load: str
-    section: str
-    direction: str
-    source: str
-    duration: str
-    sample_rate: str
-    rules: str
-    tool_version: str
-    not_given: str
-    verdict: str
-    verdict_line: Annotated[str, placeholders(eps=0.5, half_width=0.5, low=0.5, high=0.5,
+    title: Text
+    subtitle: Text
+    vehicle: Text
+    car: Text
+    datetime: Text
+    speed: Text
+    load: Text
+    section: Text
+    direction: Text
+    source: Text
+    duration: Text
+    sample_rate: Text
+    rules: Text
+    tool_version: Text
+    not_given: Text
+    verdict: Text
+    verdict_line: Annotated[Text, placeholders(eps=0.5, half_width=0.5, low=0.5, high=0.5,
                                               confidence=95.45, k=2.0, hypothesis="ζ1")]
     """Placeholders: {eps} {half_width} {low} {high} {confidence} {k} {hypothesis}."""
-    degradation: Annotated[str, placeholders(percent=29.0)]
+    degradation: Annotated[Text, placeholders(percent=29.0)]
     """Placeholder {percent}: degradation relative to the nominal damper, %."""
-    hypothesis: str
-    action: str
-    comfort: str
-    comfort_none: str
-    inconclusive: str
-    reason: str
-    warnings: str
-    section_diagram: str
-    text_diagram: str
-    diagram_fit: Annotated[str, placeholders(modes="bounce φ2", n=10, seconds=524.0, start=1.07)]
+    hypothesis: Text
+    action: Text
+    comfort: Text
+    comfort_none: Text
+    inconclusive: Text
+    reason: Text
+    warnings: Text
+    section_diagram: Text
+    text_diagram: Text
+    diagram_fit: Annotated[Text, placeholders(modes="bounce φ2", n=10, seconds=524.0, start=1.07)]
     """Under the diagram of a trip whose modes come from different stretches: the fit the
     diagram shows, its {modes}, {n} steady stretches of {seconds} s, IRF from {start} s."""
-    other_fit: Annotated[str, placeholders(modes="pitch φ4", n=6, seconds=305.0, start=1.0)]
+    other_fit: Annotated[Text, placeholders(modes="pitch φ4", n=6, seconds=305.0, start=1.0)]
     """A mode from another fit (its line is from that fit, its poles are not shown)."""
-    section_spectra: str
-    text_spectra: str
-    section_modes: str
-    text_modes: str
-    section_hypotheses: str
-    text_hypotheses: str
-    section_comfort: str
-    section_channels: str
-    section_settings: str
-    text_settings: str
-    section_missing: str
-    model_order: str
-    frequency: str
-    spectrum_axis: str
-    psd_axis: str
-    band: str
-    mode: str
-    modal_shape: str
-    parameter: str
-    value: str
-    spread: str
-    damping: str
-    n_poles: str
-    orders: str
-    code: str
-    mean: str
-    std: str
-    selected: str
-    check: str
-    result: str
-    unit: str
-    grade: str
-    limit: str
-    standard: str
-    note: str
-    channel: str
-    role: str
-    rms: str
-    peak: str
-    std_channel: str
-    mean_channel: str
-    setting: str
-    confidence: str
-    word_yes: str
-    word_no: str
-    all_channels: str
+    section_spectra: Text
+    text_spectra: Text
+    section_modes: Text
+    text_modes: Text
+    section_hypotheses: Text
+    text_hypotheses: Text
+    section_comfort: Text
+    section_channels: Text
+    section_settings: Text
+    text_settings: Text
+    section_missing: Text
+    model_order: Text
+    frequency: Text
+    spectrum_axis: Text
+    psd_axis: Text
+    band: Text
+    mode: Text
+    modal_shape: Text
+    parameter: Text
+    value: Text
+    spread: Text
+    damping: Text
+    n_poles: Text
+    orders: Text
+    code: Text
+    mean: Text
+    std: Text
+    selected: Text
+    check: Text
+    result: Text
+    unit: Text
+    grade: Text
+    limit: Text
+    standard: Text
+    note: Text
+    channel: Text
+    role: Text
+    rms: Text
+    peak: Text
+    std_channel: Text
+    mean_channel: Text
+    setting: Text
+    confidence: Text
+    word_yes: Text
+    word_no: Text
+    all_channels: Text
     """A channel list left to its default (every channel)."""
-    identification_rate: str
+    identification_rate: Text
     """The sample rate the identification ran at, after decimation."""
-    page: Annotated[str, placeholders(page=1, pages=4)]
+    page: Annotated[Text, placeholders(page=1, pages=4)]
     """Page number in the footer: {page} {pages}."""
-    key: str
-    excitation: str
-    modes_note: str
+    key: Text
+    excitation: Text
+    modes_note: Text
     """Under the modes table: what the excitation factor means."""
-    mode_names_note: str
+    mode_names_note: Text
     """Under the hypothesis table: what the mode names (bounce φ2, pitch φ4) mean."""
-    speed_used: Annotated[str, placeholders(low=60.0, high=80.0)]
+    speed_used: Annotated[Text, placeholders(low=60.0, high=80.0)]
     """The speed of a trip with a speed channel: the range of its used stretches (km/h)."""
-    param_frequency: str
-    param_damping: str
-    param_ratio: str
-    epsilon_head: str
+    param_frequency: Text
+    param_damping: Text
+    param_ratio: Text
+    epsilon_head: Text
     """Head of the hypothesis columns: technical state ε (fraction of ε10)."""
-    estimates: str
-    out_of_range: str
+    estimates: Text
+    out_of_range: Text
     """Note under the hypothesis table when an estimate is flagged ``*``."""
-    expectation: str
+    expectation: Text
     """Row head of the hypotheses' expectation checks."""
-    check_line: Annotated[str, placeholders(mode="bounce", parameter="Ω", measured=1.5,
+    check_line: Annotated[Text, placeholders(mode="bounce", parameter="Ω", measured=1.5,
                                             expected=1.5, tolerance=0.1, unit=" Hz")]
     """A failed expectation, e.g. ``{mode} {parameter} {measured:.3g}{unit} outside
     {expected:.3g} ± {tolerance:.2g}{unit}``."""
-    check_refused: str
-    check_held: str
-    check_not_checked: str
-    no_worn: str
+    check_refused: Text
+    check_held: Text
+    check_not_checked: Text
+    no_worn: Text
     """The verdict when the whole interval lies above the inspection threshold."""
-    dampers_named: str
+    dampers_named: Text
     """Label of the dampers named when the worn pair is uncertain."""
-    text_hypotheses_likelihood: str
+    text_hypotheses_likelihood: Text
     """Introduction of the hypothesis table under ``decision.method: likelihood``."""
-    likelihood_epsilon: str
-    likelihood_sigma: str
-    chi2: str
-    probability: str
-    dof: str
-    expected: str
+    likelihood_epsilon: Text
+    likelihood_sigma: Text
+    chi2: Text
+    probability: Text
+    dof: Text
+    expected: Text
     """Head of the workbook's columns of a hypothesis' expected values."""
-    chi2_share: str
+    chi2_share: Text
     """Head of the workbook's columns of an expectation's share of the hypothesis' χ²."""
-    parameter_unit: str
+    parameter_unit: Text
     """The unit of a workbook column whose rows are in their parameter's unit."""
     codes: CodeTexts
     severity: SeverityTexts
@@ -320,88 +354,88 @@ class FleetSheetNames(_Model):
 class BandTexts(_Model):
     """ε against the fleet thresholds."""
 
-    replace: str
-    inspect: str
-    ok: str
-    unknown: str
+    replace: Text
+    inspect: Text
+    ok: Text
+    unknown: Text
 
 
 class StatusTexts(_Model):
     """Outcome of a trip of the fleet."""
 
-    ok: str
-    inconclusive: str
-    failed: str
+    ok: Text
+    inconclusive: Text
+    failed: Text
 
 
 class FleetTexts(_Model):
     """Every fixed text of the fleet reports."""
 
-    title: str
-    subtitle: str
-    month: str
-    cars: str
-    trips: str
-    inconclusive: str
-    failed: str
-    section_summary: str
-    cars_by_state: str
-    cars_by_action: str
-    section_ranking: str
-    text_ranking: str
-    rank: str
-    car: str
-    latest_trip: str
-    epsilon: str
-    interval: str
-    sigma: str
-    hypothesis: str
-    action: str
-    severity: str
-    band: str
-    change: str
-    change_line: Annotated[str, placeholders(delta=-0.1, month="2026-10")]
+    title: Text
+    subtitle: Text
+    month: Text
+    cars: Text
+    trips: Text
+    inconclusive: Text
+    failed: Text
+    section_summary: Text
+    cars_by_state: Text
+    cars_by_action: Text
+    section_ranking: Text
+    text_ranking: Text
+    rank: Text
+    car: Text
+    latest_trip: Text
+    epsilon: Text
+    interval: Text
+    sigma: Text
+    hypothesis: Text
+    action: Text
+    severity: Text
+    band: Text
+    change: Text
+    change_line: Annotated[Text, placeholders(delta=-0.1, month="2026-10")]
     """Placeholders: {delta} (ε this month minus the earlier month's), {month}."""
-    new: str
-    previous_month: str
-    section_chart: str
-    text_chart: str
-    inspect_line: Annotated[str, placeholders(threshold=0.8)]
-    replace_line: Annotated[str, placeholders(threshold=0.6)]
-    section_trends: str
-    text_trends: str
-    date_axis: str
-    prognosis: str
-    crossing: Annotated[str, placeholders(threshold=0.6, date="2027-03-01", low="2027-01-01",
+    new: Text
+    previous_month: Text
+    section_chart: Text
+    text_chart: Text
+    inspect_line: Annotated[Text, placeholders(threshold=0.8)]
+    replace_line: Annotated[Text, placeholders(threshold=0.6)]
+    section_trends: Text
+    text_trends: Text
+    date_axis: Text
+    prognosis: Text
+    crossing: Annotated[Text, placeholders(threshold=0.6, date="2027-03-01", low="2027-01-01",
                                           high="2027-06-01", k=2.0)]
-    uncertain: Annotated[str, placeholders(hypotheses="ζ1, ζ3", dampers="δ1, δ2")]
+    uncertain: Annotated[Text, placeholders(hypotheses="ζ1, ζ3", dampers="δ1, δ2")]
     """The hypothesis of a car whose worn dampers are uncertain: {hypotheses} (every
     plausible one, the most probable first), {dampers} (those named)."""
-    not_enough_history: Annotated[str, placeholders(months=1, needed=3)]
-    no_falling_trend: Annotated[str, placeholders(slope=-0.1, spread=0.05)]
-    crossed: Annotated[str, placeholders(threshold=0.6)]
+    not_enough_history: Annotated[Text, placeholders(months=1, needed=3)]
+    no_falling_trend: Annotated[Text, placeholders(slope=-0.1, spread=0.05)]
+    crossed: Annotated[Text, placeholders(threshold=0.6)]
     """The trend has crossed the replace threshold already (never a date in the past)."""
-    no_date: str
+    no_date: Text
     """Shown for a crossing date beyond the calendar (year 9999)."""
-    status: str
-    threshold: str
-    months: str
-    slope: str
-    slope_sigma: str
-    date: str
-    date_low: str
-    date_high: str
-    section_failures: str
-    no_failures: str
-    file: str
-    reason: str
-    notes: str
-    undated: str
-    settings: str
-    vehicle: str
+    status: Text
+    threshold: Text
+    months: Text
+    slope: Text
+    slope_sigma: Text
+    date: Text
+    date_low: Text
+    date_high: Text
+    section_failures: Text
+    no_failures: Text
+    file: Text
+    reason: Text
+    notes: Text
+    undated: Text
+    settings: Text
+    vehicle: Text
     bands: BandTexts
     statuses: StatusTexts
-    actions: dict[str, str] = {}
+    actions: dict[Text, Text] = {}
     """Short names of the rule file's actions (``replace_dampers`` → ``Replace dampers``);
     an action not listed is shown by its name."""
     sheets: FleetSheetNames
@@ -426,45 +460,76 @@ _NUMBER = re.compile(r"(?<![\w.])-?\d+\.\d+(?:e[+-]?\d+)?(?![\w])")
 _CAPTURES = {"": ".+?", "w": r"[\w-]+", "n": r"-?\d+(?:\.\d+)?(?:e[+-]?\d+)?", "h": None, "m": None}
 """What a placeholder of a ``words`` pattern matches: any text; ``{name:w}`` one word;
 ``{name:n}`` a number; ``{name:h}`` a hypothesis and ``{name:m}`` a mode of the template's
-``hypothesis_symbols`` and ``mode_names``."""
+``hypothesis_symbols`` and ``mode_names`` (the longest that fits)."""
+MAX_NESTING = 8
+"""Deepest a captured part of a message is translated in turn by another pattern (deeper
+parts are shown as they are)."""
 
 
 @lru_cache(maxsize=32)
 def _patterns(words: tuple[tuple[str, str], ...], hypotheses: tuple[str, ...],
               modes: tuple[str, ...]) -> tuple[tuple[re.Pattern, str], ...]:
     """The ``words`` entries with placeholders as (regex, replacement), the longest literal
-    first."""
-    names = {"h": "|".join(map(re.escape, hypotheses)) or "(?!)",
-             "m": "|".join(map(re.escape, modes)) or "(?!)"}
+    first. Every capture but the last is atomic (any text: up to the first place the literal
+    after it follows), so a match takes time about linear in the message's length."""
+    names = {spec: "|".join(map(re.escape, sorted(found, key=len, reverse=True))) or "(?!)"
+             for spec, found in (("h", hypotheses), ("m", modes))}
     found = []
     for key, value in words:
         parts = list(string.Formatter().parse(key))
         if not any(name for _, name, _, _ in parts):
             continue
-        regex = "".join(re.escape(literal) + (f"(?P<{name}>{_CAPTURES[spec] or names[spec]})"
-                                              if name else "")
-                        for literal, name, spec, _ in parts)
+        regex, last = "", max(i for i, (_, name, _, _) in enumerate(parts) if name)
+        for i, (literal, name, spec, _) in enumerate(parts):
+            regex += re.escape(literal)
+            if name:
+                capture = _CAPTURES[spec] or names[spec]
+                if i < last:
+                    after = f"(?={re.escape(parts[i + 1][0])})" if not spec else ""
+                    capture = f"(?>{capture}{after})"
+                regex += f"(?P<{name}>{capture})"
         literal = sum(len(x) for x, _, _, _ in parts)
         found.append((literal, re.compile(regex, re.S), value))
     return tuple((regex, value) for _, regex, value in sorted(found, key=lambda x: -x[0]))
 
 
+def _pattern(key: str) -> str:
+    """A ``words`` key whose placeholders are of ``_CAPTURES``, have different names and are
+    each followed by literal text or the end."""
+    try:
+        parts = list(string.Formatter().parse(key))
+    except ValueError as exc:
+        raise ValueError(f"bad placeholder: {exc}") from None
+    names = [n for _, n, _, _ in parts if n]
+    if not {spec for _, n, spec, _ in parts if n} <= _CAPTURES.keys():
+        raise ValueError("a placeholder is {name} (any text), {name:w} (a word), {name:n} (a "
+                         "number), {name:h} (a hypothesis) or {name:m} (a mode)")
+    if any(not n.isidentifier() for n in names) or len(set(names)) < len(names):
+        raise ValueError("each placeholder must have a name of its own")
+    if any(a[1] and b[1] and not b[0] for a, b in zip(parts, parts[1:])):
+        raise ValueError("two placeholders must be separated by literal text")
+    return key
+
+
+Pattern = Annotated[Text, AfterValidator(_pattern)]
+"""A key of ``words``: a phrase, or a pattern of a whole message (``_pattern``)."""
+
+
 def _word_patterns(value: dict[str, str]) -> dict[str, str]:
-    """Every placeholder of a translation is one of its key's (a pattern's captures)."""
+    """Every placeholder of a translation is a plain ``{name}`` of its key's, used once."""
     for key, text in value.items():
+        names = {n for _, n, _, _ in string.Formatter().parse(key) if n}
         try:
-            names = {n for _, n, _, _ in string.Formatter().parse(key) if n}
-            used = {n for _, n, _, _ in string.Formatter().parse(text) if n}
+            used = [(n, spec, c) for _, n, spec, c in string.Formatter().parse(text) if n]
         except ValueError as exc:
-            raise ValueError(f"words: {key[:60]!r}: {exc}") from None
-        specs = {spec for _, n, spec, _ in string.Formatter().parse(key) if n}
-        if not specs <= _CAPTURES.keys():
-            raise ValueError(f"words: {key[:60]!r}: a placeholder is {{name}} (any text), "
-                             f"{{name:w}} (a word), {{name:n}} (a number), {{name:h}} (a "
-                             f"hypothesis) or {{name:m}} (a mode)")
-        if not used <= names or any(not n.isidentifier() for n in names):
-            raise ValueError(f"words: {key[:60]!r}: placeholders must be names of the key's own "
-                             f"(found {', '.join(sorted(used - names)) or 'a bad name'})")
+            raise ValueError(f"{key[:60]!r}: {exc}") from None
+        wrong = sorted({n for n, _, _ in used} - names)
+        if wrong:
+            raise ValueError(f"{key[:60]!r}: placeholders must be names of the key's own "
+                             f"(found {', '.join(wrong)})")
+        if any(spec or c for _, spec, c in used) or len({n for n, _, _ in used}) < len(used):
+            raise ValueError(f"{key[:60]!r}: a translation takes each placeholder of its key "
+                             f"at most once, as a plain {{name}}")
     return value
 
 
@@ -475,27 +540,28 @@ _NEGATIVE_ZERO = re.compile(r"^-(?=[0.]*(?:e[+-]?\d+)?%?$)")
 class Template(_Model):
     """Look and wording of the reports."""
 
-    organisation: str
+    organisation: Text
     logo: Path | None = None
     """Image shown top right of the first page; relative to the template's folder."""
     page_size: Literal["A4", "letter"]
-    font_size: float
+    font_size: Annotated[float, AfterValidator(_font_size)]
+    """Body text (pt), within ``FONT_SIZES``."""
     decimal_separator: Literal[".", ","] = "."
     """How numbers are written in the PDF and in the workbook's texts (the workbook's
     numbers stay numbers, shown in the reader's own locale)."""
     colours: Colours
     texts: Texts
     fleet: FleetTexts
-    mode_names: dict[str, str] = {}
+    mode_names: dict[Text, Text] = {}
     """Words for mode names (``bounce`` → ``bounce φ2``); a name not listed is shown as is."""
-    hypothesis_symbols: dict[str, str] = {}
+    hypothesis_symbols: dict[Text, Text] = {}
     """Short column heads for hypotheses by rule-file name (``zeta1`` → ``ζ1``)."""
-    hypotheses: dict[str, str] = {}
+    hypotheses: dict[Text, Text] = {}
     """Words for hypotheses by rule-file name; else the rule file's description is shown."""
-    actions: dict[str, Annotated[str, placeholders(dampers="δ1, δ2")]] = {}
+    actions: dict[Text, Annotated[Text, placeholders(dampers="δ1, δ2")]] = {}
     """Texts for actions by rule-file action name (``{dampers}`` allowed); else the rule's
     message is shown."""
-    words: Annotated[dict[str, str], AfterValidator(_word_patterns)] = {}
+    words: Annotated[dict[Pattern, Text], AfterValidator(_word_patterns)] = {}
     """Translations of texts that come from the rule file or the analysis (grades, checks,
     warnings, reasons). A key may hold ``{name}`` placeholders: it is then a pattern that
     matches a whole message, each placeholder any text (``{name:w}`` a word, ``{name:n}`` a
@@ -510,24 +576,28 @@ class Template(_Model):
         said = self._match(text)
         return self._numbers(text) if said is None else said
 
-    def _match(self, text: str) -> str | None:
-        """The translation of the whole ``text`` (an entry of ``words`` or a pattern), or None."""
+    def _match(self, text: str, depth: int = 0) -> str | None:
+        """The translation of the whole ``text`` (an entry of ``words`` or a pattern), or None;
+        ``depth``: how deep ``text`` is captured inside the message being translated."""
         if text in self.words:
             return self.words[text]
+        if depth > MAX_NESTING:
+            return None
         for regex, replacement in _patterns(tuple(self.words.items()), tuple(self.hypothesis_symbols),
                                             tuple(self.mode_names)):
             match = regex.fullmatch(text)
             if match:
-                return replacement.format(**{k: self._term(v) for k, v in match.groupdict().items()})
+                return replacement.format(**{k: self._term(v, depth + 1)
+                                             for k, v in match.groupdict().items()})
         return None
 
-    def _term(self, text: str) -> str:
+    def _term(self, text: str, depth: int) -> str:
         """A captured part of a message in the template's words."""
         if text in self.mode_names:
             return self.mode_names[text]
         if text in self.hypothesis_symbols:
             return self.hypothesis_symbols[text]
-        return self.say_within(text)
+        return self.say_within(text, depth)
 
     def _numbers(self, text: str) -> str:
         """``text`` with its decimal numbers in the template's format."""
@@ -535,10 +605,11 @@ class Template(_Model):
             return text
         return _NUMBER.sub(lambda m: m.group(0).replace(".", self.decimal_separator), text)
 
-    def say_within(self, text: str) -> str:
+    def say_within(self, text: str, depth: int = 0) -> str:
         """``text`` with every listed phrase in it translated, longest first (a comfort scale
-        such as "< 0.2 very comfortable; 0.2–0.3 comfortable; …")."""
-        said = self._match(text)
+        such as "< 0.2 very comfortable; 0.2–0.3 comfortable; …"); ``depth`` as for
+        ``_match``."""
+        said = self._match(text, depth)
         if said is not None:
             return said
         phrases = sorted((w for w in self.words if "{" not in w), key=len, reverse=True)
