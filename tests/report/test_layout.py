@@ -81,3 +81,16 @@ def test_a_trip_whose_rules_were_refused_has_no_hypothesis_table(trip, tmp_path)
     text = " ".join(" ".join(p) for p in _pages(tmp_path / "r.pdf"))
     assert "no rule set was made for vehicle 'XYZ-9'" in text
     assert load_template().texts.section_hypotheses not in text
+
+
+def test_a_cell_taller_than_a_page_is_one_line_and_no_file(trip, tmp_path):
+    """Texts within their limits can still make one table cell taller than a page."""
+    from damper_report.errors import InputError
+
+    long = " ".join(["word"] * 99)
+    default = load_template("default")
+    big = default.model_copy(update={"font_size": 16, "texts": default.texts.model_copy(
+        update=dict.fromkeys(("title", "vehicle", "car", "datetime", "verdict"), long))})
+    with pytest.raises(InputError, match="PDF report: a table cell is taller than a page"):
+        write_trip_reports(trip, tmp_path, "r", excel=False, template=big)
+    assert list(tmp_path.iterdir()) == []

@@ -20,7 +20,9 @@ from reportlab.pdfgen.canvas import Canvas
 from reportlab.platypus import (
     CondPageBreak, Flowable, Image, Paragraph, SimpleDocTemplate, Table, TableStyle,
 )
+from reportlab.platypus.doctemplate import LayoutError
 
+from ..errors import InputError
 from . import charts
 from .fonts import BOLD, FONT, register_fonts
 from .template import Template
@@ -249,5 +251,10 @@ def build(story: Sequence[Flowable], t: Template, *, title: str, subject: str, f
     doc = SimpleDocTemplate(buffer, pagesize=page, leftMargin=MARGIN, rightMargin=MARGIN,
                             topMargin=1.6 * cm, bottomMargin=1.8 * cm, title=title,
                             author=t.organisation, subject=subject, creator=creator)
-    doc.build(_headings_with_room(story), canvasmaker=FooterCanvas)
+    try:
+        doc.build(_headings_with_room(story), canvasmaker=FooterCanvas)
+    except LayoutError:   # a text within its template's limits, or a long value, in one cell
+        raise InputError("PDF report: a table cell is taller than a page; shorten the "
+                         "template's longest texts, lower its font_size, or shorten the trip's "
+                         "longest metadata values") from None
     return buffer.getvalue()
