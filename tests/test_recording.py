@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime as dt
+import re
 import zipfile
 
 import numpy as np
@@ -185,6 +186,18 @@ def test_role_skips_a_channel_mapped_by_name():
     settings = with_channel_overrides(LoadSettings(), ["carbody_lead=F", "carbody=R"])
     assert [(c.name, c.column) for c in settings.channels[:2]] == [
         ("carbody_lead", "F"), ("carbody_trail", "R")]
+
+
+@pytest.mark.parametrize(("items", "expected"), [
+    (["carbody_trail=carbody_lead"], "channel carbody_lead and channel carbody_trail would both "
+                                     "read column 'carbody_lead'"),
+    (["carbody=A", "carbody=a [g]"], "channel carbody_lead and channel carbody_trail"),
+    (["time=speed"], "time and channel speed would both read column 'speed'"),
+    (["bogie=time"], "time and channel bogie_lead"),
+])
+def test_two_channels_mapped_to_one_column_are_refused(items, expected):
+    with pytest.raises(InputError, match=rf"^channel mapping: {re.escape(expected)}.*its own$"):
+        with_channel_overrides(LoadSettings(), items)
 
 
 def test_optional_channel_absent_is_skipped(tmp_path):

@@ -17,7 +17,7 @@ import typing
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Annotated, Any, TypeVar
 
 import pydantic
 import yaml
@@ -64,6 +64,24 @@ MAX_EXTENDS = 16
 """Longest chain of ``extends``."""
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 """libyaml's parser where PyYAML has it (the same documents, several times faster)."""
+
+
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+"""Control characters (tab and newline excepted): a workbook or a PDF cannot hold them."""
+
+
+def plain_text(value: str) -> str:
+    """``value`` unless it holds a control character (ValueError)."""
+    found = _CONTROL.search(value)
+    if found:
+        raise ValueError(f"expected text without control characters (tab and newline allowed), "
+                         f"got {excerpt(value)} with U+{ord(found.group()):04X}")
+    return value
+
+
+Text = Annotated[str, pydantic.Strict(), pydantic.AfterValidator(plain_text)]
+"""A schema's text field: a string (not bytes, which ``!!binary`` gives) without control
+characters."""
 
 
 def load_yaml(path: str | Path, error_cls: type[DamperReportError] = RuleError) -> tuple[Any, LineMap]:
@@ -380,6 +398,7 @@ def _data_path(data: Any, loc: Sequence[str | int], kind: str) -> KeyPath:
 
 _EXPECTED = {
     "float": "expected a number",
+    "finite": "expected a finite number",
     "int": "expected a whole number",
     "bool": "expected true or false",
     "string": "expected text",
@@ -406,6 +425,8 @@ def _describe(model_cls: type, keys: KeyPath, err: Mapping) -> str:
         return f"expected {err['ctx']['expected']}, got {excerpt(got)}"
     if kind == "too_short":
         return f"expected at least {err['ctx']['min_length']} entries, got {err['ctx']['actual_length']}"
+    if kind == "too_long":
+        return f"expected at most {err['ctx']['max_length']} entries, got {err['ctx']['actual_length']}"
     if kind in ("value_error", "assertion_error"):
         return _one_line(err["ctx"]["error"])
     base = kind.split("_")[0]

@@ -304,3 +304,82 @@ def test_inconclusive_reason_names_the_missing_modes(rules):
     assert a.epsilon is None and a.selected is None
     assert a.inconclusive_reason.endswith(
         "; modes: bounce not used: the track hardly excited it, pitch not identified")
+
+
+OVERFLOW = "{mode: bounce, parameter: frequency, form: exponential, a: 1, b: 1000}"   # e^1530
+
+
+def _every_hypothesis(models, extra=""):
+    lines = [f"  {name}:\n    models:\n" + "".join(f"      - {m}\n" for m in models)
+             for name in ("zeta1", "zeta2", "zeta3")]
+    return extra + "hypotheses:\n" + "".join(lines)
+
+
+def test_an_estimate_that_overflows_is_left_out_and_named(tmp_path, rules):
+    odd = _extending(tmp_path, "hypotheses:\n  zeta1:\n    models:\n      - " + OVERFLOW + "\n"
+                     + "".join(f"      - {m}\n" for m in (
+                         "{mode: bounce, parameter: damping, form: exponential, a: 0.084, b: 0.733}",
+                         "{mode: pitch, parameter: frequency, form: linear, a: 8.761, b: -18.326}",
+                         "{mode: pitch, parameter: damping, form: exponential, a: 7.207e-5, b: 4.151}")))
+    a = assess(PAPER, odd)
+    z1 = a.hypothesis("zeta1")
+    assert (z1.n, z1.not_finite, z1.missing) == (3, ("bounce.frequency",), ())
+    assert [round(e.epsilon, 2) for e in z1.estimates] == [0.70, 0.77, 0.67]    # Table 4's others
+    assert "zeta1: ε from bounce.frequency is not finite at the measured value" in a.warnings[0]
+    assert a.hypothesis("zeta2") == assess(PAPER, rules).hypothesis("zeta2")
+    json.dumps(assessment_to_dict(a))
+
+
+def test_only_overflowing_estimates_are_inconclusive_and_say_why(tmp_path):
+    odd = _extending(tmp_path, _every_hypothesis(
+        [OVERFLOW, "{mode: pitch, parameter: frequency, form: power, a: 1, b: 1.0e5}"]))
+    a = assess(PAPER, odd)
+    assert a.state == "inconclusive" and a.selected is None and a.rules_mismatch
+    assert a.inconclusive_reason == (
+        "fewer than 2 estimates for every hypothesis (at most 0); ε not finite (the model "
+        "overflows at the measured value) from " + ", ".join(
+            f"{h} {m}" for h in ("zeta1", "zeta2", "zeta3")
+            for m in ("bounce.frequency", "pitch.frequency")))
+    assert [x.action for x in a.actions] == ["calibrate_rules"]
+
+
+def test_estimates_too_large_for_a_finite_sigma_are_inconclusive(tmp_path):
+    huge = "{{mode: {}, parameter: frequency, form: linear, a: 5.0e+307, b: 0}}"
+    odd = _extending(tmp_path, _every_hypothesis([huge.format("bounce"), huge.format("pitch")]))
+    a = assess(PAPER, odd)
+    assert all(h.n == 2 and not math.isfinite(h.std) for h in a.hypotheses)
+    assert a.state == "inconclusive" and a.rules_mismatch
+    assert a.inconclusive_reason.startswith("no hypothesis left has a finite σ")
+
+
+def test_likelihood_with_only_overflowing_models_is_inconclusive(tmp_path):
+    model = "{{mode: {}, parameter: frequency, form: exponential, a: 1, b: 1000, scatter: 0.01}}"
+    odd = _extending(tmp_path, _every_hypothesis(
+        [model.format("bounce"), model.format("pitch")],
+        "decision: {method: likelihood}\nidentification: {uncertainty: {blocks: 10}}\n"))
+    observed = {n: ModalValues(m.frequency_hz, m.damping_ratio, None, 0.01, 0.001)
+                for n, m in PAPER.items()}
+    a = assess(observed, odd)
+    assert a.state == "inconclusive" and a.rules_mismatch
+    assert a.inconclusive_reason.startswith("no model could be evaluated; ε not finite")
+
+
+def test_an_overflowing_rule_file_on_a_real_trip_is_inconclusive(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    trip = Path(__file__).resolve().parents[2] / "samples" / "trip.csv"
+    rules_file = tmp_path / "overflow.yaml"
+    rules_file.write_text("extends: default.yaml\n" + _every_hypothesis(
+        [OVERFLOW, OVERFLOW.replace("bounce", "pitch")]), encoding="utf-8")
+    proc = subprocess.run([sys.executable, "-m", "damper_report", "analyse", str(trip),
+                           "--rules", str(rules_file), "--any-vehicle", "--out",
+                           str(tmp_path / "out")], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr
+    assert "INCONCLUSIVE: fewer than 2 estimates for every hypothesis (at most 0); ε not " \
+           "finite (the model overflows at the measured value) from zeta1 bounce.frequency" \
+           in proc.stdout
+    assert (tmp_path / "out" / "trip.xlsx").is_file()
+    report = json.loads((tmp_path / "out" / "trip.json").read_text(encoding="utf-8"))
+    assert report["assessment"]["state"] == "inconclusive"

@@ -359,3 +359,73 @@ def test_a_sub_band_outside_its_place_names_its_key(tmp_path, sub, message):
 def test_sub_bands_may_not_be_an_empty_list(tmp_path):
     (problem,) = _problems(tmp_path, "extends: default.yaml\nidentification:\n  sub_bands: []\n")
     assert "identification.sub_bands: expected at least 1" in problem
+
+
+MODEL = "extends: default.yaml\nhypotheses:\n  zeta1:\n    models:\n      - {{mode: bounce, " \
+        "parameter: frequency, {model}}}\n"
+
+
+@pytest.mark.parametrize("model, key, message", [
+    ("form: linear, a: .nan, b: 1", "models[0].a", "expected a finite number, got nan"),
+    ("form: linear, a: 1, b: -.inf", "models[0].b", "expected a finite number, got -inf"),
+    ("form: polynomial, coefficients: [1, .inf]", "models[0].coefficients[1]",
+     "expected a finite number, got inf"),
+    ("form: linear, a: 1, b: 2, scatter: .inf", "models[0].scatter",
+     "expected a finite number, got inf"),
+    (f"form: polynomial, coefficients: [{', '.join(['1'] * 50_000)}]", "models[0].coefficients",
+     "expected at most 20 entries, got 50000"),
+])
+def test_models_need_finite_coefficients_and_at_most_20(tmp_path, model, key, message):
+    (problem,) = _problems(tmp_path, MODEL.format(model=model))
+    assert problem == f"{tmp_path / 'bad.yaml'}:5 hypotheses.zeta1.{key}: {message}"
+
+
+@pytest.mark.parametrize("text, key", [
+    ("decision: {k: .inf}\n", "decision.k"),
+    ("thresholds: {inspect: .nan}\n", "thresholds.inspect"),
+    ("recording: {max_gap_s: .inf}\n", "recording.max_gap_s"),
+    ("comfort: {window_s: .nan}\n", "comfort.window_s"),
+])
+def test_every_number_of_a_rule_file_is_finite(tmp_path, text, key):
+    (problem,) = _problems(tmp_path, "extends: default.yaml\n" + text)
+    assert f" {key}: expected a finite number, got " in problem
+
+
+@pytest.mark.parametrize("text, key, message", [
+    ('name: !!binary "AAAA"\n', "name", r"expected text, got b'\x00\x00\x00'"),
+    ('description: "a\\x01b"\n', "description", "control characters"),
+    ('vehicle: "MAN\\rA"\n', "vehicle", "U+000D"),
+    ('vehicles: ["ok", !!binary "AAAA"]\n', "vehicles[1]", "expected text, got b"),
+    ('hypotheses: {zeta1: {description: "x\\x1b[31m"}}\n', "hypotheses.zeta1.description",
+     "U+001B"),
+    ('channels: {carbody_lead: {column: "a\\x00"}}\n', "channels.carbody_lead.column", "U+0000"),
+    ('actions: [{when: "hypothesis == \'z\\x07\'", action: x, severity: ok, message: hi}]\n',
+     "actions[0].when", "U+0007"),
+    ('actions: [{when: inconclusive, action: x, severity: ok, message: "hi\\x0c"}]\n',
+     "actions[0].message", "U+000C"),
+    ("comfort: {cc_scale: [{upper: null, label: !!binary AAAA}]}\n", "comfort.cc_scale[0].label",
+     "expected text"),
+])
+def test_text_is_text_without_control_characters(tmp_path, text, key, message):
+    (problem,) = _problems(tmp_path, "extends: default.yaml\n" + text)
+    assert f"bad.yaml:2 {key}: " in problem and message in problem, problem
+
+
+def test_tab_and_newline_are_text(tmp_path):
+    rules = load_rules(_write(tmp_path, "r.yaml", 'extends: default.yaml\n'
+                              'description: "one\\ttwo\\nthree"\n'))
+    assert rules.description == "one\ttwo\nthree"
+
+
+@pytest.mark.parametrize("text, message", [
+    ("channels: {carbody_trail: {column: carbody_lead, role: carbody}}\n",
+     "channels.carbody_trail.column: column 'carbody_lead' is read by channel carbody_lead "
+     "already; expected a distinct column for each channel"),
+    ("channels: {bogie_lead: {column: 'Carbody_Lead [g]', role: bogie}}\n",
+     "channels.bogie_lead.column: column 'Carbody_Lead [g]' is read by channel carbody_lead"),
+    ("channels: {speed: {column: time, role: speed}}\n",
+     "channels.speed.column: column 'time' is read by recording.time_column already"),
+])
+def test_two_channels_may_not_read_one_column(tmp_path, text, message):
+    (problem,) = _problems(tmp_path, "extends: default.yaml\n" + text)
+    assert problem.startswith(f"{tmp_path / 'bad.yaml'}:2 {message}"), problem

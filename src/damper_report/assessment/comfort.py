@@ -17,6 +17,7 @@ from pydantic import ConfigDict
 
 from damper_report.errors import InputError, RuleError
 from damper_report.jsonable import plain
+from damper_report.yamlfile import Text
 
 Severity = Literal["ok", "info", "warning", "alarm"]
 
@@ -26,10 +27,10 @@ class Grade:
     """One band of a comfort scale: values below ``upper`` (``None`` = no upper limit) get
     ``label`` and ``severity``. Scales list their grades in rising order."""
 
-    __pydantic_config__ = ConfigDict(extra="forbid")
+    __pydantic_config__ = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     upper: float | None
-    label: str
+    label: Text
     severity: Severity = "ok"
 
 
@@ -73,7 +74,7 @@ ISO2631_REACTION = (
 class ComfortRules:
     """Settings and scales of the comfort checks (the ``comfort`` section of a rule file)."""
 
-    __pydantic_config__ = ConfigDict(extra="forbid")
+    __pydantic_config__ = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     enabled: bool = True
     weighting: Literal["Wb", "Wk"] = "Wb"

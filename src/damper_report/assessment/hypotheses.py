@@ -139,7 +139,8 @@ class HypothesisResult:
     """One hypothesis: its estimates and expectation checks, ``mean`` (its ε: the mean of
     the estimates, or the maximum-likelihood ε) and ``std`` (its σ: the sample σ, or the
     fit's Birge-scaled σ), the models that could not be evaluated (``mode.parameter``), and
-    for the likelihood method the fit and its relative ``probability``."""
+    for the likelihood method the fit and its relative ``probability``. ``not_finite``: the
+    models whose ε at the measured value is not finite (an overflow): not estimates."""
 
     name: str
     description: str
@@ -152,6 +153,7 @@ class HypothesisResult:
     checks: tuple[Check, ...]
     fit: likelihood.Fit | None = None
     probability: float | None = None
+    not_finite: tuple[str, ...] = ()
 
     @property
     def refused(self) -> bool:
@@ -228,12 +230,13 @@ def _term_sigma(value_sigma: float | None, scatter: float | None) -> float | Non
 
 
 def _evaluate(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]
-              ) -> tuple[list[Estimate], list[str], list[Check], list[likelihood.Term]]:
-    """Estimates, missing models, expectation checks and likelihood terms of one hypothesis.
-    Under ``likelihood`` a parameter whose uncertainty is unknown counts as missing."""
+              ) -> tuple[list[Estimate], list[str], list[Check], list[likelihood.Term], list[str]]:
+    """Estimates, missing models, expectation checks, likelihood terms and the models whose ε
+    is not finite (left out) of one hypothesis. Under ``likelihood`` a parameter whose
+    uncertainty is unknown counts as missing."""
     hyp = rules.hypotheses[name]
     fitted = rules.decision.method == "likelihood"
-    estimates, missing, checks, terms = [], [], [], []
+    estimates, missing, checks, terms, not_finite = [], [], [], [], []
     for model in hyp.models:
         mode = observed.get(model.mode)
         key = f"{model.mode}.{model.parameter}"
@@ -243,8 +246,12 @@ def _evaluate(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]
         if x is None or (fitted and not sigma):
             missing.append(key)
             continue
-        eps = model.curve.evaluate(x)
-        eps_sigma = None if sigma is None else sigma * abs(model.curve.slope(x))
+        with np.errstate(all="ignore"):  # an overflow is an ε that is not finite: left out
+            eps = model.curve.evaluate(x)
+            eps_sigma = None if sigma is None else sigma * abs(model.curve.slope(x))
+        if not math.isfinite(eps):
+            not_finite.append(key)
+            continue
         estimates.append(Estimate(name, model.mode, model.parameter, x, model.unit, model.curve,
                                   eps, not 0.0 <= eps <= 1.0, value_sigma, model.scatter,
                                   eps_sigma))
@@ -260,31 +267,33 @@ def _evaluate(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]
         if fitted and measured is not None:
             terms.append(likelihood.Term(f"{rule.mode}.{rule.parameter}", x, sigma,
                                          expected=rule.value))
-    return estimates, missing, checks, [t for t in terms if t is not None]
+    return estimates, missing, checks, [t for t in terms if t is not None], not_finite
 
 
 def _paper_result(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]
                   ) -> HypothesisResult:
     hyp = rules.hypotheses[name]
-    estimates, missing, checks, _ = _evaluate(name, rules, observed)
+    estimates, missing, checks, _, not_finite = _evaluate(name, rules, observed)
     values = np.array([e.epsilon for e in estimates])
-    return HypothesisResult(
-        name, hyp.description, hyp.dampers, tuple(estimates),
-        float(values.mean()) if values.size else None,
-        float(values.std(ddof=1)) if values.size >= 2 else None,
-        int(values.size), tuple(missing), tuple(checks))
+    with np.errstate(all="ignore"):  # finite estimates too large to average: σ not finite
+        mean = float(values.mean()) if values.size else None
+        std = float(values.std(ddof=1)) if values.size >= 2 else None
+    return HypothesisResult(name, hyp.description, hyp.dampers, tuple(estimates), mean, std,
+                            int(values.size), tuple(missing), tuple(checks),
+                            not_finite=tuple(not_finite))
 
 
 def _likelihood_result(name: str, rules: RuleSet, observed: Mapping[str, ModalValues]
                        ) -> HypothesisResult:
     hyp = rules.hypotheses[name]
-    estimates, missing, checks, terms = _evaluate(name, rules, observed)
+    estimates, missing, checks, terms, not_finite = _evaluate(name, rules, observed)
     low, high = rules.decision.epsilon_range
     fit = likelihood.fit(terms, low, high) if estimates else None
     eps = None if fit is None else fit.epsilon
     sigma = None if fit is None else fit.sigma
     return HypothesisResult(name, hyp.description, hyp.dampers, tuple(estimates), eps, sigma,
-                            len(estimates), tuple(missing), tuple(checks), fit)
+                            len(estimates), tuple(missing), tuple(checks), fit,
+                            not_finite=tuple(not_finite))
 
 
 def _with_probabilities(results: Sequence[HypothesisResult], eligible: Sequence[str]
@@ -302,12 +311,20 @@ def _with_probabilities(results: Sequence[HypothesisResult], eligible: Sequence[
                  for h in results)
 
 
+def _paper_candidates(results: Sequence[HypothesisResult], rules: RuleSet
+                      ) -> list[HypothesisResult]:
+    """The hypotheses the paper's rule chooses among: enough estimates, not refused by an
+    expectation, a finite sample σ."""
+    return [h for h in results if h.n >= rules.decision.min_estimates and not h.refused
+            and math.isfinite(h.std)]
+
+
 def _select_paper(results: Sequence[HypothesisResult], rules: RuleSet
                   ) -> tuple[HypothesisResult | None, str | None, list[str]]:
-    """The paper's rule: among hypotheses with enough estimates and not refused by an
-    expectation, the least sample σ (ties by ``decision.tie``)."""
+    """The paper's rule: among ``_paper_candidates`` (not none: see ``_eligible``), the
+    least sample σ (ties by ``decision.tie``)."""
     decision = rules.decision
-    usable = [h for h in results if h.n >= decision.min_estimates and not h.refused]
+    usable = _paper_candidates(results, rules)
     least = min(h.std for h in usable)
     tied = [h for h in usable if h.std - least <= decision.tie_tolerance]
     if len(tied) == 1:
@@ -359,13 +376,17 @@ def _at_top(name: str, eps: float, rules: RuleSet) -> str:
 def _eligible(results: Sequence[HypothesisResult], rules: RuleSet,
               observed: Mapping[str, ModalValues]) -> tuple[str, bool] | None:
     """The reason no hypothesis can be chosen at all and whether it is the rules' misfit, or
-    None. The paper's sample σ needs ``min_estimates`` estimates; a likelihood fit needs one
-    model evaluated (the same data enter every hypothesis; ``max_width`` judges whether they
-    say enough)."""
+    None. The paper's sample σ needs ``min_estimates`` estimates (and a finite σ); a
+    likelihood fit needs one model evaluated (the same data enter every hypothesis;
+    ``max_width`` judges whether they say enough). A model whose ε is not finite is the
+    rules' misfit, and the reason names it."""
     decision = rules.decision
+    overflow = _not_finite(results)
     if decision.method == "likelihood":
         if any(h.n for h in results):
             return None
+        if overflow:
+            return f"no model could be evaluated{overflow}", True
         without = sorted({m for h in results for m in h.missing
                           if (mode := observed.get(m.partition(".")[0])) is not None
                           and mode.parameter(m.partition(".")[2]) is not None})
@@ -381,13 +402,23 @@ def _eligible(results: Sequence[HypothesisResult], rules: RuleSet,
     if not enough:
         most = max(h.n for h in results)
         return (f"fewer than {decision.min_estimates} estimates for every hypothesis "
-                f"(at most {most})"), False
-    if decision.method == "paper" and all(h.refused for h in enough):
+                f"(at most {most}){overflow}"), bool(overflow)
+    if all(h.refused for h in enough):
         failed = "; ".join(f"{c.hypothesis}: {c.describe()}" for h in enough for c in h.checks
                            if c.status == "failed")
         return (f"every hypothesis with {decision.min_estimates}+ estimates is refused by "
                 f"its expectations ({failed})"), True
+    if not _paper_candidates(results, rules):
+        return ("no hypothesis left has a finite σ: its estimates are too large (the models "
+                f"give no usable ε at these values){overflow}"), True
     return None
+
+
+def _not_finite(results: Sequence[HypothesisResult]) -> str:
+    """The models whose ε is not finite, as the end of a reason ('' when none)."""
+    names = [f"{h.name} {m}" for h in results for m in h.not_finite]
+    return (f"; ε not finite (the model overflows at the measured value) from "
+            f"{', '.join(names)}") if names else ""
 
 
 def shown_probability(p: float) -> float:
@@ -467,6 +498,8 @@ def _warnings(results: Sequence[HypothesisResult], rules: RuleSet,
     warnings = [f"mode {m!r} {why.get(m, 'not identified')}"
                 for m in rules.identification.modes if m not in observed]
     warnings += [f"{h.name}: {', '.join(h.missing)} not evaluated" for h in results if h.missing]
+    warnings += [f"{h.name}: ε from {', '.join(h.not_finite)} is not finite at the measured "
+                 f"value (the model overflows): not used" for h in results if h.not_finite]
     warnings += [f"{h.name}: expected {', '.join(c.mode + '.' + c.parameter for c in unchecked)} "
                  f"not checked (not measured)"
                  for h in results if (unchecked := [c for c in h.checks if c.status == "not_checked"])]

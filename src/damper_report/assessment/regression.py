@@ -76,7 +76,9 @@ class Power:
     b: float
 
     def evaluate(self, x: float) -> float:
-        return self.a * float(x) ** self.b
+        """ε at ``x``; inf on overflow and NaN for x < 0, as the other forms (Python's ``**``
+        would raise or give a complex number)."""
+        return self.a * float(np.power(float(x), self.b))
 
     def invert(self, epsilon: float) -> float:
         return float((epsilon / self.a) ** (1.0 / self.b))
@@ -87,7 +89,7 @@ class Power:
         return np.where(ratio > 0, np.abs(ratio) ** (1.0 / self.b), np.nan)
 
     def slope(self, x: float) -> float:
-        return self.a * self.b * float(x) ** (self.b - 1.0)
+        return self.a * self.b * float(np.power(float(x), self.b - 1.0))
 
     def formula(self, x: str = "x") -> str:
         return f"ε = {self.a:g}·{x}^{self.b:g}"

@@ -34,14 +34,17 @@ from ..errors import InputError, RuleError
 from ..oma.derive import cores_tile
 from ..oma.values import ModeTarget, OmaSettings, ShapeRule, SubBand
 from ..recording import ChannelSpec, LoadSettings
+from ..recording.columns import column_key
 from ..recording.speed import MOTION_ROLES
 from ..recording.stretches import StretchSettings
-from ..yamlfile import LineMap, format_path, load_yaml_extending, problems
+from ..yamlfile import LineMap, Text, format_path, load_yaml_extending, plain_text, problems
 from .actions import ActionRule, Condition, check_message, compile_condition
 from .comfort import ComfortRules, Severity
 from .regression import FORMS, Curve, Polynomial
 
 PARAMETER_UNITS = {"frequency": "Hz", "damping": "%", "ratio": ""}
+MAX_COEFFICIENTS = 20
+"""Most coefficients of a polynomial or forward model (degree 19)."""
 
 
 def packaged_rules_dir() -> Path:
@@ -50,7 +53,9 @@ def packaged_rules_dir() -> Path:
 
 
 class _Frozen(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    """Every number of a rule file is finite (subclasses inherit the config)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 Band = tuple[float, float]
@@ -68,7 +73,7 @@ RisingBand = Annotated[Band, AfterValidator(_rising)]
 class ChannelRule(_Frozen):
     """A recording column under its canonical name (the key under ``channels``)."""
 
-    column: str
+    column: Text
     role: Literal["carbody", "bogie", "axlebox", "speed", "distance"]
     """``speed`` and ``distance`` give the vehicle's motion, not a signal (at most one of them
     is read: see ``recording.DEFAULT_CHANNELS``)."""
@@ -78,7 +83,7 @@ class ChannelRule(_Frozen):
 class RecordingRules(_Frozen):
     """How recordings are read and checked (see ``recording.LoadSettings``)."""
 
-    time_column: str = "time"
+    time_column: Text = "time"
     units: Literal["m/s2", "g"] = "m/s2"
     all_channels: bool = False
     max_gap_s: float = Field(0.1, ge=0)
@@ -113,8 +118,8 @@ class IrfRules(_Frozen):
     estimate_length_s: float | None = Field(None, gt=0)
     estimate_cycles: float = Field(OmaSettings.estimate_cycles, ge=0)
     start_s: float = Field(1.0, ge=0)
-    references: tuple[str, ...] | None = None
-    responses: tuple[str, ...] | None = None
+    references: tuple[Text, ...] | None = None
+    responses: tuple[Text, ...] | None = None
     rd_trigger_std: float = Field(1.0, gt=0)
 
 
@@ -193,20 +198,20 @@ class IdentificationRules(_Frozen):
     sub_bands: tuple[SubBandRule, ...] | None = Field(None, min_length=1)
     join_columns: bool | None = None
     partner_search: bool | None = None
-    modes: dict[str, ModeRule]
-    shape_channels: tuple[str, str] | None = None
+    modes: dict[Text, ModeRule]
+    shape_channels: tuple[Text, Text] | None = None
     uncertainty: UncertaintyRules = UncertaintyRules()
 
 
 class ModelRule(_Frozen):
     """One regression model ε(x) of a hypothesis; x in the file's units (Hz, %, ratio)."""
 
-    mode: str
+    mode: Text
     parameter: Literal["frequency", "damping", "ratio"]
     form: Literal["linear", "exponential", "power", "polynomial", "forward"]
     a: float | None = None
     b: float | None = None
-    coefficients: tuple[float, ...] | None = None
+    coefficients: tuple[float, ...] | None = Field(None, max_length=MAX_COEFFICIENTS)
     domain: RisingBand | None = None
     """Polynomial: the x range (file units) on which the model is monotone; inverting
     (e.g. ε = 0 for validation) takes the solution inside it. Forward: the ε range it was
@@ -262,7 +267,7 @@ class ExpectationRule(_Frozen):
     the fit, with ``scatter`` (the std of the parameter about ``value`` beyond the trip's
     identification uncertainty)."""
 
-    mode: str
+    mode: Text
     parameter: Literal["frequency", "damping", "ratio"]
     value: float
     tolerance: float | None = Field(None, gt=0)
@@ -281,7 +286,7 @@ class ExpectationRule(_Frozen):
 
 
 class HypothesisRule(_Frozen):
-    description: str
+    description: Text
     dampers: tuple[Annotated[int, Field(ge=1, le=4)], ...] = Field(min_length=1)
     models: tuple[ModelRule, ...] = Field(min_length=1)
     expect: tuple[ExpectationRule, ...] = ()
@@ -322,7 +327,9 @@ class DecisionRules(_Frozen):
 
 
 def _condition(value: Any) -> Condition:
-    return value if isinstance(value, Condition) else compile_condition(value)
+    if isinstance(value, Condition):
+        return value
+    return compile_condition(plain_text(value) if isinstance(value, str) else value)
 
 
 ConditionField = Annotated[
@@ -334,12 +341,12 @@ ConditionField = Annotated[
 
 
 class ActionRuleModel(_Frozen):
-    model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
+    model_config = ConfigDict(arbitrary_types_allowed=True)
 
     when: ConditionField
-    action: str
+    action: Text
     severity: Severity
-    message: Annotated[str, AfterValidator(check_message)]
+    message: Annotated[Text, AfterValidator(check_message)]
 
     @property
     def rule(self) -> ActionRule:
@@ -400,15 +407,15 @@ class FitRecord(_Frozen):
     """One (hypothesis, mode, parameter) fit of a calibration: the chosen form (None when no
     form could be fitted), its R and number of points, and whether the rules use it."""
 
-    hypothesis: str
-    mode: str
+    hypothesis: Text
+    mode: Text
     parameter: Literal["frequency", "damping", "ratio"]
     form: FormName | None
     r: float | None
     n: int
     """Runs (trips) with the mode identified; the fit goes through their mean per state."""
     used: bool
-    note: str = ""
+    note: Text = ""
     rms_epsilon: float | None = None
     """R.m.s. ε error of the single runs under the fitted model."""
     scatter: float | None = None
@@ -422,17 +429,17 @@ class FitRecord(_Frozen):
 class Provenance(_Frozen):
     """Where generated rules came from (written by ``calibrate``, informative)."""
 
-    tool: str
-    date: str
+    tool: Text
+    date: Text
     source: Literal["vehicle", "recordings", "table"]
-    inputs: tuple[str, ...] = ()
+    inputs: tuple[Text, ...] = ()
     """Vehicle file, recording files or table file."""
-    inputs_sha256: tuple[str, ...] = ()
+    inputs_sha256: tuple[Text, ...] = ()
     speed_kmh: float | None = None
     """The recordings' speed (km/h), when they share one."""
     speeds_kmh: tuple[float, ...] = ()
     """The speeds of the virtual test's runs (km/h)."""
-    track: str | None = None
+    track: Text | None = None
     seeds: tuple[int, ...] = ()
     minutes: float | None = None
     epsilons: tuple[float, ...] = ()
@@ -454,18 +461,18 @@ class RuleSet(_Frozen):
     effective content (after ``extends``)."""
 
     schema_: Literal[1] = Field(alias="schema")
-    name: str
-    description: str = ""
-    vehicle: str = ""
-    vehicles: tuple[str, ...] = ()
+    name: Text
+    description: Text = ""
+    vehicle: Text = ""
+    vehicles: tuple[Text, ...] = ()
     """The vehicle names (a recording's ``vehicle`` metadata) these rules were made for;
     ``analyse`` picks the rule set by them. Empty: made for no named vehicle (chosen only
     explicitly)."""
-    channels: dict[str, ChannelRule]
+    channels: dict[Text, ChannelRule]
     recording: RecordingRules = RecordingRules()
     stretches: StretchRules = StretchRules()
     identification: IdentificationRules
-    hypotheses: dict[str, HypothesisRule] = Field(min_length=1)
+    hypotheses: dict[Text, HypothesisRule] = Field(min_length=1)
     decision: DecisionRules = DecisionRules()
     thresholds: ThresholdRules = ThresholdRules()
     prognosis: PrognosisRules = PrognosisRules()
@@ -475,7 +482,7 @@ class RuleSet(_Frozen):
     calibration: CalibrationRules = CalibrationRules()
     provenance: Provenance | None = None
 
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    model_config = ConfigDict(populate_by_name=True)
     _source: str = PrivateAttr("")
 
     @property
@@ -574,6 +581,14 @@ def _cross_problems(rules: RuleSet) -> list[tuple[tuple, str]]:
     modes = rules.identification.modes
     channels = {n: c for n, c in rules.channels.items() if c.role not in MOTION_ROLES}
     found: list[tuple[tuple, str]] = []
+    readers = {column_key(rules.recording.time_column): "recording.time_column"}
+    for name, rule in rules.channels.items():
+        first = readers.setdefault(column_key(rule.column), f"channel {name}")
+        if first != f"channel {name}":
+            found.append((("channels", name, "column"),
+                          f"column {rule.column!r} is read by {first} already; expected a "
+                          "distinct column for each channel (names match without case and "
+                          "unit)"))
     for name, hyp in rules.hypotheses.items():
         for i, model in enumerate(hyp.models):
             if model.mode not in modes:

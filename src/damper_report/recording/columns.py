@@ -30,9 +30,14 @@ def _columns(table: Table) -> dict[str, list[_Column]]:
     return found
 
 
+def column_key(name: str) -> str:
+    """What a column ``name`` is found by: its name without unit suffix, case-folded."""
+    return _HEADER.match(name)["name"].casefold()
+
+
 def _named(columns: dict[str, list[_Column]], name: str) -> list[_Column]:
     """The columns called ``name``, with or without its unit suffix (``t [s]`` or ``t``)."""
-    return columns.get(_HEADER.match(name)["name"].casefold(), [])
+    return columns.get(column_key(name), [])
 
 
 def _find(table: Table, columns: dict[str, list[_Column]], name: str, what: str) -> _Column | None:

@@ -11,7 +11,7 @@ import numpy as np
 from ..errors import InputError, excerpt
 from .cells import Data
 from .checks import _check, _check_range, _fill_gaps, _sample_rate
-from .columns import _Column, _columns, _find, _named, _not_found
+from .columns import _Column, _columns, _find, _named, _not_found, column_key
 from .metadata import _UNIT_FACTORS, _parse_meta, _unit, acceleration_unit
 from .speed import MOTION_ROLES, speed_kmh, unit_factor
 from .tables import Table, read_table
@@ -22,11 +22,13 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
     """Map file columns to channels from ``KEY=COLUMN`` items (the CLI's ``--channel``).
 
     ``KEY`` is a canonical channel name, a role (the first channel of that role not mapped yet;
-    naming the role again maps the next) or ``time``. A mapped channel is required.
+    naming the role again maps the next) or ``time``. A mapped channel is required; a column
+    mapped to one channel (or the time) that another reads is an InputError.
     """
     channels = list(settings.channels)
     time_column = settings.time_column
     mapped: set[int] = set()
+    time_mapped = False
     names = [c.name for c in channels]
     roles = list(dict.fromkeys(c.role for c in channels if c.role))
     valid = ", ".join(dict.fromkeys([*names, *roles, "time"]))
@@ -35,7 +37,7 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
         if not sep or not key or not column:
             raise InputError(f"channel mapping '{item}': expected KEY=COLUMN, e.g. bogie=Acc3")
         if key == "time":
-            time_column = column
+            time_column, time_mapped = column, True
             continue
         if key in names:
             index = names.index(key)
@@ -52,6 +54,14 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
             raise InputError(f"channel mapping '{item}': unknown key '{key}'; valid keys: {valid}")
         channels[index] = replace(channels[index], column=column, required=True)
         mapped.add(index)
+    readers = [("time", time_column, time_mapped),
+               *((f"channel {c.name}", c.column, i in mapped) for i, c in enumerate(channels))]
+    first: dict[str, tuple[str, bool]] = {}
+    for who, column, changed in readers:
+        other, other_changed = first.setdefault(column_key(column), (who, changed))
+        if other != who and (changed or other_changed):
+            raise InputError(f"channel mapping: {other} and {who} would both read column "
+                             f"'{column}'; map each to a column of its own")
     return replace(settings, channels=tuple(channels), time_column=time_column)
 
 
