@@ -1,7 +1,8 @@
 """Cells → numbers: the columns of a recording filled block by block into preallocated arrays
 (signals float32, time float64), with the first cell of each column that is no number, or no
 finite one, kept for the message. Only an empty cell is a missing value (NaN in the arrays);
-a text such as ``NaN``, ``NA`` or ``n/a`` is no number, like ``abc``."""
+a text such as ``NaN``, ``NA``, ``n/a`` or ``1_0`` is no number, like ``abc``, and so is a
+number cell holding NaN."""
 
 from __future__ import annotations
 
@@ -26,6 +27,7 @@ class Bad:
     index: int
     """Data row (0-based)."""
     text: str
+    """The cell as text; empty for a number cell holding no plausible number (NaN, inf)."""
     number: bool
     """True when the cell is a number but not a finite one (``inf``, ``1e300`` as float32)."""
 
@@ -141,7 +143,9 @@ def python_floats(cells: Sequence[object], decimal: str = ".") -> tuple[np.ndarr
     or not a number) and the first cell that is not a number, with its text."""
     if all(type(c) is float or type(c) is int for c in cells):
         try:
-            return np.array(cells, dtype=np.float64), None
+            values = np.array(cells, dtype=np.float64)
+            if not np.isnan(values).any():
+                return values, None
         except OverflowError:  # an integer beyond the float range
             pass
     out = np.empty(len(cells))
@@ -151,7 +155,7 @@ def python_floats(cells: Sequence[object], decimal: str = ".") -> tuple[np.ndarr
         if value is None:
             value = np.nan
             if bad is None:
-                bad = (i, cell_text(cell))
+                bad = (i, number_text(cell))
         out[i] = value
     return out, bad
 
@@ -165,17 +169,28 @@ def _number(cell: object, decimal: str) -> float | None:
         return None
     if not isinstance(cell, str):
         try:
-            return float(cell)
+            value = float(cell)
         except OverflowError:
             return np.inf
+        return None if np.isnan(value) else value
     text = cell.strip()
     if not text:
         return np.nan
+    if "_" in text:   # float() reads 1_0 as 10
+        return None
     try:
         value = float(text.replace(decimal, ".") if decimal != "." else text)
     except ValueError:
         return None
     return None if np.isnan(value) else value
+
+
+def number_text(value: object) -> str:
+    """A cell as text for a message: empty for a number that is NaN or infinite (its digits,
+    maybe megabytes of them, are not kept)."""
+    if isinstance(value, float) and not np.isfinite(value):
+        return ""
+    return cell_text(value)
 
 
 def cell_text(value: object) -> str:

@@ -200,4 +200,7 @@ def _table_error(path: Path, offset: int, header_line: int, ragged: list,
     if "straddl" in message:
         return InputError(f"{where}: cannot read the table: a line longer than "
                           f"{BLOCK_BYTES >> 20} MB (not a recording?)")
+    if "out of sync" in message:   # the chunker found a quote left open to the end
+        return InputError(f"{where}: cannot read the table: a quote (\") is not closed; "
+                          "expected each quoted field to end on its line")
     return InputError(f"{where}: cannot read the table: {excerpt(message, 120)[1:-1]}")

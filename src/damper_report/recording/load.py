@@ -95,8 +95,10 @@ def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSetti
         bad = data.bad.get(column.index)
         if bad is not None:
             expected = "a finite number" if bad.number else "a number"
+            found = excerpt(bad.text) if bad.text else "a number cell that is not a plausible " \
+                "number (NaN or beyond the float range)"
             raise InputError(f"{table.where}: column '{column.name}', row {data.row(bad.index)}:"
-                             f" expected {expected}, found {excerpt(bad.text)}")
+                             f" expected {expected}, found {found}")
     fs = _sample_rate(table.where, time, data.time, data.row, meta.fs_hz, settings.time_column,
                       lambda: _not_found(table, settings.time_column,
                                          "time, s; or give sample_rate_hz in the metadata", "time"))

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 from ..errors import InputError, excerpt
 from .cells import cell_text as _cell_text
+from .speed import MAX_SPEED_KMH
 from .tables import Table, check_text
 from .values import G_MS2, TripMeta
 
@@ -18,6 +19,8 @@ _UNIT_ALIASES = {
     "ms^-2": "m/s2", "m·s-2": "m/s2", "m·s^-2": "m/s2", "g": "g",
 }
 _UNIT_FACTORS = {"m/s2": 1.0, "g": G_MS2}
+MAX_SAMPLE_RATE_HZ = 1e6
+"""Largest plausible sample rate (Hz) a metadata ``sample_rate_hz`` may give."""
 
 
 @dataclass(frozen=True)
@@ -52,28 +55,51 @@ def _parse_meta(table: Table, source: str) -> _Meta:
     elif text.get("time"):
         extra.append(("time", text["time"]))
     units = text.get("units")
+    if text.get("datetime") is not None:
+        _check_datetime(known.get("datetime") or text["datetime"], where)
     trip = TripMeta(
         **{k: text.get(k) for k in _META_TEXT_FIELDS},
-        speed_kmh=_meta_number(known, "speed_kmh", where),
+        speed_kmh=_meta_number(known, "speed_kmh", where, MAX_SPEED_KMH, "km/h"),
         source=source,
         extra=tuple(extra),
     )
-    fs = _meta_number(known, "sample_rate_hz", where)
-    if fs is not None and not fs > 0:
-        raise InputError(f"{where}: metadata sample_rate_hz is {fs:g}; expected a rate > 0 Hz")
+    fs = _meta_number(known, "sample_rate_hz", where, MAX_SAMPLE_RATE_HZ, "Hz")
     return _Meta(trip, fs, _unit(units, f"{where}: metadata 'units'") if units else None)
 
 
-def _meta_number(known: dict[str, object], key: str, where: str) -> float | None:
+def _meta_number(known: dict[str, object], key: str, where: str, limit: float, unit: str
+                 ) -> float | None:
+    """The number of metadata ``key`` (None when absent); InputError unless it is a number
+    above 0 and at most ``limit``."""
     value = known.get(key)
-    if value is None or _cell_text(value) == "":
+    if value is None or (_cell_text(value) == "" and not isinstance(value, float)):
         return None
+    number = None
     if isinstance(value, int | float) and not isinstance(value, bool):
-        return float(value)
+        number = float(value)
+    elif isinstance(value, str) and "_" not in value:
+        try:
+            number = float(value.strip().replace(",", "."))
+        except ValueError:
+            pass
+    if number is None:
+        raise InputError(f"{where}: metadata '{key}' is {excerpt(value)}; expected a number")
+    if not 0 < number <= limit:
+        raise InputError(f"{where}: metadata '{key}' is {excerpt(_cell_text(value) or str(value))}"
+                         f"; expected a number above 0 and at most {limit:g} {unit}")
+    return number
+
+
+def _check_datetime(value: object, where: str) -> None:
+    """InputError unless ``value`` (a workbook date, or a text) is an ISO 8601 date or date
+    and time."""
+    if isinstance(value, dt.date | dt.datetime):
+        return
     try:
-        return float(str(value).strip().replace(",", "."))
+        dt.datetime.fromisoformat(_cell_text(value))
     except ValueError:
-        raise InputError(f"{where}: metadata '{key}' is {excerpt(value)}; expected a number") from None
+        raise InputError(f"{where}: metadata 'datetime' is {excerpt(_cell_text(value))}; "
+                         "expected an ISO 8601 date and time, e.g. 2026-11-05T08:30") from None
 
 
 def acceleration_unit(text: str | None) -> str | None:

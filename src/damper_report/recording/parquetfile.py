@@ -66,9 +66,9 @@ def _read(where: str, file, signal_columns: Sequence[int], time_column: int | No
                 values, bad = _floats(batch.column(k))
                 fill.add(i, values, bad, lambda j, v=batch.column(k): str(v[j].as_py()))
             fill.advance(batch.num_rows)
-    except pa.ArrowException as exc:
-        raise InputError(f"{where}: cannot read the table: {printable(str(exc), 120)}"
-                         ) from None
+    except (pa.ArrowException, OSError) as exc:   # a damaged page raises OSError too
+        raise InputError(f"{where}: not a readable Parquet file (damaged?): "
+                         f"{printable(str(exc), 120)}") from None
     return fill.data(lambda i: i + 1)
 
 
