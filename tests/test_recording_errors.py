@@ -109,7 +109,7 @@ def test_non_numeric_workbook_cell_names_sheet_row_and_column(tmp_path):
     assert "sheet 'data': column 'axlebox_lead', row 6: expected a number, found '#N/A!'" in text
 
 
-@pytest.mark.parametrize("text", ["n/a", "NA", "NaN", "nan", "null", "None", "-", "abc"])
+@pytest.mark.parametrize("text", ["n/a", "NA", "NaN", "nan", "null", "None", "-", "abc", "1_0"])
 @pytest.mark.parametrize("write", [write_csv, write_xlsx], ids=["csv", "xlsx"])
 def test_a_text_for_a_missing_value_is_no_number(tmp_path, write, text):
     """Only an empty cell is a missing value (README): a text is refused however it reads."""

@@ -89,13 +89,6 @@ def test_an_error_cell_in_the_meta_sheet_is_no_number(tmp_path):
     assert "sheet 'meta': metadata 'speed_kmh' is '#N/A'; expected a number" in message(path)
 
 
-def test_an_underscore_in_a_csv_number_is_no_number(tmp_path):
-    rows = rows_of(signals())
-    rows[3][1] = "1_0"
-    path = write_csv(tmp_path / "u.csv", HEADER, rows)
-    assert "column 'carbody_lead', row 5: expected a number, found '1_0'" in message(path)
-
-
 def test_an_unterminated_quote_is_one_line(tmp_path):
     rows = rows_of(signals(n=40_000))   # more than one block: pyarrow's chunker fails
     rows[30][2] = '"0.5'

@@ -4,7 +4,11 @@ Every message is written for a maintenance engineer: it names the file, sheet, c
 rule-file line at fault and says what was expected.
 """
 
+import re
 import reprlib
+
+CONTROL_CHARACTERS = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+"""Control characters but tab and newline: a workbook or a PDF cannot hold them."""
 
 EXCERPT_CHARS = 40
 """Longest quotation of a file's value (a cell, a YAML value) in a message, in characters."""

@@ -22,7 +22,7 @@ from typing import Annotated, Any, TypeVar
 import pydantic
 import yaml
 
-from .errors import DamperReportError, RuleError, excerpt, printable
+from .errors import CONTROL_CHARACTERS, DamperReportError, RuleError, excerpt, printable
 
 KeyPath = tuple[str | int, ...]
 M = TypeVar("M")
@@ -66,13 +66,9 @@ _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 """libyaml's parser where PyYAML has it (the same documents, several times faster)."""
 
 
-_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
-"""Control characters (tab and newline excepted): a workbook or a PDF cannot hold them."""
-
-
 def plain_text(value: str) -> str:
     """``value`` unless it holds a control character (ValueError)."""
-    found = _CONTROL.search(value)
+    found = CONTROL_CHARACTERS.search(value)
     if found:
         raise ValueError(f"expected text without control characters (tab and newline allowed), "
                          f"got {excerpt(value)} with U+{ord(found.group()):04X}")

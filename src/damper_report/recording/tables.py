@@ -5,17 +5,14 @@
 from __future__ import annotations
 
 import importlib
-import re
 import stat
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import CONTROL_CHARACTERS, InputError
 from ..filetypes import DAQ_READERS, RECORDING_TYPES
 from .cells import Reader
 
-_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
-"""Control characters (tab excepted): they cannot be written to a workbook or a PDF."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,7 +64,7 @@ def read_table(path: Path, sheet: str | None) -> Table:
 
 def check_text(text: str, what: str) -> str:
     """``text`` unless it holds a control character (InputError naming ``what``)."""
-    found = _CONTROL.search(text)
+    found = CONTROL_CHARACTERS.search(text)
     if found:
         raise InputError(f"{what} {text[:40]!r} holds the control character "
                          f"U+{ord(found.group()):04X}; remove it")

@@ -16,7 +16,7 @@ from typing import Annotated, Literal
 from pydantic import AfterValidator, BaseModel, ConfigDict
 
 from .. import textformat
-from ..errors import InputError
+from ..errors import CONTROL_CHARACTERS, InputError
 from ..yamlfile import inside, load_yaml_extending, validate
 
 TEMPLATES_DIR = Path(__file__).resolve().parent.parent / "templates"
@@ -36,13 +36,12 @@ Colour = Annotated[str, AfterValidator(_colour)]
 MAX_TEXT = 500
 """Longest text of a template (characters; a text with placeholders as it prints with a sample
 value in each); the longest packaged one is 472."""
-_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
 
 
 def _text(value: str) -> str:
     if len(value) > MAX_TEXT:
         raise ValueError(f"expected a text of at most {MAX_TEXT} characters, got {len(value)}")
-    bad = _CONTROL.search(value)
+    bad = CONTROL_CHARACTERS.search(value) or re.search("[\t\n]", value)
     if bad:
         raise ValueError(f"expected a text of one line without control characters, got "
                          f"{bad.group()!r} at character {bad.start() + 1}")
