@@ -223,8 +223,9 @@ def test_simulate_says_the_service_ranges_as_people_write_them(tmp_path):
     (["--datetime", "2026-13-01"], "--datetime '2026-13-01': expected an ISO 8601 date-time"),
     (["--speed", "600"], "--speed 600: expected a speed above 0 and at most 500 km/h"),
     (["--minutes", "0"], "--minutes 0: expected a duration above 0"),
-    (["--minutes", "1e9"], "is 6e+12 samples per channel: at most 100000000"),
+    (["--minutes", "1e9"], "is 6e+12 samples per channel: at most 2000000 (the simulation"),
     (["--fs", "1e9", "--minutes", "2"], "--minutes 2 at --fs 1e+09 Hz is 1.2e+11 samples"),
+    (["--minutes", "400"], "--minutes 400 at --fs 100 Hz is 2.4e+06 samples per channel"),
     (["--state", "0.5,0.5,1,1", "--hypothesis", "zeta3"],
      "--hypothesis zeta3: it says which dampers a single --state degrades"),
 ])

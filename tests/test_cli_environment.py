@@ -72,6 +72,13 @@ def test_a_bug_keeps_its_traceback_and_exits_3_not_inconclusive(tmp_path, worn_t
     assert not (tmp_path / "out").exists()
 
 
+def test_out_of_memory_is_one_line_and_exit_2(tmp_path, worn_trip_csv):
+    patch = raising("damper_report.analysis", "analyse_file", "MemoryError()")
+    proc = run("analyse", worn_trip_csv, "--out", tmp_path / "out", patch=patch)
+    assert proc.returncode == 2 and one_line(proc).startswith("damper-report: out of memory: ")
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_run_that_writes_nothing_leaves_no_folder(tmp_path):
     broken = tmp_path / "broken.xlsx"
     broken.write_bytes(b"not a workbook")

@@ -41,7 +41,7 @@ def test_control_characters_are_named_with_their_line(tmp_path, text, line, char
     ("a: !!timestamp 2026-13-45\n", "month must be in 1..12"),
     ("a: 2026-02-30\n", "day is out of range for month"),
     ("a: !!int zz\n", "invalid literal for int()"),
-    ("a: 1" + "0" * 5000 + "\n", "Exceeds the limit"),
+    ("a: 1" + "0" * 5000 + "\n", "an integer of more than 4300 digits"),
 ])
 def test_tagged_values_that_cannot_be_built(tmp_path, text, cause):
     message = refused(tmp_path, text)

@@ -107,7 +107,8 @@ def main() -> None:
     """Console entry point: runs the app and turns the project's errors, those of the
     environment (permissions, a full disk, a file where a folder is expected, the results
     store) and a missing or malformed option into one line and exit code 2. Ctrl-C exits
-    with 130, even when a library swallowed the interrupt. Any other exception is a bug: its
+    with 130, even when a library swallowed the interrupt. Running out of memory is one line
+    and exit code 2 too. Any other exception is a bug: its
     traceback, a line asking to report it, and exit code 3 (never 1, which says
     "inconclusive")."""
     signal.signal(signal.SIGINT, _interrupt)
@@ -129,6 +130,10 @@ def main() -> None:
         sys.exit(exc.exit_code)
     except OSError as exc:
         typer.echo(f"damper-report: {failure_reason(exc)}", err=True)
+        sys.exit(2)
+    except MemoryError:
+        typer.echo("damper-report: out of memory: the work asks for more than this machine can "
+                   "give (a shorter record, fewer channels or a lower sample rate?)", err=True)
         sys.exit(2)
     except sqlite3.Error as exc:
         typer.echo(f"damper-report: results store: {exc}", err=True)
@@ -353,11 +358,14 @@ def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) 
     return write_all([*reports, (out / f"{stem}.json", text.encode("utf-8"))])
 
 
+MAX_SIMULATED_SAMPLES = 2_000_000
+"""Most samples per channel ``simulate`` writes: about 2.5 GB of memory (333 min at 100 Hz)."""
+
+
 def _check_simulation(when: str, speed: float, minutes: float, fs: float, noise: float) -> None:
     """One line for a simulate option the recording could not carry."""
     from datetime import datetime
 
-    from .recording.cells import MAX_ROWS
     from .recording.speed import MAX_SPEED_KMH
 
     try:
@@ -373,9 +381,10 @@ def _check_simulation(when: str, speed: float, minutes: float, fs: float, noise:
             ("--noise", noise, noise >= 0, "a noise r.m.s. of at least 0")):
         if not (math.isfinite(value) and ok):
             raise InputError(f"{option} {value:g}: expected {expected}")
-    if minutes * 60 * fs > MAX_ROWS:
+    if minutes * 60 * fs > MAX_SIMULATED_SAMPLES:
         raise InputError(f"--minutes {minutes:g} at --fs {fs:g} Hz is {minutes * 60 * fs:.3g} "
-                         f"samples per channel: at most {MAX_ROWS} (what a recording may hold)")
+                         f"samples per channel: at most {MAX_SIMULATED_SAMPLES} (the simulation "
+                         "holds about 1.2 kB a sample in memory; simulate shorter trips)")
 
 
 @app.command()

@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import re
+import sys
 import types
 import typing
 from collections.abc import Iterable, Mapping, Sequence
@@ -129,7 +130,9 @@ def _construct(loader: yaml.BaseLoader, node: yaml.Node | None, name: str, error
     try:
         return loader.construct_document(node)
     except (ValueError, TypeError, OverflowError) as exc:
-        raise error_cls(f"{name}: YAML value that cannot be read: {_one_line(exc)}") from None
+        why = (f"an integer of more than {sys.get_int_max_str_digits()} digits"
+               if "integer string conversion" in str(exc) else _one_line(exc))
+        raise error_cls(f"{name}: YAML value that cannot be read: {why}") from None
 
 
 def _one_line(exc: Exception) -> str:
