@@ -789,8 +789,10 @@ def fleet(
     written = write_all([*render_fleet_reports(result, out, trips=relative_rows(report.store, folder),
                                                template=looks),
                          (out / f"fleet-{month}.json", text.encode("utf-8"))])
+    reused = len(report.rows) - len(report.analysed) - len(report.unread)
+    unread = f", {len(report.unread)} could not be read" if report.unread else ""
     typer.echo(f"{len(report.rows)} trip files in {folder}: {len(report.analysed)} analysed now, "
-               f"{len(report.rows) - len(report.analysed)} taken from the store", err=True)
+               f"{reused} taken from the store{unread}", err=True)
     typer.echo(f"wrote {', '.join(str(p) for p in written)}", err=True)
     if json_out:
         _emit_json(payload)

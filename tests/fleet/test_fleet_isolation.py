@@ -76,6 +76,8 @@ def test_a_fleet_with_every_bad_trip_finishes_and_lists_each(small_fleet, rules_
                                       "--workers", "2", "--rules", str(rules_file), "--out",
                                       str(out), "--json"])
     assert result.exit_code == 2, result.output
+    assert (f"{len(GOOD) + 6} trip files in {small_fleet}: {len(GOOD) + 4} analysed now, 0 taken "
+            "from the store, 2 could not be read") in result.output   # the two links
     assert (out / "fleet-2026-11.pdf").stat().st_size > 0
     assert (out / "fleet-2026-11.xlsx").stat().st_size > 0
     payload = json.loads((out / "fleet-2026-11.json").read_text(encoding="utf-8"))

@@ -66,7 +66,10 @@ class RunReport:
     rows: tuple[TripRow, ...]
     """The row of every trip found, in path order."""
     analysed: tuple[str, ...]
-    """Paths analysed by this run (the others were reused from the store)."""
+    """Paths analysed by this run."""
+    unread: tuple[str, ...]
+    """Paths that could not even be read to be fingerprinted (no analysis, no reuse); the
+    others were reused from the store."""
     store: tuple[TripRow, ...]
     """Every row of the store after the run (all folders, all months)."""
 
@@ -268,4 +271,6 @@ def run_fleet(root: str | Path, rules: RuleSet | RuleChoice, store: str | Path, 
         raise InputError(f"{store}: the results store cannot be used ({exc})") from None
     by_path = {row.path: row for row in everything}
     return RunReport(rows=tuple(by_path[path.as_posix()] for path in trips),
-                     analysed=tuple(sorted(job.path for job in todo)), store=everything)
+                     analysed=tuple(sorted(job.path for job in todo)),
+                     unread=tuple(sorted(r.path for r in found if isinstance(r, TripRow))),
+                     store=everything)
