@@ -96,6 +96,13 @@ def test_a_folder_in_place_of_a_report_leaves_none_of_the_others(tmp_path, worn_
     assert [p.name for p in (tmp_path / "out").iterdir()] == ["worn.json"]
 
 
+@pytest.mark.parametrize("command", ["analyse", "fleet"])
+def test_an_empty_out_is_refused_not_the_current_folder(tmp_path, worn_trip_csv, command):
+    proc = run(command, worn_trip_csv if command == "analyse" else tmp_path, "--out", "")
+    assert proc.returncode == 2
+    assert "Invalid value for '--out': expected a folder, got an empty value" in one_line(proc)
+
+
 def test_out_that_cannot_be_written(tmp_path, worn_trip_csv):
     patch = raising("tempfile", "mkstemp", "PermissionError(errno.EACCES, 'Permission denied')")
     proc = run("analyse", worn_trip_csv, "--out", tmp_path / "ro", patch=patch)

@@ -358,6 +358,15 @@ def _write_trip(result, out: Path, stem: str, pdf: bool, excel: bool, template) 
     return write_all([*reports, (out / f"{stem}.json", text.encode("utf-8"))])
 
 
+def _folder(value: str) -> Path:
+    """An ``--out`` folder: an empty value (an unset shell variable) is refused, not taken
+    as the current folder."""
+    if not value.strip():
+        raise typer.BadParameter("expected a folder, got an empty value (write . for the "
+                                 "current folder)")
+    return Path(value)
+
+
 MAX_SIMULATED_SAMPLES = 2_000_000
 """Most samples per channel ``simulate`` writes: about 2.5 GB of memory (333 min at 100 Hz)."""
 
@@ -636,7 +645,8 @@ def analyse(
     json_out: JsonOpt = False,
     out: Annotated[
         Optional[Path],
-        typer.Option("--out", metavar="DIR", help="Write <trip>.pdf, <trip>.xlsx and <trip>.json here."),
+        typer.Option("--out", metavar="DIR", parser=_folder,
+                     help="Write <trip>.pdf, <trip>.xlsx and <trip>.json here."),
     ] = None,
     pdf: Annotated[bool, typer.Option("--pdf/--no-pdf", help="Write the PDF report.")] = True,
     excel: Annotated[bool, typer.Option("--excel/--no-excel", help="Write the workbook.")] = True,
@@ -708,7 +718,8 @@ def fleet(
     folder: Annotated[Path, typer.Argument(metavar="DIR", help=f"Folder of trips ({RECORDING_TYPES}), "
                                            "searched recursively; hidden and ~$ lock files "
                                            "skipped.")],
-    out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Write fleet-<month>.pdf, .xlsx and .json "
+    out: Annotated[Path, typer.Option("--out", metavar="DIR", parser=_folder,
+                                      help="Write fleet-<month>.pdf, .xlsx and .json "
                                       "(and the store, by default) here.")],
     month: Annotated[Optional[str], typer.Option(
         "--month", metavar="YYYY-MM", help="Month of the report, YYYY-MM. Default: the latest month of the "
