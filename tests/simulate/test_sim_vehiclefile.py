@@ -61,6 +61,13 @@ def test_options_from_the_file(tmp_path):
     ("extends: paper_man.yaml\ncarbody: [1, 2]\n",
      r"car\.yaml:2 carbody: expected a mapping"),
     ("name: x\n  bad: indentation\n", r"car\.yaml:2 YAML syntax error"),
+    ("extends: paper_man.yaml\nhalf_bogie_distance_m: .inf\n",
+     r"car\.yaml:2 half_bogie_distance_m: expected a finite number, got inf"),
+    ("extends: paper_man.yaml\ncarbody:\n  mass_kg: .nan\n",
+     r"car\.yaml:3 carbody\.mass_kg: expected a finite number"),
+    ('extends: paper_man.yaml\nname: "bell\\x07"\n',
+     r"car\.yaml:2 name: expected text without control characters"),
+    ('extends: paper_man.yaml\nname: !!binary "AAAA"\n', r"car\.yaml:2 name: expected text"),
 ])
 def test_bad_file_gives_a_line_numbered_error(tmp_path, text, expected):
     with pytest.raises(InputError, match=expected):

@@ -23,10 +23,11 @@ from annotated_types import Ge, Gt, Lt
 from scipy import linalg
 
 from damper_report.errors import InputError
+from damper_report.yamlfile import Text
 
 Positive = Annotated[float, Gt(0)]
 NonNegative = Annotated[float, Ge(0)]
-_FORBID = {"extra": "forbid"}  # read by pydantic when a vehicle file is validated
+_FORBID = {"extra": "forbid", "allow_inf_nan": False}  # read by pydantic (a vehicle file)
 
 OUTPUTS = ("carbody_lead", "carbody_trail", "bogie_lead", "axlebox_lead")
 """Car-body floor over the leading (x = +l) and trailing (x = −l) bogie, leading bogie frame
@@ -110,7 +111,7 @@ class Vehicle:
     """A car in SI units. ``half_bogie_distance_m`` is l: bogie centres at x = ±l."""
 
     __pydantic_config__ = _FORBID
-    name: str
+    name: Text
     half_bogie_distance_m: Positive
     carbody: Carbody
     bogie: Bogie
