@@ -71,5 +71,5 @@ def failure_reason(exc: BaseException | str) -> str:
         return printable(f"{where}{exc.strerror or exc}")
     if isinstance(exc, MemoryError):
         return "out of memory while analysing this trip"
-    detail = excerpt(" ".join(str(exc).split()), 160)[1:-1]
+    detail = printable(str(exc)[:1000], 160)     # a bounded piece of a message of any size
     return f"internal error ({type(exc).__name__}: {detail}); please report it"
