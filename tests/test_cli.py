@@ -65,6 +65,10 @@ def test_bad_mode_argument_is_one_line_and_exit_2():
     assert proc.returncode == 2
     assert "--mode 'bounce=1.53': expected NAME=HZ,PCT, NAME=HZ,PCT,σHZ,σPCT or " \
         in one_line_error(proc)
+    # a σ whose square overflows the likelihood (was an OverflowError, exit 3)
+    proc = run("assess", "--rules", "sample-vehicle", "--mode", "bounce=1.53,2.9,1e200,0.2")
+    assert proc.returncode == 2
+    assert "each number finite and at most 1e+06 in size" in one_line_error(proc)
 
 
 def test_missing_file_is_one_line_and_exit_2(tmp_path):

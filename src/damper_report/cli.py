@@ -160,6 +160,11 @@ def _rules(path: Path | None):
     return load_rules(path)
 
 
+MAX_OPTION_VALUE = 1e6
+"""Largest magnitude of a number given in a ``NAME=v1,v2`` option (Hz, %, their σ, a ratio):
+far beyond any car, small enough that squares and likelihoods stay finite."""
+
+
 def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[str, list[float]]:
     """``NAME=v1,v2`` items → {NAME: [v1, v2]}; a malformed item is an InputError."""
     parsed: dict[str, list[float]] = {}
@@ -169,9 +174,11 @@ def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[st
             numbers = [float(v) for v in values.split(",")] if sep else []
         except ValueError:
             numbers = []
-        if not name or len(numbers) != n_values or not all(math.isfinite(v) for v in numbers):
+        if not name or len(numbers) != n_values or not all(abs(v) <= MAX_OPTION_VALUE
+                                                           for v in numbers):   # False for nan
             shape = ",".join(["NUMBER"] * n_values)
-            raise InputError(f"{option} {item!r}: expected NAME={shape}")
+            raise InputError(f"{option} {item!r}: expected NAME={shape}, each number finite "
+                             f"and at most {MAX_OPTION_VALUE:g} in size")
         parsed[name.strip()] = numbers
     return parsed
 
