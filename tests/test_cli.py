@@ -69,6 +69,9 @@ def test_bad_mode_argument_is_one_line_and_exit_2():
     proc = run("assess", "--rules", "sample-vehicle", "--mode", "bounce=1.53,2.9,1e200,0.2")
     assert proc.returncode == 2
     assert "each number finite and at most 1e+06 in size" in one_line_error(proc)
+    proc = run("assess", "--rules", "sample-vehicle", "--mode", "bounce=1.53,2.9,-0.005,0.2")
+    assert proc.returncode == 2
+    assert "--mode bounce: a standard uncertainty σ is negative" in one_line_error(proc)
 
 
 def test_missing_file_is_one_line_and_exit_2(tmp_path):

@@ -3,6 +3,7 @@ traceback, a recursion error or unbounded memory."""
 
 from __future__ import annotations
 
+import os
 import resource
 import time
 
@@ -138,3 +139,10 @@ def test_a_long_chain_of_extends_is_refused(tmp_path):
     (tmp_path / "f30.yaml").write_text("end: 1\n", encoding="utf-8")
     with pytest.raises(RuleError, match="more than 16 files in the chain of extends"):
         load_yaml_extending(tmp_path / "f0.yaml")
+
+
+def test_a_fifo_is_refused_not_read_for_ever(tmp_path):
+    fifo = tmp_path / "rules.yaml"
+    os.mkfifo(fifo)
+    with pytest.raises(RuleError, match="rules.yaml: not a regular file; expected a YAML file"):
+        load_yaml(fifo)

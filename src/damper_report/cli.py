@@ -253,6 +253,9 @@ def assess(
         items = [m for m in mode if m.count(",") == count - 1]
         for name, values in _parse_pairs(items, "--mode", count).items():
             f, pct, sf, spct, ratio, sr = [*values, *[None] * (6 - count)]
+            if any(sigma is not None and sigma < 0 for sigma in (sf, spct, sr)):
+                raise InputError(f"--mode {name}: a standard uncertainty σ is negative; "
+                                 "expected σ >= 0")
             observed[name] = ModalValues(f, pct / 100.0, ratio, sf,
                                          None if spct is None else spct / 100.0, sr)
     unknown = sorted(set(observed) - set(ruleset.identification.modes))

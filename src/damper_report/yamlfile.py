@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import re
+import stat
 import sys
 import types
 import typing
@@ -143,6 +144,8 @@ def _one_line(exc: Exception) -> str:
 def _read_text(path: Path, name: str, error_cls: type) -> str:
     """The file's text (UTF-8), refused beyond ``MAX_BYTES`` or with control characters."""
     try:
+        if not stat.S_ISREG(path.stat().st_mode):   # a FIFO would block the read for ever
+            raise error_cls(f"{name}: not a regular file; expected a YAML file")
         with path.open("rb") as handle:
             raw = handle.read(MAX_BYTES + 1)
     except FileNotFoundError:

@@ -8,6 +8,7 @@ import json
 import os
 import shutil
 import signal
+import sqlite3
 import subprocess
 import sys
 import time
@@ -19,6 +20,7 @@ from typer.testing import CliRunner
 
 import damper_report.fleet.run as fleet_run
 from damper_report.cli import app
+from damper_report.errors import InputError
 from damper_report.fleet import run_fleet
 
 GOOD = ("01/2026-11-03.csv", "01/2026-11-17.csv", "03/2026-11-04.csv")
@@ -193,3 +195,18 @@ def test_workers_die_with_their_parent(small_fleet, rules_file, tmp_path):
         assert not any(_alive(w) for w in workers)
     finally:
         parent.kill()
+
+
+@pytest.mark.parametrize("column, value", [
+    ("trip_json", "{not json"), ("trip_json", "[1, 2, 3]"), ("trip_json", "[" * 100_000),
+    ("datetime", "2026-99-99T99:99:99"), ("month", "2026-13"),
+])
+def test_a_store_row_damaged_outside_the_tool_is_one_line(small_fleet, rules, tmp_path,
+                                                          column, value):
+    store = tmp_path / "fleet.db"
+    run_fleet(small_fleet, rules, store, workers=1)
+    with sqlite3.connect(store) as conn:
+        conn.execute(f"UPDATE trips SET {column} = ?", (value,))
+    with pytest.raises(InputError, match=r"the results store cannot be used \(the row of .* is "
+                                         r"damaged \(.*\); delete the store to rebuild it"):
+        run_fleet(small_fleet, rules, store, workers=1)

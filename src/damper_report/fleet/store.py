@@ -7,13 +7,15 @@ version; a store of another version is refused with one line.
 
 from __future__ import annotations
 
+import json
 import sqlite3
 from collections.abc import Iterable
 from dataclasses import astuple, dataclass, fields
+from datetime import datetime
 from pathlib import Path
 from typing import Literal
 
-from ..errors import InputError
+from ..errors import InputError, excerpt
 
 SCHEMA_VERSION = 1
 Status = Literal["ok", "inconclusive", "failed"]
@@ -123,6 +125,28 @@ def forget_failed(conn: sqlite3.Connection, paths: Iterable[str]) -> None:
 
 
 def load_rows(conn: sqlite3.Connection) -> tuple[TripRow, ...]:
-    """Every stored row, sorted by path."""
+    """Every stored row, sorted by path, each ``_checked``."""
     query = f"SELECT {', '.join(_COLUMNS)} FROM trips ORDER BY path"
-    return tuple(TripRow(*values) for values in conn.execute(query))
+    return tuple(_checked(TripRow(*values)) for values in conn.execute(query))
+
+
+def _checked(row: TripRow) -> TripRow:
+    """``row`` unless a file edited or damaged outside the tool left it unusable: a date-time,
+    month or trip JSON the reports cannot read (``sqlite3.DatabaseError`` naming the trip: the
+    store is then refused as a whole, and rebuilt by deleting it; the table's own checks keep
+    the status)."""
+    try:
+        if row.datetime is not None:
+            datetime.fromisoformat(row.datetime)
+        if row.month is not None:
+            datetime.strptime(row.month, "%Y-%m")
+        if row.trip_json is not None:
+            trip = json.loads(row.trip_json)
+            if not (isinstance(trip, dict) and isinstance(trip.get("assessment"), dict)
+                    and isinstance(trip.get("rules"), dict)
+                    and isinstance(trip["rules"].get("sha256"), str)):
+                raise ValueError("a trip JSON without its assessment and rules")
+    except (TypeError, ValueError, RecursionError) as exc:
+        raise sqlite3.DatabaseError(f"the row of {row.path} is damaged ({excerpt(str(exc))}); "
+                                    "delete the store to rebuild it from the trips") from None
+    return row
