@@ -151,7 +151,7 @@ def python_floats(cells: Sequence[object], decimal: str = ".") -> tuple[np.ndarr
     out = np.empty(len(cells))
     bad = None
     for i, cell in enumerate(cells):
-        value = _number(cell, decimal)
+        value = cell_number(cell, decimal)
         if value is None:
             value = np.nan
             if bad is None:
@@ -160,7 +160,7 @@ def python_floats(cells: Sequence[object], decimal: str = ".") -> tuple[np.ndarr
     return out, bad
 
 
-def _number(cell: object, decimal: str) -> float | None:
+def cell_number(cell: object, decimal: str) -> float | None:
     """A cell's number (NaN when empty, inf beyond the float range), None when not one (a
     text spelling NaN included)."""
     if cell is None:

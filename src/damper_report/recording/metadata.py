@@ -6,8 +6,10 @@ import datetime as dt
 import re
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..errors import InputError, excerpt
-from .cells import cell_text as _cell_text
+from .cells import cell_number, cell_text as _cell_text
 from .speed import MAX_SPEED_KMH
 from .tables import Table, check_text
 from .values import G_MS2, TripMeta
@@ -74,15 +76,8 @@ def _meta_number(known: dict[str, object], key: str, where: str, limit: float, u
     value = known.get(key)
     if value is None or (_cell_text(value) == "" and not isinstance(value, float)):
         return None
-    number = None
-    if isinstance(value, int | float) and not isinstance(value, bool):
-        number = float(value)
-    elif isinstance(value, str) and "_" not in value:
-        try:
-            number = float(value.strip().replace(",", "."))
-        except ValueError:
-            pass
-    if number is None:
+    number = cell_number(value, ",")         # a text may write 80,5 as 80.5 does
+    if number is None or np.isnan(number):
         raise InputError(f"{where}: metadata '{key}' is {excerpt(value)}; expected a number")
     if not 0 < number <= limit:
         raise InputError(f"{where}: metadata '{key}' is {excerpt(_cell_text(value) or str(value))}"
