@@ -31,7 +31,7 @@ from pyoma2.algorithms.data.run_params import Clustering
 from pyoma2.algorithms.ssi import SSI
 from pyoma2.setup.single import SingleSetup
 
-from cases import LOW, WIDE, pyoma_example, random_structures, shared, synthetic
+from cases import HIGH_RATE, LOW, WIDE, pyoma_example, random_structures, shared, synthetic
 from damper_report.oma import identify
 from damper_report.oma.preprocess import preprocess
 from quiet import quiet
@@ -147,6 +147,8 @@ def accuracy() -> None:
               ("Cheynet bridge 0.1–1.6 Hz, 60 min × 5 ch", [shared("cheynet_bridge")], False),
               (f"{WIDE.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(WIDE, HOLD_OUT), True),
               (f"{LOW.name}, 8 modes, 5 × 20 min × 6 ch", synthetic(LOW, HOLD_OUT), True),
+              (f"{HIGH_RATE.name}, 11 modes, 5 × 20 min × 5 ch",
+               synthetic(HIGH_RATE, HOLD_OUT, channels=5), True),
               ("pyOMA-2 5-DOF example 0.5–7 Hz, 5 min × 5 ch", [pyoma_example()], True)]
     _header()
     for label, cases, known_truth in groups:

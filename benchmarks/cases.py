@@ -52,6 +52,13 @@ mode above the band."""
 LOW = System("low 0.2–6 Hz", (0.26, 0.61, 0.64, 1.3, 2.2, 3.45, 3.58, 5.1, 9.0),
              (0.015, 0.02, 0.01, 0.03, 0.05, 0.012, 0.018, 0.025, 0.02), (0.2, 6.0), 50.0, 11)
 """8 modes in a band 30× its lower edge, close pairs 4.9 % and 3.8 % apart, 1–5 %."""
+HIGH_RATE = System("high-rate 1–15 Hz at 256 Hz", (1.21, 2.35, 2.48, 3.9, 5.2, 6.6, 7.9, 9.1, 10.4,
+                                                     12.2, 13.9, 25.0, 38.0),
+                   (0.012, 0.02, 0.015, 0.025, 0.01, 0.03, 0.018, 0.022, 0.015, 0.03, 0.02,
+                    0.02, 0.02), (1.0, 15.0), 256.0, 5)
+"""11 modes in 1.2–13.9 Hz (a pair 5.5 % apart), 1–3 %, two above the band, sampled at 256 Hz
+(17× the band's upper edge): the regime of a measured building or footbridge, added after
+the settings were chosen and never tuned on."""
 SNR_NOISE = 0.1
 """Sensor noise at 10 % of each channel's rms: SNR 20 dB."""
 

@@ -162,8 +162,8 @@ def test_an_explicit_estimation_window_gives_the_modes_of_that_window(five_minut
 
     module = importlib.import_module("damper_report.oma.identify")
     fitted = []
-    fit = module._polyreference_fit
-    monkeypatch.setattr(module, "_polyreference_fit",
+    fit = module._era_fit
+    monkeypatch.setattr(module, "_era_fit",
                         lambda sums, start, fs, s, detected: fitted.append(s.irf_length_s)
                         or fit(sums, start, fs, s, detected))
     ident = identify(five_minutes.data, 100.0, irf_length_s=8.0, estimate_length_s=4.0,
@@ -171,7 +171,7 @@ def test_an_explicit_estimation_window_gives_the_modes_of_that_window(five_minut
     assert fitted == [4.0] and ident.settings.estimate_length_s == 4.0
     # 4 references: 15 blocks reach model order 60; the modes' columns are on that grid
     assert ident.notes[0].startswith("estimate_length_s 4 s: 3 of 3 mode(s) from this shorter "
-                                     "window (polyreference LSCE, orders 4–60)")
+                                     "window (ERA, orders 4–60)")
     assert all(p.order % 4 == 0 for m in ident.modes for p in m.poles)
     alone = identify(five_minutes.data, 100.0, irf_length_s=8.0, order_max=40)
     truth = five_minutes.truth

@@ -15,10 +15,11 @@ FREQ_HZ = [0.97, 1.47, 1.53, 2.3]            # 1.53 Hz: 4 % above a mode 5× les
 DAMPING = [0.012, 0.009, 0.045, 0.015]
 BAND = (0.5, 3.0)
 ALONE = {"band": BAND, "estimate_cycles": 0}
-"""The search over the IRF window, without the estimation fit: in this record the strong
-mode's shape from the polyreference estimation fit (MAC 0.999 with the truth, 1.000 from the
-detection fit) leaves the partner hidden; over seeds 0–11 the default identification has a
-mode within 2 % of it in 3 of the 12 records, as before that fit."""
+"""The search over the IRF window, without the estimation fit. Over seeds 0–11 the default
+identification (with the ERA estimation fit and the search over its window) finds the
+partner in 1 of the 12 records (seed 0); it found it in 3 with the polyreference LSCE
+estimation fit of version 0.6.3, where the strong mode's estimated shape (MAC 0.999 with
+the truth, 1.000 from the detection fit) left it hidden in the others."""
 
 
 def _record(seed):
@@ -78,8 +79,8 @@ def test_a_mode_hidden_beside_a_strong_one_is_found_and_nothing_else(hidden):
 
 def test_the_default_search_runs_over_the_estimation_window():
     """With the estimation fit, the search runs over its shorter window, with the estimated
-    shapes; in seed 4, one of the records where it finds the partner (``ALONE``)."""
-    ident = identify(_record(4).data, 25.0, band=BAND)
+    shapes; in seed 0, the record where it finds the partner (``ALONE``)."""
+    ident = identify(_record(0).data, 25.0, band=BAND)
     partner, parent = _near(ident, 1.53)[0], _near(ident, 1.47)[0]
     assert partner.beside_hz == parent.frequency_hz
     assert partner.frequency_hz == pytest.approx(1.53, rel=0.01)
@@ -181,3 +182,25 @@ def test_a_partner_may_lie_inside_the_projected_modes_half_power_band_only():
     assert not partners._clear(2.02, parent, known, 0.01)      # 1 %: the parent itself
     assert not partners._clear(2.25, parent, known, 0.01)      # 2.2 % from the other mode
     assert not partners._clear(2.06, other, known, 0.01)       # inside 2 Hz's band
+
+
+def _mode(f_hz, xi, shape):
+    return Mode(None, f_hz, xi, 0.0, 0.0, np.asarray(shape, dtype=complex), ())
+
+
+def test_a_column_with_a_known_neighbours_shape_is_that_neighbour_again():
+    """Found with the parent's shape projected out, a column 2 % from another mode (outside
+    its 1.2 % half-power band, inside twice that) with that mode's shape, as the projection
+    leaves it, is that mode drawn toward the parent; with another shape it is a partner."""
+    parent = _mode(0.640, 0.011, [1.0, 0.2, -0.3, 0.5])
+    other = _mode(0.608, 0.012, [0.1, 1.0, 0.4, -0.6])
+    unit = parent.shape.real / np.linalg.norm(parent.shape.real)
+    left = other.shape - unit * (unit @ other.shape)
+    echo = _mode(0.620, 0.04, left * (0.9 + 0.1j))
+    assert partners._clear(echo.frequency_hz, parent, [parent, other], 0.01)
+    assert partners._echo(echo, parent, [parent, other], 0.01)
+    distinct = _mode(0.620, 0.04, [0.3, -0.2, 1.0, 0.4] - unit * (unit @ [0.3, -0.2, 1.0, 0.4]))
+    assert not partners._echo(distinct, parent, [parent, other], 0.01)
+    far = _mode(0.57, 0.04, left)                              # 6 % away: beyond 2 × 1.2 %
+    assert not partners._echo(far, parent, [parent, other], 0.01)
+    assert not partners._echo(echo, parent, [parent], 0.01)   # the parent itself is no echo

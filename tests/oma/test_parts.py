@@ -8,8 +8,9 @@ from scipy import linalg
 
 from damper_report.oma import Identification, ModeTarget, identification_to_dict, identify
 from damper_report.oma.correlation import next_irf, random_decrement
+from damper_report.oma.era import block_rows, era_poles, supports
 from damper_report.oma.lsce import (Poles, Regression, _dominant, _least_squares,
-                                    physical_poles, polyreference_poles, regression, roots)
+                                    physical_poles, regression, roots)
 from damper_report.oma.preprocess import preprocess
 from damper_report.oma.stabilisation import coded_poles, mac
 from damper_report.oma.values import OmaSettings
@@ -75,30 +76,39 @@ def test_singular_normal_equations_take_the_minimum_norm_recurrence():
                           (0.1, 9.9), 0.5)[0].frequency_hz.size == 0      # zero responses
 
 
-def test_polyreference_lsce_recovers_exact_poles_and_shapes_from_free_decays():
-    """Matrix coefficients over 2 references: p blocks hold 2 p poles, so 2 blocks already
-    hold both modes (the scalar recurrence needs order 4), and ``Poles.order`` is 2 p."""
-    dt, k = 0.08, np.arange(60)
-    freqs, damps = np.array([1.2, 1.26]), np.array([0.02, 0.05])      # a pair 5 % apart
-    shapes = np.array([[1.0, 0.5], [-0.7, 1.0], [0.3, -0.4]])
+def _free_decays(dt, n_lags, freqs, damps, shapes, n_ref):
+    k = np.arange(n_lags)
     s = -damps * 2 * np.pi * freqs + 1j * 2 * np.pi * freqs * np.sqrt(1 - damps**2)
-    irf = 2 * np.real(np.einsum("km,im,jm->kij", np.exp(np.outer(k * dt, s)), shapes,
-                                shapes[:2]))
-    one, two, three = polyreference_poles(irf, dt, [1, 2, 3], (0.5, 3.0), 0.2)
-    assert (one.order, two.order, three.order) == (2, 4, 6) and one.frequency_hz.size <= 1
-    for poles in (two, three):
-        np.testing.assert_allclose(poles.frequency_hz[:2], freqs, rtol=1e-8)
-        np.testing.assert_allclose(poles.damping_ratio[:2], damps, rtol=1e-6)
+    return 2 * np.real(np.einsum("km,im,jm->kij", np.exp(np.outer(k * dt, s)), shapes,
+                                 shapes[:n_ref]))
+
+
+def test_era_recovers_exact_poles_and_shapes_from_free_decays():
+    """Two modes 5 % apart in free decays of 3 channels × 2 references: a model of 4 poles
+    (the two pairs) holds them exactly, and so does every higher order (the extra poles fit
+    nothing); below 4 poles there is no room for both."""
+    dt = 0.08
+    freqs, damps = np.array([1.2, 1.26]), np.array([0.02, 0.05])
+    shapes = np.array([[1.0, 0.5], [-0.7, 1.0], [0.3, -0.4]])
+    irf = _free_decays(dt, 60, freqs, damps, shapes, 2)
+    two, four, six = era_poles(irf, dt, [2, 4, 6], (0.5, 3.0), 0.2)
+    assert (two.order, four.order, six.order) == (2, 4, 6) and two.frequency_hz.size <= 1
+    np.testing.assert_allclose(four.frequency_hz, freqs, rtol=1e-8)
+    np.testing.assert_allclose(four.damping_ratio, damps, rtol=1e-6)
+    np.testing.assert_allclose(six.frequency_hz[:2], freqs, rtol=1e-6)
     for m in range(2):
-        assert mac(two.shapes[m], shapes[:, m]) == pytest.approx(1.0, abs=1e-10)
-    # each channel scaled to unit norm: with noise (where the weighting matters) the poles do
-    # not depend on a channel's unit
-    noisy = irf + 0.05 * np.random.default_rng(1).normal(size=irf.shape)
-    units = np.array([1.0, 1e3, 1e-3])[None, :, None]
-    plain, scaled = (polyreference_poles(x, dt, [3], (0.5, 3.0), 0.2)[0]
-                     for x in (noisy, noisy * units))
-    np.testing.assert_allclose(scaled.frequency_hz, plain.frequency_hz, rtol=1e-10)
-    np.testing.assert_allclose(scaled.damping_ratio, plain.damping_ratio, rtol=1e-8)
+        assert mac(four.shapes[m], shapes[:, m]) == pytest.approx(1.0, abs=1e-10)
+
+
+def test_era_hankel_rows_and_what_the_lags_support():
+    """The fewest block rows that hold the order with one to spare for the shift; the lags
+    left over are the columns, at least one per pole."""
+    assert block_rows(60, 6) == 11 and block_rows(61, 6) == 12 and block_rows(4, 1) == 5
+    assert supports(60, 21, 6, 6) and not supports(60, 20, 6, 6)   # (21 − 11) · 6 = 60
+    # a mode of a single response: the model still finds it (1 channel, 1 reference)
+    (poles,) = era_poles(_free_decays(0.08, 60, np.array([1.2]), np.array([0.02]),
+                                      np.array([[1.0]]), 1), 0.08, [4], (0.5, 3.0), 0.2)
+    np.testing.assert_allclose(poles.frequency_hz[:1], [1.2], rtol=1e-8)
 
 
 def _poles(order, f, d, shapes):

@@ -103,8 +103,8 @@ def on_grid(s: OmaSettings, order: int) -> int:
 def supported_order(n_lags: int, n_responses: int, unknowns: int = 1) -> int:
     """Largest order ``n`` whose recurrence fit has at least two equations per unknown:
     ``(n_lags − n) · n_responses ≥ 2 n · unknowns`` (``unknowns`` per order and equation: 1
-    for the scalar recurrence, the number of references for the polyreference one, where
-    ``n`` counts blocks)."""
+    for the scalar recurrence, the number of references for the ERA estimation fit, where
+    ``n`` counts blocks of that many poles)."""
     return n_lags * n_responses // (n_responses + 2 * unknowns)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 from damper_report.errors import InconclusiveError, InputError
 from damper_report.oma import derive, partners
 from damper_report.oma.correlation import CorrelationSums, next_sums, random_decrement_sums
-from damper_report.oma.lsce import polyreference_poles
+from damper_report.oma.era import era_poles, supports
 from damper_report.oma.preprocess import decimated_segments, detrend
 from damper_report.oma.spectrum import first_singular_value
 from damper_report.oma.stabilisation import (diagram, diagram_of_poles, followed,
@@ -315,13 +315,13 @@ def _keeps_modes(fit: _Fit, refit: _Fit) -> bool:
 
 def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str
                ) -> tuple[_Fit, str]:
-    """``fit`` with each mode that a polyreference fit over ``length_s`` s
-    (``_polyreference_fit``) estimates taken from that fit, named as before; and a note. A
+    """``fit`` with each mode that an ERA fit over ``length_s`` s (``_era_fit``) estimates
+    taken from that fit, named as before; and a note. A
     window too short for that fit leaves the modes as they are and no estimation window in
     the settings (the partner search then uses the IRF window)."""
     s = replace(fit.settings, irf_length_s=length_s)
     try:
-        estimates, ps, n_followed = _polyreference_fit(sums, start, fit.fs_hz, s, fit.modes)
+        estimates, ps, n_followed = _era_fit(sums, start, fit.fs_hz, s, fit.modes)
     except InputError as too_short:
         return (replace(fit, settings=replace(fit.settings, estimate_length_s=None)),
                 f"estimate_length_s {length_s:g} s{why} not used: {too_short}")
@@ -330,18 +330,18 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
     taken = sum(e is not None for e in estimates)
     how = f", {n_followed} followed through its poles" if n_followed else ""
     note = (f"estimate_length_s {length_s:g} s{why}: {taken} of {len(modes)} mode(s) from "
-            f"this shorter window (polyreference LSCE, orders {ps.order_min}–{ps.order_max}"
+            f"this shorter window (ERA, orders {ps.order_min}–{ps.order_max}"
             f"{how})")
     return replace(fit, modes=modes, settings=replace(fit.settings,
                                                       estimate_length_s=length_s)), note
 
 
-POLY_BLOCKS = 10
-"""The polyreference estimation fit runs to at least this many blocks p (model orders
-n_ref · p; 12 blocks: as accurate on the tuning sets, 25 % slower)…"""
-POLY_ORDER = 60
-"""…and with few references to as many as reach this model order, both within what the
-lags support."""
+ESTIMATE_BLOCKS = 10
+"""The ERA estimation fit runs to model order at least this many times the number of
+references (orders in steps of it, as the references' blocks of the Hankel matrix)…"""
+ESTIMATE_ORDER = 60
+"""…and with few references to as many steps as reach this model order, both within what
+the lags support."""
 FOLLOW_DECAY = 0.5
 """A mode with no column of its own in the estimation diagram is followed through that
 diagram's poles only when the window spans at least this many of its decay times
@@ -350,31 +350,31 @@ not to be trusted (the shared shear frame's two lightly damped upper modes, 0.2�
 times: +28 and +18 % against the SSI consensus, against +10 and −1 % unfollowed)."""
 
 
-def _polyreference_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings,
-                       detected: tuple[Mode, ...]
-                       ) -> tuple[list[Mode | None], OmaSettings, int]:
-    """The estimate of each ``detected`` mode by a polyreference LSCE
-    (``lsce.polyreference_poles``) of the impulse responses in ``sums`` over
-    ``s.irf_length_s`` from lag ``start``, at p = 1 … ``POLY_BLOCKS`` blocks or more
-    (``POLY_ORDER``), within what the lags support (two equations per unknown:
-    ``(n_lags − p) · n_channels ≥ 2 p · n_ref``), the diagram rules of ``s`` over those
-    orders (``_estimates``); replicates when asked. Also the settings of that diagram and
-    how many estimates followed poles. Too few blocks for a column of
-    ``s.min_stable_poles`` stable poles: ``InputError``."""
+def _era_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings,
+             detected: tuple[Mode, ...]) -> tuple[list[Mode | None], OmaSettings, int]:
+    """The estimate of each ``detected`` mode by ERA (``era.era_poles``) of the impulse
+    responses in ``sums`` over ``s.irf_length_s`` from lag ``start``, at orders n_ref · p for
+    p = 1 … ``ESTIMATE_BLOCKS`` or more (``ESTIMATE_ORDER``), within what the lags support
+    (two data per unknown, ``(n_lags − p) · n_channels ≥ 2 p · n_ref``, and the Hankel
+    matrix, ``era.supports``), the diagram rules of ``s`` over those orders
+    (``_estimates``); replicates when asked. Also the settings of that diagram and how many
+    estimates followed poles. Too few orders for a column of ``s.min_stable_poles`` stable
+    poles: ``InputError``."""
     n_lags = int(round(s.irf_length_s * fs))
     irf = _window(sums.total(), start, n_lags, s)
     _, n_ch, n_ref = irf.shape
     top = min(derive.supported_order(n_lags, n_ch, n_ref),
-              max(POLY_BLOCKS, -(-POLY_ORDER // n_ref)))
+              max(ESTIMATE_BLOCKS, -(-ESTIMATE_ORDER // n_ref)))
+    while top > 0 and not supports(top * n_ref, n_lags, n_ch, n_ref):
+        top -= 1
     if top <= s.min_stable_poles:
-        raise InputError(f"{n_lags} lags of {n_ch} channel(s) support {top} polyreference "
-                         f"block(s) of {n_ref} reference(s), too few for a column of "
+        raise InputError(f"{n_lags} lags of {n_ch} channel(s) support {top} ERA model "
+                         f"order(s) in steps of {n_ref} reference(s), too few for a column of "
                          f"{s.min_stable_poles} stable poles")
     ps = replace(s, order_min=n_ref, order_max=top * n_ref, order_step=n_ref)
 
     def poles_of(responses: np.ndarray) -> list:
-        return polyreference_poles(responses, 1.0 / fs, range(1, top + 1), s.band_hz,
-                                   s.max_damping_ratio)
+        return era_poles(responses, 1.0 / fs, list(ps.orders), s.band_hz, s.max_damping_ratio)
     poles, modes, _ = diagram_of_poles(poles_of(irf), ps)
     estimates, n_followed = _estimates(detected, modes, poles, ps)
     if s.uncertainty_blocks:

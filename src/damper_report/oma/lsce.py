@@ -5,8 +5,8 @@ Every impulse response ``h_c[k]`` (channel × reference) obeys the same linear r
 are the least-squares solution stacked over all responses; the roots ``z_r`` of the polynomial
 give the poles ``s_r = ln(z_r)/Δt``; residues by least squares give one complex shape per pole.
 The normal equations of every order are sub-blocks of one Gram matrix built for the largest
-order, so a whole stabilisation diagram costs one matrix product. The polyreference variant
-(``polyreference_poles``) has matrix coefficients over the references instead of scalars.
+order, so a whole stabilisation diagram costs one matrix product. ``shaped_poles``
+gives the physical poles and shapes of any set of discrete poles (also those of ``oma.era``).
 """
 
 from __future__ import annotations
@@ -165,44 +165,13 @@ def physical_poles(reg: Regression, orders: Sequence[int], band_hz: tuple[float,
                    max_damping_ratio: float) -> list[Poles]:
     """The poles of each of ``orders`` with positive frequency inside ``band_hz`` (Hz) and
     ``0 < ξ < max_damping_ratio``, with their shapes (``_physical``)."""
-    return _physical([(n, roots(reg, n)) for n in orders], reg.irf, reg.layout, reg.dt_s,
-                     band_hz, max_damping_ratio)
+    return shaped_poles([(n, roots(reg, n)) for n in orders], reg.irf, reg.layout, reg.dt_s,
+                        band_hz, max_damping_ratio)
 
 
-def polyreference_poles(irf: np.ndarray, dt_s: float, blocks: Sequence[int],
-                        band_hz: tuple[float, float], max_damping_ratio: float) -> list[Poles]:
-    """Polyreference LSCE of ``irf`` (n_lags, n_channels, n_references) sampled every ``dt_s``
-    s: for each ``p`` of ``blocks``, the recurrence ``Σ_{j=0}^{p} H(k + j) A_j = 0`` with
-    (n_references × n_references) matrix coefficients (``A_p = I``) over the rows ``H(k)``
-    of every channel, each channel scaled to unit norm; its ``p · n_references`` roots are
-    the eigenvalues of the block companion matrix. A pair of close modes with different
-    shapes is two poles already at low ``p``, where the scalar recurrence (``roots``) needs
-    the time window to tell them apart. ``Poles.order`` is ``p · n_references``; physical
-    poles and shapes as ``physical_poles``."""
-    n_lags, n_ch, n_ref = irf.shape
-    norms = np.linalg.norm(irf, axis=(0, 2), keepdims=True)
-    unit = irf / np.where(norms > 0, norms, 1.0)
-    found = []
-    for p in blocks:
-        rows = np.concatenate([unit[j:n_lags - p + j] for j in range(p)], axis=2)
-        coef = _least_squares(rows.reshape(-1, p * n_ref), -unit[p:].reshape(-1, n_ref))
-        if not np.all(np.isfinite(coef)):
-            raise np.linalg.LinAlgError(f"non-finite polyreference recurrence of {p} blocks")
-        companion = np.zeros((p * n_ref, p * n_ref))
-        companion[n_ref:, :-n_ref] = np.eye((p - 1) * n_ref)
-        companion[:, -n_ref:] = -coef
-        real, imag, *_, info = _GEEV(companion, compute_vl=0, compute_vr=0)
-        if info != 0:
-            raise np.linalg.LinAlgError(f"eigenvalues of {p} polyreference blocks did not "
-                                        "converge")
-        found.append((p * n_ref, real + 1j * imag))
-    return _physical(found, irf.reshape(n_lags, -1), (n_ch, n_ref), dt_s, band_hz,
-                     max_damping_ratio)
-
-
-def _physical(roots_by_order: list[tuple[int, np.ndarray]], irf: np.ndarray,
-              layout: tuple[int, int], dt_s: float, band_hz: tuple[float, float],
-              max_damping_ratio: float) -> list[Poles]:
+def shaped_poles(roots_by_order: list[tuple[int, np.ndarray]], irf: np.ndarray,
+                 layout: tuple[int, int], dt_s: float, band_hz: tuple[float, float],
+                 max_damping_ratio: float) -> list[Poles]:
     """For each (order, discrete poles ``z``), the poles with positive frequency inside
     ``band_hz`` (Hz) and ``0 < ξ < max_damping_ratio``, with their shapes: the dominant left
     singular vector of each pole's (channel × reference) residue matrix in ``irf`` (n_lags,

@@ -5,10 +5,10 @@ band at every order and the weaker one gets no column of its own; a strong mode 
 the poles of a weak one elsewhere in the band. Their shapes differ, though: with one mode's
 shape projected out of the responses, its share of every correlation function vanishes, and
 a diagram of the band shows what it hid. Each mode found is projected out in turn; a mode
-found so is kept only when it lies clear of every mode already found. Its shape is the part
-orthogonal to the projected mode's shape: the component along it left the data with the
-projection (a fit of both to the original responses splits that component between two poles
-this close no better than the diagram did).
+found so is kept only when it lies clear of every mode already found and is none of them
+again. Its shape is the part orthogonal to the projected mode's shape: the component along
+it left the data with the projection (a fit of both to the original responses splits that
+component between two poles this close no better than the diagram did).
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ import numpy as np
 
 from damper_report.oma import derive
 from damper_report.oma.lsce import Regression, physical_frequencies, regression, roots
-from damper_report.oma.stabilisation import column_energy, diagram_of, normalise_shape
-from damper_report.oma.uncertainty import replicate_poles, with_replicates
+from damper_report.oma.stabilisation import column_energy, diagram_of, mac, normalise_shape
+from damper_report.oma.uncertainty import MATCH_MAC, replicate_poles, with_replicates
 from damper_report.oma.values import Mode, OmaSettings
 
 BAND = 0.08
@@ -42,6 +42,10 @@ ROUNDOFF = 1e-6
 SEPARATION = 0.015
 """Least relative distance of a partner from the mode whose shape was projected out: what
 is left of that mode itself (its shape is an estimate) stays closer."""
+ECHO_DISTANCE = 2.0
+"""A column within this many pairing distances of another mode found, with that mode's
+shape (``_echo``), is that mode again (tuning records: one spurious partner between the two
+modes of a close pair; 1.5 and 3 gave the same tuning results)."""
 
 
 def deflated(irf: np.ndarray, shape: np.ndarray) -> np.ndarray:
@@ -61,6 +65,24 @@ def _clear(f_hz: float, parent: Mode, known: Sequence[Mode], freq_tol: float) ->
     return (abs(f_hz / parent.frequency_hz - 1) > SEPARATION
             and all(abs(f_hz / m.frequency_hz - 1) > derive.pairing_tol(m.damping_ratio, freq_tol)
                     for m in known if m is not parent))
+
+
+def _echo(mode: Mode, parent: Mode, known: Sequence[Mode], freq_tol: float) -> bool:
+    """Whether ``mode``, found with ``parent``'s shape projected out, is another mode
+    ``known`` again: within ``ECHO_DISTANCE`` of its pairing distance (``freq_tol``, or its
+    half-power band ±ξ when wider) and with its shape, as that projection leaves it (MAC ≥
+    ``uncertainty.MATCH_MAC``). A strong mode draws the poles of a diagram toward it, so its
+    column can stand beside it, outside its band."""
+    unit = normalise_shape(parent.shape).real
+    unit /= np.linalg.norm(unit)
+    for m in known:
+        if m is parent or abs(mode.frequency_hz / m.frequency_hz - 1) > ECHO_DISTANCE * \
+                derive.pairing_tol(m.damping_ratio, freq_tol):
+            continue
+        left = m.shape - unit * (unit @ m.shape)
+        if np.linalg.norm(left) > 0 and mac(mode.shape, left) >= MATCH_MAC:
+            return True
+    return False
 
 
 def _screened(reg: Regression, narrow: OmaSettings, parent: Mode, known: Sequence[Mode]
@@ -121,8 +143,8 @@ def search(irf: np.ndarray, fs: float, modes: Sequence[Mode], s: OmaSettings,
     ``s.order_min`` … ``ORDER_MAX``, within what the lags support, and ``s``'s column rules
     but for ``min_energy``) with its shape projected out, built only when ``_screened`` (and
     not at all where the projection leaves ``ROUNDOFF`` only). Its modes that are ``_clear``
-    of every mode and hold ``ENERGY`` of the projected mode's (a strong mode elsewhere in the
-    band sets no floor) are kept, never named, with ``beside_hz`` that mode's frequency and,
+    of every mode, no ``_echo`` of one, and hold ``ENERGY`` of the projected mode's (a
+    strong mode elsewhere in the band sets no floor) are kept, never named, with ``beside_hz`` that mode's frequency and,
     given ``replicate_irfs`` (called once, when a mode is kept: one impulse-response array
     per jackknife block), their replicates. Empty when ``why_not`` has a reason."""
     if why_not(irf.shape, modes, s, band_hz) is not None:
@@ -144,7 +166,8 @@ def search(irf: np.ndarray, fs: float, modes: Sequence[Mode], s: OmaSettings,
         reps = None
         for mode in diagram_of(reg, narrow)[1]:
             if not (_clear(mode.frequency_hz, parent, known, s.freq_tol)
-                    and column_energy(list(mode.poles)) >= least):
+                    and column_energy(list(mode.poles)) >= least
+                    and not _echo(mode, parent, known, s.freq_tol)):
                 continue
             if replicate_irfs is not None:
                 blocks = blocks if blocks is not None else replicate_irfs()

@@ -70,8 +70,8 @@ class OmaSettings:
     """Periods of the lower band edge in a derived IRF window."""
     estimate_cycles: float = 3.5
     """With a derived IRF window, the (sub-)band is fitted a second time with a window of this
-    many periods of its lower edge, by polyreference LSCE (``lsce.polyreference_poles``, the
-    orders ``identify.POLY_BLOCKS`` and ``POLY_ORDER`` say, within what the lags support); a mode of the first
+    many periods of its lower edge, by ERA (``era.era_poles``, the orders
+    ``identify.ESTIMATE_BLOCKS`` and ``ESTIMATE_ORDER`` say, within what the lags support); a mode of the first
     fit that the second one finds too (one mode within ``freq_tol`` or, when wider, the
     mode's half-power band ±ξ) takes its values from it. The shorter window holds less of
     the correlation functions' estimation noise, the longer one resolves close modes
