@@ -74,6 +74,24 @@ def test_bad_mode_argument_is_one_line_and_exit_2():
     assert "--mode bounce: a standard uncertainty σ is negative" in one_line_error(proc)
 
 
+@pytest.mark.parametrize("args, says", [
+    (["assess", "--mode", "bounce=1.5,2", "--mode", "pitch=2.18,2.2", "--mode", "bounce=1.6,2"],
+     "--mode bounce: given twice ('bounce=1.5,2' and 'bounce=1.6,2'); expected each NAME once"),
+    (["assess", "--mode", "bounce=1.53,2.9", "--mode", "bounce=1.53,2.9,0.01,0.2"],
+     "--mode bounce: given twice"),                   # two shapes of one mode, parsed apart
+    (["rules", "validate", "--ema", "bounce=1.47", "--ema", " bounce=1.3"],
+     "--ema bounce: given twice"),
+    (["calibrate", "-o", "x.yaml", "--form", "frequency=linear", "--form", "frequency=power"],
+     "--form frequency: given twice"),
+    (["identify", "t.csv", "--channel", "time=t", "--channel", "time=T"],
+     "--channel 'time=T': the time is mapped already by 'time=t'"),
+])
+def test_a_name_given_twice_is_refused_not_taken_last(tmp_path, args, says):
+    proc = run(*args, cwd=tmp_path)
+    assert proc.returncode == 2 and says in one_line_error(proc)
+    assert not (tmp_path / "x.yaml").exists()
+
+
 def test_missing_file_is_one_line_and_exit_2(tmp_path):
     proc = run("analyse", tmp_path / "nope.xlsx")
     assert proc.returncode == 2

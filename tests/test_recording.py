@@ -189,6 +189,17 @@ def test_role_skips_a_channel_mapped_by_name():
 
 
 @pytest.mark.parametrize(("items", "expected"), [
+    (["time=t", "time=T"], "--channel 'time=T': the time is mapped already by 'time=t'"),
+    (["bogie_lead=A", "bogie_lead=B"], "--channel 'bogie_lead=B': channel bogie_lead is mapped "
+                                       "already by 'bogie_lead=A'"),
+    (["carbody=F", "carbody_lead=R"], "channel carbody_lead is mapped already by 'carbody=F'"),
+])
+def test_a_channel_mapped_twice_is_refused_not_taken_last(items, expected):
+    with pytest.raises(InputError, match=re.escape(expected)):
+        with_channel_overrides(LoadSettings(), items)
+
+
+@pytest.mark.parametrize(("items", "expected"), [
     (["carbody_trail=carbody_lead"], "channel carbody_lead and channel carbody_trail would both "
                                      "read column 'carbody_lead'"),
     (["carbody=A", "carbody=a [g]"], "channel carbody_lead and channel carbody_trail"),
@@ -196,7 +207,7 @@ def test_role_skips_a_channel_mapped_by_name():
     (["bogie=time"], "time and channel bogie_lead"),
 ])
 def test_two_channels_mapped_to_one_column_are_refused(items, expected):
-    with pytest.raises(InputError, match=rf"^channel mapping: {re.escape(expected)}.*its own$"):
+    with pytest.raises(InputError, match=rf"^--channel: {re.escape(expected)}.*its own$"):
         with_channel_overrides(LoadSettings(), items)
 
 

@@ -165,8 +165,22 @@ MAX_OPTION_VALUE = 1e6
 far beyond any car, small enough that squares and likelihoods stay finite."""
 
 
+def _each_name_once(items: list[str] | None, option: str) -> None:
+    """InputError when two ``NAME=…`` items of ``option`` give the same NAME (the last one
+    would silently win)."""
+    first: dict[str, str] = {}
+    for item in items or []:
+        name = item.partition("=")[0].strip()
+        if name in first:
+            raise InputError(f"{option} {name}: given twice ({first[name]!r} and {item!r}); "
+                             "expected each NAME once")
+        first[name] = item
+
+
 def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[str, list[float]]:
-    """``NAME=v1,v2`` items → {NAME: [v1, v2]}; a malformed item is an InputError."""
+    """``NAME=v1,v2`` items → {NAME: [v1, v2]}; a malformed item, or a NAME given twice, is an
+    InputError."""
+    _each_name_once(items, option)
     parsed: dict[str, list[float]] = {}
     for item in items or []:
         name, sep, values = item.partition("=")
@@ -248,6 +262,7 @@ def assess(
     if wrong:
         raise InputError(f"--mode {wrong[0]!r}: expected NAME=HZ,PCT, NAME=HZ,PCT,σHZ,σPCT or "
                          "NAME=HZ,PCT,σHZ,σPCT,RATIO,σRATIO")
+    _each_name_once(mode, "--mode")   # across the shapes, parsed apart below
     observed = {}
     for count in (2, 4, 6):
         items = [m for m in mode if m.count(",") == count - 1]
@@ -492,6 +507,7 @@ def _forms(items: list[str] | None) -> dict[str, tuple[str, ...]]:
     """``PARAMETER=FORM[,FORM]`` items → {parameter: forms}; InputError when malformed."""
     from .assessment.regression import FORMS
 
+    _each_name_once(items, "--form")
     out = {}
     for item in items or []:
         parameter, _, forms = item.partition("=")

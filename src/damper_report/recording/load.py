@@ -22,45 +22,52 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
     """Map file columns to channels from ``KEY=COLUMN`` items (the CLI's ``--channel``).
 
     ``KEY`` is a canonical channel name, a role (the first channel of that role not mapped yet;
-    naming the role again maps the next) or ``time``. A mapped channel is required; a column
-    mapped to one channel (or the time) that another reads is an InputError.
+    naming the role again maps the next) or ``time``. A mapped channel is required; a channel
+    (or the time) mapped twice, or a column mapped to one channel (or the time) that another
+    reads, is an InputError.
     """
     channels = list(settings.channels)
     time_column = settings.time_column
-    mapped: set[int] = set()
-    time_mapped = False
+    mapped: dict[int, str] = {}   # channel index → the item that mapped it
+    time_mapped: str | None = None
     names = [c.name for c in channels]
     roles = list(dict.fromkeys(c.role for c in channels if c.role))
     valid = ", ".join(dict.fromkeys([*names, *roles, "time"]))
     for item in items:
         key, sep, column = (part.strip() for part in item.partition("="))
         if not sep or not key or not column:
-            raise InputError(f"channel mapping '{item}': expected KEY=COLUMN, e.g. bogie=Acc3")
+            raise InputError(f"--channel '{item}': expected KEY=COLUMN, e.g. bogie=Acc3")
         if key == "time":
-            time_column, time_mapped = column, True
+            if time_mapped is not None:
+                raise InputError(f"--channel '{item}': the time is mapped already by "
+                                 f"'{time_mapped}'; expected each KEY once")
+            time_column, time_mapped = column, item
             continue
         if key in names:
             index = names.index(key)
+            if index in mapped:
+                raise InputError(f"--channel '{item}': channel {key} is mapped already by "
+                                 f"'{mapped[index]}'; expected each channel once")
         elif key in roles:
             of_role = [i for i, c in enumerate(channels) if c.role == key]
             free = [i for i in of_role if i not in mapped]
             if not free:
                 raise InputError(
-                    f"channel mapping '{item}': every channel of role '{key}'"
+                    f"--channel '{item}': every channel of role '{key}'"
                     f" ({', '.join(names[i] for i in of_role)}) is mapped already"
                 )
             index = free[0]
         else:
-            raise InputError(f"channel mapping '{item}': unknown key '{key}'; valid keys: {valid}")
+            raise InputError(f"--channel '{item}': unknown key '{key}'; valid keys: {valid}")
         channels[index] = replace(channels[index], column=column, required=True)
-        mapped.add(index)
-    readers = [("time", time_column, time_mapped),
+        mapped[index] = item
+    readers = [("time", time_column, time_mapped is not None),
                *((f"channel {c.name}", c.column, i in mapped) for i, c in enumerate(channels))]
     first: dict[str, tuple[str, bool]] = {}
     for who, column, changed in readers:
         other, other_changed = first.setdefault(column_key(column), (who, changed))
         if other != who and (changed or other_changed):
-            raise InputError(f"channel mapping: {other} and {who} would both read column "
+            raise InputError(f"--channel: {other} and {who} would both read column "
                              f"'{column}'; map each to a column of its own")
     return replace(settings, channels=tuple(channels), time_column=time_column)
 
