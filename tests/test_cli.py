@@ -214,6 +214,21 @@ def test_unknown_mode_nan_and_zero_ema_are_refused():
     assert proc.returncode == 2 and "above 0 Hz" in one_line_error(proc)
 
 
+@pytest.mark.parametrize("args", [
+    ["assess", "--mode", "bounce=1_5,2"],          # float() reads 15
+    ["assess", "--mode", "bounce=１.５,2"],         # float() reads 1.5 in any script's digits
+    ["rules", "validate", "--ema", "bounce=infinity"],
+    ["rules", "validate", "--ema", "bounce=0x1p0"],
+    ["simulate", "-o", "s.csv", "--state", "0_5"],
+    ["calibrate", "-o", "r.yaml", "--speeds", "7_0,80"],
+])
+def test_numbers_in_options_are_plain_decimal_numbers(tmp_path, args):
+    proc = run(*args, cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "in decimal digits (1.53, 2e-3; no '_')" in one_line_error(proc)
+    assert not any(tmp_path.iterdir())
+
+
 def test_same_named_trips_would_overwrite_and_are_refused(tmp_path, worn_trip_csv):
     for folder in ("a", "b"):
         (tmp_path / folder).mkdir()

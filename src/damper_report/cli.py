@@ -179,20 +179,22 @@ def _each_name_once(items: list[str] | None, option: str) -> None:
 
 def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[str, list[float]]:
     """``NAME=v1,v2`` items → {NAME: [v1, v2]}; a malformed item, or a NAME given twice, is an
-    InputError."""
+    InputError. The numbers are read by the cells' rule (``cells.cell_number``: no
+    underscores, NaN no number) and in ASCII digits only (float() reads ``１.５`` too)."""
+    from .recording.cells import cell_number
+
     _each_name_once(items, option)
     parsed: dict[str, list[float]] = {}
     for item in items or []:
         name, sep, values = item.partition("=")
-        try:
-            numbers = [float(v) for v in values.split(",")] if sep else []
-        except ValueError:
-            numbers = []
-        if not name or len(numbers) != n_values or not all(abs(v) <= MAX_OPTION_VALUE
-                                                           for v in numbers):   # False for nan
+        numbers = [cell_number(v, ".") for v in values.split(",")] \
+            if sep and values.isascii() else []
+        if not name or len(numbers) != n_values or not all(
+                v is not None and abs(v) <= MAX_OPTION_VALUE for v in numbers):  # False for nan
             shape = ",".join(["NUMBER"] * n_values)
             raise InputError(f"{option} {item!r}: expected NAME={shape}, each number finite "
-                             f"and at most {MAX_OPTION_VALUE:g} in size")
+                             f"and at most {MAX_OPTION_VALUE:g} in size, in decimal digits "
+                             "(1.53, 2e-3; no '_')")
         parsed[name.strip()] = numbers
     return parsed
 
