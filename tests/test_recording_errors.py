@@ -9,7 +9,7 @@ import pytest
 from recording_fixtures import FS_HZ, NAMES, SHORT, rows_of, signals, write_csv, write_xlsx
 
 from damper_report.errors import InputError
-from damper_report.recording import LoadSettings, load_recording
+from damper_report.recording import LoadSettings, load_recording, with_channel_overrides
 
 HEADER = ["time", *NAMES]
 
@@ -74,6 +74,26 @@ def test_missing_column_names_the_columns_found_and_how_to_map_one(tmp_path):
     assert "no column 'bogie_lead' (channel bogie_lead, bogie)" in text
     assert "columns found: 'time', 'carbody_lead', 'Acc3', 'axlebox_lead'" in text
     assert text.endswith("give --channel bogie_lead=COLUMN to read it from one of them")
+
+
+def test_a_mapped_time_column_that_is_missing_is_refused_not_replaced_by_the_metadata(tmp_path):
+    # the metadata's rate would do without a time column; one named by --channel must be there
+    path = write_csv(tmp_path / "t.csv", HEADER, rows_of(signals()),
+                     meta=[f"sample_rate_hz: {FS_HZ}"])
+    assert load_recording(path, SHORT).fs_hz == FS_HZ
+    text = message(path, with_channel_overrides(SHORT, ["time=nosuch"]))
+    assert "no column 'nosuch' (time, s); columns found: 'time', 'carbody_lead'," in text
+    assert text.endswith("give --channel time=COLUMN to read it from one of them")
+
+
+def test_the_columns_a_message_lists_are_bounded(tmp_path):
+    header = [*HEADER, *(f"extra{i}_{'x' * 60}" for i in range(500))]
+    rows = [[*row, *[0.0] * 500] for row in rows_of(signals())]
+    text = message(write_csv(tmp_path / "wide.csv", header, rows),
+                   with_channel_overrides(SHORT, ["bogie_lead=nosuch"]))
+    assert text.endswith("'extra14_xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx'… and 485 more; give "
+                         "--channel bogie_lead=COLUMN to read it from one of them")
+    assert len(text) < 1500
 
 
 def test_duplicate_column(tmp_path):

@@ -5,8 +5,11 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from ..errors import InputError
+from ..errors import InputError, excerpt
 from .tables import Table
+
+LISTED_COLUMNS = 20
+"""Most columns a message lists (a header line may name thousands)."""
 _HEADER = re.compile(r"^(?P<name>.*?)\s*(?:[\[(]\s*(?P<unit>[^\])]*?)\s*[\])])?$", re.S)
 
 
@@ -51,6 +54,9 @@ def _find(table: Table, columns: dict[str, list[_Column]], name: str, what: str)
 def _not_found(table: Table, name: str, what: str, key: str) -> InputError:
     """No column ``name`` for channel ``key`` (or ``time``): the columns there are, and how to
     map one."""
-    found = ", ".join(f"'{h}'" for h in table.headers if h) or "none"
+    named = [h for h in table.headers if h]
+    found = ", ".join(excerpt(h) for h in named[:LISTED_COLUMNS]) or "none"
+    if len(named) > LISTED_COLUMNS:
+        found += f" and {len(named) - LISTED_COLUMNS} more"
     return InputError(f"{table.where}: no column '{name}' ({what}); columns found: {found}; "
                       f"give --channel {key}=COLUMN to read it from one of them")

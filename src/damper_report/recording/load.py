@@ -22,9 +22,9 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
     """Map file columns to channels from ``KEY=COLUMN`` items (the CLI's ``--channel``).
 
     ``KEY`` is a canonical channel name, a role (the first channel of that role not mapped yet;
-    naming the role again maps the next) or ``time``. A mapped channel is required; a channel
-    (or the time) mapped twice, or a column mapped to one channel (or the time) that another
-    reads, is an InputError.
+    naming the role again maps the next) or ``time``. A mapped channel, or the time, is
+    required; a channel (or the time) mapped twice, or a column mapped to one channel (or the
+    time) that another reads, is an InputError.
     """
     channels = list(settings.channels)
     time_column = settings.time_column
@@ -69,7 +69,8 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
         if other != who and (changed or other_changed):
             raise InputError(f"--channel: {other} and {who} would both read column "
                              f"'{column}'; map each to a column of its own")
-    return replace(settings, channels=tuple(channels), time_column=time_column)
+    return replace(settings, channels=tuple(channels), time_column=time_column,
+                   time_required=settings.time_required or time_mapped is not None)
 
 
 def load_recording(
@@ -92,6 +93,8 @@ def table_recording(table: Table, path: Path, settings: LoadSettings = LoadSetti
     meta = _parse_meta(table, str(path))
     columns = _columns(table)
     time = _find(table, columns, settings.time_column, "time, s")
+    if time is None and settings.time_required:
+        raise _not_found(table, settings.time_column, "time, s", "time")
     candidates = _select(table, columns, time, settings)
     motion = _motion(table, columns, time, candidates, settings)
     data = table.read([c.index for _, _, c in [*candidates, *motion]],

@@ -93,6 +93,9 @@ class LoadSettings:
 
     channels: tuple[ChannelSpec, ...] = DEFAULT_CHANNELS
     time_column: str = "time"
+    time_required: bool = False
+    """The time column was mapped (``--channel time=…``): a recording without it is refused,
+    its sample rate not taken from the metadata instead."""
     all_channels: bool = False
     units: str = "m/s2"
     """Units of the signals when the file does not say: ``m/s2`` or ``g``."""
