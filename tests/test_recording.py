@@ -239,6 +239,21 @@ def test_general_oma_reads_any_quantity_without_railway_limits(tmp_path):
     np.testing.assert_allclose(loaded.data, data, rtol=2 * F32)  # as in the file
 
 
+def test_general_oma_maps_only_the_time_and_the_motion(tmp_path):
+    # every column is read under its own name: a signal channel's mapping would do nothing
+    from damper_report.analysis import load_trip
+    from damper_report.assessment.ruleset import load_rules
+
+    data = signals(channels=2)
+    path = write_csv(tmp_path / "g.csv", ["t", "A", "B"], rows_of(data))
+    for item in ("carbody_lead=A", "bogie=B"):
+        with pytest.raises(InputError, match=rf"^--channel '{item}': every numeric column is "
+                           "read under its own name"):
+            load_trip(path, load_rules(), channel_overrides=[item], all_channels=True)
+    loaded = load_trip(path, load_rules(), channel_overrides=["time=t"], all_channels=True)
+    assert loaded.channels == ("A", "B")
+
+
 def test_general_oma_leaves_out_a_constant_column_with_a_note(tmp_path):
     data = signals(channels=2)
     rows = [[*r, 0.5] for r in rows_of(data)]                  # a dead sensor reading 0.5

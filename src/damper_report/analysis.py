@@ -120,11 +120,11 @@ def load_trip(path: str | Path, rules: RuleSet, *, sheet: str | None = None,
     replaces the rule file's band for the sample-rate check; ``table``: the file's table when
     it is read already."""
     settings = rules.load_settings()
-    if channel_overrides:
-        settings = with_channel_overrides(settings, channel_overrides)
     if all_channels:   # general OMA: no railway limits (the identification checks rate and length)
         settings = replace(settings, all_channels=True, min_fs_factor=2.0, min_duration_s=0.0,
                            flat_std=0.0, drop_constant=True)
+    if channel_overrides:
+        settings = with_channel_overrides(settings, channel_overrides)
     if band_hz is not None:
         settings = replace(settings, band_hz=band_hz)
     path = Path(path)

@@ -24,7 +24,8 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
     ``KEY`` is a canonical channel name, a role (the first channel of that role not mapped yet;
     naming the role again maps the next) or ``time``. A mapped channel, or the time, is
     required; a channel (or the time) mapped twice, or a column mapped to one channel (or the
-    time) that another reads, is an InputError.
+    time) that another reads, is an InputError, and so is a signal channel mapped when
+    ``settings.all_channels`` reads every column under its own name.
     """
     channels = list(settings.channels)
     time_column = settings.time_column
@@ -59,6 +60,10 @@ def with_channel_overrides(settings: LoadSettings, items: Sequence[str]) -> Load
             index = free[0]
         else:
             raise InputError(f"--channel '{item}': unknown key '{key}'; valid keys: {valid}")
+        if settings.all_channels and channels[index].role not in MOTION_ROLES:
+            raise InputError(f"--channel '{item}': every numeric column is read under its own "
+                             "name (--channels all, or the rules' recording.all_channels); "
+                             "expected only time, speed or distance to be mapped")
         channels[index] = replace(channels[index], column=column, required=True)
         mapped[index] = item
     readers = [("time", time_column, time_mapped is not None),
