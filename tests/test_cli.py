@@ -239,6 +239,14 @@ def test_same_named_trips_would_overwrite_and_are_refused(tmp_path, worn_trip_cs
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.parametrize("command", ["identify", "analyse"])
+def test_sheet_with_a_recording_that_is_no_workbook_is_refused(worn_trip_csv, command):
+    proc = run(command, worn_trip_csv, "--sheet", "run2")
+    assert proc.returncode == 2 and not proc.stdout
+    assert one_line_error(proc) == (f"damper-report: --sheet 'run2': --sheet applies to .xlsx "
+                                    f"workbooks only; {worn_trip_csv} is not one")
+
+
 def test_bad_template_stops_before_any_output(tmp_path, worn_trip_csv):
     proc = run("analyse", worn_trip_csv, "--out", tmp_path / "out", "--template",
                tmp_path / "missing.yaml")

@@ -91,7 +91,17 @@ ChannelOpt = Annotated[
     typer.Option("--channel", metavar="KEY=COLUMN", help="Map a column: ROLE=COLUMN or NAME=COLUMN, e.g. "
                  "carbody_lead=AccFront. Repeatable."),
 ]
-SheetOpt = Annotated[Optional[str], typer.Option("--sheet", metavar="NAME", help="Workbook sheet to read.")]
+SheetOpt = Annotated[Optional[str], typer.Option("--sheet", metavar="NAME", help="Workbook sheet to "
+                                                 "read (.xlsx only).")]
+
+
+def _check_sheet(sheet: str | None, trips: list[Path]) -> None:
+    """InputError when ``--sheet`` is given with a recording that is no workbook, where it
+    would be ignored."""
+    other = [t for t in trips if t.suffix.lower() != ".xlsx"]
+    if sheet is not None and other:
+        raise InputError(f"--sheet {sheet!r}: --sheet applies to .xlsx workbooks only; "
+                         f"{other[0]} is not one")
 
 
 _interrupted = False
@@ -225,6 +235,7 @@ def identify(
 
     if channels not in (None, "all"):
         raise InputError(f"--channels {channels!r}: the only value is 'all'")
+    _check_sheet(sheet, [trip])
     ruleset = _rules(rules)
     recording = load_trip(trip, ruleset, sheet=sheet, channel_overrides=channel,
                           all_channels=channels == "all", band_hz=band)
@@ -691,6 +702,7 @@ def analyse(
     from .assessment.rulebook import rule_choice
     from .report.text import trip_text
 
+    _check_sheet(sheet, trips)
     ruleset = rule_choice(rules, rules_dir or (), any_vehicle)
     if out is not None:
         from .atomic import output_folder
