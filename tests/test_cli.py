@@ -254,6 +254,13 @@ def test_bad_template_stops_before_any_output(tmp_path, worn_trip_csv):
     assert not (tmp_path / "out").exists()
 
 
+def test_bad_template_is_refused_without_out_too(tmp_path, worn_trip_csv):
+    # no report is written, yet the template given is read: a typo is reported, not ignored
+    proc = run("analyse", worn_trip_csv, "--template", tmp_path / "nonexist.yaml")
+    assert proc.returncode == 2 and not proc.stdout
+    assert one_line_error(proc) == f"damper-report: {tmp_path / 'nonexist.yaml'}: file not found"
+
+
 def test_same_input_gives_byte_identical_json_across_processes(worn_trip_csv):
     first = run("analyse", worn_trip_csv, "--rules", "sample-vehicle", "--json")
     second = run("analyse", worn_trip_csv, "--rules", "sample-vehicle", "--json")

@@ -700,15 +700,15 @@ def analyse(
     reports with --out. Exit 1 when any trip is inconclusive, 2 when any could not be read."""
     from .analysis import analyse_file, trip_to_dict
     from .assessment.rulebook import rule_choice
+    from .report.template import load_template
     from .report.text import trip_text
 
     _check_sheet(sheet, trips)
     ruleset = rule_choice(rules, rules_dir or (), any_vehicle)
+    template = load_template(template)  # a bad one stops before any trip, with --out or not
     if out is not None:
         from .atomic import output_folder
-        from .report.template import load_template
 
-        template = load_template(template)  # a bad template stops before any trip is analysed
         stems = [t.stem for t in trips]
         twice = sorted({s for s in stems if stems.count(s) > 1})
         if twice:
