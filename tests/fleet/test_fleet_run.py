@@ -175,7 +175,8 @@ def test_dask_cluster_gives_the_same_rows(first_run, fleet_dir, rules, tmp_path)
     for name in ("01/2026-11-03.csv", CORRUPT):
         (trips / name).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(fleet_dir / name, trips / name)
-    with distributed.LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster:
+    with distributed.LocalCluster(n_workers=1, processes=False, protocol="tcp",
+                                  dashboard_address=None) as cluster:
         report = run_fleet(trips, rules, tmp_path / "fleet.db", scheduler=cluster.scheduler_address)
     local = {Path(r.path).relative_to(fleet_dir).as_posix(): r for r in _rows(first_run[1])}
     assert len(report.analysed) == 2

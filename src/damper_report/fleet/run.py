@@ -26,6 +26,7 @@ from ..errors import DamperReportError, InputError, failure_reason
 from ..atomic import content_sha256
 from .discovery import find_trips
 from .pool import run_isolated
+from .scheduler import connect
 from .store import (
     TripRow, failed_paths, forget_failed, load_rows, open_store, save_row, stored_keys,
 )
@@ -161,17 +162,11 @@ def _process_pool(jobs: list[Job], rules: RuleChoice, workers: int) -> Iterator[
 def _dask_cluster(jobs: list[Job], rules: RuleChoice, address: str) -> Iterator[TripRow]:
     """Connect to the scheduler now (so a wrong address or a missing Dask is reported even
     when nothing is left to analyse) and yield the rows as the cluster finishes them."""
-    try:
-        from dask.distributed import Client, as_completed as dask_completed
-    except ImportError:
-        raise InputError('--scheduler needs Dask: pip install "damper-report[dask]"') from None
-    try:
-        client = Client(address, timeout=10)
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise InputError(f"--scheduler {address}: cannot reach the Dask scheduler ({exc})") \
-            from None
+    client = connect(address)
 
     def rows() -> Iterator[TripRow]:
+        from dask.distributed import as_completed as dask_completed
+
         with client:
             shared = client.scatter(rules, broadcast=True)
             futures = {client.submit(analyse_trip, job, shared, pure=False): job for job in jobs}
@@ -189,7 +184,7 @@ def _dask_cluster(jobs: list[Job], rules: RuleChoice, address: str) -> Iterator[
 
 def _results(jobs: list[Job], rules: RuleChoice, workers: int | None,
              scheduler: str | None) -> Iterable[TripRow]:
-    if scheduler:
+    if scheduler is not None:
         return _dask_cluster(jobs, rules, scheduler)
     if workers is None:
         workers = os.cpu_count() or 1
