@@ -190,8 +190,10 @@ def test_scheduler_without_dask_says_how_to_install(fleet_dir, rules, tmp_path, 
     monkeypatch.setitem(sys.modules, "dask.distributed", None)
     with pytest.raises(InputError, match=r'pip install "damper-report\[dask\]"'):
         run_fleet(fleet_dir, rules, tmp_path / "fleet.db", scheduler="tcp://127.0.0.1:8786")
+    assert not (tmp_path / "fleet.db").exists()
 
 
 def test_workers_below_one_is_refused(fleet_dir, rules, tmp_path):
     with pytest.raises(InputError, match="--workers 0: expected 1 or more"):
         run_fleet(fleet_dir, rules, tmp_path / "fleet.db", workers=0)
+    assert not (tmp_path / "fleet.db").exists()

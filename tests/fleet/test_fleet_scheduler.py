@@ -1,7 +1,7 @@
 """``fleet --scheduler``: an address that is not tcp://HOST:PORT is refused in one line
 before any connection; a port that accepts and never answers, or a server that is not a Dask
 scheduler, in bounded time (fake servers on the loopback; a real scheduler is in
-test_fleet_run)."""
+test_fleet_run); and a refused scheduler leaves no results store behind."""
 
 from __future__ import annotations
 
@@ -51,6 +51,7 @@ def test_the_command_refuses_a_bad_address_in_one_line(tmp_path, address):
     proc = run("fleet", tmp_path, "--out", tmp_path / "out", "--scheduler", address)
     assert proc.returncode == 2
     assert one_line(proc).startswith("damper-report: --scheduler")
+    assert not (tmp_path / "out").exists()
 
 
 @contextlib.contextmanager
@@ -118,3 +119,4 @@ def test_the_command_is_one_line_when_the_scheduler_never_answers(tmp_path):
     assert one_line(proc) == (f"damper-report: --scheduler {address}: cannot reach the Dask "
                               "scheduler (no answer within 0.5 s: nothing listens there, or "
                               "what listens does not answer)")
+    assert not (tmp_path / "out").exists()       # no results store left behind

@@ -32,6 +32,8 @@ from .store import (
 )
 
 if TYPE_CHECKING:
+    from distributed import Client
+
     from ..analysis import TripResult
 
 Progress = Callable[[int, int], None]
@@ -159,40 +161,58 @@ def _process_pool(jobs: list[Job], rules: RuleChoice, workers: int) -> Iterator[
                         partial(_died_row, rules))
 
 
-def _dask_cluster(jobs: list[Job], rules: RuleChoice, address: str) -> Iterator[TripRow]:
-    """Connect to the scheduler now (so a wrong address or a missing Dask is reported even
-    when nothing is left to analyse) and yield the rows as the cluster finishes them."""
-    client = connect(address)
+def _dask_cluster(jobs: list[Job], rules: RuleChoice, client: Client) -> Iterator[TripRow]:
+    """The rows as the cluster of ``client`` finishes them."""
+    from dask.distributed import as_completed as dask_completed
 
-    def rows() -> Iterator[TripRow]:
-        from dask.distributed import as_completed as dask_completed
-
-        with client:
-            shared = client.scatter(rules, broadcast=True)
-            futures = {client.submit(analyse_trip, job, shared, pure=False): job for job in jobs}
+    shared = client.scatter(rules, broadcast=True)
+    futures = {client.submit(analyse_trip, job, shared, pure=False): job for job in jobs}
+    try:
+        for future in dask_completed(list(futures)):
             try:
-                for future in dask_completed(list(futures)):
-                    try:
-                        yield future.result()
-                    except Exception as exc:  # a worker lost, killed for memory …
-                        yield _error_row(futures[future], rules, exc)
-            finally:
-                client.cancel(list(futures))
-
-    return rows()
+                yield future.result()
+            except Exception as exc:  # a worker lost, killed for memory …
+                yield _error_row(futures[future], rules, exc)
+    finally:
+        client.cancel(list(futures))
 
 
-def _results(jobs: list[Job], rules: RuleChoice, workers: int | None,
-             scheduler: str | None) -> Iterable[TripRow]:
+def _local(jobs: list[Job], rules: RuleChoice, workers: int) -> Iterable[TripRow]:
+    """In this process (one worker, or one trip), else on a pool of worker processes."""
+    if workers == 1 or len(jobs) <= 1:
+        return _inline(jobs, rules)
+    return _process_pool(jobs, rules, min(workers, len(jobs)))
+
+
+Analyse = Callable[[list[Job], RuleChoice], Iterable[TripRow]]
+"""How a run analyses its trips: (jobs, rules) → their rows as they come."""
+
+
+@contextlib.contextmanager
+def _analyser(workers: int | None, scheduler: str | None) -> Iterator[Analyse]:
+    """How the run analyses, ready before the store is opened: ``--workers`` checked, the
+    scheduler connected (a wrong address or a missing Dask is reported even when nothing is
+    left to analyse), so that a run refused for them leaves no store behind."""
     if scheduler is not None:
-        return _dask_cluster(jobs, rules, scheduler)
+        with connect(scheduler) as client:
+            yield partial(_dask_cluster, client=client)
+        return
     if workers is None:
         workers = os.cpu_count() or 1
     if workers < 1:
         raise InputError(f"--workers {workers}: expected 1 or more")
-    if workers == 1 or len(jobs) <= 1:
-        return _inline(jobs, rules)
-    return _process_pool(jobs, rules, min(workers, len(jobs)))
+    yield partial(_local, workers=workers)
+
+
+@contextlib.contextmanager
+def _opened(store: str | Path) -> Iterator[sqlite3.Connection]:
+    """The results store, open for the run; a SQLite error of the run is one line naming
+    it."""
+    try:
+        with contextlib.closing(open_store(store)) as conn:
+            yield conn
+    except sqlite3.Error as exc:
+        raise InputError(f"{store}: the results store cannot be used ({exc})") from None
 
 
 def _job(path: Path, rules: RuleChoice) -> Job | TripRow:
@@ -239,31 +259,27 @@ def run_fleet(root: str | Path, rules: RuleSet | RuleChoice, store: str | Path, 
     each trip's vehicle."""
     rules = _choice(rules)
     trips = find_trips(root, exclude)
-    try:
-        with contextlib.closing(open_store(store)) as conn:
-            known = stored_keys(conn)
-            folder = f"{Path(root).resolve().as_posix()}/"
-            found_paths = {path.as_posix() for path in trips}
-            forget_failed(conn, [p for p in known
-                                 if p.startswith(folder) and p not in found_paths])
-            found = [_job(path, rules) for path in trips]
-            for row in (r for r in found if isinstance(r, TripRow)):
-                save_row(conn, row)
-            jobs = [j for j in found if isinstance(j, Job)]
-            again = failed_paths(conn) if retry_failed else set()
-            todo = [job for job in jobs if job.path in again
-                    or known.get(job.path) != (job.content_sha256, store_key(rules))]
-            done = 0
+    with _analyser(workers, scheduler) as analyse, _opened(store) as conn:
+        known = stored_keys(conn)
+        folder = f"{Path(root).resolve().as_posix()}/"
+        found_paths = {path.as_posix() for path in trips}
+        forget_failed(conn, [p for p in known if p.startswith(folder) and p not in found_paths])
+        found = [_job(path, rules) for path in trips]
+        for row in (r for r in found if isinstance(r, TripRow)):
+            save_row(conn, row)
+        jobs = [j for j in found if isinstance(j, Job)]
+        again = failed_paths(conn) if retry_failed else set()
+        todo = [job for job in jobs if job.path in again
+                or known.get(job.path) != (job.content_sha256, store_key(rules))]
+        done = 0
+        if progress:
+            progress(done, len(todo))
+        for row in analyse(todo, rules):
+            save_row(conn, row)
+            done += 1
             if progress:
                 progress(done, len(todo))
-            for row in _results(todo, rules, workers, scheduler):
-                save_row(conn, row)
-                done += 1
-                if progress:
-                    progress(done, len(todo))
-            everything = load_rows(conn)
-    except sqlite3.Error as exc:
-        raise InputError(f"{store}: the results store cannot be used ({exc})") from None
+        everything = load_rows(conn)
     by_path = {row.path: row for row in everything}
     return RunReport(rows=tuple(by_path[path.as_posix()] for path in trips),
                      analysed=tuple(sorted(job.path for job in todo)),
