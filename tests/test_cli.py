@@ -103,8 +103,10 @@ def test_rules_check_lists_problems_and_exits_2(tmp_path):
     bad.write_text("extends: default.yaml\ndecision: {k: two}\nthreshold: {inspect: 0.7}\n")
     proc = run("rules", "check", bad)
     assert proc.returncode == 2
-    assert f"{bad}:2 decision.k:" in proc.stderr
-    assert "did you mean 'thresholds'?" in proc.stderr
+    assert one_line_error(proc) == (f"damper-report: {bad}: not a valid rule file (2 problems, "
+                                    "listed on stdout)")
+    first, second = proc.stdout.splitlines()
+    assert first.startswith(f"{bad}:2 decision.k:") and "did you mean 'thresholds'?" in second
     assert run("rules", "check", Path(SRC) / "damper_report/rules/example-tuned.yaml"
                ).returncode == 0
 

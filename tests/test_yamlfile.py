@@ -105,6 +105,22 @@ def test_values_are_quoted_as_short_excerpts(tmp_path):
     assert len(excerpt("z" * 10**6)) < 50 and len(excerpt([["x" * 1000] * 1000] * 1000)) < 200
 
 
+def test_many_problems_are_one_line_the_first_and_how_many_more(tmp_path):
+    from pydantic import BaseModel, ConfigDict
+
+    class Model(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        a: float
+        b: float
+
+    path = tmp_path / "mail.yaml"
+    path.write_text("Subject: hi\nFrom: me\nTo: you\n", encoding="utf-8")
+    data, lines = load_yaml(path)
+    with pytest.raises(RuleError) as caught:
+        validate(Model, data, path, lines)
+    assert str(caught.value) == f"{path}:1 a: missing (required) (and 4 more problems)"
+
+
 def test_confined_extends_stays_in_the_allowed_folders(tmp_path):
     outside = tmp_path / "secret.yaml"
     outside.write_text("token: s3cr3t-value\n", encoding="utf-8")

@@ -135,8 +135,8 @@ def main() -> None:
     except typer._click.exceptions.ClickException as exc:
         exc.show()
         sys.exit(exc.exit_code)
-    except DamperReportError as exc:
-        typer.echo(f"damper-report: {exc}", err=True)
+    except DamperReportError as exc:  # its lines joined, should a message have several
+        typer.echo(f"damper-report: {failure_reason(exc)}", err=True)
         sys.exit(exc.exit_code)
     except OSError as exc:
         typer.echo(f"damper-report: {failure_reason(exc)}", err=True)
@@ -301,14 +301,16 @@ def assess(
 
 @rules_app.command("check")
 def rules_check(file: Annotated[Path, typer.Argument(metavar="FILE", help="Rule file to check.")]) -> None:
-    """Validate a rule file: 'valid', or every error (exit code 2)."""
+    """Validate a rule file: 'valid', or every problem on stdout, one a line (exit code 2)."""
     from .assessment.ruleset import check_rules
+    from .yamlfile import count_problems
 
     problems = check_rules(file)
+    for line in problems:
+        typer.echo(line)
     if problems:
-        for line in problems:
-            typer.echo(line, err=True)
-        raise typer.Exit(2)
+        raise InputError(f"{file}: not a valid rule file ({count_problems(len(problems))}, "
+                         "listed on stdout)")
     typer.echo(f"{file}: valid")
 
 

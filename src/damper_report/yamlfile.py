@@ -2,9 +2,9 @@
 ``file:line key.path``.
 
 ``load_yaml`` has ``yaml.safe_load`` semantics; ``load_yaml_extending`` adds ``extends:`` (a
-parent file merged under the child); ``validate`` runs a pydantic model over the data and raises
-one error listing every problem, e.g.
-``rules/x.yaml:42 hypotheses.zeta2.models[3].b: expected a number, got 'l.056'``.
+parent file merged under the child); ``problems`` runs a pydantic model over the data and lists
+every problem, e.g. ``rules/x.yaml:42 hypotheses.zeta2.models[3].b: expected a number, got
+'l.056'``; ``validate`` raises one error of one line: the first problem and how many more.
 """
 
 from __future__ import annotations
@@ -368,12 +368,26 @@ def validate(
     lines: LineMap,
     error_cls: type[DamperReportError] = RuleError,
 ) -> M:
-    """Validate ``data`` with ``model_cls``; raise one ``error_cls`` listing every problem (one
-    per line)."""
+    """Validate ``data`` with ``model_cls``; raise one ``error_cls`` of one line: the first
+    problem and how many more (``first_problem``)."""
     model, found = problems(model_cls, data, path, lines)
     if model is None:
-        raise error_cls("\n".join(found))
+        raise error_cls(first_problem(found))
     return model
+
+
+def first_problem(found: Sequence[str], lister: str = "") -> str:
+    """The first of the problems ``found`` (each one line), and how many more there are, on
+    one line; ``lister`` names the command that lists them all."""
+    if len(found) == 1:
+        return found[0]
+    tail = f"; {lister} lists them all" if lister else ""
+    return f"{found[0]} (and {count_problems(len(found) - 1, 'more ')}{tail})"
+
+
+def count_problems(n: int, what: str = "") -> str:
+    """``1 problem``, ``3 problems`` (``what`` before the noun: ``3 more problems``)."""
+    return f"{n} {what}problem{'' if n == 1 else 's'}"
 
 
 def _problem(model_cls: type, name: str, lines: LineMap, keys: KeyPath, err: Mapping) -> tuple[str, int, str]:

@@ -10,7 +10,7 @@ from damper_report.assessment import likelihood
 from damper_report.assessment.hypotheses import ModalValues, assess, assessment_to_dict
 from damper_report.assessment.pooling import pool_observed
 from damper_report.assessment.regression import Linear, Polynomial
-from damper_report.assessment.ruleset import load_rules
+from damper_report.assessment.ruleset import check_rules, load_rules
 from damper_report.errors import RuleError
 
 # x = (ε − b)/a: a = 10 and 5, so σ_ε = 10·σ_x and 5·σ_x
@@ -177,12 +177,13 @@ def test_likelihood_rules_need_scatter_and_common_parameters(tmp_path):
     path.write_text(RULES.replace(", scatter: 0.006}", "}", 1)
                     .replace("      - {mode: bounce, parameter: ratio, form: linear, a: 2.5, b: -1.5, "
                              "scatter: 0.01}\n", ""), encoding="utf-8")
+    first, second = check_rules(path)
+    assert "hypotheses.zeta1.models[1]: decision.method likelihood needs its 'scatter'" in first
+    assert "hypotheses.zeta3: decision.method likelihood compares hypotheses on the same " \
+           "parameters" in second
     with pytest.raises(RuleError) as err:
         load_rules(path)
-    text = str(err.value)
-    assert "hypotheses.zeta1.models[1]: decision.method likelihood needs its 'scatter'" in text
-    assert "hypotheses.zeta3: decision.method likelihood compares hypotheses on the same " \
-           "parameters" in text
+    assert str(err.value) == f"{first} (and 1 more problem; `damper-report rules check` lists them all)"
 
 
 def test_pooling_trips_is_the_weighted_mean_and_flags_disagreement():

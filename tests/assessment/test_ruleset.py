@@ -140,17 +140,20 @@ def test_bad_number_names_file_line_and_key(tmp_path):
     assert problem == f"{tmp_path / 'bad.yaml'}:{line} hypotheses.zeta2.models[1].b: expected a number, got 'l.056'"
 
 
-def test_every_problem_is_listed_in_one_error(tmp_path):
+def test_check_lists_every_problem_and_the_error_is_the_first_on_one_line(tmp_path):
     path = _write(tmp_path, "bad.yaml", "extends: default.yaml\ndecision:\n  kk: 3\n  tie: last\n"
                   "actions:\n  - when: epsilom < 0.5\n    action: x\n    severity: ok\n    message: hi\n")
-    with pytest.raises(RuleError) as info:
-        load_rules(path)
-    assert str(info.value).splitlines() == [
+    problems = check_rules(path)
+    assert problems == [
         f"{path}:3 decision.kk: unknown key 'kk'; did you mean 'k'?",
         f"{path}:4 decision.tie: expected 'first' or 'inconclusive', got 'last'",
         f"{path}:6 actions[0].when: unknown name 'epsilom' in 'epsilom < 0.5'; known: "
-        + str(info.value).splitlines()[2].split("; known: ")[1],
+        + problems[2].split("; known: ")[1],
     ]
+    with pytest.raises(RuleError) as info:
+        load_rules(path)
+    assert str(info.value) == (f"{path}:3 decision.kk: unknown key 'kk'; did you mean 'k'? (and "
+                               "2 more problems; `damper-report rules check` lists them all)")
 
 
 def test_bad_when_syntax_names_the_line_of_when(tmp_path):

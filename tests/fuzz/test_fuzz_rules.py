@@ -18,6 +18,7 @@ from damper_report.assessment.actions import (
 )
 from damper_report.assessment.ruleset import RuleSet, check_rules, load_rules, packaged_rules_dir
 from damper_report.errors import RuleError
+from damper_report.yamlfile import first_problem
 
 pytestmark = pytest.mark.filterwarnings("error")  # a warning would print on stderr
 
@@ -56,8 +57,8 @@ def _accepts(text: str | bytes) -> None:
         assert all(isinstance(p, str) and "\n" not in p and len(p) < 2000 for p in problems)
         try:
             rules = load_rules(path)
-        except RuleError as exc:
-            assert problems and str(exc).splitlines() == problems
+        except RuleError as exc:   # one line: the first problem, and how many more
+            assert problems and str(exc) == first_problem(problems, "`damper-report rules check`")
             return
         assert isinstance(rules, RuleSet) and problems == [] and len(rules.sha256) == 64
 

@@ -37,7 +37,9 @@ from ..recording import ChannelSpec, LoadSettings
 from ..recording.columns import column_key
 from ..recording.speed import MOTION_ROLES
 from ..recording.stretches import StretchSettings
-from ..yamlfile import LineMap, Text, format_path, load_yaml_extending, plain_text, problems
+from ..yamlfile import (
+    LineMap, Text, first_problem, format_path, load_yaml_extending, plain_text, problems,
+)
 from .actions import ActionRule, Condition, check_message, compile_condition
 from .comfort import ComfortRules, Severity
 from .regression import FORMS, Curve, Polynomial
@@ -720,20 +722,21 @@ def _at(lines: LineMap, key: tuple, text: str) -> str:
 
 def load_rules(path: str | Path | None = None) -> RuleSet:
     """Load and validate a rule file (None = the packaged ``default.yaml``; a bare name may
-    be a packaged rule file, see ``resolve_rules_path``). RuleError listing
-    every problem as ``file:line key.path: what was expected``."""
+    be a packaged rule file, see ``resolve_rules_path``). RuleError of one line: the first
+    problem as ``file:line key.path: what was expected``, and how many more."""
     rules, found = _problems(path)
     if rules is None:
-        raise RuleError("\n".join(found))
+        raise RuleError(first_problem(found, "`damper-report rules check`"))
     return rules
 
 
 def check_rules(path: str | Path) -> list[str]:
-    """Every problem of a rule file (empty when it is valid), for ``rules check``."""
+    """Every problem of a rule file, one line each (empty when it is valid), for
+    ``rules check``."""
     try:
         return _problems(path)[1]
     except RuleError as exc:
-        return str(exc).splitlines()
+        return [str(exc)]
 
 
 def effective_yaml(rules: RuleSet) -> str:
