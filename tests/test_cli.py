@@ -290,3 +290,27 @@ def test_simulate_options_are_checked_in_the_options_words(tmp_path, args, says)
     proc = run("simulate", "-o", tmp_path / "s.csv", *args)
     assert proc.returncode == 2 and says in one_line_error(proc)
     assert not (tmp_path / "s.csv").exists()
+
+
+TABLE2 = Path(__file__).parents[1] / "samples" / "paper_table2.csv"
+
+
+def table_with(tmp_path: Path, column: str, value: str) -> Path:
+    """The paper's Table 2 with one cell of its first data row replaced."""
+    lines = [line for line in TABLE2.read_text(encoding="utf-8").splitlines()
+             if not line.startswith("#")]
+    cells = lines[1].split(",")
+    cells[lines[0].split(",").index(column)] = value
+    path = tmp_path / "table.csv"
+    path.write_text("\n".join([lines[0], ",".join(cells), *lines[2:]]) + "\n", encoding="utf-8")
+    return path
+
+
+def test_calibrate_refuses_a_table_number_out_of_range_in_one_line(tmp_path):
+    table = table_with(tmp_path, "zeta1.bounce.frequency_hz", "1e308")
+    proc = run("calibrate", "--table", table, "-o", tmp_path / "out" / "r.yaml")
+    assert proc.returncode == 2
+    assert one_line_error(proc) == (f"damper-report: {table}: column 'zeta1.bounce.frequency_hz', "
+                                    "row 2: expected a value above 0 and at most 1000 Hz, got "
+                                    "'1e308'")
+    assert not (tmp_path / "out").exists()

@@ -68,6 +68,17 @@ def test_table_round_trip(tmp_path):
     ("epsilon,zeta1.bounce.frequency_hz\n0.1,1.5\n0.2,abc\n", "column 'zeta1.bounce.frequency_hz', row 3: expected a number, got 'abc'"),
     ("eps,zeta1.bounce.frequency_hz\n0.1,1.5\n", "no column 'epsilon'"),
     ("epsilon,zeta9.bounce.frequency_hz\n0.1,1.5\n", "unknown hypothesis 'zeta9'"),
+    ("epsilon,zeta1.bounce.frequency_hz\n0.1,1.5\n0.2,1e308\n",
+     "column 'zeta1.bounce.frequency_hz', row 3: expected a value above 0 and at most 1000 Hz, "
+     "got '1e308'"),
+    ("epsilon,zeta1.bounce.damping_pct\n0.1,0\n", "row 2: expected a value above 0 and at most 100 %"),
+    ("epsilon,zeta1.bounce.ratio\n0.1,inf\n", "row 2: expected a value above 0 and at most 1000, got 'inf'"),
+    ("epsilon,zeta1.bounce.frequency_hz,zeta1.bounce.frequency_hz.sigma\n0.1,1.5,-0.1\n",
+     "column 'zeta1.bounce.frequency_hz.sigma', row 2: expected a standard uncertainty from 0 to 1000 Hz"),
+    ("epsilon,run,zeta1.bounce.frequency_hz\n0.1,1.5,1.5\n",
+     "column 'run', row 2: expected a whole number from 0 to 1000000, got '1.5'"),
+    ("epsilon,run,zeta1.bounce.frequency_hz\n0.1,,1.5\n", "column 'run', row 2: expected a whole"),
+    ("epsilon,zeta1.bounce.frequency_hz\n1e999,1.5\n", "column 'epsilon', row 2: expected a"),
 ])
 def test_bad_tables_name_file_column_and_row(tmp_path, text, message):
     path = tmp_path / "bad.csv"

@@ -5,26 +5,34 @@ File layout (one row per ε and run, as Table 2): columns ``epsilon``, ``run`` (
 ``<hypothesis>.<mode>.<quantity>`` with quantity ``frequency_hz`` (Hz), ``damping_pct`` (%)
 or ``ratio`` (leading/trailing car-body amplitude); an empty cell = not identified. Optional
 columns ``<hypothesis>.<mode>.<quantity>.sigma`` hold each value's standard uncertainty from
-the trip's identification (same unit; empty = unknown).
+the trip's identification (same unit; empty = unknown). Every number is checked: a value
+above 0 and at most ``LIMITS`` of its parameter, a σ from 0 to the same, ε finite, a run a
+whole number from 0 to ``MAX_RUN``.
 """
 
 from __future__ import annotations
 
 import io
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from ..assessment.ruleset import PARAMETER_UNITS
 from ..atomic import write_bytes, write_text
-from ..errors import InputError
+from ..errors import InputError, excerpt
 from ..jsonable import DIGITS, rounded
 
 QUANTITIES = {"frequency": "frequency_hz", "damping": "damping_pct", "ratio": "ratio"}
 """Model parameter → column suffix (the rule file's units: Hz, %, ratio)."""
+LIMITS = {"frequency": 1000.0, "damping": 100.0, "ratio": 1000.0}
+"""Largest value of each parameter (Hz, %, ratio), and of its σ, a table may give: far
+beyond a car body's modes (a few Hz, a few %, a front/rear ratio near 1)."""
+MAX_RUN = 1_000_000
+"""Largest run number a table may give."""
 Key = tuple[str, str]
 """(mode, parameter), e.g. ("bounce", "frequency")."""
 
@@ -123,15 +131,35 @@ def _parse_column(path: Path, name: str, hypotheses: Sequence[str] | None
     return parts[0], (parts[1], suffixes[parts[2]]), sigma
 
 
-def _numbers(path: Path, frame: pd.DataFrame, name: str) -> np.ndarray:
+def _numbers(path: Path, frame: pd.DataFrame, name: str,
+             ok: Callable[[np.ndarray], np.ndarray], expected: str,
+             required: bool = False) -> np.ndarray:
+    """The column ``name`` as floats (NaN = an empty cell). InputError naming the row of the
+    first cell that is no number, a number ``ok`` refuses (``expected`` says what it should
+    be), or empty when ``required``."""
     raw = frame[name]
-    values = pd.to_numeric(raw, errors="coerce")
-    bad = values.isna() & raw.notna() & (raw.astype(str).str.strip() != "")
+    values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
+    empty = (raw.isna() | (raw.astype(str).str.strip() == "")).to_numpy()
+    with np.errstate(invalid="ignore"):
+        bad = np.where(empty, required, ~ok(values))
     if bad.any():
-        row = int(np.flatnonzero(bad.to_numpy())[0])
-        raise InputError(f"{path}: column {name!r}, row {row + 2}: expected a number, got "
-                         f"{raw.iloc[row]!r}")
-    return values.to_numpy(dtype=float)
+        row = int(np.flatnonzero(bad)[0])
+        got = "an empty cell" if empty[row] else excerpt(raw.iloc[row])
+        what = "a number" if not empty[row] and np.isnan(values[row]) else expected
+        raise InputError(f"{path}: column {name!r}, row {row + 2}: expected {what}, got {got}")
+    return values
+
+
+def _column_numbers(path: Path, frame: pd.DataFrame, name: str, parameter: str,
+                    is_sigma: bool) -> np.ndarray:
+    """A value column (above 0, at most ``LIMITS``) or a σ column (0 to ``LIMITS``)."""
+    top = LIMITS[parameter]
+    unit = f" {PARAMETER_UNITS[parameter]}".rstrip()
+    if is_sigma:
+        return _numbers(path, frame, name, lambda v: (v >= 0) & (v <= top),
+                        f"a standard uncertainty from 0 to {top:g}{unit}")
+    return _numbers(path, frame, name, lambda v: (v > 0) & (v <= top),
+                    f"a value above 0 and at most {top:g}{unit}")
 
 
 def read_table(path: str | Path, hypotheses: Sequence[str] | None = None) -> ModalTable:
@@ -152,18 +180,15 @@ def read_table(path: str | Path, hypotheses: Sequence[str] | None = None) -> Mod
     frame.columns = [str(c).strip() for c in frame.columns]
     if "epsilon" not in frame.columns:
         raise InputError(f"{path}: no column 'epsilon' (the damper state of each row, 0.1-1.0)")
-    eps = _numbers(path, frame, "epsilon")
-    if np.isnan(eps).any():
-        row = int(np.flatnonzero(np.isnan(eps))[0])
-        raise InputError(f"{path}: column 'epsilon', row {row + 2}: expected a number")
-    runs = (_numbers(path, frame, "run") if "run" in frame.columns
+    eps = _numbers(path, frame, "epsilon", np.isfinite, "a finite number", required=True)
+    runs = (_numbers(path, frame, "run", lambda v: (v >= 0) & (v <= MAX_RUN) & (v % 1 == 0),
+                     f"a whole number from 0 to {MAX_RUN}", required=True)
+            if "run" in frame.columns
             else pd.Series(eps).groupby(eps).cumcount().to_numpy(dtype=float))
-    if np.isnan(runs).any():
-        row = int(np.flatnonzero(np.isnan(runs))[0])
-        raise InputError(f"{path}: column 'run', row {row + 2}: expected a whole number")
     columns = [c for c in frame.columns if c not in ("epsilon", "run")]
     parsed = {c: _parse_column(path, c, hypotheses) for c in columns}
-    values = {c: _numbers(path, frame, c) for c in columns}
+    values = {c: _column_numbers(path, frame, c, key[1], is_sigma)
+              for c, (_, key, is_sigma) in parsed.items()}
     rows = []
     for i in range(len(frame)):
         per_hyp: dict[str, tuple[dict[Key, float], dict[Key, float]]] = {}
