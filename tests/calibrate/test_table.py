@@ -139,3 +139,31 @@ def test_a_calibration_without_rules_still_shows_its_fits_and_files(tmp_path):
     assert result.exit_code == 1 and not out.exists()
     assert "identified at 1 damper states; at least 3 needed" in result.stdout
     assert f"wrote {tmp_path / 'r.report.pdf'}" in result.stderr
+
+
+def test_a_table_beyond_the_row_limit_is_refused_without_reading_it_all(tmp_path, monkeypatch):
+    from damper_report.calibrate import table as table_module
+
+    monkeypatch.setattr(table_module, "MAX_ROWS", 5)
+    path = tmp_path / "long.csv"
+    rows = "".join(f"0.{i % 9 + 1},{i},1.5\n" for i in range(6))
+    path.write_text("# a comment line is no row\nepsilon,run,zeta1.bounce.frequency_hz\n" + rows
+                    + "1,2,3,4,5,6,a ragged row never parsed\n")
+    with pytest.raises(InputError, match=r"long.csv: more than 5 rows; a modal table has at most 5"):
+        read_table(path)
+    path.write_text("epsilon,run,zeta1.bounce.frequency_hz\n" + rows[: rows.rindex("0.")])
+    assert len(read_table(path).rows) == 5
+
+
+def test_a_workbook_table_with_a_far_away_cell_is_refused_before_it_is_loaded(tmp_path):
+    from openpyxl import Workbook
+
+    book = Workbook()
+    sheet = book.active
+    sheet.append(["epsilon", "zeta1.bounce.frequency_hz"])
+    sheet.append([0.1, 1.5])
+    sheet["XFD1048576"] = 1.0
+    path = tmp_path / "far.xlsx"
+    book.save(path)
+    with pytest.raises(InputError, match=r"far.xlsx: the sheet declares the range A1:XFD1048576"):
+        read_table(path)

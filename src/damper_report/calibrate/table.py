@@ -7,13 +7,14 @@ or ``ratio`` (leading/trailing car-body amplitude); an empty cell = not identifi
 columns ``<hypothesis>.<mode>.<quantity>.sigma`` hold each value's standard uncertainty from
 the trip's identification (same unit; empty = unknown). Every number is checked: a value
 above 0 and at most ``LIMITS`` of its parameter, a σ from 0 to the same, ε finite, a run a
-whole number from 0 to ``MAX_RUN``.
+whole number from 0 to ``MAX_RUN``; at most ``MAX_ROWS`` rows.
 """
 
 from __future__ import annotations
 
 import io
 import math
+import zipfile
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,6 +26,7 @@ from ..assessment.ruleset import PARAMETER_UNITS
 from ..atomic import write_bytes, write_text
 from ..errors import InputError, excerpt
 from ..jsonable import DIGITS, rounded
+from ..recording import xlsxguard
 
 QUANTITIES = {"frequency": "frequency_hz", "damping": "damping_pct", "ratio": "ratio"}
 """Model parameter → column suffix (the rule file's units: Hz, %, ratio)."""
@@ -33,6 +35,9 @@ LIMITS = {"frequency": 1000.0, "damping": 100.0, "ratio": 1000.0}
 beyond a car body's modes (a few Hz, a few %, a front/rear ratio near 1)."""
 MAX_RUN = 1_000_000
 """Largest run number a table may give."""
+MAX_ROWS = 10_000
+"""Most rows a table may have: one per damper state and run, 30 in the default virtual test,
+a few thousand in a large campaign; fitting and the report take about 3 ms a row."""
 Key = tuple[str, str]
 """(mode, parameter), e.g. ("bounce", "frequency")."""
 
@@ -162,6 +167,36 @@ def _column_numbers(path: Path, frame: pd.DataFrame, name: str, parameter: str,
                     f"a value above 0 and at most {top:g}{unit}")
 
 
+def _read_frame(path: Path, suffix: str) -> pd.DataFrame:
+    """The cells of a table as text, no more than ``MAX_ROWS`` + 1 rows read (a workbook's
+    sheet sized by ``xlsxguard`` before it is loaded); InputError beyond ``MAX_ROWS``."""
+    try:
+        if suffix == ".csv":
+            frame = pd.read_csv(path, comment="#", dtype=str, nrows=MAX_ROWS + 1)
+        else:
+            _check_workbook(path)
+            frame = pd.read_excel(path, sheet_name=0, dtype=str, engine="calamine",
+                                  nrows=MAX_ROWS + 1)
+    except (ValueError, OSError, pd.errors.ParserError) as exc:
+        raise InputError(f"{path}: cannot read the table ({exc})") from None
+    if len(frame) > MAX_ROWS:
+        raise InputError(f"{path}: more than {MAX_ROWS} rows; a modal table has at most "
+                         f"{MAX_ROWS} (one per damper state and run)")
+    return frame
+
+
+def _check_workbook(path: Path) -> None:
+    """InputError unless the first sheet of the workbook can be loaded within the limits of
+    a workbook recording (``xlsxguard``)."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            first = next(iter(xlsxguard.sheet_parts(archive, str(path)).values()), None)
+            if first is not None:
+                xlsxguard.check_sheet(archive, first, str(path))
+    except xlsxguard.CORRUPT as exc:
+        raise InputError(f"{path}: not a valid .xlsx workbook ({exc})") from None
+
+
 def read_table(path: str | Path, hypotheses: Sequence[str] | None = None) -> ModalTable:
     """A modal table from a ``.csv`` or ``.xlsx`` file (first sheet) in the layout above;
     ``hypotheses`` (e.g. the rule file's) are the names allowed. InputError naming the file,
@@ -172,11 +207,7 @@ def read_table(path: str | Path, hypotheses: Sequence[str] | None = None) -> Mod
     suffix = path.suffix.lower()
     if suffix not in (".csv", ".xlsx"):
         raise InputError(f"{path}: unsupported table type '{path.suffix}'; expected .csv or .xlsx")
-    try:
-        frame = (pd.read_csv(path, comment="#", dtype=str) if suffix == ".csv"
-                 else pd.read_excel(path, sheet_name=0, dtype=str, engine="calamine"))
-    except (ValueError, OSError, pd.errors.ParserError) as exc:
-        raise InputError(f"{path}: cannot read the table ({exc})") from None
+    frame = _read_frame(path, suffix)
     frame.columns = [str(c).strip() for c in frame.columns]
     if "epsilon" not in frame.columns:
         raise InputError(f"{path}: no column 'epsilon' (the damper state of each row, 0.1-1.0)")

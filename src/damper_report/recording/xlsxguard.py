@@ -42,7 +42,7 @@ def sheet_parts(book: zipfile.ZipFile, where: str) -> dict[str, str]:
             size = _measure(book, name, MAX_PART_BYTES)
             if size > MAX_PART_BYTES:
                 raise InputError(f"{where}: part {name!r} of the workbook decompresses to more "
-                                 f"than {MAX_PART_BYTES // 1_000_000} MB; not a recording")
+                                 f"than {MAX_PART_BYTES // 1_000_000} MB")
     targets = {attrs.get(b"Id"): attrs.get(b"Target", b"").decode("utf-8", "replace")
                for attrs in _tags(book, "xl/_rels/workbook.xml.rels", b"Relationship")}
     parts = {}
@@ -92,11 +92,11 @@ def check_sheet(book: zipfile.ZipFile, part: str, where: str) -> ErrorCells:
             carry = buf[cut:]
             if len(carry) > _CHUNK:
                 raise InputError(f"{where}: a cell or tag of more than {_CHUNK >> 20} MB of XML "
-                                 "(a very long text?); not a recording")
+                                 "(a very long text?)")
             scan.check(where)
             if size > SHEET_BYTES_PER_CELL * scan.cells + SHEET_SLACK_BYTES:
                 raise InputError(f"{where}: more than {size // 1_000_000} MB of sheet XML for "
-                                 f"{scan.cells} cells (a cell of very long text?); not a recording")
+                                 f"{scan.cells} cells (a cell of very long text?)")
     scan.add(carry)
     scan.check(where)
     return ErrorCells(scan.errors)
