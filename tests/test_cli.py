@@ -314,3 +314,12 @@ def test_calibrate_refuses_a_table_number_out_of_range_in_one_line(tmp_path):
                                     "row 2: expected a value above 0 and at most 1000 Hz, got "
                                     "'1e308'")
     assert not (tmp_path / "out").exists()
+
+
+def test_calibrate_refuses_a_negative_damper_state_and_writes_nothing(tmp_path):
+    table = table_with(tmp_path, "epsilon", "-0.5")
+    proc = run("calibrate", "--table", table, "-o", tmp_path / "out" / "r.yaml")
+    assert proc.returncode == 2
+    assert one_line_error(proc) == (f"damper-report: {table}: column 'epsilon', row 2: expected a "
+                                    "damper state ε from 0 to 2 (1 = nominal), got '-0.5'")
+    assert not (tmp_path / "out").exists()

@@ -18,8 +18,10 @@ from .errors import InputError
 
 @contextlib.contextmanager
 def atomic_path(target: str | os.PathLike) -> Iterator[Path]:
-    """Yield a temporary path in the target's folder; on success it replaces ``target``."""
+    """Yield a temporary path in the target's folder; on success it replaces ``target``. On
+    a failure the folders made for it are removed again (when still empty)."""
     target = Path(target)
+    made = [f for f in (target.parent, *target.parent.parents) if not f.exists()]
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
     os.close(fd)
@@ -28,6 +30,12 @@ def atomic_path(target: str | os.PathLike) -> Iterator[Path]:
         yield tmp_path
         tmp_path.chmod(0o666 & ~_umask())
         os.replace(tmp_path, target)
+    except BaseException:
+        tmp_path.unlink(missing_ok=True)
+        for folder in made:          # deepest first; one that holds a file stays
+            with contextlib.suppress(OSError):
+                folder.rmdir()
+        raise
     finally:
         tmp_path.unlink(missing_ok=True)
 

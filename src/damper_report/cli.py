@@ -639,7 +639,8 @@ def calibrate(
     bar, progress = _progress_bar("calibrate")
     with bar or contextlib.nullcontext():
         if table is not None:
-            modal, source, inputs, label = read_table(table, tuple(base.hypotheses)), "table", (str(table),), table.stem
+            modal = read_table(table, tuple(base.hypotheses), tuple(base.identification.modes))
+            source, inputs, label = "table", (str(table),), table.stem
         elif recordings is not None:
             own = CalibrationFiles.beside(output)  # a table of an earlier run is no recording
             paths = _recordings(recordings, (own.table_csv, own.table_xlsx))

@@ -79,6 +79,9 @@ def test_table_round_trip(tmp_path):
      "column 'run', row 2: expected a whole number from 0 to 1000000, got '1.5'"),
     ("epsilon,run,zeta1.bounce.frequency_hz\n0.1,,1.5\n", "column 'run', row 2: expected a whole"),
     ("epsilon,zeta1.bounce.frequency_hz\n1e999,1.5\n", "column 'epsilon', row 2: expected a"),
+    ("epsilon,zeta1.bounce.frequency_hz\n0.1,1.5\n-0.2,1.6\n",
+     "column 'epsilon', row 3: expected a damper state ε from 0 to 2 (1 = nominal), got '-0.2'"),
+    ("epsilon,zeta1.bounce.frequency_hz\n2.5,1.5\n", "column 'epsilon', row 2: expected a damper"),
 ])
 def test_bad_tables_name_file_column_and_row(tmp_path, text, message):
     path = tmp_path / "bad.csv"
@@ -167,3 +170,30 @@ def test_a_workbook_table_with_a_far_away_cell_is_refused_before_it_is_loaded(tm
     book.save(path)
     with pytest.raises(InputError, match=r"far.xlsx: the sheet declares the range A1:XFD1048576"):
         read_table(path)
+
+
+def test_fitted_rules_that_do_not_validate_are_never_written(tmp_path, monkeypatch):
+    import damper_report.calibrate as calibrate_module
+    from damper_report.errors import RuleError
+
+    real = calibrate_module.rules_yaml
+    monkeypatch.setattr(calibrate_module, "rules_yaml", lambda *args, **kwargs: real(
+        *args, **kwargs).replace("epsilon_range: [0.0, 1.2]", "epsilon_range: [0.0, -0.3]"))
+    base = load_rules()
+    result = calibrate(read_table(TABLE2, tuple(base.hypotheses)), base, "table", (str(TABLE2),))
+    out = tmp_path / "new" / "r.yaml"
+    with pytest.raises(RuleError) as info:
+        calibrate_module.write_calibration(result, base, out, "r", "car")
+    message = str(info.value)
+    assert "\n" not in message and ".part" not in message
+    assert message.startswith(f"calibration: the fitted rules do not validate, so {out} was not "
+                              f"written: {out}:")
+    assert "decision.epsilon_range: expected [low, high] with 0 ≤ low < high" in message
+    assert not (tmp_path / "new").exists()     # nor the table, the report or the folder
+
+
+def test_a_mode_the_rules_do_not_have_is_refused():
+    path = TABLE2
+    with pytest.raises(InputError, match="column 'zeta1.bounce.frequency_hz': unknown mode 'bounce'; "
+                                         "expected one of pitch"):
+        read_table(path, ("zeta1", "zeta2", "zeta3"), ("pitch",))

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .. import __version__
-from ..atomic import content_sha256
-from ..assessment.ruleset import Provenance, RuleSet, load_rules
+from ..atomic import atomic_path, content_sha256
+from ..assessment.ruleset import Provenance, RuleSet, check_rules, load_rules
 from ..simulate.vehicle import Vehicle, eigen_modes
-from ..errors import InputError
+from ..errors import InconclusiveError, InputError, RuleError
 from .cases import (EPSILONS, RecordingsTable, VirtualTest, check_test, hypothesis_states,
                     recordings_table, virtual_table)
 from .figure import report_title, write_report
@@ -104,18 +104,37 @@ def write_calibration(calibration: Calibration, base: RuleSet, out: Path, name: 
                       ) -> tuple[RuleSet, CalibrationFiles]:
     """Write ``out`` (the rules, for the recordings' ``vehicles``; ``vehicle`` describes it)
     and beside it ``<stem>.table.csv``, ``<stem>.table.xlsx`` and ``<stem>.report.pdf``, each
-    atomically; the rules are loaded back (so they are valid). The table and report are
-    written even when the rules cannot be (InconclusiveError)."""
-    from ..atomic import write_text
-
+    atomically, once the rules are staged beside ``out`` and validate (RuleError, one line,
+    nothing written otherwise). The table and report are written even when the rules cannot
+    be (InconclusiveError)."""
     out = Path(out)
     files = CalibrationFiles.beside(out)
+    try:
+        text = rules_yaml(base, calibration.fits, calibration.provenance, name, vehicle,
+                          vehicles, out.parent)
+    except InconclusiveError:
+        _write_table_and_report(calibration, files, name)
+        raise
+    with atomic_path(out) as staged:
+        staged.write_bytes(text.encode("utf-8"))
+        _check_staged(staged, out)
+        _write_table_and_report(calibration, files, name)
+    return load_rules(out), files
+
+
+def _write_table_and_report(calibration: Calibration, files: CalibrationFiles, name: str) -> None:
     write_table(calibration.table, files.table_csv, files.table_xlsx)
     write_report(calibration.table, calibration.fits, files.report_pdf,
                  report_title(name, calibration.fits, calibration.provenance.source))
-    write_text(out, rules_yaml(base, calibration.fits, calibration.provenance, name, vehicle,
-                               vehicles, out.parent))
-    return load_rules(out), files
+
+
+def _check_staged(staged: Path, out: Path) -> None:
+    """RuleError (one line, naming ``out``) unless the rules ``staged`` for it validate."""
+    found = check_rules(staged)
+    if found:
+        more = f" (and {len(found) - 1} more)" if len(found) > 1 else ""
+        raise RuleError(f"calibration: the fitted rules do not validate, so {out} was not "
+                        f"written: {found[0].replace(str(staged), str(out))}{more}")
 
 
 def dampers_removed_frequencies(vehicle: Vehicle, names: tuple[str, ...]) -> dict[str, float]:

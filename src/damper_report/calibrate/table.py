@@ -6,8 +6,8 @@ File layout (one row per ε and run, as Table 2): columns ``epsilon``, ``run`` (
 or ``ratio`` (leading/trailing car-body amplitude); an empty cell = not identified. Optional
 columns ``<hypothesis>.<mode>.<quantity>.sigma`` hold each value's standard uncertainty from
 the trip's identification (same unit; empty = unknown). Every number is checked: a value
-above 0 and at most ``LIMITS`` of its parameter, a σ from 0 to the same, ε finite, a run a
-whole number from 0 to ``MAX_RUN``; at most ``MAX_ROWS`` rows.
+above 0 and at most ``LIMITS`` of its parameter, a σ from 0 to the same, ε from 0 to
+``MAX_EPSILON``, a run a whole number from 0 to ``MAX_RUN``; at most ``MAX_ROWS`` rows.
 """
 
 from __future__ import annotations
@@ -33,6 +33,9 @@ QUANTITIES = {"frequency": "frequency_hz", "damping": "damping_pct", "ratio": "r
 LIMITS = {"frequency": 1000.0, "damping": 100.0, "ratio": 1000.0}
 """Largest value of each parameter (Hz, %, ratio), and of its σ, a table may give: far
 beyond a car body's modes (a few Hz, a few %, a front/rear ratio near 1)."""
+MAX_EPSILON = 2.0
+"""Highest damper state ε a table may give (fraction of nominal: 1 = nominal, 0 = removed;
+the paper's states are 0.1 … 1.0)."""
 MAX_RUN = 1_000_000
 """Largest run number a table may give."""
 MAX_ROWS = 10_000
@@ -120,9 +123,10 @@ def write_table(table: ModalTable, csv_path: Path, xlsx_path: Path) -> None:
     write_bytes(xlsx_path, buffer.getvalue())
 
 
-def _parse_column(path: Path, name: str, hypotheses: Sequence[str] | None
-                  ) -> tuple[str, Key, bool]:
-    """(hypothesis, key, whether the column holds standard uncertainties)."""
+def _parse_column(path: Path, name: str, hypotheses: Sequence[str] | None,
+                  modes: Sequence[str] | None) -> tuple[str, Key, bool]:
+    """(hypothesis, key, whether the column holds standard uncertainties); the hypothesis
+    and the mode one of ``hypotheses`` and ``modes`` (None: any)."""
     sigma = name.endswith(SIGMA)
     parts = name.removesuffix(SIGMA).split(".")
     suffixes = {v: k for k, v in QUANTITIES.items()}
@@ -130,9 +134,10 @@ def _parse_column(path: Path, name: str, hypotheses: Sequence[str] | None
         raise InputError(f"{path}: column {name!r}: expected 'epsilon', 'run' or "
                          f"HYPOTHESIS.MODE.QUANTITY[.sigma] with QUANTITY one of "
                          f"{', '.join(QUANTITIES.values())} (e.g. zeta1.bounce.frequency_hz)")
-    if hypotheses is not None and parts[0] not in hypotheses:
-        raise InputError(f"{path}: column {name!r}: unknown hypothesis {parts[0]!r}; expected "
-                         f"one of {', '.join(hypotheses)}")
+    for kind, part, allowed in (("hypothesis", parts[0], hypotheses), ("mode", parts[1], modes)):
+        if allowed is not None and part not in allowed:
+            raise InputError(f"{path}: column {name!r}: unknown {kind} {excerpt(part)}; expected "
+                             f"one of {', '.join(allowed)}")
     return parts[0], (parts[1], suffixes[parts[2]]), sigma
 
 
@@ -197,10 +202,11 @@ def _check_workbook(path: Path) -> None:
         raise InputError(f"{path}: not a valid .xlsx workbook ({exc})") from None
 
 
-def read_table(path: str | Path, hypotheses: Sequence[str] | None = None) -> ModalTable:
+def read_table(path: str | Path, hypotheses: Sequence[str] | None = None,
+               modes: Sequence[str] | None = None) -> ModalTable:
     """A modal table from a ``.csv`` or ``.xlsx`` file (first sheet) in the layout above;
-    ``hypotheses`` (e.g. the rule file's) are the names allowed. InputError naming the file,
-    column and row of what is wrong."""
+    ``hypotheses`` and ``modes`` (e.g. the rule file's) are the names allowed. InputError
+    naming the file, column and row of what is wrong."""
     path = Path(path)
     if not path.is_file():
         raise InputError(f"{path}: file not found")
@@ -211,13 +217,14 @@ def read_table(path: str | Path, hypotheses: Sequence[str] | None = None) -> Mod
     frame.columns = [str(c).strip() for c in frame.columns]
     if "epsilon" not in frame.columns:
         raise InputError(f"{path}: no column 'epsilon' (the damper state of each row, 0.1-1.0)")
-    eps = _numbers(path, frame, "epsilon", np.isfinite, "a finite number", required=True)
+    eps = _numbers(path, frame, "epsilon", lambda v: (v >= 0) & (v <= MAX_EPSILON),
+                   f"a damper state ε from 0 to {MAX_EPSILON:g} (1 = nominal)", required=True)
     runs = (_numbers(path, frame, "run", lambda v: (v >= 0) & (v <= MAX_RUN) & (v % 1 == 0),
                      f"a whole number from 0 to {MAX_RUN}", required=True)
             if "run" in frame.columns
             else pd.Series(eps).groupby(eps).cumcount().to_numpy(dtype=float))
     columns = [c for c in frame.columns if c not in ("epsilon", "run")]
-    parsed = {c: _parse_column(path, c, hypotheses) for c in columns}
+    parsed = {c: _parse_column(path, c, hypotheses, modes) for c in columns}
     values = {c: _column_numbers(path, frame, c, key[1], is_sigma)
               for c, (_, key, is_sigma) in parsed.items()}
     rows = []
