@@ -323,3 +323,16 @@ def test_calibrate_refuses_a_negative_damper_state_and_writes_nothing(tmp_path):
     assert one_line_error(proc) == (f"damper-report: {table}: column 'epsilon', row 2: expected a "
                                     "damper state ε from 0 to 2 (1 = nominal), got '-0.5'")
     assert not (tmp_path / "out").exists()
+
+
+def test_simulate_refuses_a_vehicle_beyond_its_physical_bounds(tmp_path):
+    car = tmp_path / "car.yaml"
+    car.write_text("extends: paper_man.yaml\nname: stiff\nprimary:\n  stiffness_n_per_m: 1.0e300\n",
+                   encoding="utf-8")
+    proc = run("simulate", "--vehicle", car, "--minutes", "1", "-o", tmp_path / "s.csv")
+    assert proc.returncode == 2
+    assert one_line_error(proc) == (f"damper-report: {car}:4 primary.stiffness_n_per_m: expected a "
+                                    "stiffness from 100 to 1e+10 N/m, got 1e+300")
+    assert not (tmp_path / "s.csv").exists()
+    validated = run("rules", "validate", "--vehicle", car)   # no absurd EMA frequencies
+    assert validated.returncode == 2 and "primary.stiffness_n_per_m" in one_line_error(validated)

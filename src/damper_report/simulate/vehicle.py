@@ -19,14 +19,35 @@ from dataclasses import dataclass
 from typing import Annotated
 
 import numpy as np
-from annotated_types import Ge, Gt, Lt
+from annotated_types import Ge, Lt
+from pydantic import AfterValidator
 from scipy import linalg
 
 from damper_report.errors import InputError
 from damper_report.yamlfile import Text
 
-Positive = Annotated[float, Gt(0)]
-NonNegative = Annotated[float, Ge(0)]
+
+def _within(low: float, high: float, unit: str, what: str) -> AfterValidator:
+    """A vehicle file's number checked to lie from ``low`` to ``high`` (in ``unit``; ``what``
+    names the quantity in the message)."""
+    def check(value: float) -> float:
+        if not low <= value <= high:
+            raise ValueError(f"expected {what} from {low:g} to {high:g} {unit}, got {value:g}")
+        return value
+
+    return AfterValidator(check)
+
+
+# Physical bounds of a vehicle file, orders of magnitude around real rail vehicles (car body
+# 10-80 t, bogie 2-10 t, wheelset 1-2.5 t; springs 1e5-1e9 N/m; dampers 1e4-1e5 N·s/m), so
+# that a typing error (1e300) is refused instead of simulated.
+Mass = Annotated[float, _within(10.0, 1e6, "kg", "a mass")]
+Inertia = Annotated[float, _within(1.0, 1e8, "kg·m²", "a pitch inertia")]
+Stiffness = Annotated[float, _within(100.0, 1e10, "N/m", "a stiffness")]
+Damping = Annotated[float, _within(0.0, 1e8, "N·s/m", "a damping")]
+DamperDamping = Annotated[float, _within(1.0, 1e8, "N·s/m", "a damper coefficient")]
+Length = Annotated[float, _within(0.1, 100.0, "m", "a length")]
+Frequency = Annotated[float, _within(0.1, 1000.0, "Hz", "a frequency")]
 _FORBID = {"extra": "forbid", "allow_inf_nan": False}  # read by pydantic (a vehicle file)
 
 OUTPUTS = ("carbody_lead", "carbody_trail", "bogie_lead", "axlebox_lead")
@@ -43,16 +64,16 @@ class Bending:
     """First vertical bending mode of the car body (free-free uniform beam shape)."""
 
     __pydantic_config__ = _FORBID
-    frequency_hz: Positive
+    frequency_hz: Frequency
     damping_ratio: Annotated[float, Ge(0), Lt(1)]
 
 
 @dataclass(frozen=True)
 class Carbody:
     __pydantic_config__ = _FORBID
-    mass_kg: Positive
-    pitch_inertia_kg_m2: Positive
-    length_m: Positive
+    mass_kg: Mass
+    pitch_inertia_kg_m2: Inertia
+    length_m: Length
     """Body length (m); only the bending mode shape uses it."""
     bending: Bending | None = None
 
@@ -62,9 +83,9 @@ class Bogie:
     """One bogie frame (both bogies are alike)."""
 
     __pydantic_config__ = _FORBID
-    mass_kg: Positive
-    pitch_inertia_kg_m2: Positive
-    half_wheelbase_m: Positive
+    mass_kg: Mass
+    pitch_inertia_kg_m2: Inertia
+    half_wheelbase_m: Length
 
 
 @dataclass(frozen=True)
@@ -72,14 +93,14 @@ class Contact:
     """Wheel-rail contact and track spring under one wheelset (both wheels)."""
 
     __pydantic_config__ = _FORBID
-    stiffness_n_per_m: Positive
-    damping_n_s_per_m: NonNegative
+    stiffness_n_per_m: Stiffness
+    damping_n_s_per_m: Damping
 
 
 @dataclass(frozen=True)
 class Wheelset:
     __pydantic_config__ = _FORBID
-    mass_kg: Positive
+    mass_kg: Mass
     contact: Contact | None = None
     """``None``: the wheelset follows the track rigidly (6 or 7 DoF model)."""
 
@@ -89,8 +110,8 @@ class Primary:
     """Primary suspension per axle box (two per wheelset)."""
 
     __pydantic_config__ = _FORBID
-    stiffness_n_per_m: Positive
-    damping_n_s_per_m: NonNegative
+    stiffness_n_per_m: Stiffness
+    damping_n_s_per_m: Damping
 
 
 @dataclass(frozen=True)
@@ -98,11 +119,11 @@ class Secondary:
     """Secondary vertical suspension per car side (two air springs and two dampers per bogie)."""
 
     __pydantic_config__ = _FORBID
-    air_spring_stiffness_n_per_m: Positive
-    air_spring_damping_n_s_per_m: NonNegative
-    damper_damping_n_s_per_m: Positive
+    air_spring_stiffness_n_per_m: Stiffness
+    air_spring_damping_n_s_per_m: Damping
+    damper_damping_n_s_per_m: DamperDamping
     """Nominal damper coefficient c_d (state ε = 1)."""
-    damper_series_stiffness_n_per_m: Positive
+    damper_series_stiffness_n_per_m: Stiffness
     """End stiffness k_d in series with each damper."""
 
 
@@ -112,7 +133,7 @@ class Vehicle:
 
     __pydantic_config__ = _FORBID
     name: Text
-    half_bogie_distance_m: Positive
+    half_bogie_distance_m: Length
     carbody: Carbody
     bogie: Bogie
     wheelset: Wheelset

@@ -33,7 +33,15 @@ def packaged_vehicle(name: str) -> Path:
 
 def load_vehicle(path: str | Path | None = None) -> Vehicle:
     """The vehicle of ``path``, or the packaged default for ``None``; InputError naming
-    ``file:line key.path`` for every problem."""
+    ``file:line key.path`` for every problem (each number within its physical bounds, see
+    ``vehicle.Mass`` …; the bogie centres on the car body)."""
     path = packaged_vehicle(DEFAULT_VEHICLE) if path is None else Path(path)
     data, lines = load_yaml_extending(path, (packaged_vehicles(),), InputError)
-    return validate(Vehicle, data, path, lines, InputError)
+    vehicle = validate(Vehicle, data, path, lines, InputError)
+    half_length = vehicle.carbody.length_m / 2
+    if vehicle.half_bogie_distance_m > half_length:
+        file, line = lines.where(("half_bogie_distance_m",))
+        raise InputError(f"{file}:{line} half_bogie_distance_m: expected at most half the car "
+                         f"body's length_m ({half_length:g} m), got "
+                         f"{vehicle.half_bogie_distance_m:g}")
+    return vehicle
