@@ -279,7 +279,11 @@ def test_simulate_says_the_service_ranges_as_people_write_them(tmp_path):
 @pytest.mark.parametrize("args, says", [
     (["--datetime", "2026-13-01"], "--datetime '2026-13-01': expected an ISO 8601 date-time"),
     (["--speed", "600"], "--speed 600: expected a speed above 0 and at most 500 km/h"),
-    (["--minutes", "0"], "--minutes 0: expected a duration above 0"),
+    (["--minutes", "0"], "--minutes 0: expected a duration of at least 0.333 min (20 s, the"),
+    (["--minutes", "1e-9"], "--minutes 1e-09: expected a duration of at least 0.333 min"),
+    (["--minutes", "0.3"], "--minutes 0.3: expected a duration of at least 0.333 min"),
+    (["--fs", "1", "--minutes", "0.5"], "--minutes 0.5 at --fs 1 Hz is 30 samples per channel: "
+     "at least 32 (four windows of 8 lags"),
     (["--minutes", "1e9"], "is 6e+12 samples per channel: at most 2000000 (the simulation"),
     (["--fs", "1e9", "--minutes", "2"], "--minutes 2 at --fs 1e+09 Hz is 1.2e+11 samples"),
     (["--minutes", "400"], "--minutes 400 at --fs 100 Hz is 2.4e+06 samples per channel"),

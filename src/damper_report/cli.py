@@ -409,12 +409,17 @@ def _folder(value: str) -> Path:
 
 MAX_SIMULATED_SAMPLES = 2_000_000
 """Most samples per channel ``simulate`` writes: about 2.5 GB of memory (333 min at 100 Hz)."""
+MIN_SIMULATED_S = 20.0
+"""Shortest trip ``simulate`` writes (s): 10 periods (``oma.identify.MIN_RECORD_PERIODS``) of
+0.5 Hz, the lower edge of the car-body band, the shortest record the identification takes
+(the packaged rules' ``recording.min_duration_s`` is 120 s)."""
 
 
 def _check_simulation(when: str, speed: float, minutes: float, fs: float, noise: float) -> None:
     """One line for a simulate option the recording could not carry."""
     from datetime import datetime
 
+    from .oma.identify import MIN_LAGS
     from .recording.speed import MAX_SPEED_KMH
 
     try:
@@ -425,11 +430,17 @@ def _check_simulation(when: str, speed: float, minutes: float, fs: float, noise:
     for option, value, ok, expected in (
             ("--speed", speed, 0 < speed <= MAX_SPEED_KMH, f"a speed above 0 and at most "
                                                             f"{MAX_SPEED_KMH:g} km/h"),
-            ("--minutes", minutes, minutes > 0, "a duration above 0"),
+            ("--minutes", minutes, minutes * 60 >= MIN_SIMULATED_S,
+             f"a duration of at least {MIN_SIMULATED_S / 60:.3g} min ({MIN_SIMULATED_S:g} s, "
+             "the shortest record the identification takes)"),
             ("--fs", fs, fs > 0, "a sample rate above 0"),
             ("--noise", noise, noise >= 0, "a noise r.m.s. of at least 0")):
         if not (math.isfinite(value) and ok):
             raise InputError(f"{option} {value:g}: expected {expected}")
+    if minutes * 60 * fs < 4 * MIN_LAGS:
+        raise InputError(f"--minutes {minutes:g} at --fs {fs:g} Hz is {minutes * 60 * fs:.3g} "
+                         f"samples per channel: at least {4 * MIN_LAGS} (four windows of "
+                         f"{MIN_LAGS} lags, the fewest the identification takes)")
     if minutes * 60 * fs > MAX_SIMULATED_SAMPLES:
         raise InputError(f"--minutes {minutes:g} at --fs {fs:g} Hz is {minutes * 60 * fs:.3g} "
                          f"samples per channel: at most {MAX_SIMULATED_SAMPLES} (the simulation "
