@@ -24,7 +24,7 @@ import pandas as pd
 
 from ..assessment.ruleset import PARAMETER_UNITS
 from ..atomic import write_bytes, write_text
-from ..errors import InputError, excerpt
+from ..errors import InputError, excerpt, printable
 from ..jsonable import DIGITS, rounded
 from ..recording import xlsxguard
 
@@ -183,7 +183,7 @@ def _read_frame(path: Path, suffix: str) -> pd.DataFrame:
             frame = pd.read_excel(path, sheet_name=0, dtype=str, engine="calamine",
                                   nrows=MAX_ROWS + 1)
     except (ValueError, OSError, pd.errors.ParserError) as exc:
-        raise InputError(f"{path}: cannot read the table ({exc})") from None
+        raise InputError(f"{path}: cannot read the table ({printable(str(exc))})") from None
     if len(frame) > MAX_ROWS:
         raise InputError(f"{path}: more than {MAX_ROWS} rows; a modal table has at most "
                          f"{MAX_ROWS} (one per damper state and run)")
