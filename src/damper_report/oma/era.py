@@ -17,7 +17,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.linalg import qr, solve_triangular, svd
+from scipy.linalg import lapack, qr, solve_triangular, svd
 
 from damper_report.oma.lsce import Poles, shaped_poles
 
@@ -36,6 +36,16 @@ def supports(order: int, n_lags: int, n_channels: int, n_references: int) -> boo
     return (n_lags - rows) * n_references >= order
 
 
+def _eigenvalues(a: np.ndarray) -> np.ndarray:
+    """The eigenvalues of a real square matrix (LAPACK ``dgeev`` called directly, as
+    ``numpy.linalg.eigvals`` would: at this size its checks cost a fifth of the call)."""
+    real, imag, *_, info = lapack.dgeev(a, compute_vl=0, compute_vr=0)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"ERA state matrix of order {a.shape[0]}: eigenvalues "
+                                    "did not converge")
+    return real + 1j * imag
+
+
 def era_poles(irf: np.ndarray, dt_s: float, orders: Sequence[int], band_hz: tuple[float, float],
               max_damping_ratio: float) -> list[Poles]:
     """The physical poles and shapes (``lsce.shaped_poles``) of each model order of ``orders``
@@ -50,8 +60,7 @@ def era_poles(irf: np.ndarray, dt_s: float, orders: Sequence[int], band_hz: tupl
     observability = u[:, :top] * np.sqrt(sigma[:top])
     q, r = qr(observability[:-n_ch], mode="economic", check_finite=False)
     shifted = q.T @ observability[n_ch:]
-    found = [(n, np.linalg.eigvals(solve_triangular(r[:n, :n], shifted[:n, :n],
-                                                    check_finite=False)))
-             for n in orders]
+    found = [(n, _eigenvalues(solve_triangular(r[:n, :n], shifted[:n, :n],
+                                               check_finite=False))) for n in orders]
     return shaped_poles(found, irf.reshape(n_lags, -1), (n_ch, n_ref), dt_s, band_hz,
                         max_damping_ratio)
