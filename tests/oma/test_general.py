@@ -487,3 +487,20 @@ def test_a_shortened_window_that_loses_a_mode_is_not_taken(monkeypatch):
     kept = identify(rec.data, 50.0, band=(4.0, 7.0))
     assert kept.settings.irf_length_s == pytest.approx(1.75)
     assert any("not shortened to" in n and "that fit lost modes" in n for n in kept.notes)
+
+
+def test_responses_too_degenerate_for_the_estimation_fit_keep_the_first_fits_values():
+    """A channel that copies another leaves ERA's Hankel matrix short of the rank its top
+    order needs: the estimation fit is not used (a note says why), the first fit's modes
+    stay, and nothing fails."""
+    shapes = np.random.default_rng(0).uniform(-1.0, 1.0, (3, 3))
+    rec = simulate_modes([0.97, 1.47, 2.3], [0.012, 0.02, 0.015], shapes, 1200.0, 25.0,
+                         noise=0.1, seed=3)
+    copied = np.column_stack([rec.data, rec.data[:, 2]])
+    ident = identify(copied, 25.0, band=(0.5, 3.0))
+    assert len(ident.modes) == 3
+    for mode, f in zip(ident.modes, (0.97, 1.47, 2.3)):
+        assert mode.frequency_hz == pytest.approx(f, rel=0.01)
+    assert any("estimate_length_s" in n and "not used: the impulse responses have rank" in n
+               for n in ident.notes)
+    assert ident.settings.sub_bands[0].estimate_length_s is None

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from scipy import linalg
 
+from damper_report.errors import InputError
 from damper_report.oma import Identification, ModeTarget, identification_to_dict, identify
 from damper_report.oma.correlation import next_irf, random_decrement
 from damper_report.oma.era import block_rows, era_poles, supports
@@ -85,19 +86,41 @@ def _free_decays(dt, n_lags, freqs, damps, shapes, n_ref):
 
 def test_era_recovers_exact_poles_and_shapes_from_free_decays():
     """Two modes 5 % apart in free decays of 3 channels × 2 references: a model of 4 poles
-    (the two pairs) holds them exactly, and so does every higher order (the extra poles fit
-    nothing); below 4 poles there is no room for both."""
+    (the two pairs) holds them exactly; below that there is no room for both, and above it
+    the noise-free responses have no rank left (refused, not fitted to roundoff)."""
     dt = 0.08
     freqs, damps = np.array([1.2, 1.26]), np.array([0.02, 0.05])
     shapes = np.array([[1.0, 0.5], [-0.7, 1.0], [0.3, -0.4]])
     irf = _free_decays(dt, 60, freqs, damps, shapes, 2)
-    two, four, six = era_poles(irf, dt, [2, 4, 6], (0.5, 3.0), 0.2)
-    assert (two.order, four.order, six.order) == (2, 4, 6) and two.frequency_hz.size <= 1
+    two, four = era_poles(irf, dt, [2, 4], (0.5, 3.0), 0.2)
+    assert (two.order, four.order) == (2, 4) and two.frequency_hz.size <= 1
     np.testing.assert_allclose(four.frequency_hz, freqs, rtol=1e-8)
     np.testing.assert_allclose(four.damping_ratio, damps, rtol=1e-6)
-    np.testing.assert_allclose(six.frequency_hz[:2], freqs, rtol=1e-6)
     for m in range(2):
         assert mac(four.shapes[m], shapes[:, m]) == pytest.approx(1.0, abs=1e-10)
+    with pytest.raises(InputError, match="rank 4 in ERA's Hankel matrix, fewer than model "
+                                         "order 6"):
+        era_poles(irf, dt, [2, 4, 6], (0.5, 3.0), 0.2)
+    with pytest.raises(ValueError, match="hold no ERA model of order 40"):
+        era_poles(irf[:20], dt, [40], (0.5, 3.0), 0.2)
+
+
+def test_era_poles_do_not_depend_on_the_units_of_channels_or_references():
+    """Each channel and each reference is scaled to unit norm before the Hankel matrix: with
+    noise, where the weighting matters, a channel in mm/s² instead of m/s² or a reference
+    in g changes no pole. The shapes come from the residues of the responses as measured (as
+    in LSCE), so they carry the channels' units, and with noise a reference's unit moves
+    them a little (the dominant singular vector of a residue matrix that is not exactly of
+    rank one)."""
+    dt = 0.08
+    shapes = np.array([[1.0, 0.5], [-0.7, 1.0], [0.3, -0.4]])
+    irf = _free_decays(dt, 60, np.array([1.2, 1.26]), np.array([0.02, 0.05]), shapes, 2)
+    noisy = irf + 0.05 * np.random.default_rng(1).normal(size=irf.shape)
+    scaled = noisy * np.array([1.0, 1e3, 1e-3])[None, :, None] * np.array([1.0, 1e2])
+    plain, other = (era_poles(x, dt, [6], (0.5, 3.0), 0.2)[0] for x in (noisy, scaled))
+    np.testing.assert_allclose(other.frequency_hz, plain.frequency_hz, rtol=1e-9)
+    np.testing.assert_allclose(other.damping_ratio, plain.damping_ratio, rtol=1e-7)
+    assert mac(other.shapes[0] / np.array([1.0, 1e3, 1e-3]), plain.shapes[0]) > 0.999
 
 
 def test_era_hankel_rows_and_what_the_lags_support():
@@ -107,8 +130,8 @@ def test_era_hankel_rows_and_what_the_lags_support():
     assert supports(60, 21, 6, 6) and not supports(60, 20, 6, 6)   # (21 − 11) · 6 = 60
     # a mode of a single response: the model still finds it (1 channel, 1 reference)
     (poles,) = era_poles(_free_decays(0.08, 60, np.array([1.2]), np.array([0.02]),
-                                      np.array([[1.0]]), 1), 0.08, [4], (0.5, 3.0), 0.2)
-    np.testing.assert_allclose(poles.frequency_hz[:1], [1.2], rtol=1e-8)
+                                      np.array([[1.0]]), 1), 0.08, [2], (0.5, 3.0), 0.2)
+    np.testing.assert_allclose(poles.frequency_hz, [1.2], rtol=1e-8)
 
 
 def _poles(order, f, d, shapes):

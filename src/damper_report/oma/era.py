@@ -1,8 +1,9 @@
 """Eigensystem realisation (ERA) of impulse responses: the poles of the estimation fit.
 
-The impulse responses H(k) (channels × references) fill a block Hankel matrix, block row a
-and block column b holding H(1 + a + b); lag 0 is left out, as it also holds the sensor
-noise's variance. The leading n singular vectors of that matrix span the observability of an
+The impulse responses H(k) (channels × references), each channel and each reference scaled
+to unit norm (balanced, so that the poles do not depend on the units), fill a block Hankel matrix, block
+row a and block column b holding H(1 + a + b): the window's first lag is left out (lag 0
+when the window starts there, which also holds the sensor noise's variance). The leading n singular vectors of that matrix span the observability of an
 n-pole model; shifting them by one block row gives the state matrix (least squares), whose
 eigenvalues are the discrete poles z_r (Juang and Pappa 1985; on correlation functions
 NExT-ERA, James et al. 1993, the covariance-driven SSI of the peers). Truncating the SVD
@@ -17,9 +18,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.linalg import lapack, qr, solve_triangular, svd
+from scipy.linalg import qr, solve_triangular, svd
 
-from damper_report.oma.lsce import Poles, shaped_poles
+from damper_report.errors import InputError
+from damper_report.oma.lsce import Poles, eigenvalues, shaped_poles
 
 
 def block_rows(order: int, n_channels: int) -> int:
@@ -36,31 +38,57 @@ def supports(order: int, n_lags: int, n_channels: int, n_references: int) -> boo
     return (n_lags - rows) * n_references >= order
 
 
-def _eigenvalues(a: np.ndarray) -> np.ndarray:
-    """The eigenvalues of a real square matrix (LAPACK ``dgeev`` called directly, as
-    ``numpy.linalg.eigvals`` would: at this size its checks cost a fifth of the call)."""
-    real, imag, *_, info = lapack.dgeev(a, compute_vl=0, compute_vr=0)
-    if info != 0:
-        raise np.linalg.LinAlgError(f"ERA state matrix of order {a.shape[0]}: eigenvalues "
-                                    "did not converge")
-    return real + 1j * imag
+RANK_TOL = 1e-10
+"""Singular values of the Hankel matrix below this fraction of the largest are roundoff
+(responses that copy one another, a silent channel): a model order needs that many above."""
+
+
+BALANCE_STEPS = 100
+"""Most rounds of scaling channels and references to unit norm in turn (``_balanced``)."""
+
+
+def _balanced(irf: np.ndarray) -> np.ndarray:
+    """``irf`` (n_lags, n_channels, n_references) with each channel and each reference
+    scaled to unit norm, in turn until both hold to 1e-12 (at most ``BALANCE_STEPS``
+    rounds; an all-zero one left as it is). The balanced form is the same whatever units
+    the channels and the references come in, so the poles are too."""
+    for _ in range(BALANCE_STEPS):
+        worst = 0.0
+        for axis in ((0, 2), (0, 1)):
+            norms = np.linalg.norm(irf, axis=axis, keepdims=True)
+            norms = np.where(norms > 0, norms, 1.0)
+            irf = irf / norms
+            worst = max(worst, float(np.max(np.abs(norms - 1.0))))
+        if worst < 1e-12:
+            break
+    return irf
 
 
 def era_poles(irf: np.ndarray, dt_s: float, orders: Sequence[int], band_hz: tuple[float, float],
               max_damping_ratio: float) -> list[Poles]:
-    """The physical poles and shapes (``lsce.shaped_poles``) of each model order of ``orders``
-    (rising, each ``supports``-ed) in ``irf`` (n_lags, n_channels, n_references) sampled
-    every ``dt_s`` s."""
+    """The physical poles and shapes (``lsce.shaped_poles``, from the responses as measured)
+    of each model order of ``orders`` in ``irf`` (n_lags, n_channels, n_references) sampled
+    every ``dt_s`` s. The highest order must be ``supports``-ed (``ValueError``) and no
+    higher than the Hankel matrix's rank (``RANK_TOL``; ``InputError``)."""
     n_lags, n_ch, n_ref = irf.shape
-    top = orders[-1]
+    top = max(orders)
+    if not supports(top, n_lags, n_ch, n_ref):
+        raise ValueError(f"{n_lags} lags of {n_ch} × {n_ref} impulse responses hold no ERA "
+                         f"model of order {top}")
     rows = block_rows(top, n_ch)
-    hankel = np.concatenate([irf[1 + a: n_lags - rows + 1 + a].transpose(1, 0, 2)
+    unit = _balanced(irf)
+    hankel = np.concatenate([unit[1 + a: n_lags - rows + 1 + a].transpose(1, 0, 2)
                              .reshape(n_ch, -1) for a in range(rows)])
     u, sigma, _ = svd(hankel, full_matrices=False, check_finite=False)
+    rank = int(np.sum(sigma > RANK_TOL * sigma[0])) if sigma[0] > 0 else 0
+    if rank < top:
+        raise InputError(f"the impulse responses have rank {rank} in ERA's Hankel matrix, "
+                         f"fewer than model order {top} needs (channels that copy one "
+                         "another, or a silent one?)")
     observability = u[:, :top] * np.sqrt(sigma[:top])
     q, r = qr(observability[:-n_ch], mode="economic", check_finite=False)
     shifted = q.T @ observability[n_ch:]
-    found = [(n, _eigenvalues(solve_triangular(r[:n, :n], shifted[:n, :n],
-                                               check_finite=False))) for n in orders]
+    found = [(n, eigenvalues(solve_triangular(r[:n, :n], shifted[:n, :n], check_finite=False),
+                             f"the ERA state matrix of order {n}")) for n in orders]
     return shaped_poles(found, irf.reshape(n_lags, -1), (n_ch, n_ref), dt_s, band_hz,
                         max_damping_ratio)

@@ -316,15 +316,15 @@ def _keeps_modes(fit: _Fit, refit: _Fit) -> bool:
 def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, why: str
                ) -> tuple[_Fit, str]:
     """``fit`` with each mode that an ERA fit over ``length_s`` s (``_era_fit``) estimates
-    taken from that fit, named as before; and a note. A
-    window too short for that fit leaves the modes as they are and no estimation window in
-    the settings (the partner search then uses the IRF window)."""
+    taken from that fit, named as before; and a note. A window too short for that fit, or
+    impulse responses too degenerate for it, leave the modes as they are and no estimation
+    window in the settings (the partner search then uses the IRF window)."""
     s = replace(fit.settings, irf_length_s=length_s)
     try:
         estimates, ps, n_followed = _era_fit(sums, start, fit.fs_hz, s, fit.modes)
-    except InputError as too_short:
+    except (InputError, np.linalg.LinAlgError) as unusable:
         return (replace(fit, settings=replace(fit.settings, estimate_length_s=None)),
-                f"estimate_length_s {length_s:g} s{why} not used: {too_short}")
+                f"estimate_length_s {length_s:g} s{why} not used: {unusable}")
     modes = tuple(m if e is None else replace(e, name=m.name)
                   for m, e in zip(fit.modes, estimates))
     taken = sum(e is not None for e in estimates)
@@ -338,7 +338,8 @@ def _estimated(fit: _Fit, sums: CorrelationSums, start: int, length_s: float, wh
 
 ESTIMATE_BLOCKS = 10
 """The ERA estimation fit runs to model order at least this many times the number of
-references (orders in steps of it, as the references' blocks of the Hankel matrix)…"""
+references, in steps of it (the grid of the polyreference LSCE fit it replaced in 0.7.0, on
+which its diagram rules were chosen)…"""
 ESTIMATE_ORDER = 60
 """…and with few references to as many steps as reach this model order, both within what
 the lags support."""
@@ -355,8 +356,8 @@ def _era_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings,
     """The estimate of each ``detected`` mode by ERA (``era.era_poles``) of the impulse
     responses in ``sums`` over ``s.irf_length_s`` from lag ``start``, at orders n_ref · p for
     p = 1 … ``ESTIMATE_BLOCKS`` or more (``ESTIMATE_ORDER``), within what the lags support
-    (two data per unknown, ``(n_lags − p) · n_channels ≥ 2 p · n_ref``, and the Hankel
-    matrix, ``era.supports``), the diagram rules of ``s`` over those orders
+    (two data per unknown, ``(n_lags − p) · n_channels ≥ 2 p · n_ref``, as for the
+    polyreference fit it replaced, and the Hankel matrix, ``era.supports``), the diagram rules of ``s`` over those orders
     (``_estimates``); replicates when asked. Also the settings of that diagram and how many
     estimates followed poles. Too few orders for a column of ``s.min_stable_poles`` stable
     poles: ``InputError``."""
@@ -368,9 +369,9 @@ def _era_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings,
     while top > 0 and not supports(top * n_ref, n_lags, n_ch, n_ref):
         top -= 1
     if top <= s.min_stable_poles:
-        raise InputError(f"{n_lags} lags of {n_ch} channel(s) support {top} ERA model "
-                         f"order(s) in steps of {n_ref} reference(s), too few for a column of "
-                         f"{s.min_stable_poles} stable poles")
+        raise InputError(f"{n_lags} lags of {n_ch} channel(s) support ERA orders up to "
+                         f"{top * n_ref} ({top} step(s) of {n_ref} reference(s)), too few for "
+                         f"a column of {s.min_stable_poles} stable poles")
     ps = replace(s, order_min=n_ref, order_max=top * n_ref, order_step=n_ref)
 
     def poles_of(responses: np.ndarray) -> list:
@@ -379,8 +380,8 @@ def _era_fit(sums: CorrelationSums, start: int, fs: float, s: OmaSettings,
     estimates, n_followed = _estimates(detected, modes, poles, ps)
     if s.uncertainty_blocks:
         done = iter(with_replicates([e for e in estimates if e is not None], [
-            {p.order: p for p in poles_of(irf)}
-            for irf in _replicate_irfs(sums, start, n_lags, s)], ps))
+            {p.order: p for p in poles_of(block)}
+            for block in _replicate_irfs(sums, start, n_lags, s)], ps))
         estimates = [None if e is None else next(done) for e in estimates]
     return estimates, ps, n_followed
 

@@ -78,9 +78,15 @@ def roots(reg: Regression, order: int) -> np.ndarray:
         raise np.linalg.LinAlgError(f"non-finite normal equations of order {order}")
     companion = np.diag(np.ones(order - 1), -1)
     companion[0] = -beta[::-1]
-    real, imag, *_, info = _GEEV(companion, compute_vl=0, compute_vr=0)
+    return eigenvalues(companion, f"order {order}")
+
+
+def eigenvalues(a: np.ndarray, what: str) -> np.ndarray:
+    """The eigenvalues of the real square matrix ``a`` (``what`` names it in the error when
+    LAPACK's QR iteration does not converge)."""
+    real, imag, *_, info = _GEEV(a, compute_vl=0, compute_vr=0)
     if info != 0:
-        raise np.linalg.LinAlgError(f"eigenvalues of order {order} did not converge")
+        raise np.linalg.LinAlgError(f"eigenvalues of {what} did not converge")
     return real + 1j * imag
 
 
@@ -164,7 +170,7 @@ def physical_frequencies(z: np.ndarray, dt_s: float, band_hz: tuple[float, float
 def physical_poles(reg: Regression, orders: Sequence[int], band_hz: tuple[float, float],
                    max_damping_ratio: float) -> list[Poles]:
     """The poles of each of ``orders`` with positive frequency inside ``band_hz`` (Hz) and
-    ``0 < ξ < max_damping_ratio``, with their shapes (``_physical``)."""
+    ``0 < ξ < max_damping_ratio``, with their shapes (``shaped_poles``)."""
     return shaped_poles([(n, roots(reg, n)) for n in orders], reg.irf, reg.layout, reg.dt_s,
                         band_hz, max_damping_ratio)
 

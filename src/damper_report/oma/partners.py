@@ -48,11 +48,17 @@ shape (``_echo``), is that mode again (tuning records: one spurious partner betw
 modes of a close pair; 1.5 and 3 gave the same tuning results)."""
 
 
-def deflated(irf: np.ndarray, shape: np.ndarray) -> np.ndarray:
-    """``irf`` (n_lags, n_responses, n_references) with the real part of ``shape``
-    (n_responses; normalised first) projected out of the responses."""
+def _unit(shape: np.ndarray) -> np.ndarray:
+    """The real part of ``shape`` normalised (``normalise_shape``), as a unit vector: the
+    direction a search projects out."""
     unit = normalise_shape(shape).real
-    unit /= np.linalg.norm(unit)
+    return unit / np.linalg.norm(unit)
+
+
+def deflated(irf: np.ndarray, shape: np.ndarray) -> np.ndarray:
+    """``irf`` (n_lags, n_responses, n_references) with ``_unit(shape)`` projected out of the
+    responses."""
+    unit = _unit(shape)
     return irf - unit[None, :, None] * np.einsum("j,kjl->kl", unit, irf)[:, None, :]
 
 
@@ -69,18 +75,22 @@ def _clear(f_hz: float, parent: Mode, known: Sequence[Mode], freq_tol: float) ->
 
 def _echo(mode: Mode, parent: Mode, known: Sequence[Mode], freq_tol: float) -> bool:
     """Whether ``mode``, found with ``parent``'s shape projected out, is another mode
-    ``known`` again: within ``ECHO_DISTANCE`` of its pairing distance (``freq_tol``, or its
-    half-power band ±ξ when wider) and with its shape, as that projection leaves it (MAC ≥
-    ``uncertainty.MATCH_MAC``). A strong mode draws the poles of a diagram toward it, so its
-    column can stand beside it, outside its band."""
-    unit = normalise_shape(parent.shape).real
-    unit /= np.linalg.norm(unit)
+    ``known`` again: within ``ECHO_DISTANCE`` times its pairing distance (``freq_tol``, or
+    its half-power band ±ξ when wider) and with its shape, as that projection leaves it
+    (MAC ≥ ``uncertainty.MATCH_MAC``, the least MAC of a mode and its replicate). A strong
+    mode draws the poles of a diagram toward it, so its column can stand beside it, outside
+    its band. With two responses one direction is left after the projection, every shape
+    alike: no mode is an echo then."""
+    if mode.shape.size < 3:
+        return False
+    unit = _unit(parent.shape)
     for m in known:
         if m is parent or abs(mode.frequency_hz / m.frequency_hz - 1) > ECHO_DISTANCE * \
                 derive.pairing_tol(m.damping_ratio, freq_tol):
             continue
         left = m.shape - unit * (unit @ m.shape)
-        if np.linalg.norm(left) > 0 and mac(mode.shape, left) >= MATCH_MAC:
+        if np.linalg.norm(left) > ROUNDOFF * np.linalg.norm(m.shape) and \
+                mac(mode.shape, left) >= MATCH_MAC:
             return True
     return False
 
