@@ -20,7 +20,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .errors import DamperReportError, InconclusiveError, InputError, failure_reason
+from .errors import DamperReportError, InconclusiveError, InputError, excerpt, failure_reason
 from .filetypes import RECORDING_TYPES
 
 def _argument_help(self, ctx) -> None:
@@ -187,20 +187,65 @@ def _each_name_once(items: list[str] | None, option: str) -> None:
         first[name] = item
 
 
-def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[str, list[float]]:
-    """``NAME=v1,v2`` items → {NAME: [v1, v2]}; a malformed item, or a NAME given twice, is an
-    InputError. The numbers are read by the cells' rule (``cells.cell_number``: no
-    underscores, NaN no number) and in ASCII digits only (float() reads ``１.５`` too)."""
+def _decimal(text: str) -> float | None:
+    """The number an option's text writes, None when it is none or not a finite one. Read by
+    the cells' rule (``cells.cell_number``: no underscores, NaN no number) and in ASCII digits
+    only (float() reads ``１.５`` too); the rule of every number option."""
     from .recording.cells import cell_number
 
+    number = cell_number(text, ".") if text.isascii() else None
+    return number if number is not None and math.isfinite(number) else None
+
+
+def _whole(text: str) -> int | None:
+    """The whole number an option's text writes (``3``, ``-2``), by the rule of ``_decimal``
+    and in digits alone: None for ``1.0``, ``1e3``, ``1_0`` or ``١``."""
+    digits = text.strip()
+    if _decimal(digits) is None or not digits.lstrip("+-").isdigit():
+        return None
+    return int(digits)
+
+
+class _Number:
+    """The ``parser=`` of a number option: its text read by ``_decimal`` (or ``_whole``,
+    ``whole=True``) within ``low``..``high``, else a BadParameter (click names the option:
+    ``Invalid value for '--minutes': '0_5': expected …``). typer (by pydantic) read ``0_5``
+    as 5, took ``nan``, ``inf`` and ``1e999``, an integer ``1.0`` as 1, and it drops ``min=``
+    once a parser is given: the range is checked here. A default (no text) is taken as it
+    is."""
+
+    def __init__(self, whole: bool = False, low: float | None = None,
+                 high: float | None = None) -> None:
+        self.whole, self.low, self.high = whole, low, high
+
+    def __call__(self, value: object) -> object:
+        if not isinstance(value, str):
+            return value
+        number = (_whole if self.whole else _decimal)(value)
+        kind = "a whole number" if self.whole else "a finite number"
+        if number is None:
+            example = "3, 10" if self.whole else "1.5, 2e-3"
+            raise typer.BadParameter(f"{excerpt(value)}: expected {kind} in decimal digits "
+                                     f"({example}; no '_')")
+        if self.low is not None and number < self.low or \
+                self.high is not None and number > self.high:
+            within = (f"of at most {self.high:g}" if self.low is None else
+                      f"of at least {self.low:g}" if self.high is None else
+                      f"from {self.low:g} to {self.high:g}")
+            raise typer.BadParameter(f"{number:g}: expected {kind} {within}")
+        return number
+
+
+def _parse_pairs(items: list[str] | None, option: str, n_values: int) -> dict[str, list[float]]:
+    """``NAME=v1,v2`` items → {NAME: [v1, v2]}; a malformed item, or a NAME given twice, is an
+    InputError. The numbers are read by the rule of every number option (``_decimal``)."""
     _each_name_once(items, option)
     parsed: dict[str, list[float]] = {}
     for item in items or []:
         name, sep, values = item.partition("=")
-        numbers = [cell_number(v, ".") for v in values.split(",")] \
-            if sep and values.isascii() else []
+        numbers = [_decimal(v) for v in values.split(",")] if sep else []
         if not name or len(numbers) != n_values or not all(
-                v is not None and abs(v) <= MAX_OPTION_VALUE for v in numbers):  # False for nan
+                v is not None and abs(v) <= MAX_OPTION_VALUE for v in numbers):
             shape = ",".join(["NUMBER"] * n_values)
             raise InputError(f"{option} {item!r}: expected NAME={shape}, each number finite "
                              f"and at most {MAX_OPTION_VALUE:g} in size, in decimal digits "
@@ -216,7 +261,8 @@ def identify(
     json_out: JsonOpt = False,
     band: Annotated[
         Optional[tuple[float, float]],
-        typer.Option("--band", metavar="LOW HIGH", help="Band of interest LOW HIGH (Hz); overrides the rule file."),
+        typer.Option("--band", metavar="LOW HIGH", parser=_Number(),
+                     help="Band of interest LOW HIGH (Hz); overrides the rule file."),
     ] = None,
     channels: Annotated[
         Optional[str],
@@ -459,13 +505,18 @@ def simulate(
     hypothesis: Annotated[Optional[str], typer.Option(
         "--hypothesis", metavar="NAME", help="Which dampers a single --state degrades: zeta1 (all four, the "
         "default), zeta2 (leading two), zeta3 (trailing two).")] = None,
-    minutes: Annotated[float, typer.Option("--minutes", metavar="MIN", help="Duration (min).")] = 10.0,
-    speed: Annotated[float, typer.Option("--speed", metavar="KM/H", help="Speed (km/h).")] = 80.0,
+    minutes: Annotated[float, typer.Option("--minutes", metavar="MIN", parser=_Number(),
+                                           help="Duration (min).")] = 10.0,
+    speed: Annotated[float, typer.Option("--speed", metavar="KM/H", parser=_Number(),
+                                         help="Speed (km/h).")] = 80.0,
     track: Annotated[str, typer.Option(
         "--track", metavar="NAME", help="Track spectrum: erri-low, erri-high, fra1 … fra6.")] = "erri-low",
-    seed: Annotated[int, typer.Option("--seed", metavar="N", help="Random seed of the track and noise.")] = 1,
-    fs: Annotated[float, typer.Option("--fs", metavar="HZ", help="Sample rate (Hz).")] = 100.0,
-    noise: Annotated[float, typer.Option("--noise", metavar="M/S²", help="Sensor noise r.m.s. (m/s²).")] = 0.005,
+    seed: Annotated[int, typer.Option("--seed", metavar="N", parser=_Number(whole=True, low=0),
+                                      help="Random seed of the track and noise, 0 or more.")] = 1,
+    fs: Annotated[float, typer.Option("--fs", metavar="HZ", parser=_Number(),
+                                      help="Sample rate (Hz).")] = 100.0,
+    noise: Annotated[float, typer.Option("--noise", metavar="M/S²", parser=_Number(),
+                                         help="Sensor noise r.m.s. (m/s²).")] = 0.005,
     car: Annotated[str, typer.Option("--car", metavar="NAME", help="Car number in the metadata.")] = "1",
     when: Annotated[str, typer.Option(
         "--datetime", metavar="ISO-8601", help="Trip start in the metadata (ISO 8601).")] = "2026-11-02T08:00:00",
@@ -479,11 +530,14 @@ def simulate(
         "--cruise", metavar="MIN,MAX", help="--profile service: cruise speed (km/h), MIN,MAX (each run draws "
         "its own).")] = "60,80",
     acceleration: Annotated[float, typer.Option(
-        "--acceleration", metavar="M/S²", help="--profile service: acceleration (m/s²).")] = 1.0,
+        "--acceleration", metavar="M/S²", parser=_Number(),
+        help="--profile service: acceleration (m/s²).")] = 1.0,
     braking: Annotated[float, typer.Option(
-        "--braking", metavar="M/S²", help="--profile service: braking deceleration (m/s²).")] = 1.0,
+        "--braking", metavar="M/S²", parser=_Number(),
+        help="--profile service: braking deceleration (m/s²).")] = 1.0,
     dwell: Annotated[float, typer.Option(
-        "--dwell", metavar="S", help="--profile service: stop at each station (s).")] = 30.0,
+        "--dwell", metavar="S", parser=_Number(),
+        help="--profile service: stop at each station (s).")] = 30.0,
 ) -> None:
     """Simulate a trip of the vertical vehicle model over a random track and write it as a
     recording that analyse reads, with the simulated truth in its metadata."""
@@ -527,6 +581,11 @@ def simulate(
     save_recording(recording, output)
     typer.echo(f"wrote {output}: {recording.duration_s:.0f} s at {fs:g} Hz, damper states "
                f"{', '.join(f'{v:g}' for v in states)}, {running} on {track}", err=True)
+
+
+MAX_SEEDS = 1000
+"""Most runs per state of ``calibrate --seeds``: with the default ten states 10 000 simulated
+trips, days of work (a number beyond a C integer, 2⁶³, crashed making the runs, exit 3)."""
 
 
 def _forms(items: list[str] | None) -> dict[str, tuple[str, ...]]:
@@ -606,9 +665,12 @@ def calibrate(
         "each state take them in turn.")] = "70,80,90",
     track: Annotated[str, typer.Option(
         "--track", metavar="NAME", help="Track spectrum: erri-low, erri-high, fra1 … fra6.")] = "erri-low",
-    seeds: Annotated[int, typer.Option("--seeds", metavar="N", help="Runs per state (each its own track "
-                                       "realisation).", min=1)] = 3,
-    minutes: Annotated[float, typer.Option("--minutes", metavar="MIN", help="Trip duration (min).")] = 10.0,
+    seeds: Annotated[int, typer.Option("--seeds", metavar="N",
+                                       parser=_Number(whole=True, low=1, high=MAX_SEEDS),
+                                       help="Runs per state (each its own track realisation), "
+                                       f"1 to {MAX_SEEDS}.")] = 3,
+    minutes: Annotated[float, typer.Option("--minutes", metavar="MIN", parser=_Number(),
+                                           help="Trip duration (min).")] = 10.0,
     epsilons: Annotated[str, typer.Option(
         "--epsilons", metavar="ε,…", help="Damper states ε of the virtual test, comma-separated.")] =
         "0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0",
@@ -618,7 +680,9 @@ def calibrate(
         = None,
     name: Annotated[Optional[str], typer.Option("--name", metavar="NAME", help="Name of the new rules "
                                                 "(default: the output file's stem).")] = None,
-    workers: Annotated[int, typer.Option("--workers", metavar="N", help="Parallel processes.", min=1)] = 1,
+    workers: Annotated[int, typer.Option("--workers", metavar="N",
+                                         parser=_Number(whole=True, low=1),
+                                         help="Parallel processes, 1 or more.")] = 1,
     date: Annotated[Optional[str], typer.Option(
         "--date", metavar="YYYY-MM-DD", help="Date written in the provenance (default: today).")] = None,
     for_vehicle: Annotated[Optional[list[str]], typer.Option(
@@ -779,7 +843,8 @@ def fleet(
         "--month", metavar="YYYY-MM", help="Month of the report, YYYY-MM. Default: the latest month of the "
         "folder's trips.")] = None,
     workers: Annotated[
-        Optional[int], typer.Option("--workers", metavar="N", help="Local processes (default: every core).")
+        Optional[int], typer.Option("--workers", metavar="N", parser=_Number(whole=True, low=1),
+                                    help="Local processes, 1 or more (default: every core).")
     ] = None,
     store: Annotated[
         Optional[Path], typer.Option("--store", metavar="FILE", help="Results store (default: OUT/fleet.db).")
