@@ -86,6 +86,7 @@ def calibrate(table: ModalTable, base: RuleSet, source: str, inputs: tuple[str, 
     order = {k: i for i, k in enumerate(table.keys)}
     hyps = {h: i for i, h in enumerate(table.hypotheses)}
     fits.sort(key=lambda f: (hyps[f.hypothesis], order[(f.mode, f.parameter)]))
+    _check_informative(fits, base, source, inputs)
     fits = list(complete_parameters(fits, settings.expect_k))
     provenance = Provenance(
         tool=f"damper-report {__version__} calibrate", date=date or _dt.date.today().isoformat(),
@@ -97,6 +98,22 @@ def calibrate(table: ModalTable, base: RuleSet, source: str, inputs: tuple[str, 
         epsilons=test.epsilons if test else tuple(sorted({r.epsilon for r in table.rows})),
         min_r=settings.min_r, fits=fit_records(fits))
     return Calibration(table, tuple(fits), provenance)
+
+
+def _check_informative(fits: list[ModelFit], base: RuleSet, source: str,
+                       inputs: tuple[str, ...]) -> None:
+    """InputError (one line) when a hypothesis of ``base`` has runs only of parameters that
+    are the same in every run: constants say nothing about ε, and more runs of the same
+    table will not change that."""
+    for hypothesis in base.hypotheses:
+        own = [f for f in fits if f.hypothesis == hypothesis]
+        if own and all(f.constant for f in own):
+            what = inputs[0] if source == "table" and inputs else f"calibrate --{source}"
+            values = ", ".join(f"{f.mode} {f.parameter} {float(f.x[0]):.6g}" for f in own)
+            raise InputError(f"{what}: every parameter of hypothesis {hypothesis} is the same "
+                             f"in every run ({values}); a value that does not change with ε "
+                             f"carries no information about it, so there is nothing to "
+                             f"calibrate")
 
 
 def write_calibration(calibration: Calibration, base: RuleSet, out: Path, name: str,

@@ -20,7 +20,8 @@ LOWEST = 0.0
 """Physical lower bound of every parameter (frequency, damping, amplitude ratio)."""
 CAPTION = ("Points: identified runs. Solid line: a model the rules use; dashed: a fit left out "
            "(no significant trend, or |R| below calibration.min_r). Shaded band: the value a "
-           "hypothesis expects instead of a left-out fit (mean ± tolerance), clipped at 0.")
+           "hypothesis expects instead of a left-out fit (mean ± tolerance), clipped at 0. "
+           "'constant': the same value in every run, no information about ε, left out.")
 
 
 def report_title(name: str, fits: Sequence[ModelFit], source: str) -> str:
@@ -64,6 +65,9 @@ def write_report(table: ModalTable, fits: Sequence[ModelFit], path: Path, title:
                     value, tolerance, _ = f.expected
                     ax.axhspan(*band(value, tolerance), color=colour, alpha=0.15,
                                label=f"{f.hypothesis} expects {value:.4g} ± {tolerance:.2g}")
+                if f.constant:
+                    ax.plot([], [], "o", ms=3, color=colour,
+                            label=f"{f.hypothesis} constant {float(f.x[0]):.4g} (left out)")
                 if f.fit is None or f.x.size == 0:
                     continue
                 grid = np.linspace(f.x.min(), f.x.max(), 100)

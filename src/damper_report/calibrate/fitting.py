@@ -34,6 +34,20 @@ from .table import Key, ModalTable
 PARAMETERS = ("frequency", "damping", "ratio")
 FEWEST_STATES = 3
 """A model needs its hypothesis identified at this many distinct damper states at least."""
+CONSTANT_SPREAD = 1e-8
+"""A parameter whose runs all lie within this fraction of their size of each other is
+constant: it does not change with ε, so it carries no information about ε (and a spread that
+small is below the 10 significant digits the rule file keeps of a model, and far below any
+identification's precision). It is left out of the rules."""
+
+
+def constant_value(x: np.ndarray) -> float | None:
+    """The value of runs ``x`` that are all the same (within ``CONSTANT_SPREAD``), else None
+    (also for fewer than two runs, which say nothing about a change)."""
+    if x.size < 2:
+        return None
+    top = float(np.max(np.abs(x)))
+    return float(np.mean(x)) if float(np.ptp(x)) <= CONSTANT_SPREAD * top else None
 
 
 @dataclass(frozen=True)
@@ -61,12 +75,18 @@ class ModelFit:
     """R.m.s. of the runs' identification σ (x units), None when not known."""
     steadiness: Steadiness | None = None
     """For a left-out fit: whether its values are steady across ε (then an expectation)."""
+    constant: bool = False
+    """Every run gives the same value (``constant_value``): no information about ε, left out
+    of the rules (of every hypothesis', as they compare on the same parameters)."""
 
     @property
     def expected(self) -> tuple[float, float, float] | None:
-        """(value, tolerance, scatter) the rules expect for a left-out steady fit, else None."""
+        """(value, tolerance, scatter) the rules expect for a left-out steady fit, else None
+        (also for a zero tolerance: a band of no width is no expectation)."""
         s = self.steadiness
-        return None if s is None or not s.steady else (s.mean, s.tolerance, s.scatter)
+        if s is None or not s.steady or not s.tolerance > 0:
+            return None
+        return s.mean, s.tolerance, s.scatter
 
     @property
     def describes(self) -> bool:
@@ -139,18 +159,29 @@ def complete_parameters(fits: Sequence[ModelFit], expect_k: float) -> tuple[Mode
     out = {}
     for key, per in by_key.items():
         used = any(f.describes for f in per.values())
-        complete = used and all(h in per and per[h].x.size >= 2 for h in hypotheses)
+        complete = used and all(h in per and per[h].x.size >= 2 and not per[h].constant
+                                for h in hypotheses)
         for h, f in per.items():
             if used and not complete:
-                lacking = ", ".join(sorted(set(hypotheses) - {g for g, v in per.items()
-                                                             if v.x.size >= 2}))
                 f = replace(f, used=False, steadiness=None,
-                            note=f"left out: {lacking} has no runs of {key[0]} {key[1]} "
-                                 f"(hypotheses compare on the same parameters)")
+                            note=f.note if f.constant else
+                            f"left out: {_lacking(key, per, hypotheses)} (hypotheses "
+                            f"compare on the same parameters)")
             elif complete and not f.describes:
                 f = _fallback(f, expect_k)
             out[(h, key)] = f
     return tuple(out[(f.hypothesis, (f.mode, f.parameter))] for f in fits)
+
+
+def _lacking(key: Key, per: dict[str, ModelFit], hypotheses: Sequence[str]) -> str:
+    """Which hypotheses cannot describe ``key`` and why: no runs of it, or a constant."""
+    none = sorted(h for h in hypotheses if h not in per or per[h].x.size < 2)
+    same = sorted(h for h in hypotheses if h in per and per[h].constant)
+    parts = [f"{', '.join(none)} {'has' if len(none) == 1 else 'have'} no runs of {key[0]} "
+             f"{key[1]}"] if none else []
+    parts += [f"{', '.join(same)} {'gives' if len(same) == 1 else 'give'} the same {key[0]} "
+              f"{key[1]} in every run, no information about ε"] if same else []
+    return "; ".join(parts)
 
 
 def _fallback(f: ModelFit, expect_k: float) -> ModelFit:
@@ -211,7 +242,7 @@ def fit_forward(eps: np.ndarray, x: np.ndarray) -> tuple[Fit, float]:
     dof = x.size - 2
     spread = float(np.sum((eps - eps.mean()) ** 2))
     se = float(np.sqrt(np.sum(residual ** 2) / dof / spread)) if dof > 0 and spread > 0 else 0.0
-    p = float(2 * special.stdtr(dof, -abs(line[1]) / se)) if se > 0 else 0.0
+    p = float(2 * special.stdtr(dof, -abs(line[1]) / se)) if se > 0 else float(line[1] == 0)
     return best, p
 
 
@@ -242,6 +273,11 @@ def _fit_one(table: ModalTable, hypothesis: str, key: Key, forms: Sequence[str],
              min_r: float, expect_k: float, trend_p: float = 0.001) -> ModelFit:
     x, eps, sigma = table.series(hypothesis, key)
     mode, parameter = key
+    value = constant_value(x)
+    if value is not None:
+        return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
+                        f"constant: {value:.6g} in every run, no information about ε; left out",
+                        x, eps, sigma, id_sigma=rms_sigma(sigma), constant=True)
     if np.unique(eps).size < FEWEST_STATES:
         return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
                         f"identified at {np.unique(eps).size} damper states; at least "

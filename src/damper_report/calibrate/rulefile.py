@@ -4,6 +4,7 @@ and records where they came from (``provenance``)."""
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -15,6 +16,11 @@ from ..assessment.regression import Forward, Polynomial
 from ..assessment.ruleset import ExpectationRule, FitRecord, Provenance, RuleSet, packaged_rules_dir
 from ..errors import InconclusiveError
 from .fitting import FEWEST_STATES, ModelFit
+
+
+def constant_keys(fits: Sequence[ModelFit]) -> set[tuple[str, str]]:
+    """(mode, parameter) that some hypothesis gives the same in every run (left out of all)."""
+    return {(f.mode, f.parameter) for f in fits if f.constant}
 
 
 def _number(value: float) -> float:
@@ -47,8 +53,11 @@ def expectation_entry(model: ModelFit) -> ExpectationRule | None:
     if model.expected is None:
         return None
     value, tolerance, scatter = model.expected
-    return ExpectationRule(mode=model.mode, parameter=model.parameter, value=round(value, 4),
-                           tolerance=float(f"{tolerance:.2g}"),
+    # 4 decimals, more when the tolerance is finer, so that rounding moves the value by at
+    # most a twentieth of its tolerance
+    decimals = max(4, 1 - math.floor(math.log10(tolerance)))
+    return ExpectationRule(mode=model.mode, parameter=model.parameter,
+                           value=round(value, decimals), tolerance=float(f"{tolerance:.2g}"),
                            scatter=None if scatter is None else _significant(scatter))
 
 
@@ -102,10 +111,14 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
         models = [model_entry(f) for f in fits if f.hypothesis == hyp_name and f.used]
         if not models:
             tried = [f for f in fits if f.hypothesis == hyp_name]
+            constant = [f"{f.mode} {f.parameter}" for f in tried
+                        if (f.mode, f.parameter) in constant_keys(fits)]
+            dropped = (f" ({', '.join(constant)} left out: the same in every run of some "
+                       f"hypothesis, no information about ε)") if constant else ""
             raise InconclusiveError(
                 f"calibration: hypothesis {hyp_name} has no model: none of its {len(tried)} "
                 f"parameters has a significant trend with ε (forward) or |R| ≥ "
-                f"{provenance.min_r:g} (the paper's forms); add damper states or runs")
+                f"{provenance.min_r:g} (the paper's forms){dropped}; add damper states or runs")
         expect = [entry.model_dump() for f in fits
                   if f.hypothesis == hyp_name and (entry := expectation_entry(f)) is not None]
         hypotheses[hyp_name] = {"description": hyp.description, "dampers": list(hyp.dampers),

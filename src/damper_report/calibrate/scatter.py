@@ -19,7 +19,8 @@ def extra_scatter(residual: np.ndarray, sigma: np.ndarray, terms: int) -> float 
     beyond their identification ``sigma`` (NaN = unknown): the Paule–Mandel estimate, the s ≥ 0
     with Σ rᵢ²/(σᵢ² + s²) = n − p (0 when the σᵢ alone explain the residuals; without σ, the
     residual standard deviation), plus the curve's own estimation error, p/n of the mean
-    variance of a run. None with too few runs."""
+    variance of a run. A run exactly on the curve adds nothing to the sum, whether its σ is
+    known or not. None with too few runs."""
     keep = np.isfinite(residual)
     r, sig = residual[keep], sigma[keep]
     dof = r.size - terms
@@ -30,7 +31,12 @@ def extra_scatter(residual: np.ndarray, sigma: np.ndarray, terms: int) -> float 
         s2 = float(np.sum(r ** 2)) / dof
     else:
         def excess(s2: float) -> float:
-            return float(np.sum(r ** 2 / (sig ** 2 + s2))) - dof
+            # a run on the curve adds nothing, even with an unknown σ (0/0 would be NaN);
+            # one off it with an unknown σ makes the excess infinite at s² = 0
+            var = sig ** 2 + s2
+            with np.errstate(divide="ignore"):
+                terms = np.where(r == 0, 0.0, r ** 2 / np.where(r == 0, 1.0, var))
+            return float(np.sum(terms)) - dof
 
         if excess(0.0) <= 0:
             s2 = 0.0

@@ -15,9 +15,20 @@ constrained (three points fit a quadratic exactly)."""
 
 
 def fit_warnings(fits: Sequence[ModelFit], hypotheses: Sequence[str]) -> list[str]:
-    """What makes the new rules weak: a hypothesis left with fewer than two models (its ε
-    rests on one parameter, or none), a model kept from fewer than ``MIN_STATES`` states."""
+    """What makes the new rules weak: a parameter left out because it is the same in every
+    run of a hypothesis (no information about ε), a hypothesis left with fewer than two
+    models (its ε rests on one parameter, or none), a model kept from fewer than
+    ``MIN_STATES`` states."""
     out = []
+    for f in fits:
+        if f.constant:
+            others = sorted({g.hypothesis for g in fits if (g.mode, g.parameter) == (f.mode, f.parameter)
+                             and not g.constant and g.x.size >= 2})
+            also = (f" (and of {', '.join(others)}: hypotheses compare on the same parameters)"
+                    if others else "")
+            out.append(f"{f.hypothesis} {f.mode} {f.parameter} is {float(f.x[0]):.6g} in every "
+                       f"run: a value that does not change with ε carries no information about "
+                       f"it, so it is left out of the rules{also}")
     for name in hypotheses:
         kept = [f"{f.mode} {f.parameter}" for f in fits if f.hypothesis == name and f.used]
         if len(kept) < 2:
