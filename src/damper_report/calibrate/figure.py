@@ -21,7 +21,8 @@ LOWEST = 0.0
 CAPTION = ("Points: identified runs. Solid line: a model the rules use; dashed: a fit left out "
            "(no significant trend, or |R| below calibration.min_r). Shaded band: the value a "
            "hypothesis expects instead of a left-out fit (mean ± tolerance), clipped at 0. "
-           "'constant': the same value in every run, no information about ε, left out.")
+           "'constant': the same value in every run, no information about ε, left out; 'not "
+           "finite': the form overflows on the values, left out.")
 
 
 def report_title(name: str, fits: Sequence[ModelFit], source: str) -> str:
@@ -68,6 +69,9 @@ def write_report(table: ModalTable, fits: Sequence[ModelFit], path: Path, title:
                 if f.constant:
                     ax.plot([], [], "o", ms=3, color=colour,
                             label=f"{f.hypothesis} constant {float(f.x[0]):.4g} (left out)")
+                if f.fit is None and f.unfitted:
+                    ax.plot([], [], "o", ms=3, color=colour,
+                            label=f"{f.hypothesis} {', '.join(f.unfitted)} not finite (left out)")
                 if f.fit is None or f.x.size == 0:
                     continue
                 grid = np.linspace(f.x.min(), f.x.max(), 100)

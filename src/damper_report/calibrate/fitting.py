@@ -18,15 +18,18 @@ the rules and the provenance is √R² of ε (for a linear fit, the paper's √R
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
 
+from numpy.exceptions import RankWarning
 from numpy.polynomial import Polynomial as _NpPolynomial
 from scipy import special
 
-from ..assessment.regression import Curve, Fit, Forward, Polynomial, fit
+from ..assessment.regression import (Curve, Exponential, Fit, Forward, Linear, Polynomial,
+                                     Power, fit)
 from .expectation import Steadiness, steadiness
 from .scatter import extra_scatter, rms_sigma
 from .table import Key, ModalTable
@@ -78,6 +81,9 @@ class ModelFit:
     constant: bool = False
     """Every run gives the same value (``constant_value``): no information about ε, left out
     of the rules (of every hypothesis', as they compare on the same parameters)."""
+    unfitted: tuple[str, ...] = ()
+    """Forms that could not be fitted because they overflow on these values (``NOT_FINITE``);
+    with ``fit`` None, no form was left."""
 
     @property
     def expected(self) -> tuple[float, float, float] | None:
@@ -116,35 +122,84 @@ def monotone_domain(curve: Polynomial, low: float, high: float) -> tuple[float, 
     return None
 
 
-def _scored(form: str, x: np.ndarray, eps: np.ndarray) -> tuple[Fit, float, float] | None:
+NOT_FINITE = "not finite"
+"""Why a form that was fitted is no candidate: its coefficients, or its ε at the data, or x at
+their ε, overflow (values packed too close together, or spread over too many orders of
+magnitude, for the form)."""
+
+
+def _parameters(curve: Curve) -> tuple[float, ...]:
+    return curve.coefficients if isinstance(curve, Polynomial | Forward) else (curve.a, curve.b)
+
+
+def finite_on(curve: Curve, x: np.ndarray, eps: np.ndarray) -> bool:
+    """Whether ``curve`` can stand for the runs (x, ε): its coefficients finite (and a non-zero
+    scale and rate for the forms that need one), ε(x) finite at every x, the squared ε errors
+    finite, and x(ε) nowhere infinite (NaN is where a form never reaches, e.g. ε ≤ 0)."""
+    if not all(np.isfinite(_parameters(curve))):
+        return False
+    if isinstance(curve, Exponential | Power) and not (curve.a > 0 and curve.b != 0):
+        return False
+    if isinstance(curve, Linear) and curve.a == 0:
+        return False
+    with np.errstate(all="ignore"):
+        at_x = np.array([curve.evaluate(v) for v in x], dtype=float)
+        squared = float(np.sum((at_x - eps) ** 2))
+        at_eps = np.asarray(curve.predict(eps), dtype=float)
+    return bool(np.all(np.isfinite(at_x)) and np.isfinite(squared)
+                and not np.any(np.isinf(at_eps)))
+
+
+def _scored(form: str, x: np.ndarray, eps: np.ndarray) -> tuple[Fit, float, float] | str | None:
     """The fit of ``form``, its R² and adjusted R² of ε; None when it cannot be fitted or
-    is not monotone over the data."""
+    is not monotone over the data, ``NOT_FINITE`` when it overflows (``finite_on``)."""
     try:
-        result = fit(form, x, eps)
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RankWarning)   # judged by R and finite_on instead
+            result = fit(form, x, eps)
     except ValueError:
         return None
     curve = result.curve
+    if not all(np.isfinite(_parameters(curve))):
+        return NOT_FINITE
     if isinstance(curve, Polynomial):
         domain = monotone_domain(curve, float(x.min()), float(x.max()))
         if domain is None:
             return None
         curve = Polynomial(curve.coefficients, domain)
         result = Fit(curve, result.r, result.r2, result.n)
+    if not finite_on(curve, x, eps):
+        return NOT_FINITE
     predicted = np.array([curve.evaluate(v) for v in x])
     total = float(np.sum((eps - eps.mean()) ** 2))
     r2 = 1.0 - float(np.sum((eps - predicted) ** 2)) / total if total > 0 else 0.0
+    if not np.isfinite(r2):
+        return NOT_FINITE
     terms = 2 if form == "polynomial" else 1
     adjusted = 1.0 - (1.0 - r2) * (x.size - 1) / (x.size - terms - 1)
     return result, r2, adjusted
 
 
+def ranked_fits(x: np.ndarray, eps: np.ndarray, forms: Sequence[str]
+                ) -> tuple[list[tuple[Fit, float]], list[str]]:
+    """The candidates of ``forms``, highest adjusted R² of ε first, each with its R = √R²;
+    and the forms whose fit is not finite on these values."""
+    scored, overflow = [], []
+    for form in forms:
+        s = _scored(form, x, eps)
+        if s == NOT_FINITE:
+            overflow.append(form)
+        elif s is not None:
+            scored.append(s)
+    scored.sort(key=lambda s: -s[2])
+    return [(chosen, float(np.sqrt(max(r2, 0.0)))) for chosen, r2, _ in scored], overflow
+
+
 def best_fit(x: np.ndarray, eps: np.ndarray, forms: Sequence[str]) -> tuple[Fit, float] | None:
-    """The candidate of ``forms`` with the highest adjusted R² of ε, and its R = √R²."""
-    scored = [s for s in (_scored(f, x, eps) for f in forms) if s is not None]
-    if not scored:
-        return None
-    chosen, r2, _ = max(scored, key=lambda s: s[2])
-    return chosen, float(np.sqrt(max(r2, 0.0)))
+    """The candidate of ``forms`` with the highest adjusted R² of ε, and its R = √R² (None
+    when no form gives a monotone, finite fit)."""
+    ranked, _ = ranked_fits(x, eps, forms)
+    return ranked[0] if ranked else None
 
 
 def complete_parameters(fits: Sequence[ModelFit], expect_k: float) -> tuple[ModelFit, ...]:
@@ -250,12 +305,20 @@ def _fit_forward_one(hypothesis: str, key: Key, x: np.ndarray, eps: np.ndarray,
                      sigma: np.ndarray, trend_p: float, expect_k: float) -> ModelFit:
     """A forward model when the trend is significant, else a steady expectation."""
     mode, parameter = key
-    result, p = fit_forward(eps, x)
     id_sigma = rms_sigma(sigma)
-    single = np.array([result.curve.evaluate(v) for v in x])
-    rms = float(np.sqrt(np.nanmean((single - eps) ** 2)))
-    terms = len(result.curve.coefficients)
-    scatter = extra_scatter(x - result.curve.predict(eps), sigma, terms)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RankWarning)
+        result, p = fit_forward(eps, x)
+        single = np.array([result.curve.evaluate(v) for v in x])
+        rms = float(np.sqrt(np.nanmean((single - eps) ** 2)))
+        terms = len(result.curve.coefficients)
+        scatter = extra_scatter(x - result.curve.predict(eps), sigma, terms)
+    if not all(np.isfinite([*_parameters(result.curve), result.r, p, rms,
+                            0.0 if scatter is None else scatter])):
+        return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
+                        f"forward cannot be fitted: {NOT_FINITE} on these values "
+                        f"({_span(x)}); left out", x, eps, sigma, id_sigma=id_sigma,
+                        unfitted=("forward",))
     if p < trend_p:
         return ModelFit(hypothesis, mode, parameter, result, result.r, int(x.size), True,
                         f"trend p = {p:.1g}", x, eps, sigma, rms, scatter, id_sigma)
@@ -287,19 +350,31 @@ def _fit_one(table: ModalTable, hypothesis: str, key: Key, forms: Sequence[str],
         return _fit_forward_one(hypothesis, key, x, eps, sigma, trend_p, expect_k)
     states = np.unique(eps)
     means = np.array([x[eps == e].mean() for e in states])
-    found = best_fit(means, states, forms)
+    ranked, overflow = ranked_fits(means, states, forms)
     id_sigma = rms_sigma(sigma)
-    if found is None:
+    for result, r in ranked:    # the best whose ε at every single run is finite, too
+        if finite_on(result.curve, x, eps):
+            with np.errstate(all="ignore"):
+                scatter = model_scatter(result.curve, x, eps, sigma)
+            if scatter is None or np.isfinite(scatter):
+                break
+        overflow.append(_form_name(result.curve))
+    else:
         steady = steadiness(x, eps, expect_k, sigma)
+        why = (f"{', '.join(overflow)} cannot be fitted: {NOT_FINITE} on these values "
+               f"({_span(x)})" if overflow else f"no monotone fit among {', '.join(forms)}")
         return ModelFit(hypothesis, mode, parameter, None, None, int(x.size), False,
-                        f"no monotone fit among {', '.join(forms)}; {steady.note()}", x, eps,
-                        sigma, id_sigma=id_sigma, steadiness=steady)
-    result, r = found
+                        f"{why}; {steady.note()}", x, eps, sigma, id_sigma=id_sigma,
+                        steadiness=steady, unfitted=tuple(overflow))
     used = r >= min_r
     steady = None if used else steadiness(x, eps, expect_k, sigma)
     note = "" if steady is None else f"|R| {r:.3f} < {min_r:g}: left out; {steady.note()}"
     single = np.array([result.curve.evaluate(v) for v in x])
     rms = float(np.sqrt(np.mean((single - eps) ** 2)))
-    scatter = model_scatter(result.curve, x, eps, sigma)
     return ModelFit(hypothesis, mode, parameter, result, r, int(x.size), used, note, x, eps,
                     sigma, rms, scatter, id_sigma, steady)
+
+
+def _span(x: np.ndarray) -> str:
+    """The range of the runs' values, for a note."""
+    return f"{float(x.min()):.7g} to {float(x.max()):.7g}"

@@ -113,12 +113,18 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
             tried = [f for f in fits if f.hypothesis == hyp_name]
             constant = [f"{f.mode} {f.parameter}" for f in tried
                         if (f.mode, f.parameter) in constant_keys(fits)]
-            dropped = (f" ({', '.join(constant)} left out: the same in every run of some "
-                       f"hypothesis, no information about ε)") if constant else ""
+            overflow = [f"{f.mode} {f.parameter} ({', '.join(f.unfitted)})" for f in tried
+                        if f.fit is None and f.unfitted]
+            why = ([f"{', '.join(constant)} left out: the same in every run of some "
+                    f"hypothesis, no information about ε"] if constant else []) + (
+                   [f"no form could be fitted to {', '.join(overflow)}: not finite on their "
+                    f"values"] if overflow else [])
             raise InconclusiveError(
                 f"calibration: hypothesis {hyp_name} has no model: none of its {len(tried)} "
                 f"parameters has a significant trend with ε (forward) or |R| ≥ "
-                f"{provenance.min_r:g} (the paper's forms){dropped}; add damper states or runs")
+                f"{provenance.min_r:g} (the paper's forms)"
+                + (f" ({'; '.join(why)})" if why else "")
+                + "; add damper states or runs" + (", or give another --form" if overflow else ""))
         expect = [entry.model_dump() for f in fits
                   if f.hypothesis == hyp_name and (entry := expectation_entry(f)) is not None]
         hypotheses[hyp_name] = {"description": hyp.description, "dampers": list(hyp.dampers),

@@ -33,9 +33,9 @@ def extra_scatter(residual: np.ndarray, sigma: np.ndarray, terms: int) -> float 
         def excess(s2: float) -> float:
             # a run on the curve adds nothing, even with an unknown σ (0/0 would be NaN);
             # one off it with an unknown σ makes the excess infinite at s² = 0
-            var = sig ** 2 + s2
+            squared, var = r ** 2, sig ** 2 + s2
             with np.errstate(divide="ignore"):
-                terms = np.where(r == 0, 0.0, r ** 2 / np.where(r == 0, 1.0, var))
+                terms = np.where(squared == 0, 0.0, squared / np.where(squared == 0, 1.0, var))
             return float(np.sum(terms)) - dof
 
         if excess(0.0) <= 0:

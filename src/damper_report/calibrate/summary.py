@@ -16,7 +16,8 @@ constrained (three points fit a quadratic exactly)."""
 
 def fit_warnings(fits: Sequence[ModelFit], hypotheses: Sequence[str]) -> list[str]:
     """What makes the new rules weak: a parameter left out because it is the same in every
-    run of a hypothesis (no information about ε), a hypothesis left with fewer than two
+    run of a hypothesis (no information about ε) or because no candidate form could be
+    fitted to it without overflowing, a hypothesis left with fewer than two
     models (its ε rests on one parameter, or none), a model kept from fewer than
     ``MIN_STATES`` states."""
     out = []
@@ -29,6 +30,12 @@ def fit_warnings(fits: Sequence[ModelFit], hypotheses: Sequence[str]) -> list[st
             out.append(f"{f.hypothesis} {f.mode} {f.parameter} is {float(f.x[0]):.6g} in every "
                        f"run: a value that does not change with ε carries no information about "
                        f"it, so it is left out of the rules{also}")
+    for f in fits:
+        if f.fit is None and f.unfitted:
+            out.append(f"{f.hypothesis} {f.mode} {f.parameter}: {', '.join(f.unfitted)} "
+                       f"cannot be fitted to its values ({float(f.x.min()):.7g} to "
+                       f"{float(f.x.max()):.7g}; the fit overflows), so it is left out as a "
+                       f"model; give another --form")
     for name in hypotheses:
         kept = [f"{f.mode} {f.parameter}" for f in fits if f.hypothesis == name and f.used]
         if len(kept) < 2:
