@@ -289,6 +289,14 @@ def test_simulate_says_the_service_ranges_as_people_write_them(tmp_path):
     (["--minutes", "400"], "--minutes 400 at --fs 100 Hz is 2.4e+06 samples per channel"),
     (["--state", "0.5,0.5,1,1", "--hypothesis", "zeta3"],
      "--hypothesis zeta3: it says which dampers a single --state degrades"),
+    # a damper's time constant ε·c_d/k_d of 1e-300 put infinities into the model (exit 3)
+    (["--state", "1e-300"], "--state 1e-300: 1e-300 is no damper state; expected each ε: 0 "
+     "(removed) or from 0.001 to 2 (1 = nominal)"),
+    (["--state", "0.0005"], "--state 0.0005: 0.0005 is no damper state"),
+    (["--state", "2.5"], "--state 2.5: 2.5 is no damper state"),
+    (["--state", "-0.1"], "--state -0.1: -0.1 is no damper state"),
+    (["--state", "0.5,1e-300,1,1"], "--state 0.5,1e-300,1,1: 1e-300 is no damper state"),
+    (["--state", "1,1,1,3", "--profile", "service"], "--state 1,1,1,3: 3 is no damper state"),
 ])
 def test_simulate_options_are_checked_in_the_options_words(tmp_path, args, says):
     proc = run("simulate", "-o", tmp_path / "s.csv", *args)
@@ -325,8 +333,16 @@ def test_calibrate_refuses_a_negative_damper_state_and_writes_nothing(tmp_path):
     proc = run("calibrate", "--table", table, "-o", tmp_path / "out" / "r.yaml")
     assert proc.returncode == 2
     assert one_line_error(proc) == (f"damper-report: {table}: column 'epsilon', row 2: expected a "
-                                    "damper state ε from 0 to 2 (1 = nominal), got '-0.5'")
+                                    "damper state ε: 0 (removed) or from 0.001 to 2 (1 = "
+                                    "nominal), got '-0.5'")
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("state", ["0.001", "2"])
+def test_simulate_takes_the_damper_states_at_the_ends_of_their_range(tmp_path, state):
+    proc = run("simulate", "--state", state, "--minutes", "0.4", "-o", tmp_path / "s.csv")
+    assert proc.returncode == 0, proc.stderr
+    assert f"damper states {', '.join([state] * 4)}" in proc.stderr
 
 
 def test_simulate_refuses_a_vehicle_beyond_its_physical_bounds(tmp_path):

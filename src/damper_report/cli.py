@@ -461,6 +461,17 @@ MIN_SIMULATED_S = 20.0
 (the packaged rules' ``recording.min_duration_s`` is 120 s)."""
 
 
+def _check_states(option: str, given: str, values: list[float]) -> None:
+    """One line naming ``option`` unless every value is a damper state (0, or from
+    ``MIN_STATE`` to ``MAX_STATE``)."""
+    from .simulate.vehicle import STATES, is_state
+
+    bad = next((v for v in values if not is_state(v)), None)
+    if bad is not None:
+        raise InputError(f"{option} {given}: {bad:g} is no damper state; expected each ε: "
+                         f"{STATES}")
+
+
 def _check_simulation(when: str, speed: float, minutes: float, fs: float, noise: float) -> None:
     """One line for a simulate option the recording could not carry."""
     from datetime import datetime
@@ -500,7 +511,7 @@ def simulate(
     vehicle: Annotated[Optional[Path], typer.Option(
         "--vehicle", metavar="FILE", help="Vehicle file (YAML). Default: the packaged paper vehicle.")] = None,
     state: Annotated[str, typer.Option(
-        "--state", metavar="ε|ε1,ε2,ε3,ε4", help="Damper state ε (fraction of nominal) of the degraded dampers, or four "
+        "--state", metavar="ε|ε1,ε2,ε3,ε4", help="Damper state ε (fraction of nominal: 0 = removed, else 0.001 to 2) of the degraded dampers, or four "
         "values ε1,ε2,ε3,ε4 (δ1, δ2 leading; δ3, δ4 trailing).")] = "1.0",
     hypothesis: Annotated[Optional[str], typer.Option(
         "--hypothesis", metavar="NAME", help="Which dampers a single --state degrades: zeta1 (all four, the "
@@ -552,6 +563,7 @@ def simulate(
 
     _check_simulation(when, speed, minutes, fs, noise)
     values = _parse_pairs([f"state={state}"], "--state", len(state.split(",")))["state"]
+    _check_states("--state", state, values)
     if len(values) == 4:
         if hypothesis is not None:
             raise InputError(f"--hypothesis {hypothesis}: it says which dampers a single --state "
@@ -672,7 +684,7 @@ def calibrate(
     minutes: Annotated[float, typer.Option("--minutes", metavar="MIN", parser=_Number(),
                                            help="Trip duration (min).")] = 10.0,
     epsilons: Annotated[str, typer.Option(
-        "--epsilons", metavar="ε,…", help="Damper states ε of the virtual test, comma-separated.")] =
+        "--epsilons", metavar="ε,…", help="Damper states ε of the virtual test, comma-separated (each 0, or 0.001 to 2).")] =
         "0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0",
     form: Annotated[Optional[list[str]], typer.Option(
         "--form", metavar="PARAMETER=FORM", help="Candidate forms of one parameter, e.g. frequency=linear or "

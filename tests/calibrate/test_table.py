@@ -80,8 +80,11 @@ def test_table_round_trip(tmp_path):
     ("epsilon,run,zeta1.bounce.frequency_hz\n0.1,,1.5\n", "column 'run', row 2: expected a whole"),
     ("epsilon,zeta1.bounce.frequency_hz\n1e999,1.5\n", "column 'epsilon', row 2: expected a"),
     ("epsilon,zeta1.bounce.frequency_hz\n0.1,1.5\n-0.2,1.6\n",
-     "column 'epsilon', row 3: expected a damper state ε from 0 to 2 (1 = nominal), got '-0.2'"),
+     "column 'epsilon', row 3: expected a damper state ε: 0 (removed) or from 0.001 to 2 (1 = "
+     "nominal), got '-0.2'"),
     ("epsilon,zeta1.bounce.frequency_hz\n2.5,1.5\n", "column 'epsilon', row 2: expected a damper"),
+    ("epsilon,zeta1.bounce.frequency_hz\n1e-300,1.5\n",
+     "column 'epsilon', row 2: expected a damper state ε: 0 (removed) or from 0.001"),
     ("epsilon,zeta1.bounce.frequency_hz\n0.1,1.5\n0.2,1,2,3\n",
      "cannot read the table (Error tokenizing data. C error: Expected 2 fields in line 3, saw 4)"),
 ])

@@ -73,7 +73,10 @@ def test_validate_against_the_vehicle():
 @pytest.mark.parametrize(("args", "message"), [
     (["--epsilons", "0.5"], "--epsilons 0.5: 1 damper state(s); a calibration needs at least 3"),
     (["--epsilons", "0.5,0.5,1"], "--epsilons 0.5,0.5,1: 2 damper state(s); a calibration needs"),
-    (["--epsilons", "-0.1,0.5,1"], "--epsilons -0.1,0.5,1: -0.1 is below 0"),
+    (["--epsilons", "-0.1,0.5,1"], "--epsilons -0.1,0.5,1: -0.1 is no damper state; expected "
+     "each ε: 0 (removed) or from 0.001 to 2 (1 = nominal)"),
+    (["--epsilons", "1e-300,0.5,1"], "--epsilons 1e-300,0.5,1: 1e-300 is no damper state"),
+    (["--epsilons", "0.1,0.5,1,2.5"], "--epsilons 0.1,0.5,1,2.5: 2.5 is no damper state"),
     (["--speeds", "0,80"], "--speeds 0,80: expected speeds above 0 km/h"),
     (["--minutes", "1"], "--minutes 1: shorter than the 120 s a trip needs"),
     (["--track", "erri-mid"], "--track 'erri-mid': unknown track spectrum; expected one of "
@@ -132,3 +135,24 @@ def test_known_states_from_metadata():
         known_states(rec(damper_states="0.3,1,1,1"), rules, "f")
     with pytest.raises(InputError, match="f: metadata has neither 'hypothesis'"):
         known_states(rec(), rules, "f")
+
+
+@pytest.mark.parametrize("meta, message", [
+    ({"hypothesis": "zeta2", "epsilon": "1e-300"}, "f: metadata epsilon '1e-300': expected ε: 0 "
+     "(removed) or from 0.001 to 2 (1 = nominal)"),
+    ({"hypothesis": "zeta2", "epsilon": "5"}, "f: metadata epsilon '5': expected ε: 0"),
+    ({"hypothesis": "zeta2", "epsilon": "nan"}, "f: metadata epsilon 'nan': expected ε: 0"),
+    ({"hypothesis": "zeta2", "epsilon": "0_5"}, "f: metadata epsilon '0_5': expected ε: 0"),
+    ({"damper_states": "1,1,0.3,1e-300"}, "f: metadata damper_states '1,1,0.3,1e-300': expected "
+     "each ε: 0 (removed) or from 0.001 to 2 (1 = nominal)"),
+    ({"damper_states": "1,1,3,3"}, "f: metadata damper_states '1,1,3,3': expected each ε: 0"),
+    ({"damper_states": "1,1,0.3"}, "f: metadata damper_states '1,1,0.3': expected four damper "
+     "states ε1,ε2,ε3,ε4"),
+])
+def test_metadata_damper_states_are_damper_states(meta, message):
+    """As simulate's --state: 0, or from 0.001 to 2 (an ε of 1e-300 reached the table)."""
+    rec = Recording(("a",), ("carbody",), np.zeros((2, 1)), 100.0,
+                    TripMeta(extra=tuple(meta.items())))
+    with pytest.raises(InputError) as info:
+        known_states(rec, load_rules(), "f")
+    assert str(info.value).startswith(message)

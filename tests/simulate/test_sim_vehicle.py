@@ -150,7 +150,8 @@ def test_contact_option_adds_wheelset_modes():
     assert find_mode(modes, "wheelset1_bounce").frequency_hz == pytest.approx(57, rel=0.05)
 
 
-@pytest.mark.parametrize("states", [(1, 1, 1), (1, 1, -0.1, 1), (1, 1, float("nan"), 1)])
+@pytest.mark.parametrize("states", [(1, 1, 1), (1, 1, -0.1, 1), (1, 1, float("nan"), 1),
+                                    (1, 1, 1e-300, 1), (1, 1, 0.0009, 1), (2.5, 1, 1, 1)])
 def test_bad_states_are_input_errors(states):
     with pytest.raises(InputError, match="four numbers"):
         state_space(VEHICLE, states)

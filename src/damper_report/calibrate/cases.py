@@ -14,11 +14,12 @@ import numpy as np
 
 from ..analysis import TripResult, analyse, load_trip
 from ..assessment.ruleset import RuleSet
-from ..errors import InputError
+from ..errors import InputError, excerpt
 from ..filetypes import RECORDING_TYPES
 from ..recording import Recording
+from ..recording.cells import cell_number
 from ..simulate.trip import simulate_trip
-from ..simulate.vehicle import Vehicle, check_states
+from ..simulate.vehicle import STATES, Vehicle, check_states, is_state
 from .fitting import FEWEST_STATES, PARAMETERS
 from .table import Key, ModalTable, Row, make_table
 
@@ -51,9 +52,10 @@ def check_test(test: VirtualTest, rules: RuleSet) -> VirtualTest:
     if len(states) < FEWEST_STATES:
         raise InputError(f"--epsilons {given}: {len(states)} damper state(s); a calibration needs "
                          f"at least {FEWEST_STATES}, e.g. 0.4,0.7,1.0")
-    if states[0] < 0:
-        raise InputError(f"--epsilons {given}: {states[0]:g} is below 0; expected damper states "
-                         "ε ≥ 0 (1 = nominal)")
+    bad = next((e for e in states if not is_state(e)), None)
+    if bad is not None:
+        raise InputError(f"--epsilons {given}: {bad:g} is no damper state; expected each ε: "
+                         f"{STATES}")
     if min(test.speeds_kmh) <= 0:
         raise InputError(f"--speeds {','.join(f'{v:g}' for v in test.speeds_kmh)}: expected "
                          "speeds above 0 km/h")
@@ -146,22 +148,33 @@ def known_states(recording: Recording, rules: RuleSet, where: str) -> list[tuple
     hypothesis. InputError when the metadata says neither or names an unknown pattern."""
     meta = recording.meta
     hypothesis, epsilon, states = meta.get("hypothesis"), meta.get("epsilon"), meta.get("damper_states")
-    try:
-        if epsilon is not None and float(epsilon) == 1.0:
+    if epsilon is not None:
+        value = _state(epsilon, f"{where}: metadata epsilon {excerpt(epsilon)}")
+        if value == 1.0:
             return [(h, 1.0) for h in rules.hypotheses]
-        if hypothesis is not None and epsilon is not None:
+        if hypothesis is not None:
             if hypothesis not in rules.hypotheses:
                 raise InputError(f"{where}: metadata hypothesis {hypothesis!r} is not in the rules "
                                  f"(expected one of {', '.join(rules.hypotheses)})")
-            return [(hypothesis, float(epsilon))]
-        if states is not None:
-            values = tuple(float(v) for v in states.split(","))
-            return _pattern(values, rules, where)
-    except ValueError:
-        raise InputError(f"{where}: metadata epsilon {epsilon!r} / damper_states {states!r}: "
-                         f"expected numbers") from None
+            return [(hypothesis, value)]
+    if states is not None:
+        what = f"{where}: metadata damper_states {excerpt(states)}"
+        values = tuple(_state(v, what, each=True) for v in states.split(","))
+        if len(values) != 4:
+            raise InputError(f"{what}: expected four damper states ε1,ε2,ε3,ε4")
+        return _pattern(values, rules, where)
     raise InputError(f"{where}: metadata has neither 'hypothesis' + 'epsilon' nor "
                      f"'damper_states' (the known damper states a calibration needs)")
+
+
+def _state(text: str, what: str, each: bool = False) -> float:
+    """A damper state of the metadata, read by the cells' rule (``cells.cell_number``: no
+    underscores, NaN no number); InputError naming ``what`` unless a number that
+    ``is_state``."""
+    value = cell_number(text.strip(), ".")
+    if value is None or not is_state(value):
+        raise InputError(f"{what}: expected {'each ' if each else ''}ε: {STATES}")
+    return value
 
 
 def _pattern(values: tuple[float, ...], rules: RuleSet, where: str) -> list[tuple[str, float]]:

@@ -6,8 +6,9 @@ File layout (one row per ε and run, as Table 2): columns ``epsilon``, ``run`` (
 or ``ratio`` (leading/trailing car-body amplitude); an empty cell = not identified. Optional
 columns ``<hypothesis>.<mode>.<quantity>.sigma`` hold each value's standard uncertainty from
 the trip's identification (same unit; empty = unknown). Every number is checked: a value
-above 0 and at most ``LIMITS`` of its parameter, a σ from 0 to the same, ε from 0 to
-``MAX_EPSILON``, a run a whole number from 0 to ``MAX_RUN``; at most ``MAX_ROWS`` rows.
+above 0 and at most ``LIMITS`` of its parameter, a σ from 0 to the same, ε a damper state (0,
+or from ``simulate.vehicle.MIN_STATE`` to ``MAX_EPSILON``), a run a whole number from 0 to
+``MAX_RUN``; at most ``MAX_ROWS`` rows.
 """
 
 from __future__ import annotations
@@ -27,15 +28,16 @@ from ..atomic import write_bytes, write_text
 from ..errors import InputError, excerpt, printable
 from ..jsonable import DIGITS, rounded
 from ..recording import xlsxguard
+from ..simulate.vehicle import MAX_STATE, STATES, is_state
 
 QUANTITIES = {"frequency": "frequency_hz", "damping": "damping_pct", "ratio": "ratio"}
 """Model parameter → column suffix (the rule file's units: Hz, %, ratio)."""
 LIMITS = {"frequency": 1000.0, "damping": 100.0, "ratio": 1000.0}
 """Largest value of each parameter (Hz, %, ratio), and of its σ, a table may give: far
 beyond a car body's modes (a few Hz, a few %, a front/rear ratio near 1)."""
-MAX_EPSILON = 2.0
+MAX_EPSILON = MAX_STATE
 """Highest damper state ε a table may give (fraction of nominal: 1 = nominal, 0 = removed;
-the paper's states are 0.1 … 1.0)."""
+the paper's states are 0.1 … 1.0); as everywhere, ε is 0 or from ``MIN_STATE`` up."""
 MAX_RUN = 1_000_000
 """Largest run number a table may give."""
 MAX_ROWS = 10_000
@@ -217,8 +219,8 @@ def read_table(path: str | Path, hypotheses: Sequence[str] | None = None,
     frame.columns = [str(c).strip() for c in frame.columns]
     if "epsilon" not in frame.columns:
         raise InputError(f"{path}: no column 'epsilon' (the damper state of each row, 0.1-1.0)")
-    eps = _numbers(path, frame, "epsilon", lambda v: (v >= 0) & (v <= MAX_EPSILON),
-                   f"a damper state ε from 0 to {MAX_EPSILON:g} (1 = nominal)", required=True)
+    eps = _numbers(path, frame, "epsilon", np.vectorize(is_state, otypes=[bool]),
+                   f"a damper state ε: {STATES}", required=True)
     runs = (_numbers(path, frame, "run", lambda v: (v >= 0) & (v <= MAX_RUN) & (v % 1 == 0),
                      f"a whole number from 0 to {MAX_RUN}", required=True)
             if "run" in frame.columns

@@ -172,12 +172,32 @@ class EigenMode:
     front_rear_ratio: complex
 
 
+MIN_STATE = 0.001
+"""Weakest damper state ε above 0 (a fraction of the nominal damping): 0.1 % of the nominal
+force, which no identification tells from a removed damper (ε = 0). Weaker states only
+shorten the Maxwell element's relaxation time ε·c_d/k_d until the model's numbers fail: at
+ε = 1e-12 the paper car's bounce frequency is off by 3e-6 Hz, at 1e-15 its damping by a
+third, at 1e-30 its pitch mode is lost, at 1e-100 the matrices overflow."""
+MAX_STATE = 2.0
+"""Strongest damper state ε: twice the nominal damping (the highest a calibration table may
+give, too)."""
+STATES = f"0 (removed) or from {MIN_STATE:g} to {MAX_STATE:g} (1 = nominal)"
+"""The damper states ε a file or option may give, for messages."""
+
+
+def is_state(value: float) -> bool:
+    """Whether ``value`` is a damper state ε: 0 (removed) or from ``MIN_STATE`` to
+    ``MAX_STATE`` (False for NaN)."""
+    return value == 0 or MIN_STATE <= value <= MAX_STATE
+
+
 def check_states(states: tuple[float, ...]) -> tuple[float, float, float, float]:
-    """The four damper states ε1..ε4 as floats; InputError unless four finite values ≥ 0."""
+    """The four damper states ε1..ε4 as floats; InputError unless four damper states
+    (``is_state``)."""
     values = tuple(float(s) for s in states)
-    if len(values) != 4 or not all(np.isfinite(values)) or min(values) < 0:
+    if len(values) != 4 or not all(is_state(v) for v in values):
         raise InputError(
-            f"damper states: expected four numbers >= 0 (eps1..eps4, 1 = nominal), got {states!r}"
+            f"damper states: expected four numbers eps1..eps4, each {STATES}, got {states!r}"
         )
     return values  # type: ignore[return-value]
 
