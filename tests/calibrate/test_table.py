@@ -96,6 +96,46 @@ def test_bad_tables_name_file_column_and_row(tmp_path, text, message):
     assert message in str(info.value)
 
 
+def test_a_bad_cell_is_named_by_the_files_line_as_recordings_are(tmp_path):
+    """paper_table2.csv opens with four comment lines: its first data row is line 6 (it was
+    called row 2, the reader having skipped the comments)."""
+    lines = TABLE2.read_text(encoding="utf-8").splitlines()
+    assert lines[4].startswith("epsilon,") and lines[5].startswith("0.1,")
+    lines[5] = lines[5].replace("0.1,", "abc,", 1)
+    path = tmp_path / "commented.csv"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    with pytest.raises(InputError) as info:
+        read_table(path)
+    assert str(info.value) == f"{path}: column 'epsilon', row 6: expected a number, got 'abc'"
+    # blank lines and comments are counted, a quoted cell over two lines is one row
+    path.write_text('# note\nepsilon,run,zeta1.bounce.frequency_hz\n\n0.1,0,1.5\n# x\n'
+                    '"0.2",0,"1.6\n"\n   \n0.3,0,1e308\n', encoding="utf-8")
+    with pytest.raises(InputError, match=r"column 'zeta1.bounce.frequency_hz', row 9: expected "
+                                         r"a value above 0"):
+        read_table(path)
+
+
+def test_a_bad_cell_of_a_workbook_is_named_by_its_sheet_row(tmp_path):
+    from openpyxl import Workbook
+
+    book = Workbook()
+    sheet = book.active
+    sheet.append(["epsilon", "zeta1.bounce.frequency_hz"])
+    sheet.append([0.1, 1.5])
+    sheet.append([0.2, 1.6])
+    sheet.append([0.3, "abc"])
+    path = tmp_path / "t.xlsx"
+    book.save(path)
+    with pytest.raises(InputError) as info:
+        read_table(path)
+    assert str(info.value) == (f"{path}: column 'zeta1.bounce.frequency_hz', row 4: expected a "
+                               "number, got 'abc'")
+    sheet.insert_rows(3)                 # a blank row is a row of the sheet (and no ε)
+    book.save(path)
+    with pytest.raises(InputError, match="column 'epsilon', row 3: expected a damper state"):
+        read_table(path)
+
+
 def test_a_hypothesis_left_with_one_model_is_warned_about(tmp_path):
     base = load_rules()
     linear = calibrate(read_table(TABLE2, tuple(base.hypotheses)), base, "table", (str(TABLE2),),

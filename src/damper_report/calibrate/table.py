@@ -143,12 +143,16 @@ def _parse_column(path: Path, name: str, hypotheses: Sequence[str] | None,
     return parts[0], (parts[1], suffixes[parts[2]]), sigma
 
 
+Rows = Callable[[int], int]
+"""Data row (0-based) → its row as the user sees it: the CSV file's line, the sheet's row."""
+
+
 def _numbers(path: Path, frame: pd.DataFrame, name: str,
-             ok: Callable[[np.ndarray], np.ndarray], expected: str,
+             ok: Callable[[np.ndarray], np.ndarray], expected: str, row_of: Rows,
              required: bool = False) -> np.ndarray:
-    """The column ``name`` as floats (NaN = an empty cell). InputError naming the row of the
-    first cell that is no number, a number ``ok`` refuses (``expected`` says what it should
-    be), or empty when ``required``."""
+    """The column ``name`` as floats (NaN = an empty cell). InputError naming the row
+    (``row_of``) of the first cell that is no number, a number ``ok`` refuses (``expected``
+    says what it should be), or empty when ``required``."""
     raw = frame[name]
     values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
     empty = (raw.isna() | (raw.astype(str).str.strip() == "")).to_numpy()
@@ -158,20 +162,61 @@ def _numbers(path: Path, frame: pd.DataFrame, name: str,
         row = int(np.flatnonzero(bad)[0])
         got = "an empty cell" if empty[row] else excerpt(raw.iloc[row])
         what = "a number" if not empty[row] and np.isnan(values[row]) else expected
-        raise InputError(f"{path}: column {name!r}, row {row + 2}: expected {what}, got {got}")
+        raise InputError(f"{path}: column {name!r}, row {row_of(row)}: expected {what}, "
+                         f"got {got}")
     return values
 
 
 def _column_numbers(path: Path, frame: pd.DataFrame, name: str, parameter: str,
-                    is_sigma: bool) -> np.ndarray:
+                    is_sigma: bool, row_of: Rows) -> np.ndarray:
     """A value column (above 0, at most ``LIMITS``) or a σ column (0 to ``LIMITS``)."""
     top = LIMITS[parameter]
     unit = f" {PARAMETER_UNITS[parameter]}".rstrip()
     if is_sigma:
         return _numbers(path, frame, name, lambda v: (v >= 0) & (v <= top),
-                        f"a standard uncertainty from 0 to {top:g}{unit}")
+                        f"a standard uncertainty from 0 to {top:g}{unit}", row_of)
     return _numbers(path, frame, name, lambda v: (v > 0) & (v <= top),
-                    f"a value above 0 and at most {top:g}{unit}")
+                    f"a value above 0 and at most {top:g}{unit}", row_of)
+
+
+def csv_line(path: Path, index: int) -> int:
+    """The line of ``path`` on which data row ``index`` (0-based) begins, as ``_read_frame``
+    reads the CSV (pandas, comment ``#``): a blank line (whitespace only) or one that starts
+    with ``#`` is no row, and a quoted cell may span lines. As the recordings' messages do,
+    a table's messages name this line as the row."""
+    records = -1     # the header is record 0
+    quoted = False
+    with path.open(encoding="utf-8", errors="replace") as handle:   # \r, \r\n, \n as pandas
+        for number, line in enumerate(handle, 1):
+            line = line.rstrip("\n")
+            if not quoted:
+                if not line.strip(" \t") or line.startswith("#"):
+                    continue
+                records += 1
+                if records == index + 1:
+                    return number
+            if '"' in line:
+                quoted = _ends_quoted(line, quoted)
+    return index + 2     # not found (the file changed since): the row below the header
+
+
+def _ends_quoted(line: str, quoted: bool) -> bool:
+    """Whether a quoted cell is still open at the end of ``line`` (open at its start when
+    ``quoted``): a quote opens one at the start of a cell, two in one stand for a quote, and
+    outside one ``#`` makes the rest of the line a comment."""
+    state = "quoted" if quoted else "start"
+    for c in line:
+        if state == "quoted":
+            state = "closing" if c == '"' else "quoted"
+        elif state == "closing" and c == '"':
+            state = "quoted"
+        elif c == "#":
+            return False
+        elif c == ",":
+            state = "start"
+        else:
+            state = "quoted" if state == "start" and c == '"' else "cell"
+    return state == "quoted"
 
 
 def _read_frame(path: Path, suffix: str) -> pd.DataFrame:
@@ -208,7 +253,9 @@ def read_table(path: str | Path, hypotheses: Sequence[str] | None = None,
                modes: Sequence[str] | None = None) -> ModalTable:
     """A modal table from a ``.csv`` or ``.xlsx`` file (first sheet) in the layout above;
     ``hypotheses`` and ``modes`` (e.g. the rule file's) are the names allowed. InputError
-    naming the file, column and row of what is wrong."""
+    naming the file, column and row of what is wrong: the row is the CSV file's line (comment
+    and blank lines counted, as an editor shows it) or the sheet's row, as recordings name
+    theirs."""
     path = Path(path)
     if not path.is_file():
         raise InputError(f"{path}: file not found")
@@ -219,15 +266,16 @@ def read_table(path: str | Path, hypotheses: Sequence[str] | None = None,
     frame.columns = [str(c).strip() for c in frame.columns]
     if "epsilon" not in frame.columns:
         raise InputError(f"{path}: no column 'epsilon' (the damper state of each row, 0.1-1.0)")
+    row_of = (lambda i: csv_line(path, i)) if suffix == ".csv" else (lambda i: i + 2)
     eps = _numbers(path, frame, "epsilon", np.vectorize(is_state, otypes=[bool]),
-                   f"a damper state ε: {STATES}", required=True)
+                   f"a damper state ε: {STATES}", row_of, required=True)
     runs = (_numbers(path, frame, "run", lambda v: (v >= 0) & (v <= MAX_RUN) & (v % 1 == 0),
-                     f"a whole number from 0 to {MAX_RUN}", required=True)
+                     f"a whole number from 0 to {MAX_RUN}", row_of, required=True)
             if "run" in frame.columns
             else pd.Series(eps).groupby(eps).cumcount().to_numpy(dtype=float))
     columns = [c for c in frame.columns if c not in ("epsilon", "run")]
     parsed = {c: _parse_column(path, c, hypotheses, modes) for c in columns}
-    values = {c: _column_numbers(path, frame, c, key[1], is_sigma)
+    values = {c: _column_numbers(path, frame, c, key[1], is_sigma, row_of)
               for c, (_, key, is_sigma) in parsed.items()}
     rows = []
     for i in range(len(frame)):
