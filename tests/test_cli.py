@@ -318,23 +318,17 @@ def table_with(tmp_path: Path, column: str, value: str) -> Path:
     return path
 
 
-def test_calibrate_refuses_a_table_number_out_of_range_in_one_line(tmp_path):
-    table = table_with(tmp_path, "zeta1.bounce.frequency_hz", "1e308")
+@pytest.mark.parametrize("column, value, expected", [
+    ("zeta1.bounce.frequency_hz", "1e308", "expected a value above 0 and at most 1000 Hz"),
+    ("epsilon", "-0.5", "expected a damper state ε: 0 (removed) or from 0.001 to 2 (1 = "
+                        "nominal)")])
+def test_calibrate_refuses_a_bad_table_number_in_one_line_and_writes_nothing(
+        tmp_path, column, value, expected):
+    table = table_with(tmp_path, column, value)
     proc = run("calibrate", "--table", table, "-o", tmp_path / "out" / "r.yaml")
     assert proc.returncode == 2
-    assert one_line_error(proc) == (f"damper-report: {table}: column 'zeta1.bounce.frequency_hz', "
-                                    "row 2: expected a value above 0 and at most 1000 Hz, got "
-                                    "'1e308'")
-    assert not (tmp_path / "out").exists()
-
-
-def test_calibrate_refuses_a_negative_damper_state_and_writes_nothing(tmp_path):
-    table = table_with(tmp_path, "epsilon", "-0.5")
-    proc = run("calibrate", "--table", table, "-o", tmp_path / "out" / "r.yaml")
-    assert proc.returncode == 2
-    assert one_line_error(proc) == (f"damper-report: {table}: column 'epsilon', row 2: expected a "
-                                    "damper state ε: 0 (removed) or from 0.001 to 2 (1 = "
-                                    "nominal), got '-0.5'")
+    assert one_line_error(proc) == (f"damper-report: {table}: column '{column}', row 2: "
+                                    f"{expected}, got '{value}'")
     assert not (tmp_path / "out").exists()
 
 

@@ -6,13 +6,12 @@ written."""
 
 from __future__ import annotations
 
-import signal
-import sys
 
 import pytest
 
-from damper_report.cli import MAX_SEEDS, _Number, main
+from damper_report.cli import MAX_SEEDS, _Number
 from damper_report.errors import excerpt
+from in_process import run_main
 
 FLOAT_EXPECTED = "expected a finite number in decimal digits (1.5, 2e-3; no '_')"
 WHOLE_EXPECTED = "expected a whole number in decimal digits (3, 10; no '_')"
@@ -43,17 +42,8 @@ BAD_WHOLES = ["1_0", "1.0", "2e1", "nan", "٣", ""]
 
 
 def _run(argv: list[str], tmp_path, monkeypatch, capsys) -> tuple[int, str, str]:
-    """Exit code, stdout and stderr of ``damper-report ARGV`` run by ``cli.main``."""
-    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
-    monkeypatch.setattr(sys, "argv", ["damper-report", *argv])
-    handler = signal.getsignal(signal.SIGINT)
-    try:
-        with pytest.raises(SystemExit) as done:
-            main()
-    finally:
-        signal.signal(signal.SIGINT, handler)
-    captured = capsys.readouterr()
-    return done.value.code, captured.out, captured.err
+    """``run_main`` with ``{tmp}`` in ARGV replaced by the test's folder."""
+    return run_main([a.replace("{tmp}", str(tmp_path)) for a in argv], monkeypatch, capsys)
 
 
 def _refused(argv, option, says, tmp_path, monkeypatch, capsys) -> None:

@@ -4,14 +4,12 @@ the file, exit 2, nothing written (the commands run in this process, through ``c
 
 from __future__ import annotations
 
-import signal
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
-from damper_report.cli import main
+from in_process import run_main
 
 TRIP = Path(__file__).resolve().parent.parent / "samples" / "trip.csv"
 
@@ -48,19 +46,6 @@ COMMANDS = {
 }
 
 
-def _run(argv: list, monkeypatch, capsys) -> tuple[int, str, str]:
-    """Exit code, stdout and stderr of ``damper-report ARGV`` run by ``cli.main``."""
-    monkeypatch.setattr(sys, "argv", ["damper-report", *map(str, argv)])
-    handler = signal.getsignal(signal.SIGINT)
-    try:
-        with pytest.raises(SystemExit) as done:
-            main()
-    finally:
-        signal.signal(signal.SIGINT, handler)
-    captured = capsys.readouterr()
-    return done.value.code, captured.out, captured.err
-
-
 @pytest.mark.parametrize("kind", HOSTILE)
 @pytest.mark.parametrize("command", COMMANDS)
 def test_a_hostile_yaml_file_is_one_line_on_stderr(tmp_path, monkeypatch, capsys, kind, command):
@@ -71,7 +56,7 @@ def test_a_hostile_yaml_file_is_one_line_on_stderr(tmp_path, monkeypatch, capsys
     path.write_bytes(content if isinstance(content, bytes) else content.encode("utf-8"))
     (folder / "parent.yaml").write_text(HOSTILE["headers"], encoding="utf-8")
     out = tmp_path / "out"
-    code, stdout, stderr = _run(COMMANDS[command](path, out), monkeypatch, capsys)
+    code, stdout, stderr = run_main(COMMANDS[command](path, out), monkeypatch, capsys)
     assert code == 2, stderr
     assert stderr.count("\n") == 1 and stderr.startswith("damper-report: "), stderr
     assert str(folder) in stderr and "Traceback" not in stderr
