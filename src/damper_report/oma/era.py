@@ -50,6 +50,35 @@ BALANCE_STEPS = 100
 def _balanced(irf: np.ndarray) -> np.ndarray:
     """``irf`` (n_lags, n_channels, n_references) with each channel and each reference
     scaled to unit norm, in turn until both hold to 1e-12 (at most ``BALANCE_STEPS``
+    rounds, on the channel × reference matrix of squared norms; an all-zero one left as it
+    is). The balanced form is the same whatever units the channels and the references come
+    in, so the poles are too."""
+    energy = np.einsum("ljk,ljk->jk", irf, irf)
+    channels, references = np.ones(irf.shape[1]), np.ones(irf.shape[2])
+
+    def unit(norms_squared: np.ndarray) -> np.ndarray:
+        return 1.0 / np.sqrt(np.where(norms_squared > 0, norms_squared, 1.0))
+    for _ in range(BALANCE_STEPS):
+        channels *= unit(energy @ references**2 * channels**2)
+        step = unit(references**2 * (channels**2 @ energy))
+        references *= step
+        if np.max(np.abs(step - 1.0)) < 1e-12:
+            break
+    return irf * channels[None, :, None] * references[None, None, :]
+
+
+RANK_TOL = 1e-10
+"""Singular values of the Hankel matrix below this fraction of the largest are roundoff
+(responses that copy one another, a silent channel): a model order needs that many above."""
+
+
+BALANCE_STEPS = 100
+"""Most rounds of scaling channels and references to unit norm in turn (``_balanced``)."""
+
+
+def _balanced(irf: np.ndarray) -> np.ndarray:
+    """``irf`` (n_lags, n_channels, n_references) with each channel and each reference
+    scaled to unit norm, in turn until both hold to 1e-12 (at most ``BALANCE_STEPS``
     rounds; an all-zero one left as it is). The balanced form is the same whatever units
     the channels and the references come in, so the poles are too."""
     for _ in range(BALANCE_STEPS):
