@@ -15,6 +15,7 @@ from pathlib import Path
 from .. import __version__
 from ..atomic import atomic_path, content_sha256
 from ..assessment.ruleset import Provenance, RuleSet, check_rules, load_rules
+from ..yamlfile import first_problem
 from ..simulate.vehicle import Vehicle, eigen_modes
 from ..errors import InconclusiveError, InputError, RuleError
 from .cases import (EPSILONS, RecordingsTable, VirtualTest, check_test, hypothesis_states,
@@ -149,9 +150,8 @@ def _check_staged(staged: Path, out: Path) -> None:
     """RuleError (one line, naming ``out``) unless the rules ``staged`` for it validate."""
     found = check_rules(staged)
     if found:
-        more = f" (and {len(found) - 1} more)" if len(found) > 1 else ""
         raise RuleError(f"calibration: the fitted rules do not validate, so {out} was not "
-                        f"written: {found[0].replace(str(staged), str(out))}{more}")
+                        f"written: {first_problem(found).replace(str(staged), str(out))}")
 
 
 def dampers_removed_frequencies(vehicle: Vehicle, names: tuple[str, ...]) -> dict[str, float]:

@@ -107,12 +107,13 @@ def rules_yaml(base: RuleSet, fits: Sequence[ModelFit], provenance: Provenance, 
                 f"state(s); at least {FEWEST_STATES} are needed (record or simulate it at more "
                 "states)")
     hypotheses = {}
+    constants = constant_keys(fits)
     for hyp_name, hyp in base.hypotheses.items():
         models = [model_entry(f) for f in fits if f.hypothesis == hyp_name and f.used]
         if not models:
             tried = [f for f in fits if f.hypothesis == hyp_name]
             constant = [f"{f.mode} {f.parameter}" for f in tried
-                        if (f.mode, f.parameter) in constant_keys(fits)]
+                        if (f.mode, f.parameter) in constants]
             overflow = [f"{f.mode} {f.parameter} ({', '.join(f.unfitted)})" for f in tried
                         if f.fit is None and f.unfitted]
             why = ([f"{', '.join(constant)} left out: the same in every run of some "
